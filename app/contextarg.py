@@ -1,0 +1,15 @@
+"""``--context`` accepts a JSON file or a scenario name."""
+
+from __future__ import annotations
+
+import os
+
+from app.errors import read_json
+from planner import Context, load_scenario
+
+
+def load_context(value: str) -> Context:
+    """A scenario name (``scenario-1`` …) or a path to a context JSON file."""
+    if not os.path.exists(value) and value.startswith("scenario-"):
+        return load_scenario(value)
+    return Context.from_dict(read_json(value, "context"))

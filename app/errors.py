@@ -1,0 +1,71 @@
+"""Turning expected errors into one clear line on stderr and exit code 2."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import sys
+from collections.abc import Iterator
+
+from planner.exceptions import PlannerError
+
+
+class CommandError(Exception):
+    """A CLI command cannot proceed (missing file, unreadable JSON, ...)."""
+
+
+def _expected() -> tuple[type[BaseException], ...]:
+    kinds: list[type[BaseException]] = [CommandError, PlannerError]
+    try:  # robot/app errors join when those packages are installed and importable
+        from robot.exceptions import RobotError
+
+        kinds.append(RobotError)
+    except ImportError:
+        pass
+    try:
+        from app.exceptions import AppError
+
+        kinds.append(AppError)
+    except ImportError:
+        pass
+    return tuple(kinds)
+
+
+@contextlib.contextmanager
+def report_errors() -> Iterator[None]:
+    """Print ``prefteach: error: …`` for expected errors and exit 2; let real bugs raise."""
+    try:
+        yield
+    except _expected() as exc:
+        print(f"prefteach: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        print("prefteach: interrupted", file=sys.stderr)
+        sys.exit(130)
+
+
+def read_json(path: str, what: str) -> object:
+    """Load a JSON file, or raise :class:`CommandError` saying which file and why."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return json.load(fh)
+    except FileNotFoundError:
+        raise CommandError(f"{what} file {path!r} does not exist") from None
+    except json.JSONDecodeError as exc:
+        raise CommandError(f"{what} file {path!r} is not valid JSON: {exc}") from None
+    except OSError as exc:
+        raise CommandError(f"cannot read {what} file {path!r}: {exc.strerror}") from None
+
+
+def write_output(doc: object, *, as_json: bool, out: str | None, summary: str | None = None) -> None:
+    """Write ``doc`` to ``out`` (if given) and to stdout as JSON (if ``as_json``); else a summary."""
+    text = json.dumps(doc, indent=None if as_json else 2)
+    if out:
+        with open(out, "w", encoding="utf-8") as fh:
+            fh.write(text + "\n")
+    if as_json:
+        sys.stdout.write(text + "\n")
+    elif summary is not None:
+        print(summary)
+    elif not out:
+        print(text)

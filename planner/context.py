@@ -1,0 +1,125 @@
+"""The task context C: start, goal, a spherical obstacle, the table and the robot base."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import Any
+
+import numpy as np
+
+from planner._validate import as_array, as_float, check_keys
+from planner.exceptions import InvalidContextError
+
+_KEYS = ("start", "goal", "obstacle", "table_height", "robot_base")
+_OPTIONAL = ("name",)
+
+
+@dataclass(frozen=True)
+class Context:
+    """Start, goal and obstacle of one carrying task, in the world frame (metres).
+
+    World frame: robot base on the table top at the origin, x forward, y left, z up. The
+    obstacle is a sphere ``(obstacle_center, obstacle_radius)``; its *close side* is the one
+    nearer the robot base. Construction validates: start ≠ goal, neither inside the obstacle nor
+    below the table, every number finite.
+
+    Example:
+        >>> ctx = Context.from_dict({"start": [0.45, 0.5, 0.1], "goal": [0.45, -0.56, 0.32],
+        ...     "obstacle": {"center": [0.5, -0.02, 0.12], "radius": 0.12},
+        ...     "table_height": 0.0, "robot_base": [0, 0, 0]})
+        >>> round(ctx.start_goal_distance, 2)
+        1.08
+    """
+
+    start: np.ndarray
+    goal: np.ndarray
+    obstacle_center: np.ndarray
+    obstacle_radius: float
+    table_height: float = 0.0
+    robot_base: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        for attr in ("start", "goal", "obstacle_center", "robot_base"):
+            arr = as_array(getattr(self, attr), _FIELD[attr], (3,), InvalidContextError)
+            arr.setflags(write=False)
+            object.__setattr__(self, attr, arr)
+        r = as_float(self.obstacle_radius, "obstacle.radius", InvalidContextError)
+        h = as_float(self.table_height, "table_height", InvalidContextError)
+        object.__setattr__(self, "obstacle_radius", r)
+        object.__setattr__(self, "table_height", h)
+        if r <= 0:
+            raise InvalidContextError("obstacle.radius", f"must be positive, got {r}")
+        if np.linalg.norm(self.goal - self.start) < 1e-3:
+            raise InvalidContextError("goal", "coincides with start (they must be at least 1 mm apart)")
+        for attr in ("start", "goal"):
+            p = getattr(self, attr)
+            if p[2] < h:
+                raise InvalidContextError(attr, f"is below the table (z = {p[2]:.3f} < table_height = {h:.3f})")
+            if np.linalg.norm(p - self.obstacle_center) <= r:
+                raise InvalidContextError(attr, "lies inside the obstacle sphere; move it or shrink the obstacle")
+
+    @property
+    def start_goal_distance(self) -> float:
+        """‖goal − start‖ in metres (the normaliser of the paper's distance error)."""
+        return float(np.linalg.norm(self.goal - self.start))
+
+    @classmethod
+    def from_dict(cls, doc: Any) -> "Context":
+        """Build from the JSON shape; raises :class:`InvalidContextError` naming the bad field."""
+        check_keys(doc, "", _KEYS, _OPTIONAL, InvalidContextError)
+        obstacle = check_keys(doc["obstacle"], "obstacle", ("center", "radius"), (), InvalidContextError)
+        name = doc.get("name")
+        if name is not None and not isinstance(name, str):
+            raise InvalidContextError("name", "must be a string")
+        return cls(
+            start=doc["start"],
+            goal=doc["goal"],
+            obstacle_center=obstacle["center"],
+            obstacle_radius=obstacle["radius"],
+            table_height=doc["table_height"],
+            robot_base=doc["robot_base"],
+            name=name,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON shape (``name`` only when set)."""
+        out: dict[str, Any] = {
+            "start": self.start.tolist(),
+            "goal": self.goal.tolist(),
+            "obstacle": {"center": self.obstacle_center.tolist(), "radius": self.obstacle_radius},
+            "table_height": self.table_height,
+            "robot_base": self.robot_base.tolist(),
+        }
+        if self.name is not None:
+            out["name"] = self.name
+        return out
+
+    def replace(self, **changes: Any) -> "Context":
+        """A validated copy with some fields changed (e.g. a dragged obstacle)."""
+        values = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        values.update(changes)
+        return Context(**values)
+
+
+_FIELD = {"start": "start", "goal": "goal", "obstacle_center": "obstacle.center", "robot_base": "robot_base"}
+
+
+def scenario_names() -> list[str]:
+    """Names of the paper's study scenarios shipped with the package."""
+    return sorted(k for k in _scenarios() if not k.startswith("_"))
+
+
+def load_scenario(name: str) -> Context:
+    """One of the paper's three study scenarios (``"scenario-1"`` … ``"scenario-3"``)."""
+    table = _scenarios()
+    if name not in table or name.startswith("_"):
+        raise InvalidContextError("scenario", f"unknown scenario {name!r} (known: {', '.join(scenario_names())})")
+    return Context.from_dict({**table[name], "name": name})
+
+
+def _scenarios() -> dict[str, Any]:
+    text = resources.files("planner").joinpath("scenarios.json").read_text()
+    return json.loads(text)

@@ -1,0 +1,68 @@
+"""A timed Cartesian trajectory of the carried object (TCP), as it travels in JSON."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from planner._validate import as_array, check_keys
+from planner.exceptions import InvalidTrajectoryError
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Samples ``x[k]`` (metres, world frame) at times ``t[k]`` (seconds), optional velocities ``v[k]``.
+
+    Times are strictly increasing; every value is finite. This is the plain data type that
+    crosses process and package boundaries; the planner's trajectory *model* builds these.
+
+    Example:
+        >>> traj = Trajectory.from_dict({"t": [0, 1, 2], "x": [[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0]]})
+        >>> traj.duration
+        2.0
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        t = as_array(self.t, "t", (None,), InvalidTrajectoryError)
+        x = as_array(self.x, "x", (t.shape[0], 3), InvalidTrajectoryError)
+        if t.shape[0] < 2:
+            raise InvalidTrajectoryError("t", f"needs at least 2 samples, got {t.shape[0]}")
+        bad = np.flatnonzero(np.diff(t) <= 0)
+        if bad.size:
+            i = int(bad[0]) + 1
+            raise InvalidTrajectoryError("t", f"must be strictly increasing (t[{i}] = {t[i]} after t[{i-1}] = {t[i-1]})")
+        arrays = {"t": t, "x": x}
+        if self.v is not None:
+            arrays["v"] = as_array(self.v, "v", (t.shape[0], 3), InvalidTrajectoryError)
+        for name, arr in arrays.items():
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    @property
+    def duration(self) -> float:
+        """t[-1] − t[0] in seconds."""
+        return float(self.t[-1] - self.t[0])
+
+    @property
+    def length(self) -> float:
+        """Polyline length Σ‖x[k+1] − x[k]‖ in metres."""
+        return float(np.linalg.norm(np.diff(self.x, axis=0), axis=1).sum())
+
+    @classmethod
+    def from_dict(cls, doc: Any) -> "Trajectory":
+        """Build from ``{"t": [...], "x": [[x, y, z], ...], "v": [...]?}``."""
+        check_keys(doc, "", ("t", "x"), ("v",), InvalidTrajectoryError)
+        return cls(t=doc["t"], x=doc["x"], v=doc.get("v"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON shape (``v`` only when present)."""
+        out: dict[str, Any] = {"t": self.t.tolist(), "x": self.x.tolist()}
+        if self.v is not None:
+            out["v"] = self.v.tolist()
+        return out

@@ -1,0 +1,280 @@
+"""The client's model of what a browser would show: GUI elements, modals, notifications, scene nodes.
+
+Built only from the server's messages (viser's own message classes), so it holds exactly what a
+browser tab holds. GUI elements are found by *label*, never by uuid, so the client survives
+layout changes; scene nodes are keyed by ``(name, owner)`` because viser keeps one variant per
+scope (``""`` shared scene, ``str(client_id)`` per-client) and shows the effective one:
+real client > real shared > virtual client > virtual shared.
+
+Example:
+    >>> mirror = Mirror()
+    >>> mirror.apply(_messages.GuiModalMessage(order=0.0, uuid="m1", title="Questionnaire"))
+    >>> mirror.modals
+    {'m1': 'Questionnaire'}
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+from typing import Any
+
+import numpy as np
+from viser import _messages
+
+from app.exceptions import ElementNotFoundError
+from app.ui_labels import SESSION_STATE, STATUS
+
+_IDENTITY_WXYZ = (1.0, 0.0, 0.0, 0.0)
+
+
+@dataclasses.dataclass
+class GuiElement:
+    """One GUI input or container: ``kind`` is viser's class name without ``Gui``/``Message``."""
+
+    uuid: str
+    kind: str
+    container_uuid: str
+    props: dict[str, Any]
+    value: Any = None
+    seq: int = 0  # creation order: among equal labels the newest wins
+
+    @property
+    def label(self) -> str | None:
+        return self.props.get("label")
+
+    @property
+    def visible(self) -> bool:
+        return bool(self.props.get("visible", True))
+
+    @property
+    def disabled(self) -> bool:
+        return bool(self.props.get("disabled", False))
+
+
+@dataclasses.dataclass
+class SceneNode:
+    """One scope's variant of a scene node; pose is ``T_parent_local`` (wxyz quaternion, metres)."""
+
+    name: str
+    owner: str
+    kind: str
+    props: dict[str, Any]
+    virtual: bool = False
+    position: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    wxyz: tuple[float, float, float, float] = _IDENTITY_WXYZ
+    visible: bool = True
+
+
+@dataclasses.dataclass
+class TextLog:
+    """Every value a text element took, in order; ``seq`` counts changes so waiters notice repeats."""
+
+    values: list[str] = dataclasses.field(default_factory=list)
+
+    @property
+    def seq(self) -> int:
+        return len(self.values)
+
+    @property
+    def latest(self) -> str | None:
+        return self.values[-1] if self.values else None
+
+
+class Mirror:
+    """Applies server messages in arrival order; not thread-safe by itself (the connection locks)."""
+
+    def __init__(self) -> None:
+        self.gui: dict[str, GuiElement] = {}
+        self.modals: dict[str, str] = {}  # uuid -> title, in opening order
+        self.notifications: dict[str, dict[str, Any]] = {}
+        self.nodes: dict[tuple[str, str], SceneNode] = {}
+        self.status = TextLog()
+        self.state: dict[str, Any] | None = None  # parsed "Session state"
+        self.state_seq = 0
+        self.replay_done = False
+        self._counter = itertools.count(1)
+
+    # -- applying messages -------------------------------------------------------------------
+    def apply(self, message: _messages.Message) -> None:
+        """Update the model with one server message (unknown kinds are ignored, as a browser would)."""
+        handler = _HANDLERS.get(type(message))
+        if handler is not None:
+            handler(self, message)
+        elif isinstance(message, _messages._CreateGuiComponentMessage):
+            self._add_gui(message)
+        elif isinstance(message, _messages._CreateSceneNodeMessage):
+            self._add_node(message)
+
+    def _add_gui(self, message: Any) -> None:
+        kind = type(message).__name__.removeprefix("Gui").removesuffix("Message")
+        props = dict(message.props) if isinstance(message.props, dict) else dict(vars(message.props))
+        element = GuiElement(message.uuid, kind, getattr(message, "container_uuid", ""), props, getattr(message, "value", None), next(self._counter))
+        self.gui[message.uuid] = element
+        self._track_text(element)
+
+    def _update_gui(self, message: _messages.GuiUpdateMessage) -> None:
+        element = self.gui.get(message.uuid)
+        if element is None:
+            return
+        for key, value in message.updates.items():
+            if key == "value":
+                element.value = value
+            else:
+                element.props[key] = value
+        if "value" in message.updates:
+            self._track_text(element)
+
+    def _track_text(self, element: GuiElement) -> None:
+        if element.kind != "Text":
+            return
+        if element.label == STATUS:
+            self.status.values.append(str(element.value))
+        elif element.label == SESSION_STATE:
+            try:
+                self.state = json.loads(element.value) if element.value else None
+            except json.JSONDecodeError:
+                return  # a half-built state text is not a state; keep the last good one
+            self.state_seq += 1
+
+    def _add_node(self, message: Any) -> None:
+        props = message.props if isinstance(message.props, dict) else vars(message.props)
+        kind = type(message).__name__.removesuffix("Message")
+        self.nodes[(message.name, message.owner)] = SceneNode(message.name, message.owner, kind, dict(props), message.virtual)
+
+    def _node(self, message: Any) -> SceneNode | None:
+        return self.nodes.get((message.name, message.owner))
+
+    def _set_position(self, message: _messages.SetPositionMessage) -> None:
+        if (node := self._node(message)) is not None:
+            node.position = tuple(float(v) for v in message.position)
+
+    def _set_orientation(self, message: _messages.SetOrientationMessage) -> None:
+        if (node := self._node(message)) is not None:
+            node.wxyz = tuple(float(v) for v in message.wxyz)
+
+    def _set_visibility(self, message: _messages.SetSceneNodeVisibilityMessage) -> None:
+        if (node := self._node(message)) is not None:
+            node.visible = bool(message.visible)
+
+    def _update_node(self, message: _messages.SceneNodeUpdateMessage) -> None:
+        if (node := self._node(message)) is not None:
+            node.props.update(message.updates)
+
+    def _remove_node(self, message: _messages.RemoveSceneNodeMessage) -> None:
+        self.nodes.pop((message.name, message.owner), None)
+
+    def _remove_gui(self, message: _messages.GuiRemoveMessage) -> None:
+        self.gui.pop(message.uuid, None)
+
+    def _reset_gui(self, message: _messages.ResetGuiMessage) -> None:
+        self.gui.clear()
+
+    def _open_modal(self, message: _messages.GuiModalMessage) -> None:
+        self.modals[message.uuid] = message.title
+
+    def _close_modal(self, message: _messages.GuiCloseModalMessage) -> None:
+        self.modals.pop(message.uuid, None)
+
+    def _show_notification(self, message: Any) -> None:
+        self.notifications[message.uuid] = dict(message.props) if isinstance(message.props, dict) else dict(vars(message.props))
+
+    def _remove_notification(self, message: _messages.RemoveNotificationMessage) -> None:
+        self.notifications.pop(message.uuid, None)
+
+    def _replay_done(self, message: _messages.ReplayDoneMessage) -> None:
+        self.replay_done = True
+
+    # -- queries -----------------------------------------------------------------------------
+    def candidates(self, label: str, kind: str | None = None) -> list[GuiElement]:
+        """Elements with this label that a participant could see now, best first.
+
+        Best = inside the most recently opened modal (a modal covers the page), then visible
+        along its whole container chain, then newest.
+        """
+        found = [e for e in self.gui.values() if e.label == label and (kind is None or e.kind == kind)]
+        top_modal = next(reversed(self.modals), None)
+        if top_modal is not None:
+            in_modal = [e for e in found if self._root(e) == top_modal]
+            found = in_modal or [e for e in found if self._root(e) not in self.modals]
+        found = [e for e in found if self._shown(e)]
+        return sorted(found, key=lambda e: -e.seq)
+
+    def find(self, label: str, kind: str | None = None) -> GuiElement:
+        """The element a participant would use for ``label``; raises if none is shown."""
+        found = self.candidates(label, kind)
+        if not found:
+            shown = sorted({e.label for e in self.gui.values() if e.label and self._shown(e)})
+            raise ElementNotFoundError(label, kind, shown)
+        return found[0]
+
+    def has(self, label: str, kind: str | None = None) -> bool:
+        return bool(self.candidates(label, kind))
+
+    def effective_node(self, name: str) -> SceneNode | None:
+        """The variant a browser renders: real client > real shared > virtual client > virtual shared."""
+        variants = [n for (node_name, _), n in self.nodes.items() if node_name == name]
+        if not variants:
+            return None
+        return min(variants, key=lambda n: (n.virtual, n.owner == ""))
+
+    def world_pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """(R, p) of node ``name`` in the world: its pose composed with every ancestor's."""
+        rotation, position = np.eye(3), np.zeros(3)
+        parts = [p for p in name.split("/") if p]
+        for depth in range(len(parts), 0, -1):
+            node = self.effective_node("/" + "/".join(parts[:depth]))
+            if node is None:
+                continue
+            r = _rotation(node.wxyz)
+            rotation, position = r @ rotation, r @ position + np.asarray(node.position)
+        return rotation, position
+
+    def _root(self, element: GuiElement) -> str:
+        """The top-level container (a modal uuid, a panel, or "root")."""
+        seen = set()
+        while element.container_uuid in self.gui and element.container_uuid not in seen:
+            seen.add(element.container_uuid)
+            element = self.gui[element.container_uuid]
+        return element.container_uuid
+
+    def _shown(self, element: GuiElement) -> bool:
+        seen = set()
+        while True:
+            if not element.visible:
+                return False
+            parent = self.gui.get(element.container_uuid)
+            if parent is None or parent.uuid in seen:
+                return True
+            seen.add(parent.uuid)
+            element = parent
+
+
+def _rotation(wxyz: tuple[float, float, float, float]) -> np.ndarray:
+    w, x, y, z = np.asarray(wxyz, dtype=float) / (np.linalg.norm(wxyz) or 1.0)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+_HANDLERS = {
+    _messages.GuiUpdateMessage: Mirror._update_gui,
+    _messages.GuiRemoveMessage: Mirror._remove_gui,
+    _messages.ResetGuiMessage: Mirror._reset_gui,
+    _messages.GuiModalMessage: Mirror._open_modal,
+    _messages.GuiCloseModalMessage: Mirror._close_modal,
+    _messages.NotificationShowMessage: Mirror._show_notification,
+    _messages.NotificationUpdateMessage: Mirror._show_notification,
+    _messages.RemoveNotificationMessage: Mirror._remove_notification,
+    _messages.SetPositionMessage: Mirror._set_position,
+    _messages.SetOrientationMessage: Mirror._set_orientation,
+    _messages.SetSceneNodeVisibilityMessage: Mirror._set_visibility,
+    _messages.SceneNodeUpdateMessage: Mirror._update_node,
+    _messages.RemoveSceneNodeMessage: Mirror._remove_node,
+    _messages.ReplayDoneMessage: Mirror._replay_done,
+}

@@ -1,0 +1,103 @@
+"""Feature sets PHI can learn over: Bajcsy et al.'s original ones and ours (the planner's).
+
+A feature set maps sampled positions to per-sample feature values; PHI sums them along a
+trajectory and treats the weighted sum as a COST to minimise (Bajcsy's convention).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.context import Context
+
+# per-sample features: (context, x of shape (N, 3)) -> values of shape (N, F)
+SampleFeatures = Callable[[Context, np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class FeatureSet:
+    """Named per-sample cost features with the scale and weight range PHI learns them in.
+
+    ``Φ_f(ξ) = mean_k φ_f(x_k) / scale_f`` (dimensionless, so one learning rate fits all), and
+    the learned cost weights are clipped to ``[lower_f, upper_f]`` — the paper's "feature weight
+    ranges … hand-tuned".
+
+    Example:
+        >>> fs = original_features()
+        >>> fs.names
+        ('table', 'obstacle', 'human')
+    """
+
+    names: tuple[str, ...]
+    values: SampleFeatures
+    scale: tuple[float, ...]
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+
+    def counts(self, context: Context, x: np.ndarray) -> np.ndarray:
+        """Φ(ξ): the scaled mean of each feature over the samples ``x`` (shape (N, 3))."""
+        return self.values(context, x).mean(axis=0) / np.asarray(self.scale)
+
+    def clip(self, theta: np.ndarray) -> np.ndarray:
+        """Weights limited to the hand-tuned range."""
+        return np.clip(theta, self.lower, self.upper)
+
+
+# Radius (m) within which Bajcsy's distance features are active; theirs used 0.3–0.4 m.
+_OBSTACLE_REACH = 0.25
+_HUMAN_REACH = 0.40
+# Where the (imagined) person stands: beyond the obstacle, seen from the robot base (m).
+_HUMAN_BEHIND = 0.35
+
+
+def human_position(context: Context) -> np.ndarray:
+    """The person PHI_φorig needs to prefer the close side: behind the obstacle, on the table top.
+
+    The paper obtained the close-side choice "by assuming a person standing on the other side of
+    the obstacle and making use of their human feature"; we place them ``_HUMAN_BEHIND`` metres
+    beyond the obstacle centre along the horizontal base → obstacle direction.
+    """
+    away = (context.obstacle_center - context.robot_base)[:2]
+    norm = float(np.linalg.norm(away))
+    away = away / norm if norm > 1e-9 else np.array([1.0, 0.0])
+    xy = context.obstacle_center[:2] + _HUMAN_BEHIND * away
+    return np.array([xy[0], xy[1], context.table_height])
+
+
+def _original_values(context: Context, x: np.ndarray) -> np.ndarray:
+    height = x[:, 2] - context.table_height
+    surface = np.linalg.norm(x - context.obstacle_center, axis=1) - context.obstacle_radius
+    near_obstacle = np.maximum(0.0, _OBSTACLE_REACH - surface)
+    human_xy = np.linalg.norm(x[:, :2] - human_position(context)[:2], axis=1)
+    near_human = np.maximum(0.0, _HUMAN_REACH - human_xy)
+    return np.column_stack([height, near_obstacle, near_human])
+
+
+def original_features() -> FeatureSet:
+    """Bajcsy et al. 2017's features for this task: table height, obstacle ("laptop"), human.
+
+    table: height above the table (m); obstacle: ``max(0, 0.25 − d_surface)``; human:
+    ``max(0, 0.40 − d_xy(person))``. Their efficiency feature is kept as the fixed robot term of
+    :mod:`planner.baselines.phi` (a learned efficiency weight can reach 0 and unlearn smoothness).
+    """
+    return FeatureSet(
+        names=("table", "obstacle", "human"),
+        values=_original_values,
+        scale=(0.3, _OBSTACLE_REACH, _HUMAN_REACH),
+        # ±5: beyond it the efficiency term no longer shapes the path (tuned on the training scene)
+        lower=(-5.0, -5.0, -5.0),
+        upper=(5.0, 5.0, 5.0),
+    )
+
+
+def our_features(values: SampleFeatures, names: tuple[str, ...]) -> FeatureSet:
+    """Ours (height, obstacle distance, obstacle side) from the planner's per-sample path features.
+
+    ``values`` is the planner's feature map (already dimensionless, in [0, 1] or [−1, 1]); the
+    caller passes it so this sub-package keeps no copy of the planner's feature maths.
+    """
+    n = len(names)
+    return FeatureSet(names=names, values=values, scale=(1.0,) * n, lower=(-2.0,) * n, upper=(2.0,) * n)

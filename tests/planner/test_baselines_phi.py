@@ -1,0 +1,92 @@
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline
+
+from planner import InvalidInputError, Trajectory, load_scenario
+from planner.baselines.phi import PhiPlanner, _deformation_shape, phi_learn, phi_plan
+from planner.baselines.phi_features import human_position, original_features
+
+CTX = load_scenario("scenario-1")
+
+
+def _demo(ctx, via_offset, duration=3.0, n=120):
+    via = ctx.obstacle_center + np.asarray(via_offset)
+    spline = CubicSpline([0.0, 0.5, 1.0], [ctx.start, via, ctx.goal], bc_type="clamped")
+    tau = np.linspace(0.0, 1.0, n)
+    return Trajectory(t=duration * tau, x=spline(10 * tau**3 - 15 * tau**4 + 6 * tau**5))
+
+
+def _side(ctx, x):
+    """Radial offset (m) of the closest approach from the obstacle centre: < 0 is the close side."""
+    i = np.argmin(np.linalg.norm(x - ctx.obstacle_center, axis=1))
+    return np.linalg.norm(x[i, :2] - ctx.robot_base[:2]) - np.linalg.norm(ctx.obstacle_center[:2] - ctx.robot_base[:2])
+
+
+def test_cost_gradient_matches_finite_differences():
+    planner = PhiPlanner(original_features())
+    theta = np.array([0.7, -1.2, 2.0])
+    rng = np.random.default_rng(0)
+    x = planner.samples(CTX, planner.initial_guesses(CTX)[1]) + rng.normal(0, 0.01, (80, 3))
+    _, grad = planner.cost(CTX, theta, x)
+    for k, axis in [(10, 0), (40, 1), (55, 2)]:
+        step = np.zeros_like(x)
+        step[k, axis] = 1e-6
+        numeric = (planner.cost(CTX, theta, x + step)[0] - planner.cost(CTX, theta, x - step)[0]) / 2e-6
+        assert numeric == pytest.approx(grad[k, axis], rel=1e-3, abs=1e-6)
+
+
+def test_plan_is_equally_timed_collision_free_and_at_rest_at_the_ends():
+    planner = PhiPlanner(original_features())
+    traj = planner.plan(load_scenario("scenario-2"), np.zeros(3), duration=4.0)
+    ctx = load_scenario("scenario-2")
+    assert np.allclose(np.diff(traj.t), traj.t[1] - traj.t[0])
+    assert np.allclose(traj.x[0], ctx.start) and np.allclose(traj.x[-1], ctx.goal)
+    assert np.linalg.norm(traj.v[0]) < 0.05 and np.linalg.norm(traj.v[-1]) < 0.05
+    clearance = np.linalg.norm(traj.x - ctx.obstacle_center, axis=1) - ctx.obstacle_radius
+    assert clearance.min() > 0.0 and traj.x[:, 2].min() > ctx.table_height
+
+
+def test_a_far_side_demonstration_flips_the_close_side_plan():
+    planner = PhiPlanner(original_features())
+    before = planner.plan(CTX, np.zeros(3), duration=3.0)
+    learned = phi_learn(planner, CTX, _demo(CTX, [0.2, 0.0, 0.1]))
+    after = phi_plan(planner, CTX, learned)
+    assert _side(CTX, before.x) < 0 < _side(CTX, after.x)
+    # passing near the person behind the obstacle earns a negative (attracting) human weight,
+    # and the weights kept moving during the demonstration (online, per time step)
+    assert learned.theta[2] < 0
+    assert not np.allclose(learned.weights_at(0.45), learned.theta)
+    assert np.allclose(learned.weights_at(0.0), 0.0)
+
+
+def test_speed_is_uniform_whatever_the_demonstration_did():
+    # PHI cannot express "slow near the obstacle": the plan's speed profile is the same shape
+    planner = PhiPlanner(original_features())
+    learned = phi_learn(planner, CTX, _demo(CTX, [-0.17, 0.0, 0.05]))
+    traj = phi_plan(planner, CTX, learned)
+    speed = np.linalg.norm(traj.v, axis=1)[10:-10]
+    assert speed.std() / speed.mean() < 0.3
+
+
+def test_deformation_reaches_the_correction_and_keeps_the_ends():
+    shape = _deformation_shape(80, 40, 21)
+    assert shape[40] == pytest.approx(1.0)
+    assert shape[0] == 0.0 and shape[-1] == 0.0 and shape[:29].max() == 0.0
+    edge = _deformation_shape(80, 1, 21)
+    assert edge[1] == pytest.approx(1.0) and edge[0] == 0.0
+
+
+def test_person_stands_behind_the_obstacle():
+    human = human_position(CTX)
+    assert np.linalg.norm(human[:2]) > np.linalg.norm(CTX.obstacle_center[:2]) + 0.3
+
+
+def test_bad_inputs_name_the_field():
+    planner = PhiPlanner(original_features())
+    with pytest.raises(InvalidInputError, match="theta"):
+        planner.plan(CTX, np.zeros(2), duration=3.0)
+    with pytest.raises(InvalidInputError, match="duration"):
+        planner.plan(CTX, np.zeros(3), duration=float("nan"))
+    learned = phi_learn(planner, CTX, _demo(CTX, [-0.17, 0.0, 0.05]))
+    with pytest.raises(InvalidInputError, match="fraction"):
+        learned.weights_at(1.5)

@@ -1,0 +1,193 @@
+"""The study protocol of the paper's user study as a state machine the UI follows.
+
+Steps, in order: familiarisation; experiment 1 (free preferences: a path and a separate velocity
+demonstration in scenario 1, then per scenario plan → execute → three Likert items, corrective
+path demonstrations until satisfied, then NASA-TLX); experiment 2 (predefined preferences: four
+ground-truth demonstrations per scenario, training on the mean of scenario 1 or 3, then per
+scenario three trajectories — optimised and two dummies, counterbalanced — each rated once).
+
+This module is pure: it says which actions a step allows given its progress; the session does them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+SCENARIOS = ("scenario-1", "scenario-2", "scenario-3")
+
+E1_STATEMENTS = (
+    "The robot accomplished the task well",
+    "The robot understood my path preferences",
+    "The robot understood my motion preferences",
+)
+E2_STATEMENTS = ("The robot adhered to the demonstrated preferences",)
+TLX_SCALES = ("mental", "physical", "temporal", "performance", "effort", "frustration")
+LIKERT_MIN, LIKERT_MAX = 1, 7
+GROUND_TRUTH_PER_SCENARIO = 4  # the paper collected four demonstrations per scenario
+DEMO_KINDS = ("path", "velocity", "both")
+ACTIONS = ("set_scenario", "demonstrate", "plan", "execute", "rate", "submit_tlx", "advance")
+
+# the two dummies of the paper's Fig. "trajs": each breaks one predefined preference
+DUMMY_SOURCES = {"dummy-1": "low", "dummy-2": "far_side"}
+PRESENTED = ("optimized", "dummy-1", "dummy-2")
+# two 3×3 Latin squares: within one participant every trajectory takes every position once
+_SQUARES = (
+    (("optimized", "dummy-1", "dummy-2"), ("dummy-1", "dummy-2", "optimized"), ("dummy-2", "optimized", "dummy-1")),
+    (("optimized", "dummy-2", "dummy-1"), ("dummy-2", "dummy-1", "optimized"), ("dummy-1", "optimized", "dummy-2")),
+)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One protocol step: ``kind`` selects its rules, ``scenario`` is fixed unless ``None``."""
+
+    id: str
+    kind: str  # familiarisation | path | velocity | review | tlx | ground-truth | rate | done | free
+    experiment: str | None
+    scenario: str | None
+    instructions: str
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What has happened in the current step (read back from the store by the session)."""
+
+    has_plan: bool = False
+    executed: bool = False
+    rated: frozenset[str] = field(default_factory=frozenset)
+    statements: tuple[str, ...] = ()
+    ground_truth: int = 0
+    shown: int = 0
+
+    @property
+    def ratings_complete(self) -> bool:
+        return self.has_plan and set(self.statements) <= self.rated
+
+
+def _study_steps() -> tuple[Step, ...]:
+    steps = [
+        Step("familiarisation", "familiarisation", "familiarisation", None,
+             "Get to know the robot: drag the gripper, try a demonstration, plan and execute. "
+             "Nothing here is learned. Press Continue when you are ready."),
+        Step("e1-scenario-1-path", "path", "experiment-1", "scenario-1",
+             "Carry the object from start to goal the way you like (height, side of the obstacle, "
+             "distance to it), then stop the demonstration. Only the path is learned from it."),
+        Step("e1-scenario-1-velocity", "velocity", "experiment-1", "scenario-1",
+             "Now show your preferred speed: the arm only moves along the straight line from start "
+             "to goal. Move it as fast or slow as you like near and far from the obstacle."),
+    ]
+    for name in SCENARIOS:
+        steps.append(Step(f"e1-{name}-review", "review", "experiment-1", name,
+                          "Plan and execute the robot's trajectory, then rate it. If you are not "
+                          "satisfied, correct it with a new path demonstration (speed is trained once); "
+                          "press Continue when you are satisfied."))
+    steps.append(Step("e1-tlx", "tlx", "experiment-1", None,
+                      "Rate the workload of the first experiment on the six NASA-TLX scales."))
+    for name in SCENARIOS:
+        steps.append(Step(f"e2-{name}-ground-truth", "ground-truth", "experiment-2", name,
+                          f"Demonstrate {GROUND_TRUTH_PER_SCENARIO} times: pass on the side of the "
+                          "obstacle closer to the robot, stay far from the obstacle, keep high above the table."))
+    for name in SCENARIOS:
+        steps.append(Step(f"e2-{name}-rate", "rate", "experiment-2", name,
+                          "The robot shows three trajectories one after another. Execute each and "
+                          "rate how well it adhered to the demonstrated preferences."))
+    steps.append(Step("done", "done", None, None, "The study is complete. Thank you!"))
+    return tuple(steps)
+
+
+STUDY_STEPS = _study_steps()
+FREE_STEPS = (Step("free-play", "free", None, None,
+                   "Free play: pick any scenario, demonstrate, learn, plan, execute and rate in any order."),)
+MODES = {"study": STUDY_STEPS, "free": FREE_STEPS}
+
+
+def steps_for(mode: str) -> tuple[Step, ...]:
+    """The step sequence of a session mode (``"study"`` or ``"free"``)."""
+    return MODES[mode]
+
+
+def find_step(mode: str, step_id: str) -> Step:
+    """The step with ``step_id`` in ``mode`` (a stored id unknown to this version is a bug)."""
+    for step in MODES[mode]:
+        if step.id == step_id:
+            return step
+    raise KeyError(f"step {step_id!r} is not part of the {mode} protocol")
+
+
+def next_step(mode: str, step_id: str) -> Step:
+    """The step after ``step_id`` (the last step is final)."""
+    steps = MODES[mode]
+    i = [s.id for s in steps].index(step_id)
+    return steps[min(i + 1, len(steps) - 1)]
+
+
+def allowed_actions(step: Step, progress: Progress) -> list[str]:
+    """Actions the participant may take now, in :data:`ACTIONS` order."""
+    kind = step.kind
+    if kind in ("free", "familiarisation"):
+        allowed = {"set_scenario", "demonstrate", "plan", "execute", "advance"}
+        if kind == "free":
+            allowed |= {"rate", "submit_tlx"}
+            allowed.discard("advance")
+        if not progress.has_plan:
+            allowed.discard("execute")
+    elif kind in ("path", "velocity"):
+        allowed = {"demonstrate"}
+    elif kind == "review":
+        if not progress.has_plan:
+            allowed = {"plan"}
+        elif not progress.executed:
+            allowed = {"execute"}
+        elif not progress.ratings_complete:
+            allowed = {"execute", "rate"}
+        else:
+            allowed = {"execute", "demonstrate", "advance"}
+    elif kind == "tlx":
+        allowed = {"submit_tlx"}
+    elif kind == "ground-truth":
+        allowed = {"demonstrate"}
+    elif kind == "rate":
+        if not progress.has_plan or progress.ratings_complete:
+            allowed = {"plan"}
+        elif not progress.executed:
+            allowed = {"execute"}
+        else:
+            allowed = {"execute", "rate"}
+    else:  # done
+        allowed = set()
+    return [a for a in ACTIONS if a in allowed]
+
+
+def demo_kinds(step: Step) -> tuple[str, ...]:
+    """Demonstration kinds the step accepts (corrections in experiment 1 are path-only)."""
+    return {"path": ("path",), "velocity": ("velocity",), "review": ("path",), "ground-truth": ("path", "both")}.get(
+        step.kind, DEMO_KINDS
+    )
+
+
+def statements(step: Step) -> tuple[str, ...]:
+    """Likert statements asked about each trajectory in this step."""
+    if step.kind == "review":
+        return E1_STATEMENTS
+    if step.kind == "rate":
+        return E2_STATEMENTS
+    if step.kind == "free":
+        return E1_STATEMENTS + E2_STATEMENTS
+    return ()
+
+
+def training_scenario(number: int) -> str:
+    """Experiment 2 trains on scenario 1 for even participant numbers, scenario 3 for odd ones."""
+    return SCENARIOS[0] if number % 2 == 0 else SCENARIOS[2]
+
+
+def presentation_order(number: int, scenario: str) -> tuple[str, ...]:
+    """The counterbalanced order of ``PRESENTED`` for one participant and scenario.
+
+    Rows of a Latin square rotated by participant number, so the order differs in every scenario
+    and each trajectory is shown first, second and third once per participant; the square
+    alternates every two participants so it is crossed with the training scenario. Every 12
+    participants, each of the six orders occurs equally often in each scenario.
+    """
+    square = _SQUARES[(number // 2) % 2]
+    return square[(SCENARIOS.index(scenario) + number) % 3]

@@ -1,0 +1,190 @@
+"""The study database: one SQLite file in WAL mode, versioned with ``PRAGMA user_version``."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import sqlite3
+import threading
+from collections.abc import Iterator, Mapping
+from typing import Any
+
+from app.exceptions import StoreError
+
+# Migration i (0-based) moves the file from user_version i to i + 1. Append, never edit.
+MIGRATIONS: tuple[str, ...] = (
+    """
+    CREATE TABLE participants (
+        participant TEXT PRIMARY KEY,
+        number INTEGER NOT NULL UNIQUE,
+        created_at REAL NOT NULL,
+        mode TEXT NOT NULL,
+        training_scenario TEXT,
+        step TEXT NOT NULL,
+        scenario TEXT,
+        context_json TEXT,
+        weights_json TEXT NOT NULL,
+        plan_id INTEGER,
+        step_started_at REAL NOT NULL,
+        revision INTEGER NOT NULL,
+        updated_at REAL NOT NULL
+    );
+    CREATE TABLE demonstrations (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL, scenario TEXT,
+        kind TEXT NOT NULL, purpose TEXT NOT NULL, learned INTEGER NOT NULL, weights_id INTEGER,
+        n_samples INTEGER NOT NULL, duration_s REAL NOT NULL, length_m REAL NOT NULL,
+        context_json TEXT NOT NULL, trajectory_json TEXT NOT NULL
+    );
+    CREATE TABLE weights (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, reason TEXT NOT NULL,
+        part TEXT, demonstration_id INTEGER, weights_json TEXT NOT NULL
+    );
+    CREATE TABLE plans (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL, scenario TEXT,
+        source TEXT NOT NULL, position INTEGER, weights_id INTEGER,
+        duration_s REAL NOT NULL, length_m REAL NOT NULL, distance_error REAL,
+        feature_errors_json TEXT, context_json TEXT NOT NULL, plan_json TEXT NOT NULL
+    );
+    CREATE TABLE executions (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, plan_id INTEGER NOT NULL,
+        metrics_json TEXT NOT NULL
+    );
+    CREATE TABLE likert (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL, scenario TEXT,
+        plan_id INTEGER NOT NULL, statement TEXT NOT NULL, value INTEGER NOT NULL
+    );
+    CREATE TABLE tlx (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL,
+        mental REAL NOT NULL, physical REAL NOT NULL, temporal REAL NOT NULL,
+        performance REAL NOT NULL, effort REAL NOT NULL, frustration REAL NOT NULL
+    );
+    CREATE TABLE events (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, kind TEXT NOT NULL,
+        detail_json TEXT NOT NULL
+    );
+    """,
+    # v2: per-scenario effort summary (feedback counts, interaction time) and lookup indexes
+    """
+    CREATE TABLE feedback (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, experiment TEXT NOT NULL, scenario TEXT NOT NULL,
+        feedback_count INTEGER NOT NULL, corrections INTEGER NOT NULL,
+        velocity_demonstrations INTEGER NOT NULL, plans INTEGER NOT NULL,
+        demonstration_time_s REAL NOT NULL, interaction_time_s REAL NOT NULL
+    );
+    CREATE INDEX demonstrations_by_participant ON demonstrations (participant, id);
+    CREATE INDEX weights_by_participant ON weights (participant, id);
+    CREATE INDEX plans_by_participant ON plans (participant, id);
+    CREATE INDEX likert_by_participant ON likert (participant, plan_id);
+    CREATE INDEX events_by_participant ON events (participant, id);
+    """,
+)
+SCHEMA_VERSION = len(MIGRATIONS)
+
+TABLES = ("participants", "demonstrations", "weights", "plans", "executions", "likert", "tlx", "events", "feedback")
+
+
+class Store:
+    """One connection to the study database, safe to share between threads.
+
+    Every write goes through :meth:`transaction` (``BEGIN IMMEDIATE`` … ``COMMIT``), so a call
+    either commits all its rows or none; ``synchronous=FULL`` makes a commit survive a crash of
+    the process and of the machine. Other processes may use the same file at the same time.
+
+    Example:
+        >>> store = Store.open(":memory:")
+        >>> store.version == SCHEMA_VERSION
+        True
+    """
+
+    def __init__(self, conn: sqlite3.Connection, path: str) -> None:
+        self._conn = conn
+        self._lock = threading.RLock()
+        self.path = path
+
+    @classmethod
+    def open(cls, path: str, *, migrations: tuple[str, ...] = MIGRATIONS) -> "Store":
+        """Open (creating if needed) and migrate the database at ``path``."""
+        try:
+            # isolation_level=None: no implicit transactions, ours are explicit
+            conn = sqlite3.connect(path, timeout=30.0, isolation_level=None, check_same_thread=False)
+            conn.row_factory = sqlite3.Row
+            conn.execute("PRAGMA busy_timeout = 30000")
+            conn.execute("PRAGMA journal_mode = WAL")
+            conn.execute("PRAGMA synchronous = FULL")
+            conn.execute("PRAGMA foreign_keys = ON")
+        except sqlite3.DatabaseError as exc:
+            raise StoreError(f"cannot open study database {path!r}: {exc}") from None
+        store = cls(conn, path)
+        store._migrate(migrations)
+        return store
+
+    def _migrate(self, migrations: tuple[str, ...]) -> None:
+        try:
+            with self.transaction() as conn:
+                version = conn.execute("PRAGMA user_version").fetchone()[0]
+                if version > len(migrations):
+                    raise StoreError(
+                        f"study database {self.path!r} has schema version {version}, newer than this "
+                        f"prefteach ({len(migrations)}); upgrade prefteach to read it"
+                    )
+                for i in range(version, len(migrations)):
+                    for statement in _statements(migrations[i]):
+                        conn.execute(statement)
+                    conn.execute(f"PRAGMA user_version = {i + 1}")
+        except sqlite3.DatabaseError as exc:
+            self.close()
+            raise StoreError(f"{self.path!r} is not a usable study database: {exc}") from None
+
+    @property
+    def version(self) -> int:
+        """The schema version of the open file."""
+        with self._lock:
+            return int(self._conn.execute("PRAGMA user_version").fetchone()[0])
+
+    @contextlib.contextmanager
+    def transaction(self) -> Iterator[sqlite3.Connection]:
+        """Hold the write lock; commit on success, roll back on any exception."""
+        with self._lock:
+            self._conn.execute("BEGIN IMMEDIATE")
+            try:
+                yield self._conn
+            except BaseException:
+                self._conn.execute("ROLLBACK")
+                raise
+            self._conn.execute("COMMIT")
+
+    def rows(self, sql: str, params: tuple[Any, ...] = ()) -> list[dict[str, Any]]:
+        """Run a read query; rows as plain dicts."""
+        with self._lock:
+            return [dict(r) for r in self._conn.execute(sql, params).fetchall()]
+
+    def close(self) -> None:
+        """Close the connection (idempotent)."""
+        with self._lock:
+            self._conn.close()
+
+
+def insert(conn: sqlite3.Connection, table: str, row: Mapping[str, Any]) -> int:
+    """Insert one row (values that are dicts or lists are stored as JSON); returns its id."""
+    if table not in TABLES:
+        raise ValueError(f"unknown table {table!r}")
+    cols = list(row)
+    values = [_cell(row[c]) for c in cols]
+    sql = f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' for _ in cols)})"
+    return int(conn.execute(sql, values).lastrowid)
+
+
+def _cell(value: Any) -> Any:
+    return json.dumps(value) if isinstance(value, (dict, list)) else value
+
+
+def _statements(script: str) -> list[str]:
+    return [s.strip() for s in script.split(";") if s.strip()]

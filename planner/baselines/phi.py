@@ -28,8 +28,8 @@ class PhiConfig:
     of the interpolating spline; the cost is
     ``efficiency_weight·E + collision_weight·C + θᵀΦ`` with ``E = (N−1)Σ‖Δx‖²/‖g−s‖²`` (1 for
     a straight line at constant speed) and ``C`` CHOMP's obstacle cost with margin
-    ``collision_margin`` (m). Learning takes ``steps`` corrections along the demonstration with
-    rate ``learning_rate`` and deforms a window of ``window`` samples around each.
+    ``collision_margin`` (m). Learning takes ``steps`` corrections along the demonstration (at
+    the feature set's own rate) and deforms a window of ``window`` samples around each.
     """
 
     n_waypoints: int = 6
@@ -37,9 +37,6 @@ class PhiConfig:
     efficiency_weight: float = 1.0
     collision_weight: float = 200.0
     collision_margin: float = 0.02
-    # α = 8: the smallest rate tried (0.5, 2, 4, 8) at which one far-side demonstration flips the
-    # close-side plan; the training scene is then matched within ~0.13 normalised error
-    learning_rate: float = 8.0
     steps: int = 20
     window: int = 21
 
@@ -94,6 +91,10 @@ class PhiPlanner:
 
     def cost(self, context: Context, theta: np.ndarray, x: np.ndarray) -> tuple[float, np.ndarray]:
         """Cost of samples ``x`` (N, 3) and its gradient with respect to them."""
+        with np.errstate(over="ignore"):  # sigmoids saturate harmlessly at far line-search probes
+            return self._cost(context, theta, x)
+
+    def _cost(self, context: Context, theta: np.ndarray, x: np.ndarray) -> tuple[float, np.ndarray]:
         cfg, n = self.config, x.shape[0]
         scale = cfg.efficiency_weight * (n - 1) / context.start_goal_distance**2
         dx = np.diff(x, axis=0)
@@ -233,7 +234,7 @@ def phi_learn(
         x_r = planner.samples(context, free)
         x_h = x_r + np.outer(_deformation_shape(n, int(centre), cfg.window), demo[centre] - x_r[centre])
         delta = planner.features.counts(context, x_h) - planner.features.counts(context, x_r)
-        theta = planner.features.clip(theta - cfg.learning_rate * delta)
+        theta = planner.features.clip(theta - planner.features.learning_rate * delta)
         history.append(theta.copy())
         free = planner.optimize(context, theta, free)
     return PhiResult(theta=theta, history=np.array(history), duration=demonstration.duration)

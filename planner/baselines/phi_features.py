@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner.context import Context
+from planner.features import path_features, path_layout
 
 # per-sample features: (context, x of shape (N, 3)) -> values of shape (N, F)
 SampleFeatures = Callable[[Context, np.ndarray], np.ndarray]
@@ -21,9 +22,9 @@ SampleFeatures = Callable[[Context, np.ndarray], np.ndarray]
 class FeatureSet:
     """Named per-sample cost features with the scale and weight range PHI learns them in.
 
-    ``Φ_f(ξ) = mean_k φ_f(x_k) / scale_f`` (dimensionless, so one learning rate fits all), and
+    ``Φ_f(ξ) = mean_k φ_f(x_k) / scale_f`` (dimensionless, so one learning rate fits the set), and
     the learned cost weights are clipped to ``[lower_f, upper_f]`` — the paper's "feature weight
-    ranges … hand-tuned".
+    ranges and update rates were hand-tuned", per feature set.
 
     Example:
         >>> fs = original_features()
@@ -36,6 +37,7 @@ class FeatureSet:
     scale: tuple[float, ...]
     lower: tuple[float, ...]
     upper: tuple[float, ...]
+    learning_rate: float
 
     def counts(self, context: Context, x: np.ndarray) -> np.ndarray:
         """Φ(ξ): the scaled mean of each feature over the samples ``x`` (shape (N, 3))."""
@@ -90,14 +92,24 @@ def original_features() -> FeatureSet:
         # ±5: beyond it the efficiency term no longer shapes the path (tuned on the training scene)
         lower=(-5.0, -5.0, -5.0),
         upper=(5.0, 5.0, 5.0),
+        # α = 8: the smallest rate tried (0.5, 2, 4, 8) at which one far-side demonstration flips
+        # the close-side plan; the training scene is then matched within ~0.13 normalised error
+        learning_rate=8.0,
     )
 
 
-def our_features(values: SampleFeatures, names: tuple[str, ...]) -> FeatureSet:
-    """Ours (height, obstacle distance, obstacle side) from the planner's per-sample path features.
+def _our_values(context: Context, x: np.ndarray) -> np.ndarray:
+    return path_features(context, x, feature_set="paper")
 
-    ``values`` is the planner's feature map (already dimensionless, in [0, 1] or [−1, 1]); the
-    caller passes it so this sub-package keeps no copy of the planner's feature maths.
+
+def our_features() -> FeatureSet:
+    """Ours: the paper's height, obstacle-distance and obstacle-side features (:mod:`planner.features`).
+
+    They are dimensionless already (in [0, 1] or [−1, 1]), so their scale is 1. In PHI they are
+    cost features: a learned weight is the negative of the reward weight our learner would use.
     """
+    names = tuple(name for name, _ in path_layout("paper"))
     n = len(names)
-    return FeatureSet(names=names, values=values, scale=(1.0,) * n, lower=(-2.0,) * n, upper=(2.0,) * n)
+    # α = 2: of 2, 4, 8, 16 the best match of close-side demonstrations in the training scene
+    # (≈ 0.09–0.12 normalised error); no rate tried made a far-side demonstration flip the side
+    return FeatureSet(names=names, values=_our_values, scale=(1.0,) * n, lower=(-5.0,) * n, upper=(5.0,) * n, learning_rate=2.0)

@@ -115,3 +115,17 @@ class ScriptError(ClientError):
     def __init__(self, field: str, problem: str) -> None:
         self.field = field
         super().__init__(f"{field}: {problem}")
+
+
+class ExecutionFailedError(AppError):
+    """The simulated arm could not execute the plan (unreachable, unsafe); the plan is kept."""
+
+
+class ScriptStepFailedError(ClientError):
+    """One step of a client script failed; ``index`` (1-based) and ``kind`` name it, the cause says why."""
+
+    def __init__(self, index: int, kind: str, cause: Exception) -> None:
+        self.index = index
+        self.kind = kind
+        self.cause = cause
+        super().__init__(f"step {index} ({kind}) failed: {cause}")

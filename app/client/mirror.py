@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import json
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -91,6 +92,7 @@ class Mirror:
         self.notifications: dict[str, dict[str, Any]] = {}
         self.nodes: dict[tuple[str, str], SceneNode] = {}
         self.status = TextLog()
+        self.notes = TextLog()  # messages a modal page shows (e.g. why a sign-in was refused)
         self.state: dict[str, Any] | None = None  # parsed "Session state"
         self.state_seq = 0
         self.replay_done = False
@@ -125,6 +127,8 @@ class Mirror:
                 element.props[key] = value
         if "value" in message.updates:
             self._track_text(element)
+        if element.kind == "Markdown" and message.updates.get("_markdown") and self._root(element) in self.modals:
+            self.notes.values.append(str(message.updates["_markdown"]))
 
     def _track_text(self, element: GuiElement) -> None:
         if element.kind != "Text":
@@ -187,13 +191,14 @@ class Mirror:
         self.replay_done = True
 
     # -- queries -----------------------------------------------------------------------------
-    def candidates(self, label: str, kind: str | None = None) -> list[GuiElement]:
-        """Elements with this label that a participant could see now, best first.
+    def candidates(self, label: str | Callable[[str], bool], kind: str | None = None) -> list[GuiElement]:
+        """Elements with this label (or whose label passes ``label(text)``) a participant sees now, best first.
 
         Best = inside the most recently opened modal (a modal covers the page), then visible
         along its whole container chain, then newest.
         """
-        found = [e for e in self.gui.values() if e.label == label and (kind is None or e.kind == kind)]
+        matches = label if callable(label) else label.__eq__
+        found = [e for e in self.gui.values() if e.label is not None and matches(e.label) and (kind is None or e.kind == kind)]
         top_modal = next(reversed(self.modals), None)
         if top_modal is not None:
             in_modal = [e for e in found if self._root(e) == top_modal]
@@ -201,15 +206,15 @@ class Mirror:
         found = [e for e in found if self._shown(e)]
         return sorted(found, key=lambda e: -e.seq)
 
-    def find(self, label: str, kind: str | None = None) -> GuiElement:
+    def find(self, label: str | Callable[[str], bool], kind: str | None = None) -> GuiElement:
         """The element a participant would use for ``label``; raises if none is shown."""
         found = self.candidates(label, kind)
         if not found:
             shown = sorted({e.label for e in self.gui.values() if e.label and self._shown(e)})
-            raise ElementNotFoundError(label, kind, shown)
+            raise ElementNotFoundError(label if isinstance(label, str) else getattr(label, "__doc__", "?"), kind, shown)
         return found[0]
 
-    def has(self, label: str, kind: str | None = None) -> bool:
+    def has(self, label: str | Callable[[str], bool], kind: str | None = None) -> bool:
         return bool(self.candidates(label, kind))
 
     def effective_node(self, name: str) -> SceneNode | None:
@@ -238,6 +243,17 @@ class Mirror:
             seen.add(element.container_uuid)
             element = self.gui[element.container_uuid]
         return element.container_uuid
+
+    def in_top_modal(self, element: GuiElement) -> bool:
+        """True when ``element`` sits in the most recently opened modal."""
+        return bool(self.modals) and self._root(element) == next(reversed(self.modals))
+
+    def busy(self) -> bool:
+        """The app is working: a progress bar is shown, or the status ends with an ellipsis."""
+        if any(e.kind == "ProgressBar" and self._shown(e) for e in self.gui.values()):
+            return True
+        latest = (self.status.latest or "").rstrip()
+        return latest.endswith("...") or latest.endswith("…")
 
     def _shown(self, element: GuiElement) -> bool:
         seen = set()

@@ -1,0 +1,339 @@
+"""``HeadlessClient``: one simulated participant using the browser app over its websocket.
+
+Every action is what a person does in the page — type the ID, pick from a dropdown, press a
+button, drag the gizmo, answer a questionnaire page — and then waits for the server's answer:
+the "Session state" text (its ``revision`` grows when the session changed), the "Status" text
+(the app's outcome), the enabled buttons, the open modal. An action that the server does not
+confirm in ``timeout`` seconds raises :class:`ClientTimeoutError`; one it answers with a new
+status while idle and without the expected effect raises :class:`ActionRefusedError`.
+
+Example:
+    >>> with HeadlessClient("http://127.0.0.1:8080", "P01") as client:   # doctest: +SKIP
+    ...     client.continue_()
+    ...     client.demonstrate(trajectory, "path"); client.learn("path")
+    ...     plan = client.plan(); client.execute()
+    ...     client.rate("The robot accomplished the task well", 6)
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from viser import _messages
+
+from app import ui_labels as L
+from app.client.connection import ViserConnection
+from app.client.mirror import GuiElement, Mirror
+from app.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
+from planner.trajectory import Trajectory
+
+# A browser sends gizmo updates at most every 50 ms; sending denser samples would test a load no
+# participant produces, so the client keeps the latest sample per 50 ms slot (as the browser does).
+BROWSER_DRAG_RATE_HZ = 20.0
+# A refusal is a new, final status that stays put this long while the expected effect is absent.
+REFUSAL_SETTLE_S = 0.6
+SETTLE_S = 0.3  # after the last drag update, before "Stop demonstration"
+
+
+class HeadlessClient:
+    """A participant session driven over viser's protocol (see the module docstring).
+
+    ``speed`` scales demonstration time (5 plays a 10 s demonstration in 2 s);
+    ``timeout`` (s) bounds each wait for the server.
+    """
+
+    def __init__(self, url: str, participant: str, *, timeout: float = 60.0, speed: float = 1.0,
+                 drag_rate_hz: float = BROWSER_DRAG_RATE_HZ) -> None:
+        if not isinstance(participant, str) or not participant.strip():
+            raise ScriptError("participant", "must be a non-empty ID")
+        if not speed > 0 or not drag_rate_hz > 0:
+            raise ScriptError("speed" if not speed > 0 else "drag_rate_hz", "must be positive")
+        self.url = url
+        self.participant = participant.strip()
+        self.timeout = timeout
+        self.speed = speed
+        self.drag_rate_hz = drag_rate_hz
+        self.conn: ViserConnection | None = None
+
+    # -- connection and sign-in --------------------------------------------------------------
+    def __enter__(self) -> "HeadlessClient":
+        self.connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def connect(self) -> dict[str, Any]:
+        """Open the page and sign in; returns the session state (resumed if the ID is known)."""
+        self.conn = ViserConnection(self.url, timeout=self.timeout).open()
+        return self.sign_in()
+
+    def reconnect(self, within: float = 60.0) -> dict[str, Any]:
+        """Reload the page (retrying until the server is back, at most ``within`` s) and sign in again."""
+        self.close()
+        deadline = time.monotonic() + within
+        while True:
+            try:
+                return self.connect()
+            except ConnectionLostError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.5)
+
+    def close(self) -> None:
+        if self.conn is not None:
+            self.conn.close()
+            self.conn = None
+
+    def sign_in(self) -> dict[str, Any]:
+        """Type the participant ID, press "Sign in", wait until the state names this participant."""
+        conn = self._conn()
+        field = conn.wait_for(lambda m: _first(m, L.PARTICIPANT_ID), "the sign-in page")
+        conn.set_value(field, self.participant)
+        conn.wait_for(lambda m: m.find(L.PARTICIPANT_ID).value == self.participant, "the ID to be typed", 1.0)
+        self._press_and_wait("sign-in", L.SIGN_IN, lambda m: (m.state or {}).get("participant") == self.participant)
+        conn.wait_for(lambda m: not m.busy() and m.effective_node(L.HANDLE_NODE) is not None, "the teaching scene")
+        return self.state()
+
+    # -- reading -----------------------------------------------------------------------------
+    def state(self) -> dict[str, Any]:
+        """The session state the app publishes (``step``, ``allowed``, ``plan``, ``revision``, ...)."""
+        return dict(self._conn().read(lambda m: m.state or {}))
+
+    def status(self) -> str:
+        """The app's latest outcome text."""
+        return self._conn().read(lambda m: m.status.latest or "")
+
+    # -- protocol ----------------------------------------------------------------------------
+    def set_scenario(self, name: str) -> dict[str, Any]:
+        """Pick a scenario from the "Scenario" dropdown; waits until the state shows it."""
+        return self._choose("scenario", L.SCENARIO, name, lambda m: (m.state or {}).get("scenario") == name)
+
+    def continue_(self) -> dict[str, Any]:
+        """Press "Continue" (the step's instructions are followed); waits for the next step."""
+        step = self.state().get("step")
+        self._press_and_wait("continue", L.CONTINUE, lambda m: (m.state or {}).get("step") != step)
+        return self.state()
+
+    # -- demonstrations ----------------------------------------------------------------------
+    def demonstrate(self, trajectory: Trajectory | dict[str, Any], kind: str = "path") -> dict[str, Any]:
+        """Record one demonstration: pick ``kind``, "Start demonstration", drag, "Stop demonstration".
+
+        "Start demonstration" puts the arm at the scenario's start; the gizmo then follows the
+        samples at their timestamps divided by ``speed``. Returns what was sent and the status;
+        the demonstration is then pending until :meth:`learn`.
+        """
+        traj = trajectory if isinstance(trajectory, Trajectory) else Trajectory.from_dict(trajectory)
+        conn = self._conn()
+        self._select(L.DEMO_KIND, kind)
+        self._press_and_wait("start demonstration", L.START_DEMO, lambda m: _enabled(m, L.STOP_DEMO))
+        handle = conn.wait_for(lambda m: m.effective_node(L.HANDLE_NODE), f"the gizmo {L.HANDLE_NODE}")
+        sent = self._drag(traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner)
+        time.sleep(SETTLE_S)  # the compliant arm trails the hand by a few centimetres: let it arrive
+        self._press_and_wait("stop demonstration", L.STOP_DEMO, lambda m: _enabled(m, L.LEARN))
+        return {"kind": kind, "samples_sent": sent, "duration_s": traj.duration / self.speed, "status": self.status()}
+
+    def set_speeds(self, near: float, far: float) -> dict[str, Any]:
+        """A velocity demonstration from the two speed sliders (m/s) and "Use slider speeds"."""
+        conn = self._conn()
+        for label, value in ((L.SPEED_NEAR, near), (L.SPEED_FAR, far)):
+            conn.set_value(conn.read(lambda m, label=label: m.find(label, "Slider")), float(value))
+        self._press_and_wait("use slider speeds", L.USE_SLIDER_SPEEDS, lambda m: _enabled(m, L.LEARN))
+        return {"near": near, "far": far, "status": self.status()}
+
+    def discard(self) -> str:
+        """Drop the pending demonstration."""
+        self._press_and_wait("discard demonstration", L.DISCARD_DEMO, lambda m: not _enabled(m, L.LEARN))
+        return self.status()
+
+    def learn(self, part: str = "both") -> dict[str, Any]:
+        """Learn from the pending demonstration (``part``: path | velocity | both); returns the state."""
+        self._select(L.DEMO_KIND, part)
+        self._session_action("learn", L.LEARN)
+        return self.state()
+
+    # -- robot -------------------------------------------------------------------------------
+    def plan(self) -> dict[str, Any]:
+        """Press "Plan"; returns the plan the state now shows (a dict with its ``id``)."""
+        self._session_action("plan", L.PLAN)
+        return dict(self.state().get("plan") or {})
+
+    def execute(self, timeout: float | None = None) -> dict[str, Any]:
+        """Press "Execute" and wait until the arm finished; returns the state."""
+        self._session_action("execute", L.EXECUTE, timeout)
+        return self.state()
+
+    # -- questionnaires ----------------------------------------------------------------------
+    def rate(self, statement: str, value: int) -> dict[str, Any]:
+        """Answer one Likert item on the open page; presses "Next" once every item is answered."""
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 7:
+            raise ScriptError("rate.value", f"must be an integer 1..7, got {value!r}")
+        conn = self._conn()
+        is_item = _likert_matcher(statement)
+        group = conn.wait_for(lambda m: _first(m, is_item, "ButtonGroup"), f"the Likert item {statement!r}")
+        conn.set_value(group, str(value))
+        chosen = L.likert_label(statement, str(value))
+        conn.wait_for(lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}")
+        page_done = conn.read(lambda m: all(L.likert_statement(g.label) != g.label for g in _likert_items(m)))
+        if page_done:
+            self._submit_page("Likert page", L.LIKERT_NEXT)
+        return {"statement": statement, "value": value, "page_submitted": page_done}
+
+    def rate_all(self, answers: dict[str, int]) -> dict[str, Any]:
+        """Answer every item of the open Likert page (``statement -> 1..7``)."""
+        return {"answers": [self.rate(s, v) for s, v in answers.items()]}
+
+    def pending_statements(self) -> list[str]:
+        """Statements on the open Likert page that are not answered yet."""
+        items = self._conn().read(_likert_items)
+        return [g.label for g in items if L.likert_statement(g.label) == g.label]
+
+    def submit_tlx(self, values: dict[str, int]) -> dict[str, Any]:
+        """Set the six NASA-TLX sliders (0–100, step 5) and press "Submit"."""
+        missing = [k for k in L.TLX_SCALES if k not in values]
+        if missing or set(values) - set(L.TLX_SCALES):
+            raise ScriptError("tlx", f"needs exactly {', '.join(L.TLX_SCALES)} (missing {missing or 'none'})")
+        conn = self._conn()
+        for key, label in L.TLX_SCALES.items():
+            value = values[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 100:
+                raise ScriptError(f"tlx.{key}", f"must be a number 0..100, got {value!r}")
+            slider = conn.wait_for(lambda m, label=label: _first(m, label, "Slider"), f"the TLX slider {label!r}")
+            conn.set_value(slider, float(value))
+        self._submit_page("NASA-TLX page", L.TLX_SUBMIT)
+        return self.state()
+
+    # -- mechanics ---------------------------------------------------------------------------
+    def _conn(self) -> ViserConnection:
+        if self.conn is None or not self.conn.connected:
+            raise ConnectionLostError(f"not connected to {self.url} (connect() or reconnect() first)")
+        return self.conn
+
+    def _drag(self, points: np.ndarray, times: np.ndarray | float, owner: str) -> int:
+        """Drag the gizmo through ``points`` (world frame) at ``times`` (s from now); returns updates sent."""
+        conn = self._conn()
+        points = np.asarray(points, dtype=float)
+        times = np.linspace(0.0, times, len(points)) if np.isscalar(times) else np.asarray(times, dtype=float)
+        rotation, origin = conn.read(lambda m: m.world_pose(L.HANDLE_NODE.rsplit("/", 1)[0]))
+        wxyz = conn.read(lambda m: m.effective_node(L.HANDLE_NODE).wxyz)
+        keep = _paced(times, 1.0 / self.drag_rate_hz)
+        conn.send(_messages.TransformControlsDragStartMessage(L.HANDLE_NODE, owner=owner))
+        t0 = time.perf_counter()
+        for k in keep:
+            delay = t0 + times[k] - time.perf_counter()
+            if delay > 0:
+                time.sleep(delay)
+            local = rotation.T @ (points[k] - origin)  # viser poses are T_parent_local
+            conn.send(_messages.TransformControlsUpdateMessage(L.HANDLE_NODE, wxyz, tuple(float(v) for v in local), owner=owner))
+        conn.send(_messages.TransformControlsDragEndMessage(L.HANDLE_NODE, owner=owner))
+        return len(keep)
+
+    def _select(self, label: str, value: str) -> None:
+        conn = self._conn()
+        element = conn.wait_for(lambda m: _first(m, label), f"the {label!r} control")
+        options = tuple(element.props.get("options", ()))
+        if options and value not in options:
+            raise ActionRefusedError(f"choosing {value!r} in {label!r}", f"the options now are {', '.join(options)}")
+        if element.value != value:
+            conn.set_value(element, value)
+
+    def _choose(self, action: str, label: str, value: str, done: Callable[[Mirror], bool]) -> dict[str, Any]:
+        self._select(label, value)
+        self._await(action, done, self._marks())
+        return self.state()
+
+    def _session_action(self, action: str, label: str, timeout: float | None = None) -> None:
+        """Press a button whose effect is a session change: wait for a newer revision while idle."""
+        revision = self.state().get("revision", -1)
+        self._press_and_wait(action, label, lambda m: (m.state or {}).get("revision", -1) > revision and not m.busy(), timeout)
+
+    def _submit_page(self, page: str, button: str) -> None:
+        """Press a modal page's button; done when that page closed."""
+        conn = self._conn()
+        element = conn.read(lambda m: m.find(button, "Button"))
+        modal = conn.read(lambda m: next(reversed(m.modals), None))
+        self._press(page, element)
+        self._await(f"submitting the {page}", lambda m: modal not in m.modals and not m.busy(), self._marks(), None)
+
+    def _press_and_wait(self, action: str, label: str, done: Callable[[Mirror], bool], timeout: float | None = None) -> None:
+        conn = self._conn()
+        button = conn.wait_for(lambda m: _first(m, label, "Button"), f"the {label!r} button")
+        marks = self._marks()
+        self._press(action, button)
+        self._await(action, done, marks, timeout)
+
+    def _press(self, action: str, button: GuiElement) -> None:
+        conn = self._conn()
+        # a control may be disabled for a moment while the app refreshes after the last answer
+        try:
+            conn.wait_for(lambda m: not m.gui.get(button.uuid, button).disabled and not m.busy(), f"{button.label!r} to be enabled", 5.0)
+        except ClientTimeoutError:
+            state = self.state()
+            raise ActionRefusedError(action, f"{button.label!r} is disabled at step {state.get('step')!r} "
+                                     f"(allowed now: {', '.join(state.get('allowed', [])) or 'nothing'}; status: {self.status()!r})") from None
+        conn.set_value(button, True)
+
+    def _marks(self) -> tuple[int, int]:
+        return self._conn().read(lambda m: (m.status.seq, m.notes.seq))
+
+    def _await(self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int], timeout: float | None = None) -> None:
+        """Wait until ``done``; a new final message that settles without ``done`` is a refusal."""
+        conn = self._conn()
+        limit = self.timeout if timeout is None else timeout
+        deadline = time.monotonic() + limit
+
+        def outcome(m: Mirror) -> str | None:
+            if done(m):
+                return "done"
+            news = m.status.values[marks[0]:] + m.notes.values[marks[1]:]
+            return "news" if news and not m.busy() else None
+
+        while True:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise ClientTimeoutError(action, limit, self.status())
+            if conn.wait_for(outcome, action, remaining) == "done":
+                return
+            seen = self._marks()
+            time.sleep(REFUSAL_SETTLE_S)  # a refusal stays; a success usually follows its status at once
+            if conn.read(done):
+                return
+            if self._marks() == seen and conn.read(lambda m: not m.busy()):
+                news = conn.read(lambda m: m.status.values[marks[0]:] + m.notes.values[marks[1]:])
+                raise ActionRefusedError(action, news[-1])
+            marks = seen
+
+
+def _first(m: Mirror, label: str | Callable[[str], bool], kind: str | None = None) -> GuiElement | None:
+    found = m.candidates(label, kind)
+    return found[0] if found else None
+
+
+def _enabled(m: Mirror, label: str) -> bool:
+    element = _first(m, label, "Button")
+    return element is not None and not element.disabled
+
+
+def _likert_matcher(statement: str) -> Callable[[str], bool]:
+    def matches(label: str) -> bool:
+        return L.likert_statement(label) == statement
+    matches.__doc__ = statement
+    return matches
+
+
+def _likert_items(m: Mirror) -> list[GuiElement]:
+    """The Likert button groups of the open page (options exactly "1".."7")."""
+    return [e for e in m.gui.values() if e.kind == "ButtonGroup" and tuple(e.props.get("options", ())) == L.LIKERT_OPTIONS
+            and m.in_top_modal(e) and m._shown(e)]
+
+
+def _paced(times: np.ndarray, period: float) -> list[int]:
+    """Indices to send: samples at least ``period`` apart (browser throttling), always the first and the last."""
+    keep = [0]
+    for k in range(1, len(times)):
+        if times[k] - times[keep[-1]] >= period or k == len(times) - 1:
+            keep.append(k)
+    return keep

@@ -1,0 +1,49 @@
+"""``prefteach client``: run one participant's JSON script against a running server."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from app.errors import read_json, write_output
+
+HELP = "Drive a running prefteach server as one participant, following a JSON script of steps."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--url", required=True, help="server address, http://host:port or ws://host:port")
+    parser.add_argument("--participant", required=True, help="participant ID to sign in with")
+    parser.add_argument("--script", required=True, help="JSON list of steps, e.g. [{\"plan\": true}]")
+    parser.add_argument("--json", action="store_true", help="print the results as one JSON document on stdout")
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for each answer of the server (default 60)")
+    parser.add_argument("--speed", type=float, default=1.0, help="play demonstrations this many times faster (default 1)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from app.client.headless import HeadlessClient
+    from app.client.script import parse_script, run_script
+    from app.exceptions import ScriptStepFailedError
+
+    steps = parse_script(read_json(args.script, "script"))  # checked before connecting
+
+    def show(result: dict) -> None:
+        stream = sys.stderr if args.json else sys.stdout
+        outcome = json.dumps(result.get("result")) if result["ok"] else f"FAILED: {result['error']}"
+        print(f"step {result['step']} {result['kind']}: {outcome}", file=stream, flush=True)
+
+    results: list[dict] = []
+    failure: ScriptStepFailedError | None = None
+    with HeadlessClient(args.url, args.participant, timeout=args.timeout, speed=args.speed) as client:
+        try:
+            results = run_script(client, steps, on_result=show)
+        except ScriptStepFailedError as exc:
+            results, failure = exc.results, exc  # type: ignore[attr-defined]
+        state = client.state() if client.conn is not None and client.conn.connected else {}
+    doc = {"participant": args.participant, "ok": failure is None, "steps": results,
+           "final_step": state.get("step"), "revision": state.get("revision")}
+    if args.json:
+        write_output(doc, as_json=True, out=None)
+    if failure is not None:
+        raise failure  # one line naming the step on stderr, exit code 2
+    return 0

@@ -1,9 +1,13 @@
 """prefteach's planner: pure maths for learning and planning carrying preferences.
 
-Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights``, ``plan``,
-``learn``, ``path_objective``, ``feature_counts``. No UI and no simulator imports here.
+Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights``, ``plan`` /
+``Plan``, ``learn``, ``coactive_update``, ``path_objective``, ``feature_counts``,
+``path_features``, ``velocity_features``, ``optimize_path``, ``optimize_velocity``,
+``validate_demonstration``; modules ``planner.demonstrators`` and ``planner.metrics``.
+No UI and no simulator imports here.
 """
 
+from planner import demonstrators, metrics
 from planner.context import Context, load_scenario, scenario_names
 from planner.exceptions import (
     InvalidContextError,
@@ -13,11 +17,37 @@ from planner.exceptions import (
     OptimizationError,
     PlannerError,
 )
+from planner.features import FEATURE_SETS, FeatureParams, feature_counts, path_features, velocity_features
+from planner.learning import coactive_update, learn
+from planner.objective import path_objective
+from planner.path_optimizer import SearchRegion, optimize_path
+from planner.planning import Plan, plan
+from planner.preprocess import validate_demonstration
 from planner.trajectory import Trajectory
+from planner.velocity_optimizer import VelocityLimits, optimize_velocity
+from planner.weights import Weights
 
 __all__ = [
     "Context",
     "Trajectory",
+    "Weights",
+    "Plan",
+    "plan",
+    "learn",
+    "coactive_update",
+    "path_objective",
+    "feature_counts",
+    "path_features",
+    "velocity_features",
+    "optimize_path",
+    "optimize_velocity",
+    "validate_demonstration",
+    "FeatureParams",
+    "FEATURE_SETS",
+    "SearchRegion",
+    "VelocityLimits",
+    "demonstrators",
+    "metrics",
     "load_scenario",
     "scenario_names",
     "PlannerError",

@@ -1,0 +1,70 @@
+"""Two backends for the same maths: numpy (vectorised over candidates) and casadi (exact gradients).
+
+The feature and trajectory-model code is written once against this small interface. With numpy a
+quantity along the path is an array whose LAST axis runs over the N samples (leading axes may run
+over candidate waypoints); with casadi it is an N×1 symbolic column. Reductions (``sum``) and
+shifts (``diff``, ``pad``) act along the sample axis in both.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+
+class NumpyOps:
+    """Elementwise maths over numpy arrays; the sample axis is the last one."""
+
+    exp = staticmethod(np.exp)
+    sqrt = staticmethod(np.sqrt)
+    tanh = staticmethod(np.tanh)
+    minimum = staticmethod(np.minimum)
+    maximum = staticmethod(np.maximum)
+    where = staticmethod(np.where)
+
+    @staticmethod
+    def sum(a: Any) -> Any:
+        return np.sum(a, axis=-1)
+
+    @staticmethod
+    def diff(a: Any) -> Any:
+        return a[..., 1:] - a[..., :-1]
+
+    @staticmethod
+    def pad(a: Any) -> tuple[Any, Any]:
+        """``(a with a 0 prepended, a with a 0 appended)`` along the sample axis."""
+        zero = np.zeros(a.shape[:-1] + (1,))
+        return np.concatenate([zero, a], axis=-1), np.concatenate([a, zero], axis=-1)
+
+
+class CasadiOps:
+    """The same interface over casadi SX columns (N×1)."""
+
+    exp = staticmethod(ca.exp)
+    sqrt = staticmethod(ca.sqrt)
+    tanh = staticmethod(ca.tanh)
+    minimum = staticmethod(ca.fmin)
+    maximum = staticmethod(ca.fmax)
+    where = staticmethod(ca.if_else)
+
+    @staticmethod
+    def sum(a: Any) -> Any:
+        return ca.sum1(a)
+
+    @staticmethod
+    def diff(a: Any) -> Any:
+        return a[1:] - a[:-1]
+
+    @staticmethod
+    def pad(a: Any) -> tuple[Any, Any]:
+        return ca.vertcat(0, a), ca.vertcat(a, 0)
+
+
+def safe_norm(ops: Any, *components: Any) -> Any:
+    """√(Σ c² + 1e-12): a Euclidean norm whose gradient stays finite at zero (e.g. at rest)."""
+    total = 1e-12
+    for c in components:
+        total = total + c * c
+    return ops.sqrt(total)

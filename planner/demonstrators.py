@@ -1,0 +1,124 @@
+"""Synthetic human demonstrators, independent of the planner's trajectory model.
+
+A :class:`Demonstrator` carries the object along a cubic spline through five hand-placed via
+points — start, a lift point, a pass point beside the obstacle, a lowering point, goal — so it
+lifts early to a cruising height and holds it, unlike the planner's three-point model. The pass
+point sits on the chosen side, ``height_m`` above the table and ``clearance_m`` from the obstacle
+surface. Speed follows a human-like profile over arc length: ``speed_near`` within 10 cm of the
+obstacle surface, ``speed_far`` elsewhere (smooth blend), with constant-acceleration ramps at
+both ends and a short rest before and after. Samples arrive at an irregular 20–100 Hz with
+Gaussian position noise, and each demonstration jitters the via points by ``variation_m``.
+
+Example:
+    >>> import numpy as np
+    >>> from planner import load_scenario
+    >>> demo = PRESETS["far-high"].demonstrate(load_scenario("scenario-1"), np.random.default_rng(0))
+    >>> demo.x.shape[1], demo.t[0]
+    (3, 0.0)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from planner._scene import side_normal
+from planner.context import Context
+from planner.preprocess import resample_arclength
+from planner.trajectory import Trajectory
+
+NEAR_ZONE = 0.10  # m from the obstacle surface where a person counts as "near" it
+ACCELERATION = 0.4  # m/s² of the start and stop ramps
+REST_S = 0.3  # s held still before moving and after arriving
+
+
+@dataclass(frozen=True)
+class Demonstrator:
+    """A simulated person's carrying preference (metres, m/s) and demonstration habits.
+
+    ``side`` is ``"close"`` (nearer the robot base) or ``"far"``.
+    """
+
+    side: str = "close"
+    height_m: float = 0.20
+    clearance_m: float = 0.08
+    speed_near: float = 0.15
+    speed_far: float = 0.15
+    noise_m: float = 0.002
+    variation_m: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.side not in ("close", "far"):
+            raise ValueError(f"side must be 'close' or 'far', got {self.side!r}")
+
+    def via_points(self, context: Context, rng: np.random.Generator | None = None) -> np.ndarray:
+        """The five via points (5×3) for one demonstration in ``context``."""
+        jitter = (lambda: rng.normal(0.0, self.variation_m)) if rng is not None else (lambda: 0.0)
+        start, goal, c = context.start, context.goal, context.obstacle_center
+        height = context.table_height + self.height_m + jitter()
+        reach = context.obstacle_radius + max(self.clearance_m + jitter(), 0.005)
+        dz = height - c[2]
+        lateral = np.sqrt(max(reach**2 - dz**2, 0.0))  # 0: high enough to pass over the top
+        sign = 1.0 if self.side == "far" else -1.0
+        normal = np.append(side_normal(context), 0.0)
+        passing = np.array([c[0], c[1], height]) + sign * lateral * normal
+        lift = start + 0.3 * (passing - start)
+        lift[2] = start[2] + 0.75 * (height - start[2])
+        lower = passing + 0.7 * (goal - passing)
+        lower[2] = goal[2] + 0.75 * (height - goal[2])
+        return np.stack([start, lift, passing, lower, goal])
+
+    def demonstrate(self, context: Context, rng: np.random.Generator) -> Trajectory:
+        """One noisy, irregularly timestamped demonstration in ``context``."""
+        via = self.via_points(context, rng)
+        chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(via, axis=0), axis=1))])
+        curve = CubicSpline(chord, via, bc_type="clamped")
+        dense = curve(np.linspace(0.0, chord[-1], 1500))
+        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+        clearance = np.linalg.norm(dense - context.obstacle_center, axis=1) - context.obstacle_radius
+        blend = 1.0 / (1.0 + np.exp((clearance - NEAR_ZONE) / 0.015))
+        scale = 1.0 + rng.normal(0.0, 0.05)  # a person never repeats a speed exactly
+        cruise = scale * (self.speed_far + (self.speed_near - self.speed_far) * blend)
+        ramp = np.sqrt(2 * ACCELERATION * np.minimum(s, s[-1] - s) + 0.02**2)
+        speed = np.minimum(cruise, ramp)
+        t_of_s = np.concatenate([[0.0], np.cumsum(np.diff(s) / (0.5 * (speed[1:] + speed[:-1])))])
+        duration = t_of_s[-1] + 2 * REST_S
+        t = [0.0]
+        while t[-1] < duration:
+            t.append(t[-1] + rng.uniform(0.01, 0.05))  # an irregular 20–100 Hz stream
+        t = np.array(t[:-1] + [duration])
+        moving = np.clip(t - REST_S, 0.0, t_of_s[-1])
+        idx = np.interp(moving, t_of_s, np.arange(s.size))
+        x = np.stack([np.interp(idx, np.arange(s.size), dense[:, i]) for i in range(3)], axis=-1)
+        x = x + rng.normal(0.0, self.noise_m, x.shape)
+        return Trajectory(t=t, x=x)
+
+    def ground_truth(self, context: Context, n: int = 4, rng: np.random.Generator | None = None) -> list[Trajectory]:
+        """``n`` independent demonstrations (the paper's ground truth is their mean)."""
+        rng = np.random.default_rng() if rng is None else rng
+        return [self.demonstrate(context, rng) for _ in range(n)]
+
+
+def mean_demonstration(trajectories: list[Trajectory], n: int = 80) -> Trajectory:
+    """Arc-length-resampled mean: filter and resample each to n states, then average x, t and v."""
+    if not trajectories:
+        raise ValueError("mean_demonstration needs at least one trajectory")
+    resampled = [resample_arclength(tr, n) for tr in trajectories]
+    t = np.mean([r.t for r in resampled], axis=0)
+    return Trajectory(
+        t=t,
+        x=np.mean([r.x for r in resampled], axis=0),
+        v=np.mean([r.v for r in resampled], axis=0),
+    )
+
+
+PRESETS: dict[str, Demonstrator] = {
+    "close-low": Demonstrator(side="close", height_m=0.10, clearance_m=0.06, speed_near=0.15, speed_far=0.2),
+    "far-high": Demonstrator(side="far", height_m=0.30, clearance_m=0.10, speed_near=0.2, speed_far=0.2),
+    "close-high-wide": Demonstrator(side="close", height_m=0.28, clearance_m=0.15, speed_near=0.15, speed_far=0.15),
+    "far-low-near": Demonstrator(side="far", height_m=0.12, clearance_m=0.04, speed_near=0.12, speed_far=0.18),
+    "slow-near": Demonstrator(side="close", height_m=0.20, clearance_m=0.06, speed_near=0.06, speed_far=0.25),
+    "fast-near": Demonstrator(side="far", height_m=0.18, clearance_m=0.06, speed_near=0.30, speed_far=0.10),
+}

@@ -1,0 +1,196 @@
+"""Human preference features φ_P (path) and φ_V (velocity), and their normalised counts Φ.
+
+Path features per sample x_k (h = height above the table, d = distance to the obstacle centre,
+S = signed lateral distance to the vertical plane through the obstacle centre parallel to
+start→goal, positive on the side far from the robot, q = d − r = clearance from the surface):
+
+- ``height``            φ_h = 1 / (1 + e^{−λ(h − h₀)})       (paper: sigmoid, 'low' → 'high')
+- ``obstacle_distance`` φ_d = e^{−β d²}                        (paper: 'close' → 'far')
+- ``obstacle_side``     φ_s = 2 / (1 + e^{γS}) − 1 ∈ [−1, 1]   (paper: +1 close side, −1 far side)
+- ``height_rbf``        e^{−((h − c_j)/w_h)²} for centres c_j  (extended set: "about 25 cm high")
+- ``clearance_rbf``     e^{−((q − c_j)/w_q)²} for centres c_j  (extended set: "about 8 cm away")
+
+Normalisation (the paper sums over N samples): Φ_P is the arc-length-weighted MEAN of φ_P along
+the path, ∫φ dl / ∫dl, with trapezoid weights on the polyline. Every count then lies in [0, 1]
+(side: [−1, 1]) whatever the sampling, so one learning rate α ≈ 1 serves every feature.
+
+Velocity features: the path is cut into M segments of equal arc length; a segment's mean speed v̄
+(its length over the time spent in it) is mapped onto n = 9 RBFs ψ_j = e^{−((v̄ − c_j)/w_v)²}.
+Segments whose mid-point lies within d_c of the obstacle centre feed the ``near`` bin, the others
+the ``far`` bin; Φ_V of a bin is the mean of ψ over its segments, and an empty bin takes the mean
+over all segments of that trajectory (the paper's mean imputation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from planner._ops import NumpyOps, safe_norm
+from planner._scene import Scene, numeric_scene
+from planner.context import Context
+from planner.trajectory import Trajectory
+
+FEATURE_SETS = ("rbf", "paper")
+SCALAR_FEATURES = ("height", "obstacle_distance", "obstacle_side")
+DEFAULT_FEATURE_SET = "rbf"  # the paper's monotone sigmoid cannot say "about 25 cm" (see module doc)
+
+
+@dataclass(frozen=True)
+class FeatureParams:
+    """Shape parameters of the features (SI units). Defaults are chosen for table-top carrying.
+
+    Example:
+        >>> FeatureParams().n_velocity
+        9
+    """
+
+    height_slope: float = 20.0  # λ in 1/m: the sigmoid spans ≈ 0.05–0.35 m around h₀
+    height_center: float = 0.20  # h₀ in m: a 'medium' carrying height
+    distance_shape: float = 20.0  # β in 1/m²: φ_d falls below 0.05 at ≈ 0.39 m from the centre
+    side_shape: float = 10.0  # γ in 1/m: |φ_s| = 0.76 at 20 cm, still active across the table
+    height_centers: tuple[float, ...] = tuple(np.round(np.arange(0.0, 0.551, 0.05), 3))
+    height_width: float = 0.05  # RBF width = spacing: neighbouring RBFs overlap at e^{-1}
+    clearance_centers: tuple[float, ...] = tuple(np.round(np.arange(0.0, 0.301, 0.05), 3))
+    clearance_width: float = 0.05
+    speed_centers: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.45, 9), 3))
+    speed_width: float = 0.05
+    near_distance: float = 0.225  # d_c in m from the obstacle centre
+    n_segments: int = 16  # M: five of the N = 80 samples per segment
+
+    @property
+    def n_velocity(self) -> int:
+        return len(self.speed_centers)
+
+
+DEFAULT_PARAMS = FeatureParams()
+
+
+def path_layout(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tuple[tuple[str, int], ...]:
+    """(name, length) of each path feature block, in vector order; length 1 is a scalar."""
+    base = (("height", 1), ("obstacle_distance", 1), ("obstacle_side", 1))
+    if feature_set == "paper":
+        return base
+    if feature_set == "rbf":
+        return base + (("height_rbf", len(params.height_centers)), ("clearance_rbf", len(params.clearance_centers)))
+    raise ValueError(f"unknown feature set {feature_set!r} (known: {', '.join(FEATURE_SETS)})")
+
+
+def path_size(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> int:
+    return sum(n for _, n in path_layout(feature_set, params))
+
+
+def sample_features(
+    ops: Any, scene: Scene, feature_set: str, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
+) -> list[Any]:
+    """Per-sample path features φ_P (one array per feature, in :func:`path_layout` order)."""
+    px, py, pz = points
+    c, n = scene.center, scene.normal
+    h = pz - scene.table
+    d = safe_norm(ops, px - c[0], py - c[1], pz - c[2])
+    lateral = (px - c[0]) * n[0] + (py - c[1]) * n[1]
+    out = [
+        1.0 / (1.0 + ops.exp(-params.height_slope * (h - params.height_center))),
+        ops.exp(-params.distance_shape * d * d),
+        2.0 / (1.0 + ops.exp(params.side_shape * lateral)) - 1.0,
+    ]
+    if feature_set == "rbf":
+        q = d - scene.radius
+        out += [ops.exp(-(((h - cj) / params.height_width) ** 2)) for cj in params.height_centers]
+        out += [ops.exp(-(((q - cj) / params.clearance_width) ** 2)) for cj in params.clearance_centers]
+    return out
+
+
+def arc_weights(ops: Any, points: tuple[Any, Any, Any]) -> Any:
+    """Trapezoid arc-length weights: half the length of the polyline segments on either side."""
+    seg = safe_norm(ops, *(ops.diff(p) for p in points))
+    before, after = ops.pad(seg)
+    return 0.5 * (before + after)
+
+
+def path_counts(
+    ops: Any, scene: Scene, feature_set: str, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
+) -> list[Any]:
+    """Φ_P: arc-length-weighted means of :func:`sample_features` (one entry per feature)."""
+    w = arc_weights(ops, points)
+    total = ops.sum(w)
+    return [ops.sum(w * phi) / total for phi in sample_features(ops, scene, feature_set, points, params)]
+
+
+def path_features(
+    context: Context, x: np.ndarray, feature_set: str = DEFAULT_FEATURE_SET, params: FeatureParams = DEFAULT_PARAMS
+) -> np.ndarray:
+    """Per-sample path features of an N×3 position array: an N×P matrix (P = :func:`path_size`)."""
+    x = np.asarray(x, dtype=float)
+    return np.stack(sample_features(NumpyOps, numeric_scene(context), feature_set, (x[:, 0], x[:, 1], x[:, 2]), params), axis=-1)
+
+
+def speed_rbf(speed: np.ndarray, params: FeatureParams = DEFAULT_PARAMS) -> np.ndarray:
+    """ψ_j(v̄) for each speed: an array of shape speed.shape + (n,)."""
+    c = np.asarray(params.speed_centers)
+    return np.exp(-(((np.asarray(speed)[..., None] - c) / params.speed_width) ** 2))
+
+
+def velocity_features(
+    speeds: np.ndarray, near: np.ndarray, params: FeatureParams = DEFAULT_PARAMS
+) -> np.ndarray:
+    """Φ_V as a 2×n array (row 0 ``near``, row 1 ``far``) from segment mean speeds and bin flags."""
+    psi = speed_rbf(speeds, params)
+    near = np.asarray(near, dtype=bool)
+    overall = psi.mean(axis=0)  # imputation value for an empty bin
+    rows = [psi[mask].mean(axis=0) if mask.any() else overall for mask in (near, ~near)]
+    return np.stack(rows)
+
+
+def segments(context: Context, trajectory: Trajectory, params: FeatureParams = DEFAULT_PARAMS) -> tuple[np.ndarray, np.ndarray]:
+    """(mean speed in m/s, near-bin flag) of the M equal-arc-length segments of a trajectory."""
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(trajectory.x, axis=0), axis=1))])
+    bounds = np.linspace(0.0, s[-1], params.n_segments + 1)
+    t_bounds = np.interp(bounds, s, trajectory.t)
+    speeds = np.diff(bounds) / np.maximum(np.diff(t_bounds), 1e-9)
+    mids = 0.5 * (bounds[1:] + bounds[:-1])
+    centre = np.stack([np.interp(mids, s, trajectory.x[:, i]) for i in range(3)], axis=-1)
+    near = np.linalg.norm(centre - context.obstacle_center, axis=1) < params.near_distance
+    return speeds, near
+
+
+def feature_vectors(
+    context: Context, trajectory: Trajectory, feature_set: str = DEFAULT_FEATURE_SET, params: FeatureParams = DEFAULT_PARAMS
+) -> tuple[np.ndarray, np.ndarray]:
+    """(Φ_P as a flat vector, Φ_V as a 2×n array) of a trajectory, normalised as described above."""
+    x = trajectory.x
+    phi_p = path_counts(NumpyOps, numeric_scene(context), feature_set, (x[:, 0], x[:, 1], x[:, 2]), params)
+    flat = np.concatenate([np.atleast_1d(np.asarray(v, dtype=float)) for v in phi_p])
+    speeds, near = segments(context, trajectory, params)
+    return flat, velocity_features(speeds, near, params)
+
+
+def feature_counts(
+    context: Context, trajectory: Trajectory | dict, feature_set: str = DEFAULT_FEATURE_SET, params: FeatureParams = DEFAULT_PARAMS
+) -> dict[str, Any]:
+    """Φ of a trajectory in the JSON shape of the weights (``{"path": {...}, "velocity": {...}}``).
+
+    Example:
+        >>> from planner import load_scenario
+        >>> ctx = load_scenario("scenario-1")
+        >>> line = Trajectory(t=np.linspace(0, 5, 80), x=np.linspace(ctx.start, ctx.goal, 80))
+        >>> sorted(feature_counts(ctx, line, "paper")["path"])
+        ['height', 'obstacle_distance', 'obstacle_side']
+    """
+    if not isinstance(trajectory, Trajectory):
+        trajectory = Trajectory.from_dict(trajectory)
+    flat, vel = feature_vectors(context, trajectory, feature_set, params)
+    return {"path": unflatten_path(flat, feature_set, params), "velocity": {"near": vel[0].tolist(), "far": vel[1].tolist()}}
+
+
+def unflatten_path(flat: np.ndarray, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> dict[str, Any]:
+    """Split a flat path vector into the named JSON blocks (scalars stay scalars)."""
+    out: dict[str, Any] = {}
+    i = 0
+    for name, n in path_layout(feature_set, params):
+        block = np.asarray(flat[i : i + n], dtype=float)
+        out[name] = float(block[0]) if name in SCALAR_FEATURES else block.tolist()
+        i += n
+    return out

@@ -1,0 +1,117 @@
+"""The path objective J(p_m) = θ_HP·Φ_P + θ_RP·Φ_RP that the path optimiser maximises.
+
+Robot path objectives Φ_RP (weights θ_RP hand-tuned, see ``ROBOT``):
+
+- path efficiency: −(L/D − 1), the excess of the path length L over the start–goal distance D
+  (dimensionless, 0 for the straight line, so its weight is comparable to the normalised counts);
+- collision avoidance: −∫c(q) dl / (D·ε), CHOMP's obstacle cost (Zucker et al. 2013) of the
+  clearance q = ‖x − c‖ − r: c = −q + ε/2 inside, (q − ε)²/(2ε) within ε of the surface, else 0.
+  It is finite everywhere, so J is finite anywhere in the search region.
+
+Feasibility is a hard constraint, not a cost: every one of the N samples keeps ``margin`` from the
+obstacle surface and stays above the table (:func:`constraint_values`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from planner._ops import CasadiOps, NumpyOps, safe_norm
+from planner._scene import Scene, numeric_scene, symbolic_scene
+from planner.context import Context
+from planner.features import DEFAULT_PARAMS, arc_weights, path_counts, path_size
+from planner.path_model import N_SAMPLES, spline_points
+from planner.weights import Weights
+
+
+@dataclass(frozen=True)
+class RobotPathObjective:
+    """Hand-tuned robot path weights θ_RP and the CHOMP influence distance ε (metres).
+
+    Example:
+        >>> RobotPathObjective().length_weight
+        1.0
+    """
+
+    length_weight: float = 1.0  # same order as α = 1 times a normalised count (issue note)
+    obstacle_weight: float = 2.0  # makes grazing the obstacle cost about as much as a 10 % detour
+    chomp_epsilon: float = 0.05  # CHOMP starts to push 5 cm from the surface
+    margin: float = 0.01  # hard clearance from the surface (m): covers the gaps between samples
+
+
+ROBOT = RobotPathObjective()
+
+
+def path_terms(ops: Any, scene: Scene, feature_set: str, theta: Any, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any]:
+    """(J, spline points) for one backend: the single definition of the path objective."""
+    points = spline_points(ops, scene, waypoint, s)
+    counts = path_counts(ops, scene, feature_set, points, DEFAULT_PARAMS)
+    human = 0.0
+    for i, phi in enumerate(counts):
+        human = human + theta[i] * phi
+    w = arc_weights(ops, points)
+    length = ops.sum(w)
+    c = scene.center
+    q = safe_norm(ops, points[0] - c[0], points[1] - c[1], points[2] - c[2]) - scene.radius
+    eps = ROBOT.chomp_epsilon
+    chomp = ops.where(q < 0, -q + 0.5 * eps, ops.where(q < eps, (q - eps) ** 2 / (2 * eps), 0.0 * q))
+    obstacle = ops.sum(w * chomp) / (scene.span * eps)
+    robot = -ROBOT.length_weight * (length / scene.span - 1.0) - ROBOT.obstacle_weight * obstacle
+    return human + robot, points
+
+
+def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any]:
+    """(clearance − margin, height above the table) per sample; feasible when both are ≥ 0."""
+    c = scene.center
+    q = safe_norm(ops, points[0] - c[0], points[1] - c[1], points[2] - c[2]) - scene.radius
+    return q - ROBOT.margin, points[2] - scene.table
+
+
+def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Vectorised J and feasibility of K candidate waypoints (K×3): arrays (K,) and bool (K,)."""
+    scene = numeric_scene(context)
+    w = np.asarray(waypoints, dtype=float)
+    comps = (w[:, 0:1], w[:, 1:2], w[:, 2:3])
+    value, points = path_terms(NumpyOps, scene, weights.feature_set, weights.path, comps, np.linspace(0, 1, N_SAMPLES))
+    g_obs, g_table = constraint_values(NumpyOps, scene, points)
+    feasible = (g_obs.min(axis=-1) >= 0) & (g_table.min(axis=-1) >= 0)
+    return value, feasible
+
+
+def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:
+    """J at one middle waypoint (3 numbers, or [[x, y, z]]): exactly what the optimiser maximises.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> j = path_objective(load_scenario("scenario-1"), Weights(), [0.3, 0.0, 0.25])
+        >>> bool(np.isfinite(j))
+        True
+    """
+    w = np.asarray(waypoints, dtype=float).reshape(-1, 3)
+    if w.shape[0] != 1:
+        raise ValueError(f"the path model has one middle waypoint, got {w.shape[0]}")
+    value, _ = evaluate_candidates(context, weights, w)
+    return float(value[0])
+
+
+@lru_cache(maxsize=None)
+def casadi_functions(feature_set: str) -> tuple[ca.Function, ca.Function]:
+    """(objective with gradient, constraints with Jacobian) over p_m, for any scene and θ_HP.
+
+    Inputs: p (3), scene (14), theta (P). Built once per feature set: the scene and weights are
+    parameters, so moving the obstacle needs no rebuild.
+    """
+    p = ca.SX.sym("p", 3)
+    scene_v, scene = symbolic_scene()
+    theta = ca.SX.sym("theta", path_size(feature_set))
+    s = ca.DM(np.linspace(0, 1, N_SAMPLES))
+    value, points = path_terms(CasadiOps, scene, feature_set, theta, (p[0], p[1], p[2]), s)
+    g = ca.vertcat(*constraint_values(CasadiOps, scene, points))
+    f = ca.Function("J", [p, scene_v, theta], [value, ca.gradient(value, p)])
+    c = ca.Function("g", [p, scene_v, theta], [g, ca.jacobian(g, p)])
+    return f, c

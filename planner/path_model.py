@@ -1,0 +1,78 @@
+"""The trajectory model ξ = f(p, t_P): a clamped cubic spline through [start, p_m, goal].
+
+The paper interpolates its waypoints with MATLAB's minimum-acceleration clothoid trajectories; a
+clamped cubic spline is the interpolant that minimises ∫‖ẍ‖² dt among all C² curves through the
+waypoints with zero end velocities, so it is the exact minimum-acceleration counterpart. Knot times
+follow the paper, t_P = t_g·[0, τ, 1] with τ = D(p_m)/D(p_g) (D = distance from the start), which
+makes the model move at a roughly constant speed so uniform-time samples are evenly spread.
+τ is clipped to [TAU_MIN, TAU_MAX]: the raw fraction exceeds 1 whenever the waypoint lies
+farther from the start than the goal does, and the spline degenerates as τ → 0 or 1.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from planner._ops import NumpyOps, safe_norm
+from planner._scene import Scene, numeric_scene
+from planner.context import Context
+
+N_SAMPLES = 80  # the paper re-samples every trajectory to N states
+TAU_MIN, TAU_MAX = 0.1, 0.9  # keeps both spline pieces at least 10 % of the duration
+
+
+def time_fraction(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any]) -> Any:
+    """τ = clip(‖p_m − start‖ / ‖goal − start‖, TAU_MIN, TAU_MAX) (works for both backends)."""
+    d_m = safe_norm(ops, *(w - s for w, s in zip(waypoint, scene.start)))
+    return ops.minimum(ops.maximum(d_m / scene.span, TAU_MIN), TAU_MAX)
+
+
+def spline_points(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any, Any]:
+    """Positions (x, y, z components) of the model at normalised times ``s`` ∈ [0, 1].
+
+    ``waypoint`` holds the three coordinates of p_m (numpy arrays of shape (K, 1) for K candidates,
+    or casadi scalars); ``s`` is a numpy array (N,) or a casadi column. With v₀ = v₂ = 0 the C²
+    condition at the middle knot gives its velocity v₁ = 1.5·[(1−τ)(p₁−p₀)/τ + τ(p₂−p₁)/(1−τ)].
+    """
+    tau = time_fraction(ops, scene, waypoint)
+    u1 = s / tau
+    u2 = (s - tau) / (1.0 - tau)
+    out = []
+    for p0, p1, p2 in zip(scene.start, waypoint, scene.goal):
+        v1 = 1.5 * ((1.0 - tau) * (p1 - p0) / tau + tau * (p2 - p1) / (1.0 - tau))
+        first = _h00(u1) * p0 + _h01(u1) * p1 + _h11(u1) * tau * v1
+        second = _h00(u2) * p1 + _h10(u2) * (1.0 - tau) * v1 + _h01(u2) * p2
+        out.append(ops.where(s < tau, first, second))
+    return out[0], out[1], out[2]
+
+
+def sample_path(context: Context, waypoint: np.ndarray, n: int = N_SAMPLES) -> np.ndarray:
+    """The model's N×3 positions at uniform normalised time, for one middle waypoint (metres).
+
+    Example:
+        >>> from planner import load_scenario
+        >>> x = sample_path(load_scenario("scenario-1"), np.array([0.3, 0.0, 0.25]))
+        >>> x.shape, bool(abs(x[0] - [0.45, 0.5, 0.1]).max() < 1e-12)
+        ((80, 3), True)
+    """
+    w = np.asarray(waypoint, dtype=float).reshape(3, 1, 1)
+    px, py, pz = spline_points(NumpyOps, numeric_scene(context), (w[0], w[1], w[2]), np.linspace(0, 1, n))
+    return np.stack([px[0], py[0], pz[0]], axis=-1)
+
+
+def _h00(u: Any) -> Any:
+    return (2 * u - 3) * u * u + 1
+
+
+def _h10(u: Any) -> Any:
+    return ((u - 2) * u + 1) * u
+
+
+def _h01(u: Any) -> Any:
+    return (3 - 2 * u) * u * u
+
+
+def _h11(u: Any) -> Any:
+    return (u - 1) * u * u

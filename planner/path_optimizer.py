@@ -1,0 +1,124 @@
+"""Global path optimisation: p_m* = argmax J(p_m) over the search region, collision-free.
+
+Two stages. Global: J is evaluated, vectorised, on a fixed grid over the search region (the paper
+stresses global search: a negative obstacle-distance weight must attract a path that starts
+outside the feature's reach, where the local gradient is zero). Local: from the best few
+well-separated feasible grid points, SLSQP with casadi's exact gradients refines p_m under the
+box bounds, the reach ball and the per-sample collision/table constraints.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize
+
+from planner._scene import scene_vector
+from planner.context import Context
+from planner.exceptions import OptimizationError
+from planner.objective import casadi_functions, evaluate_candidates
+from planner.weights import Weights
+
+
+@dataclass(frozen=True)
+class SearchRegion:
+    """Where a middle waypoint may go: a box (table-relative z) ∩ a reach ball (metres).
+
+    Default = the contract the benchmark uses: x ∈ [0.2, 0.8], y ∈ [−0.7, 0.7],
+    z ∈ [table + 0.02, 0.7], within 0.8 m of the shoulder at (0, 0, 0.333) in the base frame.
+
+    Example:
+        >>> lo, hi = SearchRegion().bounds(0.0)
+        >>> lo.tolist(), hi.tolist()
+        ([0.2, -0.7, 0.02], [0.8, 0.7, 0.7])
+    """
+
+    x: tuple[float, float] = (0.2, 0.8)
+    y: tuple[float, float] = (-0.7, 0.7)
+    z_above_table: float = 0.02
+    z_max: float = 0.7
+    shoulder: tuple[float, float, float] = (0.0, 0.0, 0.333)
+    reach: float = 0.8
+
+    def bounds(self, table_height: float) -> tuple[np.ndarray, np.ndarray]:
+        lo = np.array([self.x[0], self.y[0], table_height + self.z_above_table])
+        hi = np.array([self.x[1], self.y[1], self.z_max])
+        return lo, hi
+
+    def contains(self, points: np.ndarray, table_height: float, robot_base: np.ndarray) -> np.ndarray:
+        """Boolean mask of the K×3 points inside the region (base-relative ball)."""
+        lo, hi = self.bounds(table_height)
+        inside = np.all((points >= lo - 1e-9) & (points <= hi + 1e-9), axis=-1)
+        return inside & (np.linalg.norm(points - (robot_base + self.shoulder), axis=-1) <= self.reach + 1e-9)
+
+    def grid(self, table_height: float, robot_base: np.ndarray, spacing: float) -> np.ndarray:
+        """Grid points of the region at roughly ``spacing`` metres (K×3)."""
+        lo, hi = self.bounds(table_height)
+        axes = [np.linspace(a, b, max(2, int(round((b - a) / spacing)) + 1)) for a, b in zip(lo, hi)]
+        pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        return pts[self.contains(pts, table_height, robot_base)]
+
+
+DEFAULT_REGION = SearchRegion()
+GRID_SPACING = 0.07  # m: ≈ 900 candidates; the local stage closes the remaining gap
+N_SEEDS = 3  # local refinements from the best well-separated grid points
+SEED_SEPARATION = 0.12  # m between seeds, so they sit in different basins (sides, heights)
+
+
+@dataclass(frozen=True)
+class PathSolution:
+    """The optimal middle waypoint (m), its objective value and the number of local solves."""
+
+    waypoint: np.ndarray
+    value: float
+    grid_value: float
+    local_solves: int
+
+
+def optimize_path(
+    context: Context, weights: Weights, region: SearchRegion = DEFAULT_REGION, spacing: float = GRID_SPACING
+) -> PathSolution:
+    """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists."""
+    grid = region.grid(context.table_height, context.robot_base, spacing)
+    values, feasible = evaluate_candidates(context, weights, grid)
+    if not feasible.any():
+        raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
+    order = np.flatnonzero(feasible)[np.argsort(-values[feasible])]
+    seeds: list[int] = []
+    for i in order:
+        if all(np.linalg.norm(grid[i] - grid[j]) >= SEED_SEPARATION for j in seeds):
+            seeds.append(int(i))
+        if len(seeds) == N_SEEDS:
+            break
+    best_w, best_v = grid[order[0]], float(values[order[0]])
+    grid_value = best_v
+    for i in seeds:
+        w, v = _refine(context, weights, region, grid[i])
+        if v > best_v:
+            best_w, best_v = w, v
+    return PathSolution(best_w, best_v, grid_value, len(seeds))
+
+
+def _refine(context: Context, weights: Weights, region: SearchRegion, seed: np.ndarray) -> tuple[np.ndarray, float]:
+    """SLSQP from ``seed`` with exact gradients; returns the seed itself if that stays better."""
+    f, g = casadi_functions(weights.feature_set)
+    scene = scene_vector(context)
+    theta = weights.path
+    centre = context.robot_base + np.asarray(region.shoulder)
+    lo, hi = region.bounds(context.table_height)
+
+    def neg(p: np.ndarray) -> tuple[float, np.ndarray]:
+        value, grad = f(p, scene, theta)
+        return -float(value), -np.asarray(grad).ravel()
+
+    constraints = [
+        {"type": "ineq", "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(), "jac": lambda p: np.asarray(g(p, scene, theta)[1])},
+        {"type": "ineq", "fun": lambda p: np.array([region.reach**2 - np.sum((p - centre) ** 2)]), "jac": lambda p: -2 * (p - centre)[None, :]},
+    ]
+    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=list(zip(lo, hi)), constraints=constraints, options={"maxiter": 60, "ftol": 1e-9})
+    candidates = np.stack([seed, np.clip(res.x, lo, hi)])
+    values, feasible = evaluate_candidates(context, weights, candidates)
+    feasible &= region.contains(candidates, context.table_height, context.robot_base)
+    k = int(np.argmax(np.where(feasible, values, -np.inf)))
+    return candidates[k], float(values[k])

@@ -1,0 +1,85 @@
+"""plan(): the paper's two-step optimisation, path first, then velocity along that path."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from planner.context import Context
+from planner.path_model import sample_path
+from planner.path_optimizer import DEFAULT_REGION, SearchRegion, optimize_path
+from planner.trajectory import Trajectory
+from planner.velocity_optimizer import LIMITS, VelocityLimits, optimize_velocity
+from planner.weights import Weights
+
+_DENSE = 801  # path samples used for timing: 1–2 mm apart on a one-metre path
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned trajectory ξ_R = f(p*, t*) with what produced it.
+
+    ``trajectory``: N = 80 samples (t in s, x in m, v in m/s), at rest at both ends.
+    ``waypoints``: 3×3 [start, p_m*, goal]. ``segment_times``: the M + 1 optimised timestamps t*.
+    ``timings``: wall-clock seconds of the two stages, ``{"path": …, "velocity": …}``.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> p = plan(load_scenario("scenario-1"))
+        >>> p.trajectory.x.shape, bool(np.allclose(p.trajectory.v[[0, -1]], 0))
+        ((80, 3), True)
+    """
+
+    trajectory: Trajectory
+    waypoints: np.ndarray
+    segment_times: np.ndarray
+    segment_speeds: np.ndarray
+    path_value: float
+    feature_set: str
+    timings: dict[str, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON: ``trajectory``, ``waypoints``, ``timings`` and the optimisation details."""
+        return {
+            "trajectory": self.trajectory.to_dict(),
+            "waypoints": self.waypoints.tolist(),
+            "timings": dict(self.timings),
+            "segment_times": self.segment_times.tolist(),
+            "segment_speeds": self.segment_speeds.tolist(),
+            "path_objective": self.path_value,
+            "feature_set": self.feature_set,
+        }
+
+
+def plan(
+    context: Context,
+    weights: Weights | dict | None = None,
+    region: SearchRegion = DEFAULT_REGION,
+    limits: VelocityLimits = LIMITS,
+) -> Plan:
+    """Optimise the path (global + exact-gradient local) and then its timing for ``weights``.
+
+    ``weights`` may be a :class:`Weights`, its JSON dict, or None for the untrained learner.
+    Raises :class:`planner.OptimizationError` if no collision-free path exists.
+    """
+    if weights is None:
+        weights = Weights()
+    elif not isinstance(weights, Weights):
+        weights = Weights.from_dict(weights)
+    t0 = time.perf_counter()
+    sol = optimize_path(context, weights, region)
+    t1 = time.perf_counter()
+    timed = optimize_velocity(context, sample_path(context, sol.waypoint, _DENSE), weights.velocity, limits)
+    t2 = time.perf_counter()
+    return Plan(
+        trajectory=timed.trajectory,
+        waypoints=np.stack([context.start, sol.waypoint, context.goal]),
+        segment_times=timed.timestamps,
+        segment_speeds=timed.speeds,
+        path_value=sol.value,
+        feature_set=weights.feature_set,
+        timings={"path": t1 - t0, "velocity": t2 - t1},
+    )

@@ -1,0 +1,119 @@
+"""Velocity optimisation: with the path fixed, choose the M segment timestamps t* (paper, Sec. III-C).
+
+The path is cut into M segments of equal arc length ℓ; choosing the timestamps is choosing each
+segment's mean speed v_r = ℓ/Δt_r. The objective R_V + θ_RV·φ_RV is a sum over segments,
+
+    Σ_r a_r·ψ(v_r) + θ_RV·ψ_R(v_r)/M,   a_r = θ_bin(r)/n_bin(r)  (+ θ_empty/M for an empty bin),
+
+because Φ_V is a per-bin mean of ψ (:mod:`planner.features`). Subject to v_min ≤ v_r ≤ v_max and
+Σ ℓ/v_r ≤ T_max, it separates per segment given a multiplier λ for the duration bound, so the
+global optimum is found exactly by a dense search over speed per segment and bisection on λ.
+The timed trajectory follows a clamped cubic spline s(t) through the segment boundaries
+(t_r, s_r) with zero end slopes: smooth, at rest at both ends, and honouring every t_r.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from planner.context import Context
+from planner.features import DEFAULT_PARAMS, FeatureParams, speed_rbf
+from planner.path_model import N_SAMPLES
+from planner.trajectory import Trajectory
+
+
+@dataclass(frozen=True)
+class VelocityLimits:
+    """Speed bounds (m/s), the duration bound (s) and the robot's own speed reward.
+
+    Example:
+        >>> VelocityLimits().robot_speed
+        0.15
+    """
+
+    v_min: float = 0.03
+    v_max: float = 0.5  # a carried object at half a metre per second is brisk for a person nearby
+    max_duration: float = 30.0
+    robot_speed: float = 0.15  # ẋ_robot: a slow, safe default carrying speed
+    robot_weight: float = 0.5  # θ_RV: smaller than a unit learned weight so one demonstration overrides it
+
+
+LIMITS = VelocityLimits()
+_SPEED_GRID = 400  # speeds searched per segment: 1.2 mm/s resolution over the default range
+
+
+@dataclass(frozen=True)
+class VelocitySolution:
+    """The timed trajectory, its segment timestamps t (s) and mean speeds (m/s), and near flags."""
+
+    trajectory: Trajectory
+    timestamps: np.ndarray
+    speeds: np.ndarray
+    near: np.ndarray
+
+
+def optimize_velocity(
+    context: Context,
+    path: np.ndarray,
+    theta_v: np.ndarray,
+    limits: VelocityLimits = LIMITS,
+    params: FeatureParams = DEFAULT_PARAMS,
+    n: int = N_SAMPLES,
+) -> VelocitySolution:
+    """Time a dense path (K×3 positions, K ≫ M) to maximise R_V + θ_RV·φ_RV; returns N samples."""
+    path = np.asarray(path, dtype=float)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    m = params.n_segments
+    bounds = np.linspace(0.0, s[-1], m + 1)
+    mids = 0.5 * (bounds[1:] + bounds[:-1])
+    centre = np.stack([np.interp(mids, s, path[:, i]) for i in range(3)], axis=-1)
+    near = np.linalg.norm(centre - context.obstacle_center, axis=1) < params.near_distance
+    speeds = _best_speeds(np.asarray(theta_v, dtype=float), near, s[-1] / m, limits, params)
+    timestamps = np.concatenate([[0.0], np.cumsum((s[-1] / m) / speeds)])
+    return VelocitySolution(_timed(path, s, bounds, timestamps, n), timestamps, speeds, near)
+
+
+def _best_speeds(theta_v: np.ndarray, near: np.ndarray, seg_len: float, limits: VelocityLimits, params: FeatureParams) -> np.ndarray:
+    m = near.size
+    coef = np.zeros((m, theta_v.shape[1]))
+    for row, mask in ((0, near), (1, ~near)):
+        if mask.any():
+            coef[mask] += theta_v[row] / mask.sum()
+        else:  # empty bin: its count is the mean over all segments (imputation)
+            coef += theta_v[row] / m
+    v = np.linspace(limits.v_min, limits.v_max, _SPEED_GRID)
+    robot = limits.robot_weight * np.exp(-(((v - limits.robot_speed) / params.speed_width) ** 2)) / m
+    gain = coef @ speed_rbf(v, params).T + robot  # (M, speeds)
+
+    def pick(lam: float) -> np.ndarray:
+        return v[np.argmax(gain - lam * seg_len / v, axis=1)]
+
+    speeds = pick(0.0)
+    if np.sum(seg_len / speeds) <= limits.max_duration:
+        return speeds
+    if m * seg_len / limits.v_max > limits.max_duration:
+        return np.full(m, limits.v_max)  # path too long for the bound even at top speed: go as fast as allowed
+    lo, hi = 0.0, 1.0
+    while np.sum(seg_len / pick(hi)) > limits.max_duration:
+        hi *= 4.0
+    for _ in range(40):  # bisection on the duration multiplier λ
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if np.sum(seg_len / pick(mid)) > limits.max_duration else (lo, mid)
+    return pick(hi)
+
+
+def _timed(path: np.ndarray, s: np.ndarray, bounds: np.ndarray, timestamps: np.ndarray, n: int) -> Trajectory:
+    """Sample the path at N uniform times along the clamped spline s(t) through (t_r, s_r)."""
+    law = CubicSpline(timestamps, bounds, bc_type=((1, 0.0), (1, 0.0)))
+    t = np.linspace(0.0, timestamps[-1], n)
+    arc = np.clip(np.maximum.accumulate(law(t)), 0.0, s[-1])  # guard against tiny overshoots
+    rate = np.maximum(law(t, 1), 0.0)
+    rate[[0, -1]] = 0.0
+    x = np.stack([np.interp(arc, s, path[:, i]) for i in range(3)], axis=-1)
+    tangent = np.gradient(path, s, axis=0)
+    tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
+    v = np.stack([np.interp(arc, s, tangent[:, i]) for i in range(3)], axis=-1) * rate[:, None]
+    return Trajectory(t=t, x=x, v=v)

@@ -129,3 +129,11 @@ class ScriptStepFailedError(ClientError):
         self.kind = kind
         self.cause = cause
         super().__init__(f"step {index} ({kind}) failed: {cause}")
+
+
+class StudyConfigError(AppError, ValueError):
+    """A ``prefteach study`` setting is unusable; ``field`` names it (``participants``, ``seed``, ``out``)."""
+
+    def __init__(self, field: str, problem: str) -> None:
+        self.field = field
+        super().__init__(f"{field}: {problem}")

@@ -61,6 +61,7 @@ class ViserConnection:
         self._reader: threading.Thread | None = None
         self._closed_reason: str | None = None
         self._listeners: list[Callable[[_messages.Message, float], None]] = []
+        self._send_listeners: list[Callable[[_messages.Message, float], None]] = []
 
     # -- lifecycle ---------------------------------------------------------------------------
     def open(self) -> "ViserConnection":
@@ -90,9 +91,10 @@ class ViserConnection:
     def connected(self) -> bool:
         return self._ws is not None and self._closed_reason is None
 
-    def add_listener(self, listener: Callable[[_messages.Message, float], None]) -> None:
-        """Call ``listener(message, arrival_time)`` for every message (on the reader thread)."""
-        self._listeners.append(listener)
+    def add_listener(self, listener: Callable[[_messages.Message, float], None], *, sent: bool = False) -> None:
+        """Call ``listener(message, perf_counter_time)`` for every message received (on the reader
+        thread) or, with ``sent=True``, for every message this client sent."""
+        (self._send_listeners if sent else self._listeners).append(listener)
 
     def _read_loop(self) -> None:
         assert self._ws is not None
@@ -132,6 +134,9 @@ class ViserConnection:
                 self._ws.send(encode_client_message(message))
         except websockets.exceptions.ConnectionClosed as exc:
             raise ConnectionLostError(f"connection to {self.url} lost while sending: {exc}") from None
+        now = time.perf_counter()
+        for listener in self._send_listeners:
+            listener(message, now)
 
     def set_value(self, element: GuiElement, value: Any) -> None:
         """What a browser sends when an input changes (a button press is ``value=True``)."""

@@ -1,0 +1,222 @@
+"""Simulated participants taking the whole study through the browser protocol, concurrently.
+
+Each participant is a :class:`HeadlessClient` plus a synthetic demonstrator from
+``planner.demonstrators`` (a different preset each, so the server sees different preferences).
+The driver reads the published session state and does what the step asks: familiarisation →
+Continue; path and velocity demonstrations; plan → execute → Likert ratings, corrections until
+satisfied; NASA-TLX; experiment 2's ground-truth demonstrations (the predefined preferences:
+close side, far from the obstacle, high above the table) and ratings of the three trajectories.
+
+A simulated rating is ``7 − 20·e`` rounded into 1..7, with ``e`` the paper's normalised distance
+error of the shown trajectory against the person's own ground-truth mean: 0.12 (the issue's
+acceptance level) maps to a middling 5, a perfect match to 7.
+
+Example:
+    >>> report = run_pilot("http://127.0.0.1:8080", 2, seed=1)   # doctest: +SKIP
+    >>> report["errors"]
+    []
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from app import ui_labels as L
+from app.client.headless import HeadlessClient
+from app.exceptions import AppError, ClientError
+from app.speed_sliders import SPEED_RANGE, slider_demonstration
+from app.traces import trajectory_of
+from planner import Context, metrics
+from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
+
+# experiment 2's predefined preferences: close side, far from the obstacle, high above the table
+E2_PERSON = Demonstrator(side="close", height_m=0.30, clearance_m=0.15, speed_near=0.15, speed_far=0.2)
+SATISFIED_ERROR = 0.12  # a person is satisfied once the plan is this close to what they showed
+MAX_CORRECTIONS = 2  # ... or after this many corrections in one scenario (people give up)
+MAX_ACTIONS = 200  # a full study takes ~60 actions; more means the protocol is stuck
+
+
+@dataclass
+class ParticipantRun:
+    """What one simulated participant did: timings per action (s), outcome, what was stored."""
+
+    participant: str
+    preset: str
+    timings: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+    corrections: dict[str, int] = field(default_factory=dict)
+    ratings: list[dict[str, Any]] = field(default_factory=list)
+    tlx: dict[str, int] = field(default_factory=dict)
+    demos: list[str] = field(default_factory=list)  # kind of each demonstration the server confirmed
+    error: str | None = None
+    final_step: str | None = None
+    stored: dict[str, int] = field(default_factory=dict)
+    elapsed_s: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"participant": self.participant, "preset": self.preset, "ok": self.error is None, "error": self.error,
+                "final_step": self.final_step, "elapsed_s": round(self.elapsed_s, 2), "corrections": self.corrections,
+                "ratings": len(self.ratings), "stored": self.stored,
+                "timings": {k: _stats(v) for k, v in self.timings.items()}}
+
+
+class StudyDriver:
+    """Drives one signed-in client through the protocol, one action per :meth:`step`."""
+
+    def __init__(self, client: HeadlessClient, person: Demonstrator, rng: np.random.Generator, run: ParticipantRun,
+                 slider_velocity: bool = False, max_corrections: int = MAX_CORRECTIONS) -> None:
+        self.client, self.person, self.rng, self.run = client, person, rng, run
+        self.slider_velocity = slider_velocity
+        self.max_corrections = max_corrections
+        self._truth: dict[str, Any] = {}
+
+    def run_to(self, last_step: str = "done") -> None:
+        """Act until the protocol reaches ``last_step`` (raises if it gets stuck)."""
+        for _ in range(MAX_ACTIONS):
+            state = self.client.state()
+            if state.get("step") == last_step or state.get("step_kind") == "done":
+                return
+            self.step(state)
+        raise ClientError(f"the protocol did not reach {last_step!r} after {MAX_ACTIONS} actions (stuck at {self.client.state().get('step')!r})")
+
+    def step(self, state: dict[str, Any]) -> None:
+        """Do the one action the step asks for now."""
+        kind, allowed = state.get("step_kind"), set(state.get("allowed", ()))
+        context = Context.from_dict(state["context"])
+        if kind == "familiarisation":
+            self._timed("continue", self.client.continue_)
+        elif kind == "path":
+            self._demonstrate(self.person, context, "path")
+        elif kind == "velocity":
+            self._velocity(context)
+        elif kind == "ground-truth":
+            self._demonstrate(E2_PERSON, context, "path")
+        elif kind == "tlx":
+            self.run.tlx = {k: int(self.rng.integers(0, 21)) * 5 for k in L.TLX_SCALES}
+            self._timed("tlx", self.client.submit_tlx, self.run.tlx)
+        elif state.get("statements"):
+            self._rate(state, context)
+        elif "execute" in allowed and not state.get("executed"):
+            self._timed("execute", self.client.execute)
+        elif kind == "review" and "advance" in allowed:
+            self._review_done(state, context)
+        elif "plan" in allowed:
+            self._timed("plan", self.client.plan)
+        else:
+            raise ClientError(f"no action fits step {state.get('step')!r} (allowed: {sorted(allowed)})")
+
+    def _demonstrate(self, person: Demonstrator, context: Context, part: str) -> None:
+        self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
+        self._timed("learn", self.client.learn, part)
+        self.run.demos.append(part)
+
+    def _velocity(self, context: Context) -> None:
+        lo, hi = SPEED_RANGE
+        near, far = (float(np.clip(v, lo, hi)) for v in (self.person.speed_near, self.person.speed_far))
+        if self.slider_velocity:
+            self._timed("speeds", self.client.set_speeds, near, far)
+        else:  # dragged along the straight line at the person's speeds
+            self._timed("demonstrate", self.client.demonstrate, slider_demonstration(context, near, far), "velocity")
+        self._timed("learn", self.client.learn, "velocity")
+        self.run.demos.append("velocity")
+
+    def _rate(self, state: dict[str, Any], context: Context) -> None:
+        error = self._error(state, context)
+        value = int(np.clip(round(7 - 20 * error), 1, 7))
+        for statement in state["statements"]:
+            self._timed("rate", self.client.rate, statement, value)
+            self.run.ratings.append({"step": state.get("step"), "plan_id": state["plan"].get("id"), "statement": statement, "value": value})
+
+    def _review_done(self, state: dict[str, Any], context: Context) -> None:
+        step = state["step"]
+        done = self.run.corrections.get(step, 0)
+        if self._error(state, context) <= SATISFIED_ERROR or done >= self.max_corrections:
+            self._timed("continue", self.client.continue_)
+            return
+        self.run.corrections[step] = done + 1
+        self._demonstrate(self.person, context, "path")
+
+    def _error(self, state: dict[str, Any], context: Context) -> float:
+        """Normalised distance error of the shown plan against this person's ground-truth mean."""
+        person = E2_PERSON if state.get("experiment") == "experiment-2" else self.person
+        key = f"{state.get('scenario')}:{person}"
+        if key not in self._truth:
+            self._truth[key] = mean_demonstration(person.ground_truth(context, 4, self.rng))
+        return float(metrics.distance_error(context, trajectory_of(state["plan"]), self._truth[key]))
+
+    def _timed(self, name: str, fn: Any, *args: Any) -> Any:
+        t0 = time.perf_counter()
+        result = fn(*args)
+        self.run.timings[name].append(time.perf_counter() - t0)
+        return result
+
+
+def simulate_participant(url: str, participant: str, preset: str, seed: int, *, speed: float = 1.0,
+                         timeout: float = 120.0, last_step: str = "done", max_corrections: int = MAX_CORRECTIONS) -> ParticipantRun:
+    """One participant from sign-in to ``last_step``; errors are recorded, never raised."""
+    run = ParticipantRun(participant, preset)
+    t0 = time.perf_counter()
+    try:
+        with HeadlessClient(url, participant, timeout=timeout, speed=speed) as client:
+            rng = np.random.default_rng(seed)
+            driver = StudyDriver(client, PRESETS[preset], rng, run, slider_velocity=seed % 2 == 1, max_corrections=max_corrections)
+            try:
+                driver.run_to(last_step)
+            finally:
+                state = client.state() if client.conn is not None and client.conn.connected else {}
+                run.final_step = state.get("step")
+                run.stored = _stored(state)
+    except AppError as exc:
+        run.error = f"{type(exc).__name__}: {exc}"
+    run.elapsed_s = time.perf_counter() - t0
+    return run
+
+
+def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0, timeout: float = 120.0,
+              prefix: str = "pilot", last_step: str = "done") -> dict[str, Any]:
+    """Run ``participants`` simulated participants at once (one thread each); returns the summary."""
+    if participants < 1:
+        raise ClientError(f"participants: must be at least 1, got {participants}")
+    presets = sorted(PRESETS)
+    runs: list[ParticipantRun | None] = [None] * participants
+
+    def one(i: int) -> None:
+        runs[i] = simulate_participant(url, f"{prefix}-{seed}-{i + 1}", presets[i % len(presets)], seed * 1000 + i,
+                                       speed=speed, timeout=timeout, last_step=last_step)
+
+    t0 = time.perf_counter()
+    threads = [threading.Thread(target=one, args=(i,), name=f"pilot-{i + 1}") for i in range(participants)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    done = [r for r in runs if r is not None]
+    timings: dict[str, list[float]] = defaultdict(list)
+    for r in done:
+        for name, values in r.timings.items():
+            timings[name].extend(values)
+    return {
+        "participants": [r.to_dict() for r in done],
+        "errors": [{"participant": r.participant, "error": r.error} for r in done if r.error],
+        "completed": sum(r.error is None for r in done),
+        "elapsed_s": round(time.perf_counter() - t0, 2),
+        "timings": {name: _stats(values) for name, values in sorted(timings.items())},
+        "seed": seed,
+    }
+
+
+def _stored(state: dict[str, Any]) -> dict[str, int]:
+    """What the server confirmed for this participant, from its own state."""
+    demos = state.get("demonstrations") or []
+    return {"demonstrations": len(demos), "weight_updates": len(state.get("history") or []),
+            "revision": int(state.get("revision") or 0)}
+
+
+def _stats(values: list[float]) -> dict[str, float]:
+    a = np.asarray(values, dtype=float)
+    return {"n": int(a.size), "median_s": round(float(np.median(a)), 3), "max_s": round(float(a.max()), 3)} if a.size else {"n": 0}

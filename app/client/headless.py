@@ -241,8 +241,10 @@ class HeadlessClient:
             conn.set_value(element, value)
 
     def _choose(self, action: str, label: str, value: str, done: Callable[[Mirror], bool]) -> dict[str, Any]:
-        self._select(label, value)
-        self._await(action, done, self._marks())
+        if not self._conn().read(done):  # choosing what is already chosen sends nothing, as in a browser
+            marks = self._marks()
+            self._select(label, value)
+            self._await(action, done, marks)
         return self.state()
 
     def _session_action(self, action: str, label: str, timeout: float | None = None) -> None:
@@ -255,8 +257,9 @@ class HeadlessClient:
         conn = self._conn()
         element = conn.read(lambda m: m.find(button, "Button"))
         modal = conn.read(lambda m: next(reversed(m.modals), None))
+        marks = self._marks()
         self._press(page, element)
-        self._await(f"submitting the {page}", lambda m: modal not in m.modals and not m.busy(), self._marks(), None)
+        self._await(f"submitting the {page}", lambda m: modal not in m.modals and not m.busy(), marks)
 
     def _press_and_wait(self, action: str, label: str, done: Callable[[Mirror], bool], timeout: float | None = None) -> None:
         conn = self._conn()
@@ -280,31 +283,46 @@ class HeadlessClient:
         return self._conn().read(lambda m: (m.status.seq, m.notes.seq))
 
     def _await(self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int], timeout: float | None = None) -> None:
-        """Wait until ``done``; a new final message that settles without ``done`` is a refusal."""
+        """Wait for the answer to an action that started at ``marks`` (status and page-note counts).
+
+        The app ends every action by writing its outcome into "Status" (after the session state),
+        so an action is done once its effect is visible AND a new status arrived; a new status or
+        page note that reads as a refusal, or one that settles without the effect, is a refusal.
+        """
         conn = self._conn()
         limit = self.timeout if timeout is None else timeout
         deadline = time.monotonic() + limit
 
         def outcome(m: Mirror) -> str | None:
-            if done(m):
-                return "done"
             news = m.status.values[marks[0]:] + m.notes.values[marks[1]:]
+            if news and _reads_as_refusal(news[-1]) and not m.busy():
+                return "refused"
+            if done(m) and m.status.seq > marks[0]:
+                return "done"
             return "news" if news and not m.busy() else None
 
         while True:
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 raise ClientTimeoutError(action, limit, self.status())
-            if conn.wait_for(outcome, action, remaining) == "done":
+            result = conn.wait_for(outcome, action, remaining)
+            news = conn.read(lambda m: m.status.values[marks[0]:] + m.notes.values[marks[1]:])
+            if result == "done":
                 return
-            seen = self._marks()
-            time.sleep(REFUSAL_SETTLE_S)  # a refusal stays; a success usually follows its status at once
-            if conn.read(done):
-                return
-            if self._marks() == seen and conn.read(lambda m: not m.busy()):
-                news = conn.read(lambda m: m.status.values[marks[0]:] + m.notes.values[marks[1]:])
+            if result == "refused":
                 raise ActionRefusedError(action, news[-1])
-            marks = seen
+            seen = self._marks()
+            time.sleep(REFUSAL_SETTLE_S)  # a refusal stays; a success follows with its effect at once
+            if conn.read(outcome) == "done":
+                return
+            if self._marks() == seen and conn.read(lambda m: not m.busy()) and not conn.read(done):
+                raise ActionRefusedError(action, news[-1])
+
+
+def _reads_as_refusal(text: str) -> bool:
+    """The app's outcome texts for refusals (app.participant): "<Action> refused: why", "... failed
+    unexpectedly ...", "Demonstration rejected: why", a sign-in page's bold "**why**"."""
+    return " refused: " in text or "failed unexpectedly" in text or text.startswith("Demonstration rejected") or text.startswith("**")
 
 
 def _first(m: Mirror, label: str | Callable[[str], bool], kind: str | None = None) -> GuiElement | None:

@@ -97,3 +97,27 @@ def test_mirror_button_text_and_gizmo_round_trip(server):
             conn.read(lambda m: m.find("No such button"))
     assert [s[0] for s in samples] == ["start", "update", "end"]
     assert samples[1][1] == pytest.approx((0.2, 0.1, 0.3))
+
+
+def test_a_server_that_never_answers_times_out_naming_what_was_awaited(server):
+    from app.client.headless import HeadlessClient
+    from app.exceptions import ClientTimeoutError
+
+    with pytest.raises(ClientTimeoutError, match="sign-in page"):
+        HeadlessClient(f"http://127.0.0.1:{server.get_port()}", "P1", timeout=0.5).connect()
+
+
+def test_per_client_nodes_shadow_shared_ones_and_modals_cover_the_page(server):
+    @server.on_client_connect
+    def _(client) -> None:
+        client.scene.add_frame("/shadowed", position=(0.0, 0.0, 1.0), show_axes=False)
+        with client.gui.add_modal("Page"):
+            client.gui.add_button("Next")
+
+    server.scene.add_frame("/shadowed", position=(5.0, 0.0, 0.0), show_axes=False)
+    server.gui.add_button("Next")
+    with ViserConnection(f"http://127.0.0.1:{server.get_port()}", timeout=10) as conn:
+        conn.wait_for(lambda m: m.modals and ("/shadowed", "") in m.nodes and len([n for n in m.nodes if n[0] == "/shadowed"]) == 2, "both variants")
+        node = conn.read(lambda m: m.effective_node("/shadowed"))
+        assert node.owner != "" and node.position == pytest.approx((0.0, 0.0, 1.0))
+        assert conn.read(lambda m: m.in_top_modal(m.find("Next")))

@@ -64,6 +64,14 @@ class LearningFailedError(AppError):
     """The demonstration was stored but learning from it failed (the weights are unchanged)."""
 
 
+class PlanningFailedError(AppError):
+    """The planner found no acceptable trajectory in this scene; move the obstacle or the goal."""
+
+
+class ExecutionFailedError(AppError):
+    """The simulated arm could not execute the plan (unreachable, unsafe); the plan is kept."""
+
+
 # --- headless client (app.client) -------------------------------------------------------------
 
 
@@ -115,10 +123,6 @@ class ScriptError(ClientError):
     def __init__(self, field: str, problem: str) -> None:
         self.field = field
         super().__init__(f"{field}: {problem}")
-
-
-class ExecutionFailedError(AppError):
-    """The simulated arm could not execute the plan (unreachable, unsafe); the plan is kept."""
 
 
 class ScriptStepFailedError(ClientError):

@@ -1,0 +1,164 @@
+"""Experiment 2's dummy trajectories: each meets only two of the three predefined preferences.
+
+The paper's second experiment asks participants to demonstrate three path preferences — pass on
+the obstacle's *close side* (nearer the robot), stay *far from the obstacle*, keep *high above
+the table* — and then shows, besides the optimised plan, dummy trajectories "designed to adhere
+to 2 out of 3 path preferences". A dummy here is the planner's trajectory model ξ = f(p) through
+one middle waypoint placed abreast of the obstacle; it copies the participant's own reference
+(their ground-truth mean) where it keeps a preference and moves off it where it breaks one.
+
+Obstacle frame: u = horizontal unit vector along start → goal, l = horizontal unit normal to u
+pointing away from the robot base (the far side), z up. A trajectory *passes* the obstacle at its
+sample nearest to the vertical plane through the obstacle centre normal to u.
+
+Example:
+    >>> from planner import load_scenario
+    >>> ctx = load_scenario("scenario-1")
+    >>> low = dummy_trajectory(ctx, "low")
+    >>> preferences_met(ctx, low)
+    {'close_side': True, 'far_from_obstacle': True, 'high': False}
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner._scene import side_normal
+from planner.context import Context
+from planner.exceptions import InvalidInputError
+from planner.path_model import N_SAMPLES, sample_path
+from planner.trajectory import Trajectory
+
+PREFERENCES = ("close_side", "far_from_obstacle", "high")
+# dummy kind -> the one preference it breaks (the paper's two are "low" and "far_side")
+DUMMY_KINDS = {"low": "high", "far_side": "close_side", "near_obstacle": "far_from_obstacle"}
+
+# m from the obstacle surface, minimum over the path. Scenario 1's bag sits 0.38 m from the base, so
+# a low close-side pass inside the gripper-down workspace keeps at most ≈ 7 cm: "far" starts at 5 cm
+FAR_CLEARANCE = 0.05
+HIGH_HEIGHT = 0.25  # m above the table where the path passes: above the 0.24 m bag of the scenarios
+LOW_HEIGHT = 0.06  # m: a low dummy skims the table; its spline dips ≈ 2 cm lower, still clear of it
+NEAR_CLEARANCE = 0.02  # m: a near dummy passes this close to the obstacle surface
+MARGIN = 0.03  # m kept from every threshold so a dummy is unambiguous
+DEFAULT_LATERAL = 0.15  # m beyond the obstacle surface, sideways, when no reference is given
+DEFAULT_HEIGHT = 0.35  # m above the table, when no reference is given
+DEFAULT_SPEED = 0.15  # m/s mean speed when no duration is given: the robot's calm carrying pace
+# gripper-down workspace of the Panda (robot-base frame, robot's IK probed here): nearer the base
+# than 0.30 m the wrist cannot point down low; beyond 0.74 m it fails at some heights
+MIN_RADIAL, MAX_RADIAL = 0.30, 0.74
+SHOULDER, REACH = np.array([0.0, 0.0, 0.333]), 0.8
+
+
+@dataclass(frozen=True)
+class Passing:
+    """Where a path passes the obstacle, relative to its centre: ``lateral`` along l (m, > 0 on
+    the far side), ``height`` above the table (m), ``clearance`` = min distance to the sphere
+    surface over the whole path (m)."""
+
+    lateral: float
+    height: float
+    clearance: float
+
+
+def obstacle_frame(context: Context) -> tuple[np.ndarray, np.ndarray]:
+    """(u, l): horizontal unit vectors along start → goal and toward the obstacle's far side."""
+    l = np.array([*side_normal(context), 0.0])
+    return np.array([l[1], -l[0], 0.0]), l
+
+
+def passing(context: Context, x: np.ndarray) -> Passing:
+    """The :class:`Passing` of positions ``x`` (N×3, metres)."""
+    x = np.asarray(x, dtype=float)
+    u, l = obstacle_frame(context)
+    rel = x - context.obstacle_center
+    k = int(np.argmin(np.abs(rel @ u)))
+    clearance = float(np.min(np.linalg.norm(rel, axis=1)) - context.obstacle_radius)
+    return Passing(float(rel[k] @ l), float(x[k, 2] - context.table_height), clearance)
+
+
+def preferences_met(context: Context, trajectory: Trajectory) -> dict[str, bool]:
+    """Which of the three predefined preferences ``trajectory`` meets (thresholds above)."""
+    p = passing(context, trajectory.x)
+    return {
+        "close_side": p.lateral < 0.0,
+        "far_from_obstacle": p.clearance >= FAR_CLEARANCE,
+        "high": p.height >= HIGH_HEIGHT,
+    }
+
+
+def dummy_trajectory(
+    context: Context,
+    kind: str,
+    reference: Trajectory | None = None,
+    duration: float | None = None,
+) -> Trajectory:
+    """A timed trajectory that breaks the preference ``DUMMY_KINDS[kind]`` and keeps the others.
+
+    ``reference`` (e.g. the mean of the participant's ground-truth demonstrations) supplies the
+    kept preferences' values where it meets them; ``duration`` (s) defaults to length / 0.15 m/s.
+    Samples are uniform in time (N = 80) with velocities, at rest at both ends.
+    """
+    if kind not in DUMMY_KINDS:
+        raise InvalidInputError("kind", f"unknown dummy {kind!r} (known: {', '.join(DUMMY_KINDS)})")
+    if duration is not None and not (np.isfinite(duration) and duration > 0):
+        raise InvalidInputError("duration", f"must be a positive number of seconds, got {duration!r}")
+    lateral, height = _kept_values(context, reference)
+    r, cz = context.obstacle_radius, context.obstacle_center[2] - context.table_height
+    if kind == "low":
+        height = LOW_HEIGHT
+        lateral = -_lateral_for(max(abs(lateral), 0.0), r + FAR_CLEARANCE + MARGIN, height - cz)
+    elif kind == "far_side":
+        lateral = abs(lateral)
+    else:  # near_obstacle: just high enough, grazing the obstacle's close flank
+        height = HIGH_HEIGHT + 0.01  # the bag's top is at 0.24 m: any higher and it cannot graze it
+        lateral = -_lateral_for(MARGIN, r + NEAR_CLEARANCE, height - cz)
+    return _timed(_reachable_path(context, lateral, height), duration)
+
+
+def _kept_values(context: Context, reference: Trajectory | None) -> tuple[float, float]:
+    """Close-side lateral offset and high height: the reference's own where it meets them."""
+    r = context.obstacle_radius
+    lateral, height = -(r + DEFAULT_LATERAL), DEFAULT_HEIGHT
+    if reference is not None:
+        p = passing(context, reference.x)
+        if p.lateral < -(r + MARGIN):
+            lateral = p.lateral
+        if p.height >= HIGH_HEIGHT + MARGIN:
+            height = p.height
+    return lateral, height
+
+
+def _lateral_for(current: float, distance: float, dz: float) -> float:
+    """|lateral| ≥ current that puts the passing point ``distance`` from the centre at height offset dz."""
+    need = np.sqrt(max(distance**2 - dz**2, 0.0))
+    return float(max(current, need))
+
+
+def _reachable_path(context: Context, lateral: float, height: float) -> np.ndarray:
+    """The model through the obstacle-frame passing point, its sideways offset shrunk until every
+    sample is in the gripper-down workspace (close-side passes near the base and far-side passes
+    at the edge of reach are otherwise out of it)."""
+    _, l = obstacle_frame(context)
+    above = np.array([*context.obstacle_center[:2], context.table_height + height])
+    for scale in np.linspace(1.0, 0.0, 41):
+        x = sample_path(context, above + scale * lateral * l, N_SAMPLES)
+        if _in_workspace(x - context.robot_base, context.table_height - context.robot_base[2]):
+            return x
+    return sample_path(context, above, N_SAMPLES)
+
+
+def _in_workspace(x: np.ndarray, table: float) -> bool:
+    radial = np.hypot(x[:, 0], x[:, 1])
+    return bool(np.all((radial >= MIN_RADIAL) & (radial <= MAX_RADIAL)) and np.all(np.linalg.norm(x - SHOULDER, axis=1) <= REACH)
+                and np.all(x[:, 2] >= table + 0.02))
+
+
+def _timed(x: np.ndarray, duration: float | None) -> Trajectory:
+    length = float(np.linalg.norm(np.diff(x, axis=0), axis=1).sum())
+    total = float(duration) if duration is not None else length / DEFAULT_SPEED
+    t = np.linspace(0.0, total, x.shape[0])
+    v = np.gradient(x, t, axis=0)
+    v[0] = v[-1] = 0.0  # the model starts and ends at rest
+    return Trajectory(t=t, x=x, v=v)

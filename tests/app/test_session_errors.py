@@ -1,0 +1,124 @@
+"""Bad input and out-of-order actions: a clear error, nothing half-written, the session still usable."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.exceptions import (AppError, DemonstrationRejectedError, InvalidSessionInputError, ProtocolError,
+                            UnknownTrajectoryError)
+from app.protocol import E1_STATEMENTS
+from app.session import TeachingSession
+from app.store import TABLES
+from planner import load_scenario
+from tests.app.session_driver import FREE, TLX, ideal_arm, run_until
+
+
+def _snapshot(session):
+    counts = {t: session._store.rows(f"SELECT COUNT(*) AS n FROM {t} WHERE participant = ? AND "
+                                     + ("kind != 'demonstration_rejected'" if t == "events" else "1"),
+                                     (session.participant,))[0]["n"] for t in TABLES}
+    return counts, session.state()
+
+
+@pytest.fixture()
+def review(tmp_path):
+    """A participant in experiment 1, scenario 1, shown an executed plan that is not rated yet."""
+    s = TeachingSession.open(str(tmp_path / "s.db"), "P07", executor=ideal_arm)
+    run_until(s, "e1-scenario-1-review", np.random.default_rng(3))
+    plan = s.plan()
+    s.execute()
+    return s, plan
+
+
+def _refused(session, call, error, match):
+    before = _snapshot(session)
+    with pytest.raises(error, match=match) as info:
+        call()
+    assert isinstance(info.value, AppError)
+    assert _snapshot(session) == before  # nothing written, state unchanged (same revision)
+
+
+def test_bad_ratings_are_refused_then_a_good_one_is_accepted(review):
+    s, plan = review
+    good = E1_STATEMENTS[0]
+    _refused(s, lambda: s.rate(plan["id"], good, 8), InvalidSessionInputError, "^value: must be between 1 and 7, got 8")
+    _refused(s, lambda: s.rate(plan["id"], good, 0), InvalidSessionInputError, "^value:")
+    _refused(s, lambda: s.rate(plan["id"], good, 4.5), InvalidSessionInputError, "^value: expected an integer")
+    _refused(s, lambda: s.rate(plan["id"], good, True), InvalidSessionInputError, "^value:")
+    _refused(s, lambda: s.rate(plan["id"], "The robot was cute", 5), InvalidSessionInputError, "^statement: unknown")
+    _refused(s, lambda: s.rate(plan["id"] + 100, good, 5), UnknownTrajectoryError, "^trajectory_id: no trajectory")
+    s.rate(plan["id"], good, "5")  # a button group's "5" counts as 5
+    _refused(s, lambda: s.rate(plan["id"], good, 6), ProtocolError, "already rated")
+    assert s.state()["rated"] == [good]
+
+
+def test_out_of_order_actions_name_the_step_and_what_is_allowed(review):
+    s, plan = review
+    _refused(s, s.advance, ProtocolError, r"step 'e1-scenario-1-review': cannot advance now \(allowed now: execute, rate\)")
+    _refused(s, lambda: s.submit_tlx(TLX), ProtocolError, "cannot submit tlx now")
+    _refused(s, s.plan, ProtocolError, "cannot plan now")
+    _refused(s, lambda: s.set_scenario("scenario-3"), ProtocolError, "cannot set scenario now")
+    demo = FREE.demonstrate(load_scenario("scenario-1"), np.random.default_rng(0)).to_dict()
+    _refused(s, lambda: s.add_demonstration(demo, "path"), ProtocolError, "cannot demonstrate now")
+    assert s.set_scenario("scenario-1")["step"] == "e1-scenario-1-review"  # its own scenario: a no-op
+    for statement in E1_STATEMENTS:
+        s.rate(plan["id"], statement, 4)
+    _refused(s, lambda: s.add_demonstration(demo, "velocity"), ProtocolError, "takes path demonstrations, not 'velocity'")
+    _refused(s, lambda: s.add_demonstration(demo, "sideways"), InvalidSessionInputError, "^kind: must be one of")
+    assert s.advance()["step"] == "e1-scenario-2-review"
+
+
+def test_demonstrations_failing_validation_store_nothing_but_are_logged(review):
+    s, plan = review
+    for statement in E1_STATEMENTS:
+        s.rate(plan["id"], statement, 4)
+    ctx = load_scenario("scenario-1")
+    good = FREE.demonstrate(ctx, np.random.default_rng(0)).to_dict()
+    two_points = {"t": [0.0, 1.0], "x": [ctx.start.tolist(), ctx.goal.tolist()]}
+    far_start = {"t": good["t"], "x": (np.asarray(good["x"]) + [0, 0, 0.2]).tolist()}
+    backwards = {"t": good["t"][::-1], "x": good["x"]}
+    nan = {"t": good["t"], "x": [[float("nan")] * 3] + good["x"][1:]}
+    for bad, match in ((two_points, "^demonstration rejected: t: needs at least"),
+                       (far_start, "^demonstration rejected: x: its first sample is"),
+                       (backwards, "^demonstration rejected: t: must be strictly increasing"),
+                       (nan, "^demonstration rejected: x: contains NaN"),
+                       ({"t": [0, 1, 2, 3, 4, 5]}, "^demonstration rejected: x: missing"),
+                       ("not a trajectory", "^demonstration rejected: demonstration:")):
+        _refused(s, lambda: s.add_demonstration(bad, "path"), DemonstrationRejectedError, match)
+    rejected = s._store.rows("SELECT COUNT(*) AS n FROM events WHERE participant = ? AND kind = 'demonstration_rejected'",
+                             (s.participant,))[0]["n"]
+    assert rejected == 6  # the experimenter sees every rejection in events.csv
+    demo_id = s.add_demonstration(good, "path")  # still usable: the correction is accepted and learned
+    assert s.state()["demonstrations"][-1]["id"] == demo_id and s.state()["history"][-1]["demonstration_id"] == demo_id
+
+
+def test_incomplete_or_invalid_tlx_is_refused(tmp_path):
+    s = TeachingSession.open(str(tmp_path / "s.db"), "P08", executor=ideal_arm)
+    run_until(s, "e1-tlx", np.random.default_rng(4))
+    missing = {k: v for k, v in TLX.items() if k != "effort"}
+    _refused(s, lambda: s.submit_tlx(missing), InvalidSessionInputError, r"^tlx.effort: missing")
+    _refused(s, lambda: s.submit_tlx({**TLX, "fun": 3}), InvalidSessionInputError, "^tlx.fun: unknown scale")
+    _refused(s, lambda: s.submit_tlx({**TLX, "mental": 101}), InvalidSessionInputError, "^tlx.mental: must be between 0 and 100")
+    _refused(s, lambda: s.submit_tlx({**TLX, "physical": "low"}), InvalidSessionInputError, "^tlx.physical: expected a number")
+    _refused(s, lambda: s.submit_tlx([1, 2, 3]), InvalidSessionInputError, "^tlx: expected an object")
+    s.submit_tlx(TLX)
+    assert s.state()["step"] == "e2-scenario-1-ground-truth"
+
+
+def test_bad_participant_ids_modes_and_scenarios_are_named(tmp_path):
+    db = str(tmp_path / "s.db")
+    for bad in ("", "  ", "Jane Doe", "../etc", 42, "x" * 65):
+        with pytest.raises(InvalidSessionInputError, match="^participant:"):
+            TeachingSession.open(db, bad)
+    with pytest.raises(InvalidSessionInputError, match="^mode:"):
+        TeachingSession.open(db, "P1", mode="party")
+    TeachingSession.open(db, "P1").close()
+    with pytest.raises(InvalidSessionInputError, match="already runs the study protocol"):
+        TeachingSession.open(db, "P1", mode="free")
+    free = TeachingSession.open(db, "dev", mode="free")
+    with pytest.raises(InvalidSessionInputError, match="^scenario: unknown scenario 'scenario-9'"):
+        free.set_scenario("scenario-9")
+    with pytest.raises(InvalidSessionInputError, match="^obstacle.radius: must be positive"):
+        free.set_scenario({**load_scenario("scenario-1").to_dict(), "obstacle": {"center": [0.5, 0, 0.1], "radius": -1}})
+    assert free.state()["scenario"] == "scenario-1"

@@ -16,9 +16,6 @@ Example:
 from __future__ import annotations
 
 import os
-import re
-import subprocess
-import sys
 import tempfile
 import threading
 import time
@@ -28,7 +25,8 @@ import numpy as np
 from viser import _messages
 
 from app.client.headless import HeadlessClient
-from app.exceptions import AppError, ClientError
+from app.client.server_process import ServerProcess
+from app.exceptions import AppError
 
 ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved
 LATENCY_GOAL_MS = 100.0  # the issue's median target with 8 participants on 2 cores
@@ -112,58 +110,6 @@ def load_benchmark(quick: bool = False) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="prefteach-load-") as tmp:
         with ServerProcess(os.path.join(tmp, "study.sqlite")) as server:
             return run_load(server.url, 8, demos=1 if quick else 3, drag_s=3.0 if quick else 5.0)
-
-
-class ServerProcess:
-    """``prefteach serve --port 0 --db DB`` as a subprocess; ``url`` once it listens (tests, bench)."""
-
-    def __init__(self, db: str, port: int = 0, startup_s: float = 90.0) -> None:
-        self.db, self.port, self.startup_s = db, port, startup_s
-        self.proc: subprocess.Popen | None = None
-        self.url = ""
-        self.log: list[str] = []
-
-    def start(self) -> "ServerProcess":
-        cmd = [sys.executable, "-m", "app.cli", "serve", "--port", str(self.port), "--db", self.db]
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, bufsize=1)
-        found = threading.Event()
-
-        def read() -> None:
-            assert self.proc is not None and self.proc.stderr is not None
-            for line in self.proc.stderr:
-                self.log.append(line)
-                match = re.search(r"serving (http://[\d.]+:(\d+))", line)
-                if match and not found.is_set():
-                    self.url, self.port = match.group(1), int(match.group(2))
-                    found.set()
-
-        threading.Thread(target=read, daemon=True).start()
-        deadline = time.monotonic() + self.startup_s
-        while not found.wait(0.2):
-            if self.proc.poll() is not None or time.monotonic() > deadline:
-                self.stop()
-                raise ClientError("prefteach serve did not start: " + "".join(self.log[-20:]))
-        return self
-
-    def kill(self) -> None:
-        """SIGKILL: the server gets no chance to clean up (the fault test)."""
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait(10)
-
-    def stop(self) -> None:
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.kill()
-
-    def __enter__(self) -> "ServerProcess":
-        return self.start()
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop()
 
 
 def _r(value: float) -> float:

@@ -1,0 +1,105 @@
+"""End to end: the real ``prefteach serve`` as a subprocess, driven by headless participants.
+
+Two participants take experiment 1 and experiment 2 at once, then the exported CSVs must hold,
+row by row, what the clients had confirmed; and a server killed with SIGKILL mid-study comes
+back on the same database with the participant at the same protocol step. Demonstrations play
+8× faster than their timestamps (path shape is what these tests check, not speed).
+"""
+
+from __future__ import annotations
+
+import csv
+import socket
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import pytest
+
+from app.client.headless import HeadlessClient
+from app.client.server_process import ServerProcess
+from app.client.pilot import ParticipantRun, StudyDriver, simulate_participant
+from app.exceptions import ConnectionLostError
+from planner.demonstrators import PRESETS
+import numpy as np
+
+pytestmark = pytest.mark.e2e
+SPEED = 8.0
+
+
+def _export(db: Path, out: Path) -> dict[str, list[dict[str, str]]]:
+    done = subprocess.run([sys.executable, "-m", "app.cli", "export", "--db", str(db), "--out", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    tables = {}
+    for path in out.glob("*.csv"):
+        with path.open(newline="") as fh:
+            tables[path.stem] = list(csv.DictReader(fh))
+    return tables
+
+
+def _of(rows: list[dict[str, str]], participant: str) -> list[dict[str, str]]:
+    return [r for r in rows if r["participant"] == participant]
+
+
+def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path):
+    db = tmp_path / "study.sqlite"
+    runs: dict[str, ParticipantRun] = {}
+    with ServerProcess(str(db)) as server:
+        def take(pid: str, preset: str, seed: int, corrections: int) -> None:
+            runs[pid] = simulate_participant(server.url, pid, preset, seed, speed=SPEED, max_corrections=corrections)
+
+        threads = [threading.Thread(target=take, args=("e2e-A", "close-low", 1, 1)),
+                   threading.Thread(target=take, args=("e2e-B", "far-high", 2, 0))]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+    for pid, run in runs.items():
+        assert run.error is None, f"{pid}: {run.error}"
+        assert run.final_step == "done"
+
+    tables = _export(db, tmp_path / "export")
+    assert {r["participant"] for r in tables["participants"]} == {"e2e-A", "e2e-B"}
+    for pid, run in runs.items():
+        demos = [r for r in _of(tables["demonstrations"], pid) if r.get("purpose") != "ground_truth_mean"]
+        assert [r["kind"] for r in demos] == run.demos  # every confirmed demonstration, in order
+        likert = _of(tables["likert"], pid)
+        assert [(r["statement"], int(r["value"])) for r in likert] == [(x["statement"], x["value"]) for x in run.ratings]
+        (tlx,) = _of(tables["tlx"], pid)
+        assert {k: int(float(tlx[k])) for k in run.tlx} == run.tlx
+    # experiment 1 asks three statements per reviewed trajectory, experiment 2 one per shown trajectory
+    assert sum(1 for x in runs["e2e-A"].ratings if x["step"].startswith("e2-")) == 9
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_server_killed_mid_study_resumes_at_the_same_step(tmp_path):
+    db = str(tmp_path / "study.sqlite")
+    port = _free_port()
+    server = ServerProcess(db, port).start()
+    try:
+        client = HeadlessClient(server.url, "fault-1", speed=SPEED, timeout=60)
+        client.connect()
+        run = ParticipantRun("fault-1", "slow-near")
+        driver = StudyDriver(client, PRESETS["slow-near"], np.random.default_rng(3), run, max_corrections=0)
+        driver.run_to("e1-scenario-1-velocity")  # the path demonstration is confirmed and learned
+        before = client.state()
+        server.kill()
+        with pytest.raises(ConnectionLostError):
+            client.conn.wait_for(lambda m: False, "the dead server", 10)
+        server = ServerProcess(db, port).start()
+        assert server.port == port
+        after = client.reconnect(within=60)
+        for key in ("step", "revision", "weights", "demonstrations", "scenario"):
+            assert after[key] == before[key], key
+        driver.run_to("e1-scenario-1-review")  # and the session goes on from there
+        assert client.state()["step"] == "e1-scenario-1-review"
+        client.close()
+    finally:
+        server.stop()

@@ -1,0 +1,39 @@
+"""``prefteach execute``: run a plan on the simulated Panda headless and report how it went."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from app.contextarg import load_context
+from app.errors import read_json, write_output
+
+HELP = "Execute a plan on the simulated impedance-controlled Panda (default: plan with default weights first)."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    parser.add_argument("--plan", help="plan JSON: a `prefteach plan` output or a bare trajectory {t, x, v?}")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON alone on stdout")
+    parser.add_argument("--out", help="also write the JSON result to this file")
+
+
+def run(args: argparse.Namespace) -> int:
+    import planner
+    from robot import execute_plan, trajectory_from_plan_document
+
+    context = load_context(args.context)
+    if args.plan:
+        trajectory = trajectory_from_plan_document(read_json(args.plan, "plan"))
+    else:
+        print("planning with default weights ...", file=sys.stderr)
+        trajectory = planner.plan(context, planner.Weights()).trajectory
+    result = execute_plan(context, trajectory).to_dict()
+    summary = (
+        f"tracking error rms {result['rms_error_m'] * 1000:.2f} mm, max {result['max_error_m'] * 1000:.2f} mm, "
+        f"final {result['final_error_m'] * 1000:.2f} mm; torque peak {result['max_torque_ratio']:.0%} of the limit; "
+        f"{result['joint_limit_violations']} joint-limit ticks; {len(result['contacts'])} contacts; "
+        f"{result['realtime_factor']:.1f}x real time"
+    )
+    write_output(result, as_json=args.json, out=args.out, summary=summary)
+    return 0

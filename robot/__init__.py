@@ -1,0 +1,73 @@
+"""prefteach's simulated Franka Panda: MuJoCo model, impedance control, demonstration modes, execution.
+
+Public API (a contract the app uses; never imports ``app``):
+
+- ``robot.model``: ``panda_description_dir()``, ``panda_urdf_path()``, ``load_panda_urdf()``
+  (yourdfpy URDF for ``viser.extras.ViserUrdf``), ``HOME_Q``, ``TORQUE_LIMITS``, ``JOINT_NAMES``.
+- ``robot.scene``: ``build_scene(context) -> Scene`` (compiled MjModel + ids), ``apply_context``.
+- ``PandaSim(context, gains=None)``: ``reset(position=None)``, ``set_mode("hold" | "kinesthetic" |
+  "velocity" | "execute", trajectory=None)``, ``set_hand_target(xyz | None)``, ``step(seconds)``,
+  ``start_execution(trajectory)``, ``execution_finished``, ``execution_result()``,
+  ``start_recording()`` / ``stop_recording() -> Trajectory``, ``set_context(context)``,
+  ``set_gains(ImpedanceGains)``, ``apply_external_force(f)``; read-outs ``time``, ``mode``,
+  ``tcp_position``, ``tcp_velocity``, ``joint_positions``, ``viewer_configuration()`` (8 values),
+  ``contacts()``.
+- ``execute_plan(context, trajectory, *, gains, settle_s, pace, on_frame, frame_hz, sim) ->
+  ExecutionResult`` (``.to_dict()``: rms_error_m, max_error_m, final_error_m, realtime_factor,
+  max_torque_ratio, joint_limit_violations, contacts [{with, t, depth_m}], executed {t, x}).
+- ``PandaIK(scene).solve(xyz, q_init=None) -> IKResult`` (q, reached, position_error_m, ...).
+- ``ImpedanceGains(stiffness, rotational_stiffness, damping_ratio, nullspace_stiffness)``.
+- errors in ``robot.exceptions`` (all subclass ``RobotError``).
+
+Example:
+    >>> from planner import load_scenario, plan
+    >>> ctx = load_scenario("scenario-1")
+    >>> execute_plan(ctx, plan(ctx).trajectory).to_dict()["rms_error_m"] < 0.005
+    True
+"""
+
+from robot.controller import ImpedanceController, ImpedanceGains
+from robot.exceptions import (
+    InvalidGainsError,
+    InvalidRobotInputError,
+    ModeError,
+    ModelError,
+    RobotError,
+    SimulationError,
+    UnreachableTargetError,
+    WorkspaceError,
+)
+from robot.execute import execute_plan, trajectory_from_plan_document
+from robot.ik import IKResult, PandaIK
+from robot.model import HOME_Q, JOINT_NAMES, TORQUE_LIMITS, load_panda_urdf, panda_description_dir, panda_urdf_path
+from robot.scene import Scene, build_scene
+from robot.sim import MODES, PandaSim
+from robot.tracking import ExecutionResult
+
+__all__ = [
+    "PandaSim",
+    "MODES",
+    "execute_plan",
+    "trajectory_from_plan_document",
+    "ExecutionResult",
+    "ImpedanceGains",
+    "ImpedanceController",
+    "PandaIK",
+    "IKResult",
+    "Scene",
+    "build_scene",
+    "load_panda_urdf",
+    "panda_description_dir",
+    "panda_urdf_path",
+    "HOME_Q",
+    "JOINT_NAMES",
+    "TORQUE_LIMITS",
+    "RobotError",
+    "InvalidRobotInputError",
+    "InvalidGainsError",
+    "ModeError",
+    "ModelError",
+    "UnreachableTargetError",
+    "WorkspaceError",
+    "SimulationError",
+]

@@ -1,0 +1,78 @@
+"""Contact episodes between the arm and the world (obstacle, table) or itself, from MuJoCo contacts.
+
+An *episode* is a run of steps with at least one penetrating contact of one kind, gaps shorter than
+:data:`EPISODE_GAP_S` included (a grazing hand bounces in and out of contact every few ms); it is
+reported once, at the time it began, with its deepest penetration. A strong "stay close to the
+obstacle" preference can plan a brief graze: the episode list is what tells the user.
+
+Example:
+    >>> monitor = ContactMonitor(scene)
+    >>> monitor.update(data, t=0.5)        # every physics step
+    >>> [e.to_dict() for e in monitor.events]
+    [{'with': 'obstacle', 't': 0.5, 'depth_m': 0.0021}]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+
+from robot.scene import Scene
+
+KINDS = ("obstacle", "table", "self")
+EPISODE_GAP_S = 0.05
+
+
+@dataclass
+class ContactEvent:
+    """One contact episode: with what, when it started (s), deepest penetration (m)."""
+
+    kind: str
+    t: float
+    depth_m: float
+    last_t: float = 0.0  # when it was last in contact (s)
+
+    def to_dict(self) -> dict[str, object]:
+        """The JSON shape ``{"with", "t", "depth_m"}`` of the execute contract."""
+        return {"with": self.kind, "t": round(self.t, 4), "depth_m": round(self.depth_m, 6)}
+
+
+def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float, list[float]]]:
+    """(kind, depth m, world position) of every penetrating robot contact in ``data`` right now."""
+    out = []
+    for c in data.contact[: data.ncon]:
+        if c.dist > 0.0:
+            continue
+        a, b = scene.classify(int(c.geom1)), scene.classify(int(c.geom2))
+        if a == "robot" and b == "robot":
+            kind = "self"
+        elif "robot" in (a, b):
+            kind = b if a == "robot" else a
+        else:
+            continue
+        out.append((kind, float(-c.dist), [float(v) for v in c.pos]))
+    return out
+
+
+class ContactMonitor:
+    """Turns per-step contacts into :class:`ContactEvent` episodes (one open episode per kind)."""
+
+    def __init__(self, scene: Scene) -> None:
+        self.scene = scene
+        self.events: list[ContactEvent] = []
+        self._open: dict[str, ContactEvent] = {}
+
+    def update(self, data: mujoco.MjData, t: float) -> None:
+        """Account for this step's contacts (cheap when there are none)."""
+        if data.ncon == 0:
+            return
+        for kind, depth, _ in current_contacts(self.scene, data):
+            event = self._open.get(kind)
+            if event is None or t - event.last_t > EPISODE_GAP_S:
+                event = ContactEvent(kind, t, depth, t)
+                self._open[kind] = event
+                self.events.append(event)
+            else:
+                event.depth_m = max(event.depth_m, depth)
+                event.last_t = t

@@ -1,0 +1,210 @@
+"""Cartesian impedance control of the Panda's TCP at 1 kHz, gripper held down.
+
+    τ = Jᵀ F + N(q)ᵀ τ₀ + b(q, q̇),    F = [K (x_ref − x) + D (ẋ_ref − ẋ) ;  K_r e_R − D_r ω] + Λ ([ẍ_ref; 0] − J̇q̇)
+
+with J the 6×n TCP Jacobian, Λ = (J M⁻¹ Jᵀ)⁻¹ the task-space inertia (used for the acceleration
+feed-forward and the dynamically consistent null space N = I − Jᵀ Λ J M⁻¹), e_R the rotation error
+to the gripper-down orientation, τ₀ = K_n (q_n − q) − D_n q̇ a weak pull toward a comfortable elbow
+posture, and b = ``qfrc_bias`` gravity + Coriolis compensation. Torques are saturated at the
+Panda's limits; the unsaturated peak ratio |τ|/τ_max is reported so a run can tell it stayed inside.
+
+K and D are 3×3 matrices so the velocity-demonstration mode can be stiff across a line and free along it.
+
+Example:
+    >>> ctl = ImpedanceController(scene, data, ImpedanceGains(stiffness=2000.0))
+    >>> mujoco.mj_step1(scene.model, data)
+    >>> ratio = ctl.apply(x_ref, v_ref, a_ref, ctl.stiffness_matrix, ctl.damping_matrix)
+    >>> mujoco.mj_step2(scene.model, data)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from robot.exceptions import InvalidGainsError
+from robot.model import HOME_Q, JOINT_DAMPING, JOINT_FRICTION, TORQUE_LIMITS
+from robot.scene import Scene
+
+# Gripper down, fingers along world y (the home orientation): columns are the TCP axes in the world.
+GRIPPER_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+GRIPPER_DOWN.setflags(write=False)
+# Nominal TCP mass (kg) and rotational inertia (kg m²) that turn a damping ratio into D = 2ζ√(K m).
+NOMINAL_MASS_KG = 3.0
+NOMINAL_INERTIA = 0.05
+# Upper bounds: the real Panda's Cartesian impedance allows ~3000 N/m and 300 Nm/rad; above
+# ~5000 N/m the 1 ms explicit torque loop on the light wrist starts to ring.
+MAX_STIFFNESS = 5000.0
+MAX_ROTATIONAL_STIFFNESS = 300.0
+# Dry friction is compensated with tanh(q̇/0.01): full above 0.01 rad/s, no chatter at rest.
+FRICTION_SMOOTHING_RAD_S = 0.01
+
+
+def _bounded(name: str, value: float, low: float, high: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise InvalidGainsError(f"gains.{name}", f"expected a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise InvalidGainsError(f"gains.{name}", "is NaN or infinity")
+    if not low <= value <= high:
+        raise InvalidGainsError(f"gains.{name}", f"{value:g} is outside [{low:g}, {high:g}]")
+    return value
+
+
+@dataclass(frozen=True)
+class ImpedanceGains:
+    """Stiffness (N/m, Nm/rad) and damping ratio of the TCP spring, and the null-space posture gain (Nm/rad).
+
+    Defaults: K = 2000 N/m tracks the study's carrying motions within millimetres (measured 2.8 mm
+    max on a 0.47 m / 2 s move) while a 10 N disturbance still visibly yields 5 mm; K_r = 150 Nm/rad
+    keeps the gripper within ~0.5° of down under the hand's own dynamics.
+
+    Example:
+        >>> ImpedanceGains(stiffness=1500.0).translational_damping   # 2·1·√(1500·3)
+        134.16...
+    """
+
+    stiffness: float = 2000.0
+    rotational_stiffness: float = 150.0
+    damping_ratio: float = 1.0
+    nullspace_stiffness: float = 10.0
+
+    def __post_init__(self) -> None:
+        _bounded("stiffness", self.stiffness, 0.0, MAX_STIFFNESS)
+        _bounded("rotational_stiffness", self.rotational_stiffness, 0.0, MAX_ROTATIONAL_STIFFNESS)
+        _bounded("damping_ratio", self.damping_ratio, 0.1, 2.0)
+        _bounded("nullspace_stiffness", self.nullspace_stiffness, 0.0, 50.0)
+
+    @property
+    def translational_damping(self) -> float:
+        """D = 2ζ√(K m_nominal) in N s/m."""
+        return 2.0 * self.damping_ratio * math.sqrt(self.stiffness * NOMINAL_MASS_KG)
+
+    @property
+    def rotational_damping(self) -> float:
+        """D_r = 2ζ√(K_r I_nominal) in Nm s/rad."""
+        return 2.0 * self.damping_ratio * math.sqrt(self.rotational_stiffness * NOMINAL_INERTIA)
+
+
+class ImpedanceController:
+    """Writes the impedance torques into ``data.ctrl`` after ``mj_step1`` (kinematics and bias are fresh).
+
+    All buffers are allocated once and Λ is never formed: one Cholesky solve of J M⁻¹ Jᵀ serves both
+    the acceleration feed-forward and the null-space projection. One :meth:`apply` ≈ 25 µs here.
+    """
+
+    def __init__(self, scene: Scene, data: mujoco.MjData, gains: ImpedanceGains) -> None:
+        if list(scene.arm_dof) != list(range(7)):
+            raise ValueError("the controller assumes the arm's dofs come first (0..6)")  # model invariant
+        self.scene = scene
+        self.data = data
+        nv = scene.model.nv
+        self._jac = np.zeros((6, nv))
+        self._jac_dot = np.zeros((6, nv))
+        self._tcp_body = int(scene.model.site_bodyid[scene.tcp_site])
+        self._minv_jt = np.zeros((6, nv))  # rows: M⁻¹ Jᵢᵀ
+        self._task_inertia_inv = np.zeros((6, 6))  # J M⁻¹ Jᵀ, factorised in place
+        self._force = np.zeros(6)
+        self._rhs = np.zeros(6)
+        self._sol = np.zeros(6)
+        self._vref6 = np.zeros(6)
+        self._tau0 = np.zeros(nv)
+        self._posture = np.array(HOME_Q, dtype=float)
+        self._limits = np.array(TORQUE_LIMITS)
+        self._ratio = np.zeros(7)
+        self.tcp_velocity = np.zeros(6)  # [ẋ, ω] of the last apply()
+        self.set_gains(gains)
+
+    def set_gains(self, gains: ImpedanceGains) -> None:
+        """Use new gains from the next step on (already validated by :class:`ImpedanceGains`)."""
+        self.gains = gains
+        self.stiffness_matrix = gains.stiffness * np.eye(3)
+        self.damping_matrix = gains.translational_damping * np.eye(3)
+        self._kr = gains.rotational_stiffness
+        self._dr = gains.rotational_damping
+        self._kn = gains.nullspace_stiffness
+        self._dn = 2.0 * math.sqrt(gains.nullspace_stiffness * 0.1)  # ζ = 1 on the 0.1 kg m² armature
+
+    def apply(
+        self,
+        x_ref: np.ndarray,
+        v_ref: np.ndarray,
+        a_ref: np.ndarray | None,
+        stiffness: np.ndarray,
+        damping: np.ndarray,
+        compensate_friction: bool = False,
+        line_force: tuple[np.ndarray, float] | None = None,
+    ) -> float:
+        """Compute and saturate τ for this step; returns max |τ_unsaturated| / τ_max over the 7 joints.
+
+        ``compensate_friction`` adds the joints' known viscous and dry friction at the reference joint
+        velocity q̇_ref = J̄ ẋ_ref (plan tracking; the compliant modes keep the friction a hand feels).
+        ``line_force`` = (u, f): an external force f·u is pushing the TCP along unit vector u; add the
+        force ⊥ u that makes the arm accelerate exactly along u (velocity-demonstration mode), i.e.
+        F_c = Λu·a − f·u with a = f / (uᵀΛu), so the arm's cross-coupled inertia does not bend the line.
+        """
+        m, d, s = self.scene.model, self.data, self.scene
+        jac, minv_jt, force, a_inv = self._jac, self._minv_jt, self._force, self._task_inertia_inv
+        mujoco.mj_jacSite(m, d, jac[:3], jac[3:], s.tcp_site)
+        mujoco.mj_solveM(m, d, minv_jt, jac)
+        np.matmul(jac, minv_jt.T, out=a_inv)
+        qvel = d.qvel
+        xdot = jac @ qvel
+        self.tcp_velocity = xdot
+        x = d.site_xpos[s.tcp_site]
+        force[:3] = stiffness @ (x_ref - x) + damping @ (v_ref - xdot[:3])
+        # rotation error to gripper-down: vee of the skew part of R_d Rᵀ (≈ axis·angle when small)
+        r = GRIPPER_DOWN @ d.site_xmat[s.tcp_site].reshape(3, 3).T
+        kr = 0.5 * self._kr
+        force[3] = kr * (r[2, 1] - r[1, 2])
+        force[4] = kr * (r[0, 2] - r[2, 0])
+        force[5] = kr * (r[1, 0] - r[0, 1])
+        force[3:] -= self._dr * xdot[3:]
+        # elbow posture in the null space: face the TCP, keep the hand's yaw (joint 7 undoes joint 1)
+        base = m.body_pos[s.base_body]
+        yaw = math.atan2(x[1] - base[1], x[0] - base[0])
+        posture = self._posture
+        posture[0] = yaw
+        posture[6] = HOME_Q[6] + yaw
+        tau0 = self._tau0
+        tau0[:7] = self._kn * (posture - d.qpos[:7]) - self._dn * qvel[:7]
+        # Λ(ẍ_ref − J M⁻¹ τ₀): feed-forward plus the dynamically consistent null-space projection
+        rhs = self._rhs
+        np.matmul(minv_jt, tau0, out=rhs)
+        # the J̇q̇ term: without it a 0.5 m/s arc lags by ~2 mm (centripetal ≈ v²/r)
+        jac_dot = self._jac_dot
+        mujoco.mj_jacDot(m, d, jac_dot[:3], jac_dot[3:], x, self._tcp_body)
+        rhs += jac_dot @ qvel
+        np.negative(rhs, out=rhs)
+        if a_ref is not None:
+            rhs[:3] += a_ref
+        mujoco.mju_cholFactor(a_inv, 1e-10)
+        mujoco.mju_cholSolve(self._sol, a_inv, rhs)
+        force += self._sol
+        if line_force is not None:
+            u, f = line_force
+            vref = self._vref6
+            vref[:3] = u
+            mujoco.mju_cholSolve(self._sol, a_inv, vref)  # Λ[:, :3] u
+            force += self._sol * (f / float(u @ self._sol[:3]))
+            force[:3] -= f * u
+        tau = jac.T @ force
+        tau += d.qfrc_bias
+        tau += tau0
+        if compensate_friction:
+            vref = self._vref6
+            vref[:3] = v_ref
+            vref[3:] = 0.0
+            mujoco.mju_cholSolve(self._sol, a_inv, vref)
+            qd_ref = self._sol @ minv_jt[:, :7]  # J̄ ẋ_ref with J̄ = M⁻¹ Jᵀ Λ
+            tau[:7] += JOINT_DAMPING * qd_ref + JOINT_FRICTION * np.tanh(qd_ref / FRICTION_SMOOTHING_RAD_S)
+        arm_tau = tau[:7]
+        ratio = self._ratio
+        np.abs(arm_tau, out=ratio)
+        ratio /= self._limits
+        np.clip(arm_tau, -self._limits, self._limits, out=arm_tau)
+        d.ctrl[:7] = arm_tau
+        return float(ratio.max())

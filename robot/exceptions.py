@@ -1,0 +1,59 @@
+"""Errors raised by the simulated Panda. Each says what was wrong and how to fix it.
+
+Every error leaves the simulator it came from in a valid state: inputs are checked before any
+state changes, and a diverged physics step is rolled back before :class:`SimulationError` is raised.
+"""
+
+from __future__ import annotations
+
+
+class RobotError(Exception):
+    """Base class of every error the robot package raises on purpose."""
+
+
+class InvalidRobotInputError(RobotError, ValueError):
+    """An argument had the wrong shape, type or a non-finite value.
+
+    ``field`` names the offending argument (dotted path, e.g. ``"gains.stiffness"``).
+    """
+
+    def __init__(self, field: str, problem: str) -> None:
+        self.field = field
+        self.problem = problem
+        super().__init__(f"{field}: {problem}")
+
+
+class InvalidGainsError(InvalidRobotInputError):
+    """Controller gains outside the range the 1 kHz loop can run stably (or the real Panda allows)."""
+
+
+class ModeError(RobotError):
+    """An operation that needs another mode (e.g. a hand target while executing a plan)."""
+
+
+class UnreachableTargetError(RobotError):
+    """Inverse kinematics found no gripper-down pose that reaches a target.
+
+    ``distance_m`` is how far the closest reachable pose stays from the target; ``index`` is the
+    trajectory sample concerned (``None`` for a single target).
+    """
+
+    def __init__(self, what: str, distance_m: float, index: int | None = None) -> None:
+        self.distance_m = distance_m
+        self.index = index
+        super().__init__(
+            f"{what} is out of the Panda's gripper-down reach (closest pose stays {distance_m * 1000:.1f} mm away); "
+            "move it closer to the robot base (x 0.3-0.75 m, |y| < 0.6 m, z 0.02-0.6 m works)"
+        )
+
+
+class WorkspaceError(InvalidRobotInputError):
+    """A plan leaves the allowed workspace (below the table, too fast or too long); ``field`` names where."""
+
+
+class SimulationError(RobotError):
+    """The physics diverged (non-finite state); the simulator was rolled back to its last valid state."""
+
+
+class ModelError(RobotError):
+    """The Panda description files (package ``example-robot-data``) are missing or unreadable."""

@@ -1,0 +1,46 @@
+"""A planned :class:`planner.Trajectory` resampled at the controller rate: x, ẋ, ẍ per 1 ms tick.
+
+Between samples the path is a C¹ cubic: Hermite on the plan's own velocities when it has them,
+otherwise a spline with zero velocity at both ends (the arm starts and stops at rest). Sampling
+once up front keeps the 1 kHz loop to an array lookup.
+
+Example:
+    >>> ref = TrajectoryReference(Trajectory.from_dict({"t": [0, 2], "x": [[0.4, 0, 0.2], [0.5, 0, 0.2]]}), dt=0.001)
+    >>> ref.x.shape, ref.duration
+    ((2001, 3), 2.0)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
+from planner import Trajectory
+
+
+class TrajectoryReference:
+    """Reference arrays ``x``, ``v``, ``a`` of shape (n, 3) at times ``k·dt`` after the plan's start."""
+
+    def __init__(self, trajectory: Trajectory, dt: float) -> None:
+        t = trajectory.t - trajectory.t[0]
+        if trajectory.v is not None:
+            spline = CubicHermiteSpline(t, trajectory.x, trajectory.v, axis=0)
+        else:
+            spline = CubicSpline(t, trajectory.x, axis=0, bc_type="clamped")
+        n = int(round(t[-1] / dt)) + 1
+        times = np.minimum(np.arange(n) * dt, t[-1])
+        self.trajectory = trajectory
+        self.dt = dt
+        self.duration = float(t[-1])
+        self.x = spline(times)
+        self.v = spline(times, 1)
+        self.a = spline(times, 2)
+        self.v[-1] = 0.0  # after the last sample the arm holds the goal at rest
+        self.a[-1] = 0.0
+
+    def __len__(self) -> int:
+        return self.x.shape[0]
+
+    def index(self, elapsed: float) -> int:
+        """The tick for ``elapsed`` seconds since the start (the last tick once the plan is over)."""
+        return min(int(round(elapsed / self.dt)), self.x.shape[0] - 1)

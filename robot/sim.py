@@ -1,0 +1,364 @@
+"""PandaSim: one simulated, impedance-controlled Panda in one task context, stepped at 1 kHz.
+
+Modes (what the 1 kHz controller does each tick):
+
+- ``"hold"``: stiff impedance (K = gains.stiffness) at a fixed point, gripper down.
+- ``"kinesthetic"``: gravity compensation only; the user's hand is a virtual spring-damper force
+  F = k_h (target − x) − d_h ẋ on the TCP (|F| ≤ 30 N) toward :meth:`set_hand_target`'s target.
+  The orientation is held gripper-down. No target: the arm floats where it was released.
+- ``"velocity"``: stiff across the straight start→goal line, free along it; the hand force acts
+  along the line only, so the user shows *speed* while the path stays the line.
+- ``"execute"``: impedance tracking of a timed plan (:meth:`start_execution`), statistics kept.
+
+The hand force is applied as a physical external force (``qfrc_applied = Jᵀ F``), the way a person
+pushes a real arm, so it is not limited by the motors' torques. One ``PandaSim`` per browser
+client; use it from one thread at a time.
+
+Example:
+    >>> sim = PandaSim(load_scenario("scenario-1"))      # arm at the start, mode "hold"
+    >>> sim.set_mode("kinesthetic"); sim.start_recording()
+    >>> sim.set_hand_target([0.45, 0.3, 0.15]); sim.step(1.0)
+    >>> demo = sim.stop_recording()                      # planner.Trajectory (t, x, v)
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import mujoco
+import numpy as np
+
+from planner import Context, Trajectory
+from robot.contacts import ContactMonitor, current_contacts
+from robot.controller import ImpedanceController, ImpedanceGains
+from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
+from robot.ik import PandaIK, _as_point
+from robot.model import FINGER_OPENING_M, TIMESTEP_S
+from robot.recorder import TcpRecorder
+from robot.reference import TrajectoryReference
+from robot.scene import apply_context, build_scene
+from robot.tracking import ExecutionResult, ExecutionTracker
+from robot.workspace import check_plan
+
+Mode = Literal["hold", "kinesthetic", "velocity", "execute"]
+MODES: tuple[str, ...] = ("hold", "kinesthetic", "velocity", "execute")
+HAND_STIFFNESS = 300.0  # N/m: a firm but yielding grip (20 cm lag → 60 N, clipped at 30 N)
+HAND_DAMPING = 60.0  # N s/m: ≈ critical for the arm's ~3 kg TCP mass
+MAX_HAND_FORCE = 30.0  # N: what a person comfortably applies to guide an arm
+FREE_DAMPING = 5.0  # N s/m Cartesian damping in the compliant modes: a released arm settles, drags stay light
+SETTLE_S = 0.5  # s held at the goal after a plan before the final error is measured
+MAX_STEP_S = 60.0  # a single step() call; longer means a unit mistake
+_INSTABILITY = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+class PandaSim:
+    """A MuJoCo Panda with table, obstacle and markers of ``context``; starts in ``"hold"`` at the start."""
+
+    def __init__(self, context: Context, gains: ImpedanceGains | None = None, record_period_steps: int = 10) -> None:
+        if not isinstance(context, Context):
+            raise InvalidRobotInputError("context", f"expected a planner.Context, got {type(context).__name__}")
+        self.context = context
+        self.scene = build_scene(context)
+        self.model = self.scene.model
+        self.data = mujoco.MjData(self.model)
+        self.ik = PandaIK(self.scene)
+        self.controller = ImpedanceController(self.scene, self.data, gains or ImpedanceGains())
+        self.recorder = TcpRecorder(record_period_steps)
+        m = self.model
+        joint_ids = m.dof_jntid[self.scene.arm_dof]
+        self.joint_low = m.jnt_range[joint_ids, 0].copy()
+        self.joint_high = m.jnt_range[joint_ids, 1].copy()
+        self._zero3 = np.zeros(3)
+        self._zero_k = np.zeros((3, 3))
+        self._free_d = FREE_DAMPING * np.eye(3)
+        self._hand_target: np.ndarray | None = None
+        self._external = np.zeros(3)
+        self._steps = 0
+        self._mode: Mode = "hold"
+        self._hold_point = np.zeros(3)
+        self._ref: TrajectoryReference | None = None
+        self._tracker: ExecutionTracker | None = None
+        self._monitor = ContactMonitor(self.scene)
+        self._executed = TcpRecorder(record_period_steps)
+        self._wall_s = 0.0
+        self.reset()
+
+    # ---- scene and state -------------------------------------------------------------------
+    def set_context(self, context: Context) -> None:
+        """Move table, obstacle, markers (and base) to an edited context; the arm stays where it is."""
+        if not isinstance(context, Context):
+            raise InvalidRobotInputError("context", f"expected a planner.Context, got {type(context).__name__}")
+        if self._mode == "execute":
+            raise ModeError("cannot edit the scene while a plan executes; switch to 'hold' first")
+        if not np.array_equal(context.robot_base, self.context.robot_base):
+            self._rebuild(context)
+        else:
+            apply_context(self.scene, context, self.data)
+        self.context = context
+        mujoco.mj_forward(self.model, self.data)
+        if self._mode == "velocity":
+            self._enter_velocity()
+
+    def _rebuild(self, context: Context) -> None:
+        # a moved base changes the static kinematic tree: recompile, keep the joint angles
+        q = self.joint_positions
+        self.scene = build_scene(context)
+        self.model = self.scene.model
+        self.data = mujoco.MjData(self.model)
+        self.ik = PandaIK(self.scene)
+        self.controller = ImpedanceController(self.scene, self.data, self.controller.gains)
+        self._monitor = ContactMonitor(self.scene)
+        self._place(q)
+        self._hold_point = self.tcp_position.copy()
+
+    def reset(self, position=None) -> None:
+        """Place the arm by IK at ``position`` (default: the context's start), at rest, mode ``"hold"``."""
+        target = self.context.start if position is None else _as_point(position, "position")
+        result = self.ik.require_reachable(target, what=f"reset position {np.round(target, 3).tolist()}")
+        self._place(result.q)
+        self.set_mode("hold")
+
+    def _place(self, q: np.ndarray) -> None:
+        d, s = self.data, self.scene
+        mujoco.mj_resetData(self.model, d)
+        d.qpos[s.arm_qpos] = q
+        d.qpos[s.finger_qpos] = FINGER_OPENING_M
+        d.qpos[s.finger_qpos + 1] = FINGER_OPENING_M
+        d.ctrl[7] = FINGER_OPENING_M
+        self._steps = 0
+        self._ref = self._tracker = None
+        mujoco.mj_forward(self.model, d)
+        self._last_good = self._save_state()
+
+    def set_gains(self, gains: ImpedanceGains) -> None:
+        """New impedance gains (validated by :class:`ImpedanceGains`: absurd values raise there)."""
+        if not isinstance(gains, ImpedanceGains):
+            raise InvalidRobotInputError("gains", f"expected ImpedanceGains, got {type(gains).__name__}")
+        self.controller.set_gains(gains)
+
+    # ---- modes -----------------------------------------------------------------------------
+    @property
+    def mode(self) -> Mode:
+        """The current mode (see the module docstring)."""
+        return self._mode
+
+    def set_mode(self, mode: str, trajectory: Trajectory | None = None) -> None:
+        """Switch mode; ``"execute"`` needs ``trajectory`` (same as :meth:`start_execution`)."""
+        if mode not in MODES:
+            raise InvalidRobotInputError("mode", f"unknown mode {mode!r} (known: {', '.join(MODES)})")
+        if mode == "execute":
+            if trajectory is None:
+                raise InvalidRobotInputError("trajectory", "mode 'execute' needs a planner.Trajectory")
+            self.start_execution(trajectory)
+            return
+        self._hold_point = self.tcp_position.copy()
+        self._hand_target = None
+        self._mode = mode  # type: ignore[assignment]
+        if mode == "velocity":
+            self._enter_velocity()
+
+    def _enter_velocity(self) -> None:
+        start, goal = self.context.start, self.context.goal
+        self._line_start = np.array(start)
+        self._line_length = float(np.linalg.norm(goal - start))
+        u = (goal - start) / self._line_length
+        self._line_dir = u
+        across = np.eye(3) - np.outer(u, u)
+        g = self.controller.gains
+        self._velocity_k = g.stiffness * across
+        self._velocity_d = g.translational_damping * across + FREE_DAMPING * np.outer(u, u)
+
+    def set_hand_target(self, xyz) -> None:
+        """Where the user's hand pulls the TCP (kinesthetic/velocity modes); None lets go."""
+        if self._mode not in ("kinesthetic", "velocity"):
+            raise ModeError(f"a hand target needs mode 'kinesthetic' or 'velocity' (now {self._mode!r})")
+        self._hand_target = None if xyz is None else _as_point(xyz, "hand_target")
+
+    def apply_external_force(self, force) -> None:
+        """A constant external force (N, world) on the TCP until changed; [0, 0, 0] removes it."""
+        self._external = _as_point(force, "force")
+
+    # ---- execution ---------------------------------------------------------------------------
+    def start_execution(self, trajectory: Trajectory, settle_s: float = SETTLE_S) -> None:
+        """Check the plan, place the arm at its first point and track it from the next step on."""
+        if not isinstance(trajectory, Trajectory):
+            raise InvalidRobotInputError("trajectory", f"expected a planner.Trajectory, got {type(trajectory).__name__}")
+        if not (isinstance(settle_s, (int, float)) and math.isfinite(settle_s) and 0 <= settle_s <= 10):
+            raise InvalidRobotInputError("settle_s", f"expected seconds in [0, 10], got {settle_s!r}")
+        ref = TrajectoryReference(trajectory, TIMESTEP_S)
+        q_start = check_plan(self.scene, self.ik, ref, self.context.table_height)  # raises before any change
+        self._place(q_start)
+        self._mode = "execute"
+        self._ref = ref
+        self._tracker = ExecutionTracker(ref, self.time, settle_s, self.joint_low, self.joint_high)
+        self._monitor = ContactMonitor(self.scene)
+        self._executed.start(self.time)
+        self._wall_s = 0.0
+
+    @property
+    def execution_finished(self) -> bool:
+        """True once the plan and its settle time are over (the arm then holds the last point)."""
+        return self._tracker is not None and self.time >= self._tracker.end_time - 0.5 * TIMESTEP_S
+
+    @property
+    def execution_remaining_s(self) -> float:
+        """Simulated seconds left of the plan and its settle time (0 when finished or not executing)."""
+        if self._tracker is None:
+            return 0.0
+        return max(0.0, self._tracker.end_time - self.time)
+
+    def execution_result(self, wall_seconds: float | None = None) -> ExecutionResult:
+        """Statistics of the current/last execution; ``wall_seconds`` (default: time spent in step()) sets the realtime factor."""
+        if self._tracker is None or self._ref is None:
+            raise ModeError("no plan has been executed; call start_execution(trajectory) first")
+        tr = self._tracker
+        executed = self._executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([self.tcp_position] * 2))
+        sim_s = self.time - tr.start_time
+        wall = self._wall_s if wall_seconds is None else wall_seconds
+        return ExecutionResult(
+            rms_error_m=tr.rms_error,
+            max_error_m=tr.max_error,
+            final_error_m=float(np.linalg.norm(self._ref.x[-1] - self.tcp_position)),
+            realtime_factor=sim_s / wall if wall > 0 else math.inf,
+            max_torque_ratio=tr.max_torque_ratio,
+            joint_limit_violations=tr.joint_limit_violations,
+            contacts=list(self._monitor.events),
+            executed=executed,
+            duration_s=sim_s,
+        )
+
+    # ---- recording ---------------------------------------------------------------------------
+    def start_recording(self) -> None:
+        """Record the TCP path from now on (every ``record_period_steps`` steps)."""
+        self.recorder.start(self.time)
+
+    def stop_recording(self) -> Trajectory:
+        """The recorded demonstration as a Trajectory (t from 0, x, v)."""
+        return self.recorder.stop()
+
+    @property
+    def recording(self) -> bool:
+        """Whether a recording is running."""
+        return self.recorder.active
+
+    # ---- stepping ----------------------------------------------------------------------------
+    def step(self, seconds: float) -> None:
+        """Advance ``seconds`` of simulated time in 1 ms physics + control ticks (rounded to whole ticks)."""
+        if isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or not math.isfinite(seconds):
+            raise InvalidRobotInputError("seconds", f"expected a finite number, got {seconds!r}")
+        if not 0 <= seconds <= MAX_STEP_S:
+            raise InvalidRobotInputError("seconds", f"{seconds:g} is outside [0, {MAX_STEP_S:g}]; step in smaller chunks")
+        import time as _time
+
+        n = int(round(seconds / TIMESTEP_S))
+        warnings = self._instability_warnings()
+        wall0 = _time.perf_counter()
+        for _ in range(n):
+            self._tick()
+        self._wall_s += _time.perf_counter() - wall0
+        finite = np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))
+        # MuJoCo resets the data itself on a non-finite state and only counts a warning
+        if not finite or self._instability_warnings() != warnings:
+            self._restore_state(self._last_good)
+            raise SimulationError("the physics diverged (non-finite state); rolled back and switched to 'hold'")
+        self._last_good = self._save_state()
+
+    def _tick(self) -> None:
+        m, d, s = self.model, self.data, self.scene
+        mujoco.mj_step1(m, d)
+        mode = self._mode
+        ctl = self.controller
+        x = d.site_xpos[s.tcp_site]
+        # the hand acts on last tick's velocity (1 ms old): a person's hand is far slower than that
+        force = self._hand_force(x, ctl.tcp_velocity[:3]) if self._hand_target is not None else None
+        if mode == "execute":
+            ref = self._ref
+            elapsed = d.time - self._tracker.start_time
+            k = ref.index(elapsed)
+            x_ref = ref.x[k]
+            ratio = ctl.apply(x_ref, ref.v[k], ref.a[k], ctl.stiffness_matrix, ctl.damping_matrix, True)
+            self._tracker.tick(elapsed, math.dist(x_ref, x), ratio, d.qpos[s.arm_qpos])
+        elif mode == "hold":
+            ctl.apply(self._hold_point, self._zero3, None, ctl.stiffness_matrix, ctl.damping_matrix)
+        elif mode == "kinesthetic":
+            ctl.apply(x, self._zero3, None, self._zero_k, self._free_d)
+        else:
+            along = None if force is None else (self._line_dir, float(force @ self._line_dir))
+            ctl.apply(self._line_start, self._zero3, None, self._velocity_k, self._velocity_d, line_force=along)
+        if force is not None or self._external.any():
+            total = self._external if force is None else force + self._external
+            d.qfrc_applied[:] = ctl._jac[:3].T @ total
+        elif d.qfrc_applied.any():
+            d.qfrc_applied[:] = 0.0
+        mujoco.mj_step2(m, d)
+        self._steps += 1
+        if mode == "execute":
+            self._monitor.update(d, d.time - self._tracker.start_time)
+        if self._steps % self.recorder.period_steps == 0:
+            if self.recorder.active:
+                self.recorder.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
+            if mode == "execute" and self._executed.active:
+                self._executed.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
+
+    def _hand_force(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+        offset = self._hand_target - x
+        if self._mode == "velocity":
+            u = self._line_dir
+            # the hand pulls along the line only, toward the target's projection kept on the segment
+            s_target = min(max(float((self._hand_target - self._line_start) @ u), 0.0), self._line_length)
+            s_now = float((x - self._line_start) @ u)
+            force = (HAND_STIFFNESS * (s_target - s_now) - HAND_DAMPING * float(v @ u)) * u
+        else:
+            force = HAND_STIFFNESS * offset - HAND_DAMPING * v
+        norm = math.sqrt(float(force @ force))
+        return force * (MAX_HAND_FORCE / norm) if norm > MAX_HAND_FORCE else force
+
+    def _instability_warnings(self) -> int:
+        w = self.data.warning
+        return sum(int(w[k].number) for k in _INSTABILITY)
+
+    def _save_state(self) -> np.ndarray:
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        state = np.empty(mujoco.mj_stateSize(self.model, spec))
+        mujoco.mj_getState(self.model, self.data, state, spec)
+        return state
+
+    def _restore_state(self, state: np.ndarray) -> None:
+        mujoco.mj_setState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        self.data.qfrc_applied[:] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+        self._external = np.zeros(3)
+        self._ref = self._tracker = None
+        self.set_mode("hold")
+
+    # ---- read-outs ---------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulated time (s) since the last reset/placement."""
+        return float(self.data.time)
+
+    @property
+    def tcp_position(self) -> np.ndarray:
+        """TCP position (3,) in the world frame (m)."""
+        return self.data.site_xpos[self.scene.tcp_site].copy()
+
+    @property
+    def tcp_velocity(self) -> np.ndarray:
+        """TCP linear velocity (3,) in m/s."""
+        jacp = np.zeros((3, self.model.nv))
+        mujoco.mj_jacSite(self.model, self.data, jacp, None, self.scene.tcp_site)
+        return jacp @ self.data.qvel
+
+    @property
+    def joint_positions(self) -> np.ndarray:
+        """The 7 arm joint angles (rad)."""
+        return self.data.qpos[self.scene.arm_qpos].copy()
+
+    def viewer_configuration(self) -> np.ndarray:
+        """8 values for ``ViserUrdf.update_cfg``: the 7 joints and finger 1's opening (m)."""
+        return np.append(self.joint_positions, self.data.qpos[self.scene.finger_qpos])
+
+    def contacts(self) -> list[dict[str, object]]:
+        """Penetrating contacts right now: ``[{"with": "obstacle"|"table"|"self", "depth_m", "position"}]``."""
+        return [{"with": k, "depth_m": depth, "position": pos} for k, depth, pos in current_contacts(self.scene, self.data)]

@@ -1,0 +1,90 @@
+"""Measures one plan execution: tracking error, torque use, joint limits, contacts, the executed path.
+
+Errors are ‖x_ref(t) − x(t)‖ at every 1 ms control tick while the plan runs (RMS and max);
+the final error is measured after the settle time at the plan's end. ``joint_limit_violations``
+counts the control ticks at which some joint was past its limit; ``max_torque_ratio`` is the peak
+|τ_commanded| / τ_max before saturation (≤ 1 means the limits were never hit).
+
+Example:
+    >>> result.to_dict()["rms_error_m"] <= 0.005
+    True
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from planner import Trajectory
+from robot.contacts import ContactEvent
+from robot.reference import TrajectoryReference
+
+
+@dataclass
+class ExecutionResult:
+    """What one execution did (metres, seconds; JSON shape in :meth:`to_dict` is a contract)."""
+
+    rms_error_m: float
+    max_error_m: float
+    final_error_m: float
+    realtime_factor: float
+    max_torque_ratio: float
+    joint_limit_violations: int
+    contacts: list[ContactEvent]
+    executed: Trajectory
+    duration_s: float
+    extras: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"rms_error_m", "max_error_m", "final_error_m", "realtime_factor", "max_torque_ratio",
+        "joint_limit_violations", "contacts": [{"with", "t", "depth_m"}], "executed": {"t", "x"}, ...}``."""
+        return {
+            "rms_error_m": self.rms_error_m,
+            "max_error_m": self.max_error_m,
+            "final_error_m": self.final_error_m,
+            "realtime_factor": self.realtime_factor,
+            "max_torque_ratio": self.max_torque_ratio,
+            "joint_limit_violations": self.joint_limit_violations,
+            "contacts": [c.to_dict() for c in self.contacts],
+            "executed": {"t": self.executed.t.tolist(), "x": self.executed.x.tolist()},
+            "duration_s": self.duration_s,
+            **self.extras,
+        }
+
+
+class ExecutionTracker:
+    """Accumulates per-tick statistics of one execution (scalars only: no allocation per tick)."""
+
+    def __init__(self, ref: TrajectoryReference, start_time: float, settle_s: float, joint_low: np.ndarray, joint_high: np.ndarray) -> None:
+        self.ref = ref
+        self.start_time = start_time
+        self.settle_s = settle_s
+        self.end_time = start_time + ref.duration + settle_s
+        self._low, self._high = joint_low, joint_high
+        self._sum_sq = 0.0
+        self._count = 0
+        self.max_error = 0.0
+        self.max_torque_ratio = 0.0
+        self.joint_limit_violations = 0
+        self.final_error = math.nan
+
+    def tick(self, elapsed: float, error: float, torque_ratio: float, q: np.ndarray) -> None:
+        """Account for one control tick ``elapsed`` seconds after the start."""
+        if elapsed <= self.ref.duration:
+            self._sum_sq += error * error
+            self._count += 1
+            if error > self.max_error:
+                self.max_error = error
+        if torque_ratio > self.max_torque_ratio:
+            self.max_torque_ratio = torque_ratio
+        if (q < self._low).any() or (q > self._high).any():
+            self.joint_limit_violations += 1
+        self.final_error = error
+
+    @property
+    def rms_error(self) -> float:
+        """RMS of the per-tick error while the plan ran (m)."""
+        return math.sqrt(self._sum_sq / self._count) if self._count else 0.0

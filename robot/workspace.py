@@ -1,0 +1,69 @@
+"""Checks a plan against what the Panda can do before anything moves.
+
+A plan is refused (the simulator untouched) if its TCP goes below the table, is longer than
+:data:`MAX_DURATION_S`, exceeds the Panda's Cartesian limits (1.7 m/s, 13 m/s² — Franka's
+datasheet), or passes a point no gripper-down pose reaches. Reachability is checked by warm-started
+IK every :data:`IK_CHECK_PERIOD_S` of the plan (and at its end), which also yields the start pose.
+
+Example:
+    >>> q_start = check_plan(scene, ik, reference, table_height=0.0)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robot.exceptions import UnreachableTargetError, WorkspaceError
+from robot.ik import PandaIK
+from robot.reference import TrajectoryReference
+from robot.scene import Scene
+
+MAX_SPEED_M_S = 1.7
+MAX_ACCELERATION_M_S2 = 13.0
+MAX_DURATION_S = 300.0  # a study carry takes seconds; minutes means a unit mistake (ms as s)
+IK_CHECK_PERIOD_S = 0.05
+
+
+def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height: float) -> np.ndarray:
+    """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` or return the start joints (7,)."""
+    traj = ref.trajectory
+    if ref.duration > MAX_DURATION_S:
+        raise WorkspaceError("t", f"the plan lasts {ref.duration:.1f} s (more than {MAX_DURATION_S:.0f} s); are the times in seconds?")
+    low = int(np.argmin(traj.x[:, 2]))
+    if traj.x[low, 2] < table_height - 1e-6:
+        raise WorkspaceError(
+            f"x[{low}]", f"z = {traj.x[low, 2]:.3f} m is below the table top ({table_height:.3f} m); raise the path"
+        )
+    speed = np.linalg.norm(ref.v, axis=1)
+    k = int(np.argmax(speed))
+    if speed[k] > MAX_SPEED_M_S:
+        raise WorkspaceError(
+            "t", f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s (Panda limit {MAX_SPEED_M_S} m/s); slow it down"
+        )
+    accel = np.linalg.norm(ref.a, axis=1)
+    k = int(np.argmax(accel))
+    if accel[k] > MAX_ACCELERATION_M_S2:
+        raise WorkspaceError(
+            "t",
+            f"the plan accelerates at {accel[k]:.1f} m/s² at t = {k * ref.dt:.2f} s "
+            f"(Panda limit {MAX_ACCELERATION_M_S2} m/s²); smooth or slow it",
+        )
+    stride = max(1, int(round(IK_CHECK_PERIOD_S / ref.dt)))
+    ticks = list(range(0, len(ref), stride))
+    if ticks[-1] != len(ref) - 1:
+        ticks.append(len(ref) - 1)
+    q = None
+    q_start = None
+    for tick in ticks:
+        result = ik.solve(ref.x[tick], q)
+        if not result.reached:
+            p = ref.x[tick]
+            raise UnreachableTargetError(
+                f"the plan's point ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) at t = {tick * ref.dt:.2f} s",
+                result.position_error_m,
+                index=tick,
+            )
+        q = result.q
+        if q_start is None:
+            q_start = q
+    return q_start

@@ -9,7 +9,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
 from planner.context import Context
@@ -69,9 +68,3 @@ def scene_vector(context: Context) -> np.ndarray:
 
 def numeric_scene(context: Context) -> Scene:
     return Scene.from_vector(scene_vector(context))
-
-
-def symbolic_scene() -> tuple[ca.SX, Scene]:
-    """A fresh SX parameter vector and the :class:`Scene` built on it."""
-    v = ca.SX.sym("scene", SCENE_SIZE)
-    return v, Scene.from_vector(v)

@@ -51,10 +51,12 @@ class FeatureParams:
     height_center: float = 0.20  # h₀ in m: a 'medium' carrying height
     distance_shape: float = 20.0  # β in 1/m²: φ_d falls below 0.05 at ≈ 0.39 m from the centre
     side_shape: float = 10.0  # γ in 1/m: |φ_s| = 0.76 at 20 cm, still active across the table
-    height_centers: tuple[float, ...] = tuple(np.round(np.arange(0.0, 0.551, 0.05), 3))
-    height_width: float = 0.05  # RBF width = spacing: neighbouring RBFs overlap at e^{-1}
-    clearance_centers: tuple[float, ...] = tuple(np.round(np.arange(0.0, 0.301, 0.05), 3))
-    clearance_width: float = 0.05
+    # RBF width = spacing (neighbours overlap at e^-1). Narrow on purpose: one coactive step leaves
+    # θ ≈ K(·, demo) − K(·, plan) whose peak overshoots the demonstrated value by ≈ a kernel width.
+    height_centers: tuple[float, ...] = tuple(np.round(np.arange(0.0, 0.551, 0.025), 3))
+    height_width: float = 0.025
+    clearance_centers: tuple[float, ...] = tuple(np.round(np.arange(0.0, 0.301, 0.025), 3))
+    clearance_width: float = 0.025
     speed_centers: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.45, 9), 3))
     speed_width: float = 0.05
     near_distance: float = 0.225  # d_c in m from the obstacle centre
@@ -82,25 +84,53 @@ def path_size(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> int:
     return sum(n for _, n in path_layout(feature_set, params))
 
 
+def height_terms(ops: Any, h: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> list[Any]:
+    """Features of the height above the table h (m): the sigmoid, then the RBFs ("rbf" set)."""
+    out = [1.0 / (1.0 + ops.exp(-params.height_slope * (h - params.height_center)))]
+    if feature_set == "rbf":
+        out += [ops.exp(-(((h - cj) / params.height_width) ** 2)) for cj in params.height_centers]
+    return out
+
+
+def distance_terms(ops: Any, d: Any, radius: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> list[Any]:
+    """Features of the distance d (m) to the obstacle centre: e^{−βd²}, then clearance RBFs."""
+    out = [ops.exp(-params.distance_shape * d * d)]
+    if feature_set == "rbf":
+        q = d - radius
+        out += [ops.exp(-(((q - cj) / params.clearance_width) ** 2)) for cj in params.clearance_centers]
+    return out
+
+
+def side_term(ops: Any, lateral: Any, params: FeatureParams = DEFAULT_PARAMS) -> Any:
+    """The obstacle-side feature of the signed lateral distance S (m, + far side)."""
+    return 2.0 / (1.0 + ops.exp(params.side_shape * lateral)) - 1.0
+
+
+def term_groups(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tuple[list[int], list[int], int]:
+    """Flat indices of the height terms, the distance terms and the side term."""
+    n_h = len(params.height_centers) if feature_set == "rbf" else 0
+    n_c = len(params.clearance_centers) if feature_set == "rbf" else 0
+    height = [0] + list(range(3, 3 + n_h))
+    distance = [1] + list(range(3 + n_h, 3 + n_h + n_c))
+    return height, distance, 2
+
+
+def sample_geometry(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+    """(height above the table, distance to the obstacle centre, signed lateral distance S)."""
+    px, py, pz = points
+    c, n = scene.center, scene.normal
+    d = safe_norm(ops, px - c[0], py - c[1], pz - c[2])
+    return pz - scene.table, d, (px - c[0]) * n[0] + (py - c[1]) * n[1]
+
+
 def sample_features(
     ops: Any, scene: Scene, feature_set: str, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
 ) -> list[Any]:
     """Per-sample path features φ_P (one array per feature, in :func:`path_layout` order)."""
-    px, py, pz = points
-    c, n = scene.center, scene.normal
-    h = pz - scene.table
-    d = safe_norm(ops, px - c[0], py - c[1], pz - c[2])
-    lateral = (px - c[0]) * n[0] + (py - c[1]) * n[1]
-    out = [
-        1.0 / (1.0 + ops.exp(-params.height_slope * (h - params.height_center))),
-        ops.exp(-params.distance_shape * d * d),
-        2.0 / (1.0 + ops.exp(params.side_shape * lateral)) - 1.0,
-    ]
-    if feature_set == "rbf":
-        q = d - scene.radius
-        out += [ops.exp(-(((h - cj) / params.height_width) ** 2)) for cj in params.height_centers]
-        out += [ops.exp(-(((q - cj) / params.clearance_width) ** 2)) for cj in params.clearance_centers]
-    return out
+    h, d, lateral = sample_geometry(ops, scene, points)
+    hs = height_terms(ops, h, feature_set, params)
+    ds = distance_terms(ops, d, scene.radius, feature_set, params)
+    return [hs[0], ds[0], side_term(ops, lateral, params)] + hs[1:] + ds[1:]
 
 
 def arc_weights(ops: Any, points: tuple[Any, Any, Any]) -> Any:

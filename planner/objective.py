@@ -16,15 +16,26 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from collections.abc import Callable
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from planner._ops import CasadiOps, NumpyOps, safe_norm
-from planner._scene import Scene, numeric_scene, symbolic_scene
+from planner._scene import SCENE_SIZE, Scene, numeric_scene
 from planner.context import Context
-from planner.features import DEFAULT_PARAMS, arc_weights, path_counts, path_size
+from planner.features import (
+    DEFAULT_PARAMS,
+    arc_weights,
+    distance_terms,
+    height_terms,
+    path_size,
+    sample_features,
+    sample_geometry,
+    side_term,
+    term_groups,
+)
 from planner.path_model import N_SAMPLES, spline_points
 from planner.weights import Weights
 
@@ -47,13 +58,11 @@ class RobotPathObjective:
 ROBOT = RobotPathObjective()
 
 
-def path_terms(ops: Any, scene: Scene, feature_set: str, theta: Any, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any]:
-    """(J, spline points) for one backend: the single definition of the path objective."""
-    points = spline_points(ops, scene, waypoint, s)
-    counts = path_counts(ops, scene, feature_set, points, DEFAULT_PARAMS)
-    human = 0.0
-    for i, phi in enumerate(counts):
-        human = human + theta[i] * phi
+def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], reward: Any) -> Any:
+    """J from the spline samples and the per-sample human reward r_k = θ_HP·φ_P(x_k).
+
+    θ_HP·Φ_P = Σ_k w_k r_k / Σ_k w_k (arc-length weights), so the human part needs only r_k.
+    """
     w = arc_weights(ops, points)
     length = ops.sum(w)
     c = scene.center
@@ -62,7 +71,36 @@ def path_terms(ops: Any, scene: Scene, feature_set: str, theta: Any, waypoint: t
     chomp = ops.where(q < 0, -q + 0.5 * eps, ops.where(q < eps, (q - eps) ** 2 / (2 * eps), 0.0 * q))
     obstacle = ops.sum(w * chomp) / (scene.span * eps)
     robot = -ROBOT.length_weight * (length / scene.span - 1.0) - ROBOT.obstacle_weight * obstacle
-    return human + robot, points
+    return ops.sum(w * reward) / length + robot
+
+
+def exact_reward(ops: Any, scene: Scene, feature_set: str, theta: Any, points: tuple[Any, Any, Any]) -> Any:
+    """r_k = Σ_i θ_i φ_i(x_k), evaluated feature by feature."""
+    reward = 0.0
+    for i, phi in enumerate(sample_features(ops, scene, feature_set, points, DEFAULT_PARAMS)):
+        reward = reward + theta[i] * phi
+    return reward
+
+
+def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, Any]], np.ndarray]:
+    """r_k through 1-D lookup tables (numpy): fast screening of many candidates.
+
+    Every path feature depends on the height, the obstacle distance or the side distance alone,
+    so r(x) = g_h(h) + g_d(d) + θ_s φ_s(S); g_h and g_d are tabulated at 0.5 mm (relative error
+    ≈ 1e-4 for 25 mm RBFs). The local stage then maximises the exact J.
+    """
+    height_idx, distance_idx, side_idx = term_groups(weights.feature_set)
+    theta = weights.path
+    h_grid = np.linspace(-0.1, 1.5, 3201)
+    d_grid = np.linspace(0.0, 2.0, 4001)
+    g_h = theta[height_idx] @ np.stack(height_terms(NumpyOps, h_grid, weights.feature_set))
+    g_d = theta[distance_idx] @ np.stack(distance_terms(NumpyOps, d_grid, float(scene.radius), weights.feature_set))
+
+    def reward(points: tuple[Any, Any, Any]) -> np.ndarray:
+        h, d, lateral = sample_geometry(NumpyOps, scene, points)
+        return np.interp(h, h_grid, g_h) + np.interp(d, d_grid, g_d) + theta[side_idx] * side_term(NumpyOps, lateral)
+
+    return reward
 
 
 def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any]:
@@ -72,15 +110,23 @@ def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> t
     return q - ROBOT.margin, points[2] - scene.table
 
 
-def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Vectorised J and feasibility of K candidate waypoints (K×3): arrays (K,) and bool (K,)."""
+def evaluate_candidates(
+    context: Context, weights: Weights, waypoints: np.ndarray, exact: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """Vectorised J and feasibility of K candidate waypoints (K×3): arrays (K,) and bool (K,).
+
+    ``exact=False`` uses :func:`table_reward` (for screening a grid); True evaluates every feature.
+    """
     scene = numeric_scene(context)
     w = np.asarray(waypoints, dtype=float)
-    comps = (w[:, 0:1], w[:, 1:2], w[:, 2:3])
-    value, points = path_terms(NumpyOps, scene, weights.feature_set, weights.path, comps, np.linspace(0, 1, N_SAMPLES))
+    points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, N_SAMPLES))
+    if exact:
+        reward = exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points)
+    else:
+        reward = table_reward(scene, weights)(points)
     g_obs, g_table = constraint_values(NumpyOps, scene, points)
     feasible = (g_obs.min(axis=-1) >= 0) & (g_table.min(axis=-1) >= 0)
-    return value, feasible
+    return path_value(NumpyOps, scene, points, reward), feasible
 
 
 def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:
@@ -106,11 +152,14 @@ def casadi_functions(feature_set: str) -> tuple[ca.Function, ca.Function]:
     Inputs: p (3), scene (14), theta (P). Built once per feature set: the scene and weights are
     parameters, so moving the obstacle needs no rebuild.
     """
-    p = ca.SX.sym("p", 3)
-    scene_v, scene = symbolic_scene()
-    theta = ca.SX.sym("theta", path_size(feature_set))
+    # MX (vector ops on the 80 samples) evaluates about twice as fast as the scalar SX graph here
+    p = ca.MX.sym("p", 3)
+    scene_v = ca.MX.sym("scene", SCENE_SIZE)
+    scene = Scene.from_vector(scene_v)
+    theta = ca.MX.sym("theta", path_size(feature_set))
     s = ca.DM(np.linspace(0, 1, N_SAMPLES))
-    value, points = path_terms(CasadiOps, scene, feature_set, theta, (p[0], p[1], p[2]), s)
+    points = spline_points(CasadiOps, scene, (p[0], p[1], p[2]), s)
+    value = path_value(CasadiOps, scene, points, exact_reward(CasadiOps, scene, feature_set, theta, points))
     g = ca.vertcat(*constraint_values(CasadiOps, scene, points))
     f = ca.Function("J", [p, scene_v, theta], [value, ca.gradient(value, p)])
     c = ca.Function("g", [p, scene_v, theta], [g, ca.jacobian(g, p)])

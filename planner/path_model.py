@@ -21,12 +21,21 @@ from planner.context import Context
 
 N_SAMPLES = 80  # the paper re-samples every trajectory to N states
 TAU_MIN, TAU_MAX = 0.1, 0.9  # keeps both spline pieces at least 10 % of the duration
+TAU_BAND = 0.05  # half-width of the rounded corners of the clip
 
 
 def time_fraction(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any]) -> Any:
-    """τ = clip(‖p_m − start‖ / ‖goal − start‖, TAU_MIN, TAU_MAX) (works for both backends)."""
-    d_m = safe_norm(ops, *(w - s for w, s in zip(waypoint, scene.start)))
-    return ops.minimum(ops.maximum(d_m / scene.span, TAU_MIN), TAU_MAX)
+    """τ = clip(‖p_m − start‖ / ‖goal − start‖, TAU_MIN, TAU_MAX), with C¹-rounded corners.
+
+    A hard clip puts a concave kink into J along the sphere where it starts to bind, and
+    optimisers stall on it; rounding each corner over ±TAU_BAND keeps J smooth (works for both
+    backends).
+    """
+    r = safe_norm(ops, *(w - s for w, s in zip(waypoint, scene.start))) / scene.span
+    b = TAU_BAND
+    hi = ops.where(r >= TAU_MAX + b, TAU_MAX + 0.0 * r, r - (r - (TAU_MAX - b)) ** 2 / (4 * b))
+    hi = ops.where(r <= TAU_MAX - b, r, hi)
+    return ops.where(r <= TAU_MIN - b, TAU_MIN + 0.0 * r, ops.where(r < TAU_MIN + b, r + (TAU_MIN + b - r) ** 2 / (4 * b), hi))
 
 
 def spline_points(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any, Any]:
@@ -34,18 +43,28 @@ def spline_points(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any], s: Any
 
     ``waypoint`` holds the three coordinates of p_m (numpy arrays of shape (K, 1) for K candidates,
     or casadi scalars); ``s`` is a numpy array (N,) or a casadi column. With v₀ = v₂ = 0 the C²
-    condition at the middle knot gives its velocity v₁ = 1.5·[(1−τ)(p₁−p₀)/τ + τ(p₂−p₁)/(1−τ)].
+    condition at the middle knot gives its velocity v₁ = 1.5·[(1−τ)(p₁−p₀)/τ + τ(p₂−p₁)/(1−τ)],
+    so for a given τ every sample is a fixed blend c₀p₀ + c₁p₁ + c₂p₂ of the three waypoints: the
+    blend weights are computed once and shared by the three coordinates.
     """
-    tau = time_fraction(ops, scene, waypoint)
-    u1 = s / tau
-    u2 = (s - tau) / (1.0 - tau)
-    out = []
-    for p0, p1, p2 in zip(scene.start, waypoint, scene.goal):
-        v1 = 1.5 * ((1.0 - tau) * (p1 - p0) / tau + tau * (p2 - p1) / (1.0 - tau))
-        first = _h00(u1) * p0 + _h01(u1) * p1 + _h11(u1) * tau * v1
-        second = _h00(u2) * p1 + _h10(u2) * (1.0 - tau) * v1 + _h01(u2) * p2
-        out.append(ops.where(s < tau, first, second))
-    return out[0], out[1], out[2]
+    c0, c1, c2 = spline_basis(ops, time_fraction(ops, scene, waypoint), s)
+    return tuple(c0 * p0 + c1 * p1 + c2 * p2 for p0, p1, p2 in zip(scene.start, waypoint, scene.goal))
+
+
+def spline_basis(ops: Any, tau: Any, s: Any) -> tuple[Any, Any, Any]:
+    """Blend weights (c₀, c₁, c₂) of start, p_m and goal at times ``s`` for knot fraction τ."""
+    a0 = -1.5 * (1.0 - tau) / tau  # v₁ = a0·p₀ + a1·p₁ + a2·p₂
+    a2 = 1.5 * tau / (1.0 - tau)
+    a1 = -(a0 + a2)
+    first = s < tau
+    u = ops.where(first, s / tau, (s - tau) / (1.0 - tau))
+    h00, h01 = _h00(u), _h01(u)
+    k1 = _h11(u) * tau  # scales v₁ in the first piece
+    k2 = _h10(u) * (1.0 - tau)  # and in the second
+    c0 = ops.where(first, h00 + k1 * a0, k2 * a0)
+    c1 = ops.where(first, h01 + k1 * a1, h00 + k2 * a1)
+    c2 = ops.where(first, k1 * a2, h01 + k2 * a2)
+    return c0, c1, c2
 
 
 def sample_path(context: Context, waypoint: np.ndarray, n: int = N_SAMPLES) -> np.ndarray:

@@ -81,7 +81,7 @@ def optimize_path(
 ) -> PathSolution:
     """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists."""
     grid = region.grid(context.table_height, context.robot_base, spacing)
-    values, feasible = evaluate_candidates(context, weights, grid)
+    values, feasible = evaluate_candidates(context, weights, grid, exact=False)
     if not feasible.any():
         raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
     order = np.flatnonzero(feasible)[np.argsort(-values[feasible])]
@@ -91,8 +91,8 @@ def optimize_path(
             seeds.append(int(i))
         if len(seeds) == N_SEEDS:
             break
-    best_w, best_v = grid[order[0]], float(values[order[0]])
-    grid_value = best_v
+    best_w, best_v = grid[order[0]], -np.inf
+    grid_value = float(values[order[0]])
     for i in seeds:
         w, v = _refine(context, weights, region, grid[i])
         if v > best_v:
@@ -101,24 +101,36 @@ def optimize_path(
 
 
 def _refine(context: Context, weights: Weights, region: SearchRegion, seed: np.ndarray) -> tuple[np.ndarray, float]:
-    """SLSQP from ``seed`` with exact gradients; returns the seed itself if that stays better."""
+    """Exact-gradient local ascent from ``seed``; returns the seed itself if that stays better.
+
+    L-BFGS-B under the box first (cheap: the optimum rarely touches the obstacle); if its result
+    leaves the feasible set, SLSQP with the per-sample collision/table and reach constraints.
+    """
     f, g = casadi_functions(weights.feature_set)
     scene = scene_vector(context)
     theta = weights.path
     centre = context.robot_base + np.asarray(region.shoulder)
     lo, hi = region.bounds(context.table_height)
+    box = list(zip(lo, hi))
 
     def neg(p: np.ndarray) -> tuple[float, np.ndarray]:
         value, grad = f(p, scene, theta)
         return -float(value), -np.asarray(grad).ravel()
 
+    def pick(points: np.ndarray) -> tuple[np.ndarray, float, bool]:
+        values, feasible = evaluate_candidates(context, weights, points)
+        feasible &= region.contains(points, context.table_height, context.robot_base)
+        k = int(np.argmax(np.where(feasible, values, -np.inf)))
+        return points[k], float(values[k]), bool(feasible[k]) and k > 0
+
+    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, options={"maxiter": 50, "ftol": 1e-8})
+    best, value, moved = pick(np.stack([seed, np.clip(res.x, lo, hi)]))
+    if moved:
+        return best, value
     constraints = [
         {"type": "ineq", "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(), "jac": lambda p: np.asarray(g(p, scene, theta)[1])},
         {"type": "ineq", "fun": lambda p: np.array([region.reach**2 - np.sum((p - centre) ** 2)]), "jac": lambda p: -2 * (p - centre)[None, :]},
     ]
-    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=list(zip(lo, hi)), constraints=constraints, options={"maxiter": 60, "ftol": 1e-9})
-    candidates = np.stack([seed, np.clip(res.x, lo, hi)])
-    values, feasible = evaluate_candidates(context, weights, candidates)
-    feasible &= region.contains(candidates, context.table_height, context.robot_base)
-    k = int(np.argmax(np.where(feasible, values, -np.inf)))
-    return candidates[k], float(values[k])
+    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, constraints=constraints, options={"maxiter": 60, "ftol": 1e-10})
+    best, value, _ = pick(np.stack([seed, np.clip(res.x, lo, hi)]))
+    return best, value

@@ -42,3 +42,23 @@ TLX_SCALES = {  # session key -> slider label
     "effort": "Effort",
     "frustration": "Frustration",
 }
+
+# Likert items: the button group's label is the statement, and shows the choice once one is made.
+LIKERT_OPTIONS = ("1", "2", "3", "4", "5", "6", "7")
+_LIKERT_CHOICE = " — your answer: "
+
+
+def likert_label(statement: str, choice: str | None = None) -> str:
+    """Label of a Likert item's button group: the statement, plus the choice once made."""
+    return statement if choice is None else f"{statement}{_LIKERT_CHOICE}{choice}"
+
+
+def likert_statement(label: str) -> str:
+    """The statement a Likert item's label belongs to (inverse of :func:`likert_label`)."""
+    return label.split(_LIKERT_CHOICE, 1)[0]
+
+
+# scene editing and experimenter panel
+EDIT_SCENE = "Edit scene"  # checkbox: shows gizmos on start, goal and obstacle
+EXPORT = "Export study data"  # experimenter panel: downloads the CSV tables as a zip
+FREE_PLAY = "Free play (no study protocol)"  # sign-in checkbox: opens a free-play session instead of the study

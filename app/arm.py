@@ -1,0 +1,173 @@
+"""One participant's simulated arm as the browser drives it: drag, demonstrate, play a plan.
+
+A thin, thread-safe shell around :class:`robot.PandaSim` (the gizmo callbacks run on viser's
+event loop, the paced loop on its own thread): one lock, and hand targets clamped to the
+workspace so a drag far off the table only stretches the virtual spring, never the simulation.
+"""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner import Context, Trajectory
+
+# Hand targets are clamped to this box (robot-base frame, m): the planner's waypoint box with a
+# margin, so the arm can still reach every start and goal but a wild drag cannot fling it.
+WORKSPACE_LOW = np.array([0.1, -0.8, 0.0])
+WORKSPACE_HIGH = np.array([0.9, 0.8, 0.8])
+
+
+def clamp_to_workspace(xyz: np.ndarray, table_height: float) -> np.ndarray:
+    """``xyz`` clipped into the workspace box, never below the table top."""
+    low = WORKSPACE_LOW + np.array([0.0, 0.0, table_height + 0.01])
+    return np.clip(np.asarray(xyz, dtype=float), low, WORKSPACE_HIGH + np.array([0.0, 0.0, table_height]))
+
+
+@dataclass(frozen=True)
+class ArmSnapshot:
+    """What the browser shows of the arm after one tick: 8 viewer joints, TCP (m), sim time (s)."""
+
+    q: np.ndarray
+    tcp: np.ndarray
+    time: float
+    executing: bool
+
+
+class Arm:
+    """The per-client simulated Panda: modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``.
+
+    ``advance(dt)`` steps the 1 kHz physics by ``dt`` wall seconds times the playback speed
+    (1 except while executing faster than real time).
+
+    Example:
+        >>> arm = Arm(load_scenario("scenario-1"))          # doctest: +SKIP
+        >>> arm.begin_drag("kinesthetic"); arm.set_hand_target((0.5, 0.3, 0.2))  # doctest: +SKIP
+        >>> arm.advance(1 / 30).tcp                         # doctest: +SKIP
+    """
+
+    def __init__(self, context: Context) -> None:
+        from robot import PandaSim  # local: MuJoCo loads only when a participant connects
+
+        self._lock = threading.Lock()
+        self._context = context
+        self._sim = PandaSim(context)  # starts in "hold" at the context's start
+        self._speed = 1.0
+        self._mode = "hold"
+
+    @property
+    def mode(self) -> str:
+        return self._mode
+
+    @property
+    def context(self) -> Context:
+        return self._context
+
+    def set_context(self, context: Context) -> None:
+        """Rebuild the scene for an edited or new context and put the arm back at its start."""
+        with self._lock:
+            self._set_mode("hold")  # the simulator refuses scene edits mid-execution
+            self._context = context
+            self._sim.set_context(context)
+            self._sim.reset()
+            self._set_mode("hold")
+
+    def reset(self) -> None:
+        """Arm at the context's start, gripper down, holding still."""
+        with self._lock:
+            self._sim.reset()
+            self._set_mode("hold")
+
+    def begin_drag(self, mode: str) -> None:
+        """Make the arm compliant: ``"kinesthetic"`` (everywhere) or ``"velocity"`` (along start→goal)."""
+        with self._lock:
+            if self._mode != mode:
+                self._set_mode(mode)
+
+    def hold(self) -> None:
+        """Stiff again where the arm is now."""
+        with self._lock:
+            self._set_mode("hold")
+
+    def set_hand_target(self, xyz: np.ndarray) -> np.ndarray:
+        """Pull the TCP toward ``xyz`` (clamped into the workspace); returns the target used."""
+        target = clamp_to_workspace(xyz, self._context.table_height)
+        with self._lock:
+            if self._mode in ("kinesthetic", "velocity"):
+                self._sim.set_hand_target(target)
+        return target
+
+    def start_recording(self) -> None:
+        """Record the TCP path (sim time, 100 Hz) from now on."""
+        with self._lock:
+            self._sim.start_recording()
+
+    @property
+    def recording(self) -> bool:
+        return self._sim.recording
+
+    def stop_recording(self) -> dict[str, list]:
+        """End the recording: ``{"t", "x", "v"}`` from t = 0; raises ``robot.exceptions.ModeError``
+        when fewer than 2 samples were taken."""
+        with self._lock:
+            return self._sim.stop_recording().to_dict()
+
+    def cancel_recording(self) -> None:
+        """Drop a recording in progress, if any."""
+        from robot.exceptions import ModeError
+
+        with self._lock:
+            if self._sim.recording:
+                try:
+                    self._sim.stop_recording()
+                except ModeError:  # fewer than 2 samples: nothing to keep anyway
+                    pass
+
+    def recorded_points(self) -> np.ndarray:
+        """The TCP path recorded so far, (N, 3)."""
+        with self._lock:
+            snap = self._sim.recorder.snapshot()
+        return np.zeros((0, 3)) if snap is None else np.asarray(snap.x)
+
+    def play(self, plan: Trajectory, speed: float = 1.0) -> None:
+        """Execute ``plan`` on the impedance controller from its first point, ``speed`` × real time."""
+        with self._lock:
+            self._sim.set_mode("hold")
+            self._sim.set_mode("execute", trajectory=plan)
+            self._mode = "execute"
+            self._speed = float(speed)
+
+    @property
+    def execution_finished(self) -> bool:
+        """True once a plan played by :meth:`play` (and its settle time) is over."""
+        return self._mode != "execute"
+
+    def finish_execution(self):  # -> robot ExecutionResult
+        """Run what is left of the current execution at full speed, then its result (metrics)."""
+        with self._lock:
+            while not self._sim.execution_finished:
+                self._sim.step(0.1)
+            self._set_mode("hold")
+            return self._sim.execution_result()
+
+    def advance(self, dt: float) -> ArmSnapshot:
+        """Step the simulation by ``dt`` wall seconds; a finished execution returns to hold."""
+        with self._lock:
+            scale = self._speed if self._mode == "execute" else 1.0
+            self._sim.step(dt * scale)
+            executing = self._mode == "execute" and not self._sim.execution_finished
+            if self._mode == "execute" and not executing:
+                self._set_mode("hold")
+            return ArmSnapshot(
+                q=np.asarray(self._sim.viewer_configuration(), dtype=float),
+                tcp=np.array(self._sim.tcp_position, dtype=float),
+                time=float(self._sim.time),
+                executing=executing,
+            )
+
+    def _set_mode(self, mode: str) -> None:
+        self._sim.set_mode(mode)
+        self._mode = mode
+        self._speed = 1.0

@@ -1,0 +1,70 @@
+"""The Panda in one client's scene: URDF meshes, the carried object, the drag handle.
+
+All clients share one loaded ``yourdfpy.URDF`` (loading costs ≈ 1.5 s); ``ViserUrdf.update_cfg``
+mutates it, so every use goes through one lock (≈ 3–4 ms per pose push).
+"""
+
+from __future__ import annotations
+
+import threading
+from functools import cache
+
+import numpy as np
+import viser
+from viser.extras import ViserUrdf
+
+from app import ui_labels as L
+
+HANDLE_SCALE = 0.15  # gizmo arrows 15 cm long: easy to grab, small next to the arm
+CARRIED_SIZE = (0.05, 0.05, 0.07)  # a small box held in the gripper (m)
+CARRIED_COLOR = (250, 200, 40)
+_URDF_LOCK = threading.Lock()
+_PUSH_TOLERANCE = 1e-4  # rad: smaller joint changes are not worth a pose push
+
+
+@cache
+def shared_urdf():  # -> yourdfpy.URDF
+    """The Panda with visual meshes, loaded once per process."""
+    from robot.model import load_panda_urdf
+
+    return load_panda_urdf()
+
+
+class ArmView:
+    """Panda meshes under ``/panda``, the carried object at the TCP, and the ``HANDLE_NODE`` gizmo.
+
+    Example:
+        >>> view = ArmView(client, base=(0, 0, 0))   # doctest: +SKIP
+        >>> view.show(q8, tcp)                             # doctest: +SKIP
+    """
+
+    def __init__(self, client: viser.ClientHandle, base: np.ndarray) -> None:
+        scene = client.scene
+        self.scene = scene
+        scene.add_frame("/panda", show_axes=False, position=tuple(base))
+        with _URDF_LOCK:
+            self._urdf = ViserUrdf(client, shared_urdf(), root_node_name="/panda")
+        # The carried object hangs below the TCP (gripper down): its top sits between the fingers.
+        self.carried = scene.add_box(
+            "/carried", color=CARRIED_COLOR, dimensions=CARRIED_SIZE, position=(0.0, 0.0, -1.0)
+        )
+        self.handle = scene.add_transform_controls(
+            L.HANDLE_NODE, scale=HANDLE_SCALE, disable_rotations=True, depth_test=False,
+        )
+        self._last_q: np.ndarray | None = None
+
+    def show(self, q: np.ndarray, tcp: np.ndarray, *, move_handle: bool) -> bool:
+        """Pose the meshes for ``q`` (8 values) and the object at ``tcp``; False when nothing moved."""
+        if self._last_q is not None and np.max(np.abs(q - self._last_q)) < _PUSH_TOLERANCE:
+            return False
+        with _URDF_LOCK:
+            self._urdf.update_cfg(q)
+        self._last_q = q.copy()
+        self.carried.position = tuple(tcp - np.array([0.0, 0.0, CARRIED_SIZE[2] / 2 - 0.01]))
+        if move_handle:
+            self.handle.position = tuple(tcp)
+        return True
+
+    def place_handle(self, tcp: np.ndarray) -> None:
+        """Put the drag handle back on the gripper (after a drag ends)."""
+        self.handle.position = tuple(tcp)

@@ -1,0 +1,74 @@
+"""The paced loop that steps one participant's simulated arm and pushes its pose to the browser.
+
+viser delivers pose updates reliably at ≈ 30 Hz but drops them above ≈ 50 Hz, and an unpaced loop
+starves its delivery thread; so ticks are paced: at most every :data:`MIN_PERIOD_S`, at least
+every :data:`PERIOD_S`, and woken early by a gizmo update so the arm answers a drag promptly.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import traceback
+from collections.abc import Callable
+
+PERIOD_S = 1 / 30  # 30 Hz: smooth motion in the browser, half of viser's drop threshold
+MIN_PERIOD_S = 1 / 45  # an early wake-up never pushes faster than 45 Hz (below the ≈ 50 Hz drop)
+MAX_STEP_S = 0.1  # a stalled tick (GC, busy CPU) advances the sim at most this much at once
+
+
+class LiveLoop:
+    """Calls ``tick(dt)`` on its own thread with the wall time ``dt`` (s) since the previous tick.
+
+    ``dt`` is capped at :data:`MAX_STEP_S` so a stall never makes the arm jump. A tick that raises
+    is logged and the loop keeps running: one bad frame must not freeze a participant's arm.
+
+    Example:
+        >>> loop = LiveLoop(lambda dt: None, name="participant-1")
+        >>> loop.start(); loop.wake(); loop.stop()
+    """
+
+    def __init__(self, tick: Callable[[float], None], *, name: str = "live") -> None:
+        self._tick = tick
+        self._wake = threading.Event()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name=f"prefteach-live-{name}", daemon=True)
+        self.ticks = 0
+
+    def start(self) -> None:
+        """Start ticking."""
+        self._thread.start()
+
+    def wake(self) -> None:
+        """Tick as soon as the pacing allows (a gizmo moved)."""
+        self._wake.set()
+
+    def stop(self, timeout: float = 2.0) -> None:
+        """Stop and join the thread (idempotent)."""
+        self._stop.set()
+        self._wake.set()
+        if self._thread.is_alive() and threading.current_thread() is not self._thread:
+            self._thread.join(timeout)
+
+    @property
+    def running(self) -> bool:
+        """True while the thread is alive."""
+        return self._thread.is_alive()
+
+    def _run(self) -> None:
+        last = time.perf_counter()
+        while not self._stop.is_set():
+            self._wake.wait(max(0.0, last + PERIOD_S - time.perf_counter()))
+            self._wake.clear()
+            if self._stop.is_set():
+                break
+            now = time.perf_counter()
+            if now - last < MIN_PERIOD_S:
+                time.sleep(MIN_PERIOD_S - (now - last))
+                now = time.perf_counter()
+            dt, last = min(now - last, MAX_STEP_S), now
+            try:
+                self._tick(dt)
+            except Exception:  # noqa: BLE001 - keep the arm alive; the traceback goes to the log
+                traceback.print_exc()
+            self.ticks += 1

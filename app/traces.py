@@ -1,0 +1,98 @@
+"""Trajectories drawn in the scene: the plan coloured by speed with time markers, and traces.
+
+A plan is drawn as in the paper's figures: a line whose colour runs from blue (slow) to red
+(fast), with a dot every :data:`MARKER_INTERVAL_S` seconds, so dots crowd where the robot slows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import viser
+
+from planner import Trajectory
+
+# 0.25 s between markers: at a typical 0.2 m/s they sit 5 cm apart, easy to count by eye.
+MARKER_INTERVAL_S = 0.25
+# Colour scale top: the planner's speeds stay below ~0.5 m/s; faster saturates red.
+SPEED_SCALE_MAX = 0.5
+SLOW = np.array([40.0, 90.0, 230.0])
+FAST = np.array([230.0, 40.0, 40.0])
+DEMO_COLOR = (255, 150, 0)
+EXECUTED_COLOR = (150, 60, 200)
+
+
+def trajectory_of(doc: Any) -> Trajectory:
+    """A :class:`Trajectory` from a bare ``{"t", "x", "v"?}`` dict or one nested under ``"trajectory"``."""
+    if isinstance(doc, Trajectory):
+        return doc
+    if isinstance(doc, dict) and "trajectory" in doc:
+        doc = doc["trajectory"]
+    if not isinstance(doc, dict):
+        raise TypeError(f"expected a trajectory dict, got {type(doc).__name__}")
+    return Trajectory.from_dict({k: doc[k] for k in ("t", "x", "v") if k in doc})
+
+
+def speeds(traj: Trajectory) -> np.ndarray:
+    """Speed ‖ẋ‖ (m/s) per sample: the given velocities, else finite differences of x over t."""
+    if traj.v is not None:
+        return np.linalg.norm(traj.v, axis=1)
+    return np.linalg.norm(np.gradient(traj.x, traj.t, axis=0), axis=1)
+
+
+def speed_colors(v: np.ndarray) -> np.ndarray:
+    """RGB uint8 per speed: linear blend SLOW → FAST over [0, SPEED_SCALE_MAX] m/s."""
+    a = np.clip(np.asarray(v, dtype=float) / SPEED_SCALE_MAX, 0.0, 1.0)[:, None]
+    return ((1 - a) * SLOW + a * FAST).astype(np.uint8)
+
+
+def segments(x: np.ndarray) -> np.ndarray:
+    """Polyline points (N, 3) → line segments (N−1, 2, 3) for ``add_line_segments``."""
+    x = np.asarray(x, dtype=float)
+    return np.stack([x[:-1], x[1:]], axis=1)
+
+
+def time_markers(traj: Trajectory, interval: float = MARKER_INTERVAL_S) -> np.ndarray:
+    """Positions at t0, t0 + interval, … (linear interpolation), and the final sample."""
+    times = np.arange(traj.t[0], traj.t[-1], interval)
+    marks = np.stack([np.interp(times, traj.t, traj.x[:, k]) for k in range(3)], axis=1)
+    return np.vstack([marks, traj.x[-1:]])
+
+
+@dataclass
+class TraceView:
+    """The plan, the live demonstration trace and the executed trace under ``/traces``.
+
+    Example:
+        >>> view = TraceView(client.scene)       # doctest: +SKIP
+        >>> view.show_plan(plan_dict)            # doctest: +SKIP
+        >>> view.show_trace("demo", points)      # doctest: +SKIP
+    """
+
+    scene: viser.SceneApi
+
+    def show_plan(self, traj: Trajectory) -> None:
+        """Draw the plan coloured by speed (per segment: the mean of its end speeds) with time markers."""
+        v = speeds(traj)
+        colors = speed_colors(v)
+        seg_colors = np.stack([colors[:-1], colors[1:]], axis=1)
+        self.scene.add_line_segments("/traces/plan", segments(traj.x), seg_colors, thickness=0.008)
+        self.scene.add_point_cloud(
+            "/traces/plan_markers", time_markers(traj), (20, 20, 20), point_size=0.014, point_shape="circle"
+        )
+
+    def hide_plan(self) -> None:
+        """Remove the plan line and its markers."""
+        for name in ("/traces/plan", "/traces/plan_markers"):
+            self.scene.add_frame(name, show_axes=False)  # replacing by an empty frame removes it
+
+    def show_trace(self, which: str, points: np.ndarray) -> None:
+        """Draw ``which`` ("demo" or "executed") as a thin polyline; fewer than 2 points clears it."""
+        color = DEMO_COLOR if which == "demo" else EXECUTED_COLOR
+        name = f"/traces/{which}"
+        if len(points) < 2:
+            self.scene.add_frame(name, show_axes=False)
+            return
+        self.scene.add_line_segments(name, segments(points), color, thickness=0.005)

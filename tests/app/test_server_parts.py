@@ -1,0 +1,111 @@
+"""The browser app's pure parts: slider demonstrations, plan drawing, workspace clamp, pacing."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from app import ui_labels as L
+from app.arm import clamp_to_workspace
+from app.gui.plots import flatten_weights, profile
+from app.live import MIN_PERIOD_S, LiveLoop
+from app.scene import camera_pose
+from app.speed_sliders import NEAR_DISTANCE_M, slider_demonstration
+from app.traces import MARKER_INTERVAL_S, segments, speed_colors, speeds, time_markers, trajectory_of
+from planner import Trajectory, load_scenario, validate_demonstration
+
+
+def test_slider_demonstration_is_slow_near_the_obstacle_and_valid():
+    ctx = load_scenario("scenario-1")
+    doc = slider_demonstration(ctx, near=0.05, far=0.3)
+    validate_demonstration(ctx, Trajectory.from_dict(doc))  # the planner accepts it as it is
+    v = speeds(Trajectory.from_dict(doc))
+    near = np.linalg.norm(np.asarray(doc["x"]) - ctx.obstacle_center, axis=1) < NEAR_DISTANCE_M - 0.02
+    assert near.any() and (~near).any()
+    assert np.median(v[near]) == pytest.approx(0.05, rel=0.2)
+    assert v[~near].max() == pytest.approx(0.3, rel=0.1)
+    assert v[0] < 0.05 and v[-1] < 0.05  # starts and ends at rest
+    assert np.allclose(doc["x"][0], ctx.start) and np.allclose(doc["x"][-1], ctx.goal)
+
+
+def test_slider_demonstration_refuses_speeds_outside_the_sliders():
+    with pytest.raises(ValueError, match="speed near obstacle"):
+        slider_demonstration(load_scenario("scenario-1"), near=float("nan"), far=0.3)
+    with pytest.raises(ValueError, match="speed far from obstacle"):
+        slider_demonstration(load_scenario("scenario-1"), near=0.1, far=5.0)
+
+
+def test_time_markers_are_equally_spaced_in_time_and_crowd_where_slow():
+    t = np.linspace(0.0, 2.0, 201)
+    x = np.stack([np.where(t < 1, 0.05 * t, 0.05 + 0.4 * (t - 1)), 0 * t, 0 * t], axis=1)  # slow, then fast
+    marks = time_markers(Trajectory(t=t, x=x))
+    assert len(marks) == int(round(2.0 / MARKER_INTERVAL_S)) + 1
+    gaps = np.linalg.norm(np.diff(marks, axis=0), axis=1)
+    assert gaps[:3].max() < gaps[-3:].min() / 4
+
+
+def test_speed_colours_run_from_blue_to_red_and_segments_pair_points():
+    colors = speed_colors(np.array([0.0, 10.0]))
+    assert colors[0, 2] > colors[0, 0] and colors[1, 0] > colors[1, 2]
+    segs = segments(np.arange(12.0).reshape(4, 3))
+    assert segs.shape == (3, 2, 3) and np.array_equal(segs[1, 0], segs[0, 1])
+
+
+def test_trajectory_of_reads_a_plan_document_or_a_bare_trajectory():
+    bare = {"t": [0, 1], "x": [[0, 0, 0], [1, 0, 0]]}
+    assert trajectory_of({"id": 3, "trajectory": bare}).duration == 1.0
+    assert trajectory_of(bare).length == 1.0
+
+
+def test_drag_targets_outside_the_workspace_are_clamped_above_the_table():
+    out = clamp_to_workspace(np.array([5.0, -9.0, -1.0]), table_height=0.1)
+    assert out[0] <= 0.9 and out[1] >= -0.8 and out[2] >= 0.1
+
+
+def test_profiles_and_weight_history_line_up():
+    t = np.linspace(0, 1, 11)
+    traj = Trajectory(t=t, x=np.stack([t, 0 * t, 0.2 + 0 * t], axis=1))
+    height, speed = profile(traj, table_height=0.0, n=5)
+    assert np.allclose(height, 0.2) and np.allclose(speed, 1.0)
+    assert flatten_weights({"path": {"height": 1, "rbf": [2, 3]}, "velocity": {}}) == {"height": 1.0, "rbf[0]": 2.0, "rbf[1]": 3.0}
+
+
+def test_camera_sees_start_goal_and_obstacle_from_across_the_table():
+    ctx = load_scenario("scenario-1")
+    position, look_at = camera_pose(ctx)
+    assert position[0] > 1.0 and position[2] > look_at[2]  # in front of the robot, looking down
+    view = (look_at - position) / np.linalg.norm(look_at - position)
+    for p in (ctx.start, ctx.goal, ctx.obstacle_center):
+        d = (p - position) / np.linalg.norm(p - position)
+        assert np.degrees(np.arccos(d @ view)) < 35  # within a normal field of view
+
+
+def test_likert_labels_round_trip():
+    label = L.likert_label("The robot accomplished the task well", "5")
+    assert label != "The robot accomplished the task well"
+    assert L.likert_statement(label) == "The robot accomplished the task well"
+
+
+def test_live_loop_is_paced_and_survives_a_failing_tick():
+    stamps: list[float] = []
+    failed = threading.Event()
+
+    def tick(dt: float) -> None:
+        stamps.append(time.perf_counter())
+        if len(stamps) == 3:
+            failed.set()
+            raise RuntimeError("one bad frame")
+
+    loop = LiveLoop(tick, name="test")
+    loop.start()
+    deadline = time.perf_counter() + 0.5
+    while time.perf_counter() < deadline:
+        loop.wake()  # a flood of wake-ups must not push faster than the pacing allows
+        time.sleep(0.002)
+    loop.stop()
+    gaps = np.diff(stamps)
+    assert failed.is_set() and len(stamps) > 5  # it kept ticking after the exception
+    assert gaps.min() >= MIN_PERIOD_S * 0.9

@@ -62,7 +62,8 @@ class PhiPlanner:
     """Point-mass trajectory optimisation under PHI's cost ``θᵀΦ`` plus fixed robot terms.
 
     Decision variables: the ``n_waypoints`` interior waypoints (m); samples ``X = B P`` of a
-    clamped spline (starts and ends at rest) at equal time steps over ``duration`` seconds.
+    clamped spline at equal time steps; the executed trajectory runs along it at constant speed
+    for ``duration`` seconds.
     ``optimize`` is local (L-BFGS-B with exact gradients, per-sample feature gradients by central
     differences); ``plan`` adds a few initial guesses (straight, either side, over the top) as
     trajopt's straight-line start alone would pick a side arbitrarily.
@@ -155,8 +156,16 @@ class PhiPlanner:
         return best
 
     def trajectory(self, context: Context, free: np.ndarray, duration: float) -> Trajectory:
-        """Equally timed samples (with velocities) of the plan for interior waypoints ``free``."""
+        """The plan as executed: its path at constant speed, samples equally spaced along it.
+
+        PHI has no velocity model: the paper shows its waypoints "spaced equally along the
+        trajectory". Re-timing also removes the speed changes a per-sample cost induces by
+        bunching samples where a feature pays (an artefact, not a learned preference).
+        """
         x = self.samples(context, free)
+        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+        grid = np.linspace(0.0, s[-1], x.shape[0])
+        x = np.column_stack([np.interp(grid, s, x[:, i]) for i in range(3)])
         t = np.linspace(0.0, duration, x.shape[0])
         return Trajectory(t=t, x=x, v=np.gradient(x, t, axis=0))
 

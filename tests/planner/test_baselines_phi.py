@@ -35,13 +35,14 @@ def test_cost_gradient_matches_finite_differences():
         assert numeric == pytest.approx(grad[k, axis], rel=1e-3, abs=1e-6)
 
 
-def test_plan_is_equally_timed_collision_free_and_at_rest_at_the_ends():
+def test_plan_is_equally_spaced_in_time_and_along_the_path_and_collision_free():
     planner = PhiPlanner(original_features())
     traj = planner.plan(load_scenario("scenario-2"), np.zeros(3), duration=4.0)
     ctx = load_scenario("scenario-2")
     assert np.allclose(np.diff(traj.t), traj.t[1] - traj.t[0])
     assert np.allclose(traj.x[0], ctx.start) and np.allclose(traj.x[-1], ctx.goal)
-    assert np.linalg.norm(traj.v[0]) < 0.05 and np.linalg.norm(traj.v[-1]) < 0.05
+    steps = np.linalg.norm(np.diff(traj.x, axis=0), axis=1)
+    assert steps.std() < 0.02 * steps.mean()
     clearance = np.linalg.norm(traj.x - ctx.obstacle_center, axis=1) - ctx.obstacle_radius
     assert clearance.min() > 0.0 and traj.x[:, 2].min() > ctx.table_height
 
@@ -64,8 +65,9 @@ def test_speed_is_uniform_whatever_the_demonstration_did():
     planner = PhiPlanner(original_features())
     learned = phi_learn(planner, CTX, _demo(CTX, [-0.17, 0.0, 0.05]))
     traj = phi_plan(planner, CTX, learned)
-    speed = np.linalg.norm(traj.v, axis=1)[10:-10]
-    assert speed.std() / speed.mean() < 0.3
+    speed = np.linalg.norm(np.diff(traj.x, axis=0), axis=1) / np.diff(traj.t)
+    assert speed.std() < 0.02 * speed.mean()
+    assert traj.duration == pytest.approx(learned.duration)
 
 
 def test_deformation_reaches_the_correction_and_keeps_the_ends():

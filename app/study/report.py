@@ -1,0 +1,171 @@
+"""Writes the study's ``report.md``, its PNG figures and its JSON files into one folder."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any
+
+from app.exceptions import StudyConfigError
+from app.study import figures
+from app.study.comparison import METHODS
+from app.study.experiment2 import KINDS, PREFERENCES
+from app.study.participants import SCENARIOS
+from planner import Context, Trajectory
+from planner.features import DEFAULT_PARAMS
+
+# The paper's Table (real participants): mean [min, max] normalised distance error.
+PAPER_TABLE = {
+    "optimized": ("0.14 [0.09, 0.18]", "0.20 [0.12, 0.27]", "0.17 [0.13, 0.24]"),
+    "dummy1": ("0.24 [0.13, 0.34]", "0.26 [0.16, 0.38]", "0.30 [0.21, 0.41]"),
+    "dummy2": ("0.27 [0.18, 0.33]", "0.39 [0.28, 0.47]", "0.23 [0.18, 0.28]"),
+}
+TARGET_ERROR = 0.12  # the issue's bar for the optimised trajectory, per scenario
+LABELS = {"ours": "Ours", "dmp": "DMP", "phi": "PHI_φorig", "phi_ours": "PHI_φours",
+          "optimized": "Optimized", "dummy1": "Dummy 1 (low)", "dummy2": "Dummy 2 (far side)"}
+
+
+def public_summary(result: dict[str, Any]) -> dict[str, Any]:
+    """The ``--json`` document: the contract's keys plus experiment 1 and the settings."""
+    exp2 = {s: {k: {f: v for f, v in row.items() if f != "per_participant"} for k, row in kinds.items()}
+            for s, kinds in result["experiment2"].items()}
+    comparison = {m: {k: v for k, v in row.items() if k != "training"} for m, row in result["comparison"].items()}
+    return {
+        "experiment2": exp2,
+        "comparison": comparison,
+        "experiment1": result["experiment1"],
+        "targets": targets(result),
+        "seed": result["config"]["seed"],
+        "participants": result["config"]["participants"],
+    }
+
+
+def targets(result: dict[str, Any]) -> dict[str, bool]:
+    """The issue's acceptance targets, each checked on this run."""
+    exp2, cmp = result["experiment2"], result["comparison"]
+    others = [m for m in cmp if m != "ours"]
+    return {
+        "ours_beats_both_dummies_everywhere": all(
+            row["optimized"]["mean"] < min(row["dummy1"]["mean"], row["dummy2"]["mean"]) for row in exp2.values()),
+        "ours_error_at_most_0.12_everywhere": all(row["optimized"]["mean"] <= TARGET_ERROR for row in exp2.values()),
+        "only_ours_keeps_velocity": cmp["ours"]["velocity_kept"] > 0 and all(cmp[m]["velocity_kept"] == 0 for m in others),
+        "ours_keeps_side_in_all_scenes": cmp["ours"]["side_kept"] == cmp["ours"]["scenes"],
+    }
+
+
+def _traj(doc: dict[str, Any]) -> Trajectory:
+    return Trajectory.from_dict(doc)
+
+
+def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
+    raw = result["raw"]
+    files = {"comparison": "comparison_top_view.png", "spider": "experiment2_spider.png",
+             "feedback": "experiment1_feedback.png", "experiment2": "experiment2_top_view.png"}
+    cmp = raw["comparison"]
+    panels = []
+    for name, ctx_doc in cmp["scenes"].items():
+        trajs = {m: _traj(cmp["methods"][m]["scenes"][name]["trajectory"]) for m in METHODS}
+        if name == "training":
+            trajs = {"demonstration": _traj(cmp["demonstration"]), **trajs}
+        panels.append(figures.Panel(name, Context.from_dict(ctx_doc), trajs))
+    figures.top_view(panels, os.path.join(out, files["comparison"]), near_distance=DEFAULT_PARAMS.near_distance)
+    spider = {s: {k: row["feature_errors"] for k, row in kinds.items()} for s, kinds in result["experiment2"].items()}
+    figures.spider(spider, os.path.join(out, files["spider"]))
+    figures.feedback_counts({s: row["feedback"] for s, row in result["experiment1"].items()}, os.path.join(out, files["feedback"]))
+    first = raw["experiment2"][0]
+    from planner import load_scenario  # local: only the report needs the scenario contexts here
+
+    exp2_panels = [
+        figures.Panel(f"{s} ({first['participant']}, trained on {first['training_scenario']})", load_scenario(s),
+                      {"ground_truth": _traj(first["scenarios"][s]["ground_truth"]),
+                       **{k: _traj(first["scenarios"][s][k]["trajectory"]) for k in KINDS}})
+        for s in SCENARIOS
+    ]
+    figures.top_view(exp2_panels, os.path.join(out, files["experiment2"]), columns=3)
+    return files
+
+
+def _fmt(row: dict[str, Any]) -> str:
+    return f"{row['mean']:.3f} [{row['min']:.3f}, {row['max']:.3f}]"
+
+
+def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
+    cfg, exp1, exp2, cmp = result["config"], result["experiment1"], result["experiment2"], result["comparison"]
+    lines = [
+        "# prefteach — the paper's studies re-run with simulated participants",
+        "",
+        f"Seed **{cfg['seed']}**, **{cfg['participants']}** simulated participants. Reproduce with "
+        f"`prefteach study --out DIR --participants {cfg['participants']} --seed {cfg['seed']}`: every number "
+        "below except wall-clock times is a function of the seed alone (each participant draws from "
+        f"`numpy.random.default_rng([seed, index, stream])`, the comparison's demonstration from `[seed, 7919]`).",
+        "",
+        "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
+        "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",
+        "",
+        "## Targets",
+        "",
+        *[f"- {'PASS' if ok else 'FAIL'} — {name.replace('_', ' ')}" for name, ok in targets(result).items()],
+        "",
+        "## Experiment 2 — predefined preferences (close side, far from the obstacle, high)",
+        "",
+        "Normalised distance error to the mean of four ground-truth demonstrations (80 arc-length samples, "
+        "divided by the start–goal distance), mean [min, max] over participants; training on scenario 1 "
+        "for half of them and scenario 3 for the others. The paper's values (real people) in parentheses.",
+        "",
+        "| | " + " | ".join(SCENARIOS) + " |",
+        "|---|" + "---|" * len(SCENARIOS),
+    ]
+    for kind in KINDS:
+        cells = [f"{_fmt(exp2[s][kind])} ({PAPER_TABLE[kind][i]})" for i, s in enumerate(SCENARIOS)]
+        lines.append(f"| {LABELS[kind]} | " + " | ".join(cells) + " |")
+    lines += ["", "Mean feature-count error |ΔΦ| per preference (the spider plot; smaller is better):", "",
+              "| scenario | trajectory | " + " | ".join(PREFERENCES) + " |", "|---|---|" + "---|" * len(PREFERENCES)]
+    for s in SCENARIOS:
+        for kind in KINDS:
+            lines.append(f"| {s} | {LABELS[kind]} | " + " | ".join(f"{exp2[s][kind]['feature_errors'][f]:.3f}" for f in PREFERENCES) + " |")
+    lines += ["", f"![spider]({files['spider']})", "", f"![experiment 2 paths]({files['experiment2']})", "",
+              "## Experiment 1 — free preferences: feedback until satisfied", "",
+              "Scenario 1 counts the training step (path + separate velocity demonstration) as one feedback, as "
+              "the paper did; a participant is satisfied when the plan passes on their side within 0.08 normalised "
+              "error of their intended path; at most 5 corrections per scenario.", "",
+              "| scenario | feedback (mean) | per participant | satisfied | first-plan error (mean) | speed style kept |",
+              "|---|---|---|---|---|---|"]
+    for s, row in exp1.items():
+        lines.append(f"| {s} | {row['feedback_mean']:.2f} | {row['feedback']} | {row['satisfied']}/{row['participants']} | "
+                     f"{row['first_error_mean']:.3f} | {row['speed_kept']}/{row['speed_preferences']} |")
+    lines += ["", f"![feedback]({files['feedback']})", "",
+              "## Comparison study — one demonstration: close side, stay close, slow near the obstacle", "",
+              f"Nine new scenes (three goals, three starts, three obstacles moved); near = within "
+              f"d_c = {DEFAULT_PARAMS.near_distance * 100:.1f} cm of the obstacle centre. Velocity is kept when the "
+              "near/far speed ratio is closer to the demonstration's than to 1; 'not judged' when the path never "
+              "comes within d_c.", "",
+              "| method | side kept | clearance within 5 cm | mean clearance error (cm) | velocity kept (not judged) | mean near/far speed ratio | collisions | median plan time (s) | learn time (s) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for m, row in cmp.items():
+        ratio = "—" if row["speed_ratio_mean"] is None else f"{row['speed_ratio_mean']:.2f}"
+        lines.append(f"| {LABELS[m]} | {row['side_kept']}/{row['scenes']} | {row['clearance_kept']}/{row['scenes']} | "
+                     f"{100 * row['clearance_error_mean_m']:.1f} | {row['velocity_kept']}/{row['scenes']} ({row['velocity_not_judged']}) | "
+                     f"{ratio} | {row['collisions']} | {row['plan_time_median_s']:.3f} | {row['learn_time_s']:.2f} |")
+    demo = result["raw"]["comparison"]["demo_metrics"]
+    lines += ["", f"The demonstration: {demo['side']} side, clearance {100 * demo['clearance']:.1f} cm, near/far speed "
+              f"ratio {demo['speed_ratio']:.2f}. Times are wall-clock on this machine, with {cfg['processes']} worker processes.",
+              "", f"![comparison]({files['comparison']})", "",
+              "Top views: markers at equal time intervals (close together = slow), line width ∝ 1 / normalised speed.", ""]
+    return "\n".join(lines)
+
+
+def write_report(result: dict[str, Any], out: str) -> str:
+    """Write ``report.md``, the figures, ``summary.json`` and ``raw.json`` into ``out``; returns the report path."""
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise StudyConfigError("out", f"cannot create {out!r}: {exc.strerror}") from None
+    files = _draw_figures(result, out)
+    path = os.path.join(out, "report.md")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(_markdown(result, files))
+    with open(os.path.join(out, "summary.json"), "w", encoding="utf-8") as fh:
+        json.dump(public_summary(result), fh, indent=2)
+    with open(os.path.join(out, "raw.json"), "w", encoding="utf-8") as fh:
+        json.dump(result["raw"], fh)
+    return path

@@ -1,0 +1,84 @@
+"""Runs the whole simulated study on a process pool and gathers the numbers.
+
+Tasks are independent (one per participant and experiment, one per comparison method) and each
+draws its randomness from the study seed alone, so the result does not depend on the number of
+processes or the order tasks finish in: the same seed gives the same numbers (wall-clock timings
+aside).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from app.study.comparison import METHODS, run_comparison, run_method, summarise_comparison
+from app.study.experiment1 import run_experiment1, summarise_experiment1
+from app.study.experiment2 import run_experiment2, summarise_experiment2
+from app.study.participants import SimulatedParticipant, make_participants
+
+DEFAULT_PARTICIPANTS = 14  # as many as the paper's user study
+DEFAULT_SEED = 0
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """``participants`` simulated people, all randomness from ``seed``, ``processes`` workers."""
+
+    participants: int = DEFAULT_PARTICIPANTS
+    seed: int = DEFAULT_SEED
+    processes: int = max(1, min(2, os.cpu_count() or 1))
+
+
+def _task(job: tuple[str, Any]) -> tuple[str, Any, Any]:
+    kind, arg = job
+    if kind == "exp1":
+        return kind, arg.id, run_experiment1(arg)
+    if kind == "exp2":
+        return kind, arg.id, run_experiment2(arg)
+    method, seed = arg
+    return kind, method, run_method(method, seed)
+
+
+def _progress_to_stderr(done: int, total: int, label: str) -> None:
+    print(f"study: {done}/{total} {label}", file=sys.stderr, flush=True)
+
+
+def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _progress_to_stderr) -> dict[str, Any]:
+    """Experiments 1 and 2 for every participant and the comparison study; raw and summarised.
+
+    Returns ``{"config", "participants", "experiment1", "experiment2", "comparison", "raw"}``:
+    summaries in the ``prefteach study --json`` shapes, ``raw`` with every trajectory.
+    """
+    people: list[SimulatedParticipant] = make_participants(config.participants, config.seed)
+    jobs: list[tuple[str, Any]] = [("cmp", (m, config.seed)) for m in METHODS]  # slowest first
+    jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
+    results: dict[str, dict[str, Any]] = {"exp1": {}, "exp2": {}, "cmp": {}}
+    started = time.perf_counter()
+    if config.processes > 1:
+        ctx = multiprocessing.get_context("fork" if sys.platform.startswith("linux") else "spawn")
+        with ctx.Pool(config.processes) as pool:
+            for i, (kind, key, value) in enumerate(pool.imap_unordered(_task, jobs), 1):
+                results[kind][key] = value
+                progress(i, len(jobs), f"{kind} {key}")
+    else:
+        for i, job in enumerate(jobs, 1):
+            kind, key, value = _task(job)
+            results[kind][key] = value
+            progress(i, len(jobs), f"{kind} {key}")
+    comparison = run_comparison(config.seed, map_fn=lambda _f, methods, _s: [results["cmp"][m] for m in methods])
+    exp1 = [results["exp1"][p.id] for p in people]
+    exp2 = [results["exp2"][p.id] for p in people]
+    return {
+        "config": {"participants": config.participants, "seed": config.seed, "processes": config.processes},
+        "wall_time_s": time.perf_counter() - started,
+        "participants": [p.to_dict() for p in people],
+        "experiment1": summarise_experiment1(exp1),
+        "experiment2": summarise_experiment2(exp2),
+        "comparison": summarise_comparison(comparison),
+        "raw": {"experiment1": exp1, "experiment2": exp2, "comparison": comparison},
+    }

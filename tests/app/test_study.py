@@ -1,0 +1,90 @@
+import json
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from app.cli import main
+from app.exceptions import StudyConfigError
+from app.study.comparison import demonstration, new_scenes, run_method, training_scene
+from app.study.experiment2 import run_experiment2
+from app.study.participants import make_participants
+from planner import Weights, plan
+from planner.metrics import obstacle_side
+
+
+def _strip_timings(doc):
+    if isinstance(doc, dict):
+        return {k: _strip_timings(v) for k, v in doc.items() if not k.endswith("_s")}
+    if isinstance(doc, list):
+        return [_strip_timings(v) for v in doc]
+    return doc
+
+
+def test_participants_differ_and_alternate_training_scenarios():
+    people = make_participants(6, seed=3)
+    assert [p.training_scenario for p in people[:2]] == ["scenario-1", "scenario-3"]
+    assert len({round(p.predefined.height_m, 4) for p in people}) == 6
+    assert all(p.predefined.side == "close" for p in people)
+    assert make_participants(6, seed=3) == people and make_participants(6, seed=4) != people
+
+
+@pytest.mark.parametrize("n, seed, field", [(1, 0, "participants"), (4, -1, "seed"), (True, 0, "participants")])
+def test_bad_settings_name_the_field(n, seed, field):
+    with pytest.raises(StudyConfigError, match=field):
+        make_participants(n, seed)
+
+
+def test_cli_refuses_bad_settings_with_one_line(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["study", "--out", "/tmp/never-written", "--participants", "1"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "participants" in err and "Traceback" not in err
+
+
+def test_experiment2_is_reproducible_and_the_optimised_path_beats_the_dummies():
+    person = make_participants(2, seed=5)[1]
+    first, again = run_experiment2(person), run_experiment2(person)
+    assert first == again
+    for name, row in first["scenarios"].items():
+        assert row["optimized"]["distance_error"] < min(row["dummy1"]["distance_error"], row["dummy2"]["distance_error"]), name
+
+
+def test_comparison_scenes_need_the_demonstration_to_teach_the_side():
+    # the untrained robot passes the training obstacle on the far side: the close-side demo carries information
+    train = training_scene()
+    assert obstacle_side(train, plan(train, Weights()).trajectory) == "far"
+    assert obstacle_side(train, demonstration(0)) == "close"
+    names = [c.name for c in new_scenes()]
+    assert sorted(n.split("-")[0] for n in names) == ["goal"] * 3 + ["obstacle"] * 3 + ["start"] * 3
+
+
+def test_dmp_in_the_comparison_is_reproducible_and_replays_the_demonstrated_slowdown():
+    row, again = run_method("dmp", 0), run_method("dmp", 0)
+    assert _strip_timings(row) == _strip_timings(again)
+    training = row["scenes"]["training"]
+    assert training["side_kept"] and training["velocity_kept"]
+
+
+def test_study_command_writes_the_report_and_prints_the_contract(tmp_path, capsys):
+    out = tmp_path / "study"
+    assert main(["study", "--out", str(out), "--participants", "2", "--seed", "1", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for scenario in ("scenario-1", "scenario-2", "scenario-3"):
+        for kind in ("optimized", "dummy1", "dummy2"):
+            cell = doc["experiment2"][scenario][kind]
+            assert cell["min"] <= cell["mean"] <= cell["max"]
+        assert doc["experiment2"][scenario]["optimized"]["mean"] < doc["experiment2"][scenario]["dummy1"]["mean"]
+    for method in ("ours", "dmp", "phi"):
+        row = doc["comparison"][method]
+        assert row["scenes"] == 9 and 0 <= row["side_kept"] <= 9 and 0 <= row["collisions"] <= 9
+    assert doc["comparison"]["ours"]["velocity_kept"] > doc["comparison"]["phi"]["velocity_kept"] == 0
+    assert doc["comparison"]["ours"]["side_kept"] == 9
+    report = (out / "report.md").read_text()
+    assert "Seed **1**" in report and "--seed 1" in report
+    for png in ("comparison_top_view.png", "experiment2_spider.png", "experiment1_feedback.png", "experiment2_top_view.png"):
+        img = mpimg.imread(out / png)[..., :3]
+        assert img.shape[0] > 200 and float((img.min(axis=-1) < 0.9).mean()) > 0.01, png
+        assert png in report
+    assert json.loads((out / "summary.json").read_text())["seed"] == 1

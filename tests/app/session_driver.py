@@ -99,13 +99,18 @@ def confirmed(session: TeachingSession) -> dict:
 
 
 def main(argv: list[str]) -> int:
-    """Child process: ``db participant seed`` — act until done, printing each confirmed state."""
+    """Child process: ``db participant seed [--pause] [--until STEP]`` — act, printing each confirmed
+    state as a JSON line; with ``--pause`` wait for a line on stdin before each action."""
     db, participant, seed = argv[0], argv[1], int(argv[2])
+    until = argv[argv.index("--until") + 1] if "--until" in argv else "done"
     session = TeachingSession.open(db, participant, executor=ideal_arm)
     rng = np.random.default_rng(seed)
-    while (action := step_once(session, rng)) is not None:
+    print(json.dumps({"action": "opened", **confirmed(session)}), flush=True)
+    while session.state()["step"] != until:
+        if "--pause" in argv and not sys.stdin.readline():
+            return 0
+        action = step_once(session, rng)
         print(json.dumps({"action": action, **confirmed(session)}), flush=True)
-    print(json.dumps({"action": "finished", **confirmed(session)}), flush=True)
     return 0
 
 

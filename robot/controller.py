@@ -89,6 +89,20 @@ class ImpedanceGains:
         return 2.0 * self.damping_ratio * math.sqrt(self.rotational_stiffness * NOMINAL_INERTIA)
 
 
+def _rotation_error_map() -> np.ndarray:
+    # e(R) = ½ vee(R_d Rᵀ − R R_dᵀ) for the row-major 9-vector of R: a constant 3×9 matrix
+    out = np.zeros((3, 9))
+    for k in range(9):
+        rot = np.zeros(9)
+        rot[k] = 1.0
+        r = GRIPPER_DOWN @ rot.reshape(3, 3).T
+        out[:, k] = 0.5 * np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    return out
+
+
+_ROTATION_ERROR_MAP = _rotation_error_map()
+
+
 class ImpedanceController:
     """Writes the impedance torques into ``data.ctrl`` after ``mj_step1`` (kinematics and bias are fresh).
 
@@ -114,6 +128,7 @@ class ImpedanceController:
         self._tau0 = np.zeros(nv)
         self._posture = np.array(HOME_Q, dtype=float)
         self._limits = np.array(TORQUE_LIMITS)
+        self._neg_limits = -self._limits
         self._ratio = np.zeros(7)
         self.tcp_velocity = np.zeros(6)  # [ẋ, ω] of the last apply()
         self.set_gains(gains)
@@ -124,6 +139,7 @@ class ImpedanceController:
         self.stiffness_matrix = gains.stiffness * np.eye(3)
         self.damping_matrix = gains.translational_damping * np.eye(3)
         self._kr = gains.rotational_stiffness
+        self._rot_error_map = gains.rotational_stiffness * _ROTATION_ERROR_MAP
         self._dr = gains.rotational_damping
         self._kn = gains.nullspace_stiffness
         self._dn = 2.0 * math.sqrt(gains.nullspace_stiffness * 0.1)  # ζ = 1 on the 0.1 kg m² armature
@@ -156,13 +172,8 @@ class ImpedanceController:
         self.tcp_velocity = xdot
         x = d.site_xpos[s.tcp_site]
         force[:3] = stiffness @ (x_ref - x) + damping @ (v_ref - xdot[:3])
-        # rotation error to gripper-down: vee of the skew part of R_d Rᵀ (≈ axis·angle when small)
-        r = GRIPPER_DOWN @ d.site_xmat[s.tcp_site].reshape(3, 3).T
-        kr = 0.5 * self._kr
-        force[3] = kr * (r[2, 1] - r[1, 2])
-        force[4] = kr * (r[0, 2] - r[2, 0])
-        force[5] = kr * (r[1, 0] - r[0, 1])
-        force[3:] -= self._dr * xdot[3:]
+        # rotation error to gripper-down, vee(skew(R_d Rᵀ)) ≈ axis·angle, is linear in R's entries
+        force[3:] = self._rot_error_map @ d.site_xmat[s.tcp_site] - self._dr * xdot[3:]
         # elbow posture in the null space: face the TCP, keep the hand's yaw (joint 7 undoes joint 1)
         base = m.body_pos[s.base_body]
         yaw = math.atan2(x[1] - base[1], x[0] - base[0])
@@ -205,6 +216,7 @@ class ImpedanceController:
         ratio = self._ratio
         np.abs(arm_tau, out=ratio)
         ratio /= self._limits
-        np.clip(arm_tau, -self._limits, self._limits, out=arm_tau)
+        np.minimum(arm_tau, self._limits, out=arm_tau)
+        np.maximum(arm_tau, self._neg_limits, out=arm_tau)
         d.ctrl[:7] = arm_tau
         return float(ratio.max())

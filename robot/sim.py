@@ -74,6 +74,8 @@ class PandaSim:
         self._free_d = FREE_DAMPING * np.eye(3)
         self._hand_target: np.ndarray | None = None
         self._external = np.zeros(3)
+        self._pushing = False
+        self._applied = False
         self._steps = 0
         self._mode: Mode = "hold"
         self._hold_point = np.zeros(3)
@@ -178,6 +180,7 @@ class PandaSim:
     def apply_external_force(self, force) -> None:
         """A constant external force (N, world) on the TCP until changed; [0, 0, 0] removes it."""
         self._external = _as_point(force, "force")
+        self._pushing = bool(self._external.any())
 
     # ---- execution ---------------------------------------------------------------------------
     def start_execution(self, trajectory: Trajectory, settle_s: float = SETTLE_S) -> None:
@@ -214,12 +217,12 @@ class PandaSim:
             raise ModeError("no plan has been executed; call start_execution(trajectory) first")
         tr = self._tracker
         executed = self._executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([self.tcp_position] * 2))
-        sim_s = self.time - tr.start_time
+        sim_s = min(self.time, tr.end_time) - tr.start_time
         wall = self._wall_s if wall_seconds is None else wall_seconds
         return ExecutionResult(
             rms_error_m=tr.rms_error,
             max_error_m=tr.max_error,
-            final_error_m=float(np.linalg.norm(self._ref.x[-1] - self.tcp_position)),
+            final_error_m=tr.final_error if math.isfinite(tr.final_error) else float(np.linalg.norm(self._ref.x[-1] - self.tcp_position)),
             realtime_factor=sim_s / wall if wall > 0 else math.inf,
             max_torque_ratio=tr.max_torque_ratio,
             joint_limit_violations=tr.joint_limit_violations,
@@ -272,13 +275,17 @@ class PandaSim:
         x = d.site_xpos[s.tcp_site]
         # the hand acts on last tick's velocity (1 ms old): a person's hand is far slower than that
         force = self._hand_force(x, ctl.tcp_velocity[:3]) if self._hand_target is not None else None
+        accounting = False
         if mode == "execute":
-            ref = self._ref
-            elapsed = d.time - self._tracker.start_time
+            ref, tracker = self._ref, self._tracker
+            elapsed = d.time - tracker.start_time
             k = ref.index(elapsed)
             x_ref = ref.x[k]
             ratio = ctl.apply(x_ref, ref.v[k], ref.a[k], ctl.stiffness_matrix, ctl.damping_matrix, True)
-            self._tracker.tick(elapsed, math.dist(x_ref, x), ratio, d.qpos[s.arm_qpos])
+            # statistics cover the plan and its settle time only: stepping past the end changes nothing
+            accounting = d.time < tracker.end_time - 0.5 * TIMESTEP_S
+            if accounting:
+                tracker.tick(elapsed, math.dist(x_ref, x), ratio, d.qpos[s.arm_qpos], d.nl > 0)
         elif mode == "hold":
             ctl.apply(self._hold_point, self._zero3, None, ctl.stiffness_matrix, ctl.damping_matrix)
         elif mode == "kinesthetic":
@@ -286,19 +293,21 @@ class PandaSim:
         else:
             along = None if force is None else (self._line_dir, float(force @ self._line_dir))
             ctl.apply(self._line_start, self._zero3, None, self._velocity_k, self._velocity_d, line_force=along)
-        if force is not None or self._external.any():
+        if force is not None or self._pushing:
             total = self._external if force is None else force + self._external
             d.qfrc_applied[:] = ctl._jac[:3].T @ total
-        elif d.qfrc_applied.any():
+            self._applied = True
+        elif self._applied:
             d.qfrc_applied[:] = 0.0
+            self._applied = False
         mujoco.mj_step2(m, d)
         self._steps += 1
-        if mode == "execute":
+        if accounting:
             self._monitor.update(d, d.time - self._tracker.start_time)
         if self._steps % self.recorder.period_steps == 0:
             if self.recorder.active:
                 self.recorder.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
-            if mode == "execute" and self._executed.active:
+            if accounting:
                 self._executed.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
 
     def _hand_force(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -329,6 +338,7 @@ class PandaSim:
         self.data.qfrc_applied[:] = 0.0
         mujoco.mj_forward(self.model, self.data)
         self._external = np.zeros(3)
+        self._pushing = self._applied = False
         self._ref = self._tracker = None
         self.set_mode("hold")
 

@@ -71,8 +71,12 @@ class ExecutionTracker:
         self.joint_limit_violations = 0
         self.final_error = math.nan
 
-    def tick(self, elapsed: float, error: float, torque_ratio: float, q: np.ndarray) -> None:
-        """Account for one control tick ``elapsed`` seconds after the start."""
+    def tick(self, elapsed: float, error: float, torque_ratio: float, q: np.ndarray, limits_active: bool) -> None:
+        """Account for one control tick ``elapsed`` seconds after the start.
+
+        ``limits_active``: MuJoCo has joint-limit constraints active (``data.nl > 0``); only then are
+        the 7 arm joints compared with their limits (the common case costs one integer test).
+        """
         if elapsed <= self.ref.duration:
             self._sum_sq += error * error
             self._count += 1
@@ -80,7 +84,7 @@ class ExecutionTracker:
                 self.max_error = error
         if torque_ratio > self.max_torque_ratio:
             self.max_torque_ratio = torque_ratio
-        if (q < self._low).any() or (q > self._high).any():
+        if limits_active and ((q < self._low).any() or (q > self._high).any()):
             self.joint_limit_violations += 1
         self.final_error = error
 

@@ -123,3 +123,16 @@ def test_cli_reports_bad_plans_in_one_line(tmp_path, capsys):
     assert exit_info.value.code == 2
     err = capsys.readouterr().err
     assert "below the table" in err and "Traceback" not in err and err.count("\n") == 1
+
+
+def test_stepping_past_the_end_does_not_change_the_result(scenario1):
+    sim = PandaSim(scenario1)
+    sim.start_execution(min_jerk(scenario1.start, scenario1.start + [0.1, -0.1, 0.05], 1.0), settle_s=0.2)
+    while not sim.execution_finished:
+        sim.step(0.25)  # overshoots the 1.2 s end by 50 ms
+    first = sim.execution_result().to_dict()
+    sim.step(1.0)
+    again = sim.execution_result().to_dict()
+    for key in ("rms_error_m", "max_error_m", "final_error_m", "max_torque_ratio", "executed", "duration_s"):
+        assert first[key] == again[key], key
+    assert first["duration_s"] == pytest.approx(1.2) and first["executed"]["t"][-1] <= 1.2

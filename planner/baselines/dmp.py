@@ -164,10 +164,11 @@ class DMP:
         xs, vs = np.empty((steps + 1, 3)), np.empty((steps + 1, 3))
         x, v = x0.copy(), np.zeros(3)
         xs[0], vs[0] = x, v
+        # the phase does not depend on the state: evaluate the forcing term for all steps at once
+        phase = np.exp(-self.alpha_s * np.arange(steps) * _DT / tau)
+        drive = k * ((self._basis(phase) * phase[:, None]) @ self.weights - np.outer(phase, g - x0))
         for i in range(steps):
-            s = np.exp(-self.alpha_s * i * _DT / tau)
-            f = (self._basis(np.array([s])) * s)[0] @ self.weights
-            acc = k * (g - x) - d * v - k * (g - x0) * s + k * f
+            acc = k * (g - x) - d * v + drive[i]
             if field_ is not None:
                 acc = acc + tau * tau * field_.acceleration(x, v / tau, context.obstacle_center, context.obstacle_radius)
             v = v + acc / tau * _DT

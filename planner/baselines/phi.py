@@ -64,8 +64,8 @@ class PhiPlanner:
     Decision variables: the ``n_waypoints`` interior waypoints (m); samples ``X = B P`` of a
     clamped spline at equal time steps; the executed trajectory runs along it at constant speed
     for ``duration`` seconds.
-    ``optimize`` is local (L-BFGS-B with exact gradients, per-sample feature gradients by central
-    differences); ``plan`` adds a few initial guesses (straight, either side, over the top) as
+    ``optimize`` is local (L-BFGS-B with exact gradients; per-sample feature gradients analytic
+    where the feature set gives them, else central differences); ``plan`` adds a few initial guesses (straight, either side, over the top) as
     trajopt's straight-line start alone would pick a side arbitrarily.
 
     Example:
@@ -113,12 +113,7 @@ class PhiPlanner:
         grad[:, 2] += w * dc_tab
         weights = np.asarray(theta) / np.asarray(self.features.scale) / n
         total += float(self.features.values(context, x).sum(axis=0) @ weights)
-        eps = 1e-5
-        for axis in range(3):
-            step = np.zeros(3)
-            step[axis] = eps
-            diff = self.features.values(context, x + step) - self.features.values(context, x - step)
-            grad[:, axis] += diff @ weights / (2 * eps)
+        grad += np.einsum("nfd,f->nd", self.features.jacobian(context, x), weights)
         return total, grad
 
     def optimize(self, context: Context, theta: np.ndarray, free0: np.ndarray) -> np.ndarray:

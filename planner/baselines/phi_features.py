@@ -16,6 +16,8 @@ from planner.features import path_features, path_layout
 
 # per-sample features: (context, x of shape (N, 3)) -> values of shape (N, F)
 SampleFeatures = Callable[[Context, np.ndarray], np.ndarray]
+# their gradients: (context, x) -> d values / d x of shape (N, F, 3)
+SampleGradients = Callable[[Context, np.ndarray], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -38,6 +40,19 @@ class FeatureSet:
     lower: tuple[float, ...]
     upper: tuple[float, ...]
     learning_rate: float
+    gradients: SampleGradients | None = None  # None: central differences
+
+    def jacobian(self, context: Context, x: np.ndarray) -> np.ndarray:
+        """dφ/dx per sample, shape (N, F, 3): analytic when given, else central differences."""
+        if self.gradients is not None:
+            return self.gradients(context, x)
+        eps = 1e-5
+        cols = []
+        for axis in range(3):
+            step = np.zeros(3)
+            step[axis] = eps
+            cols.append((self.values(context, x + step) - self.values(context, x - step)) / (2 * eps))
+        return np.stack(cols, axis=-1)
 
     def counts(self, context: Context, x: np.ndarray) -> np.ndarray:
         """Φ(ξ): the scaled mean of each feature over the samples ``x`` (shape (N, 3))."""
@@ -78,6 +93,19 @@ def _original_values(context: Context, x: np.ndarray) -> np.ndarray:
     return np.column_stack([height, near_obstacle, near_human])
 
 
+def _original_gradients(context: Context, x: np.ndarray) -> np.ndarray:
+    grad = np.zeros((x.shape[0], 3, 3))
+    grad[:, 0, 2] = 1.0
+    rel = x - context.obstacle_center
+    dist = np.maximum(np.linalg.norm(rel, axis=1), 1e-9)
+    active = (dist - context.obstacle_radius) < _OBSTACLE_REACH
+    grad[:, 1, :] = -(rel / dist[:, None]) * active[:, None]
+    rel_h = x[:, :2] - human_position(context)[:2]
+    dist_h = np.maximum(np.linalg.norm(rel_h, axis=1), 1e-9)
+    grad[:, 2, :2] = -(rel_h / dist_h[:, None]) * (dist_h < _HUMAN_REACH)[:, None]
+    return grad
+
+
 def original_features() -> FeatureSet:
     """Bajcsy et al. 2017's features for this task: table height, obstacle ("laptop"), human.
 
@@ -95,6 +123,7 @@ def original_features() -> FeatureSet:
         # α = 8: the smallest rate tried (0.5, 2, 4, 8) at which one far-side demonstration flips
         # the close-side plan; the training scene is then matched within ~0.13 normalised error
         learning_rate=8.0,
+        gradients=_original_gradients,
     )
 
 

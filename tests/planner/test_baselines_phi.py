@@ -35,6 +35,19 @@ def test_cost_gradient_matches_finite_differences():
         assert numeric == pytest.approx(grad[k, axis], rel=1e-3, abs=1e-6)
 
 
+@pytest.mark.parametrize("features", [original_features(), our_features()], ids=["orig", "ours"])
+def test_feature_jacobian_matches_finite_differences(features):
+    rng = np.random.default_rng(1)
+    x = CTX.obstacle_center + rng.normal(0, 0.15, (40, 3))
+    jac = features.jacobian(CTX, x)
+    eps = 1e-6
+    for axis in range(3):
+        step = np.zeros(3)
+        step[axis] = eps
+        numeric = (features.values(CTX, x + step) - features.values(CTX, x - step)) / (2 * eps)
+        assert np.allclose(jac[..., axis], numeric, atol=1e-4)
+
+
 def test_plan_is_equally_spaced_in_time_and_along_the_path_and_collision_free():
     planner = PhiPlanner(original_features())
     traj = planner.plan(load_scenario("scenario-2"), np.zeros(3), duration=4.0)

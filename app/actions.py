@@ -59,7 +59,7 @@ class Actions:
             self._validate(doc)
         except expected_errors() as exc:
             self.pending = None
-            message = f"Demonstration rejected: {exc}. Press Discard demonstration and try again."
+            message = f"Demonstration rejected: {exc}. Press Start demonstration to try again."
             self.notify(message, error=True)
             return message
         finally:

@@ -89,6 +89,18 @@ class ImpedanceGains:
         return 2.0 * self.damping_ratio * math.sqrt(self.rotational_stiffness * NOMINAL_INERTIA)
 
 
+# Joint 7 = HOME_Q[6] + yaw must stay inside ±2.8973 rad: the posture turns at most ±2.1 rad.
+MAX_POSTURE_YAW = 2.1
+_NEAR_AXIS_M = 0.1  # closer than this to the base's vertical axis the bearing is ill-defined
+
+
+def posture_yaw(dx: float, dy: float, previous: float) -> float:
+    """Bearing (rad) of the TCP seen from the base, clamped; ``previous`` when the TCP is near the axis."""
+    if dx * dx + dy * dy < _NEAR_AXIS_M * _NEAR_AXIS_M:
+        return previous
+    return min(max(math.atan2(dy, dx), -MAX_POSTURE_YAW), MAX_POSTURE_YAW)
+
+
 def _rotation_error_map() -> np.ndarray:
     # e(R) = ½ vee(R_d Rᵀ − R R_dᵀ) for the row-major 9-vector of R: a constant 3×9 matrix
     out = np.zeros((3, 9))
@@ -176,8 +188,8 @@ class ImpedanceController:
         force[3:] = self._rot_error_map @ d.site_xmat[s.tcp_site] - self._dr * xdot[3:]
         # elbow posture in the null space: face the TCP, keep the hand's yaw (joint 7 undoes joint 1)
         base = m.body_pos[s.base_body]
-        yaw = math.atan2(x[1] - base[1], x[0] - base[0])
         posture = self._posture
+        yaw = posture_yaw(x[0] - base[0], x[1] - base[1], posture[0])
         posture[0] = yaw
         posture[6] = HOME_Q[6] + yaw
         tau0 = self._tau0

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from robot.controller import GRIPPER_DOWN
+from robot.controller import GRIPPER_DOWN, posture_yaw
 from robot.exceptions import InvalidRobotInputError, UnreachableTargetError
 from robot.model import FINGER_OPENING_M, HOME_Q
 from robot.scene import Scene
@@ -46,7 +46,7 @@ class IKResult:
 
 def comfortable_posture(target: np.ndarray, base: np.ndarray) -> np.ndarray:
     """HOME_Q turned to face ``target``: joint 1 points the arm at it, joint 7 keeps the hand's yaw."""
-    yaw = math.atan2(target[1] - base[1], target[0] - base[0])
+    yaw = posture_yaw(target[0] - base[0], target[1] - base[1], 0.0)
     q = np.array(HOME_Q, dtype=float)
     q[0] = yaw
     q[6] = HOME_Q[6] + yaw

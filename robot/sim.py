@@ -76,6 +76,7 @@ class PandaSim:
         self._external = np.zeros(3)
         self._pushing = False
         self._applied = False
+        self._time_debt = 0.0
         self._steps = 0
         self._mode: Mode = "hold"
         self._hold_point = np.zeros(3)
@@ -129,6 +130,7 @@ class PandaSim:
         d.qpos[s.finger_qpos + 1] = FINGER_OPENING_M
         d.ctrl[7] = FINGER_OPENING_M
         self._steps = 0
+        self._time_debt = 0.0
         self._ref = self._tracker = None
         mujoco.mj_forward(self.model, d)
         self._last_good = self._save_state()
@@ -254,7 +256,9 @@ class PandaSim:
             raise InvalidRobotInputError("seconds", f"{seconds:g} is outside [0, {MAX_STEP_S:g}]; step in smaller chunks")
         import time as _time
 
-        n = int(round(seconds / TIMESTEP_S))
+        # carry the sub-tick remainder: 30 Hz frames of 33.3 ms must not run the clock 1 % slow
+        n = int(math.floor((seconds + self._time_debt) / TIMESTEP_S + 1e-6))
+        self._time_debt = max(0.0, seconds + self._time_debt - n * TIMESTEP_S)
         warnings = self._instability_warnings()
         wall0 = _time.perf_counter()
         for _ in range(n):

@@ -126,3 +126,10 @@ def test_diverged_physics_is_rolled_back(scenario1):
     assert np.allclose(sim.joint_positions, q) and np.all(np.isfinite(sim.data.qvel))
     assert sim.mode == "hold"
     sim.step(0.1)
+
+
+def test_frame_sized_steps_keep_the_clock_exact(scenario1):
+    sim = PandaSim(scenario1)
+    for _ in range(30):
+        sim.step(1.0 / 30.0)  # a viewer's 30 Hz frames are not whole milliseconds
+    assert sim.time == pytest.approx(1.0, abs=1e-3)

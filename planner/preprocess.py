@@ -25,7 +25,8 @@ MIN_SAMPLES = 5
 END_TOLERANCE = 0.05  # m: a demonstration must start and end within 5 cm of the context's start/goal
 MIN_LENGTH = 0.01  # m: shorter is "did not move"
 RATE = 100.0  # Hz of the uniform clock used for filtering
-SMOOTHING = 0.04  # s: σ of the Gaussian low-pass
+SMOOTHING = 0.04  # s: σ of the Gaussian low-pass on positions
+VELOCITY_SMOOTHING = 0.1  # s: σ on velocities (a person's speed changes over ≈ 0.5 s)
 REST = 0.003  # m: samples within 3 mm of the first/last filtered position count as resting
 
 
@@ -74,14 +75,16 @@ def _filtered(traj: Trajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t, x, v) on a uniform clock after low-pass filtering and trimming the rest at both ends."""
     k = max(int(np.ceil(traj.duration * RATE)) + 1, MIN_SAMPLES)
     t = np.linspace(traj.t[0], traj.t[-1], k)
+    dt = t[1] - t[0]  # ≈ 1 / RATE
     x = np.stack([np.interp(t, traj.t, traj.x[:, i]) for i in range(3)], axis=-1)
-    x = gaussian_filter1d(x, SMOOTHING * (k - 1) / max(traj.duration, 1e-9), axis=0, mode="nearest")
+    x = gaussian_filter1d(x, SMOOTHING / dt, axis=0, mode="nearest")
     moving = (np.linalg.norm(x - x[0], axis=1) > REST) & (np.linalg.norm(x - x[-1], axis=1) > REST)
     idx = np.flatnonzero(moving)
     if idx.size >= 2:
         lo, hi = max(idx[0] - 1, 0), min(idx[-1] + 1, k - 1)
         t, x = t[lo : hi + 1], x[lo : hi + 1]
-    v = np.gradient(x, t, axis=0)
+    # differentiating amplifies what noise survives: low-pass the velocity again, more strongly
+    v = gaussian_filter1d(np.gradient(x, t, axis=0), VELOCITY_SMOOTHING / dt, axis=0, mode="nearest")
     v[[0, -1]] = 0.0  # a demonstration starts and ends at rest once its idle ends are trimmed
     return t, x, v
 

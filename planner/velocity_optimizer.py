@@ -6,8 +6,9 @@ segment's mean speed v_r = ℓ/Δt_r. The objective R_V + θ_RV·φ_RV is a sum 
     Σ_r a_r·ψ(v_r) + θ_RV·ψ_R(v_r)/M,   a_r = θ_bin(r)/n_bin(r)  (+ θ_empty/M for an empty bin),
 
 because Φ_V is a per-bin mean of ψ (:mod:`planner.features`). Subject to v_min ≤ v_r ≤ v_max and
-Σ ℓ/v_r ≤ T_max, it separates per segment given a multiplier λ for the duration bound, so the
-global optimum is found exactly by a dense search over speed per segment and bisection on λ.
+Σ ℓ/v_r ≤ T_max, it separates per segment given a multiplier λ for the duration bound: a dense search over
+speed per segment and bisection on λ find the global optimum (up to the segments that are
+indifferent between two speeds at λ*, which are switched one by one until the bound holds).
 The timed trajectory follows a clamped cubic spline s(t) through the segment boundaries
 (t_r, s_r) with zero end slopes: smooth, at rest at both ends, and honouring every t_r.
 """
@@ -102,7 +103,14 @@ def _best_speeds(theta_v: np.ndarray, near: np.ndarray, seg_len: float, limits: 
     for _ in range(40):  # bisection on the duration multiplier λ
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if np.sum(seg_len / pick(mid)) > limits.max_duration else (lo, mid)
-    return pick(hi)
+    # the per-segment argmax can jump between two speeds at λ*: switch segments from the slow
+    # choice to the fast one only until the bound holds, so the duration ends up at the bound
+    speeds, fast = pick(lo), pick(hi)
+    for r in np.argsort(fast - speeds)[::-1]:
+        if np.sum(seg_len / speeds) <= limits.max_duration:
+            break
+        speeds[r] = fast[r]
+    return speeds
 
 
 def _timed(path: np.ndarray, s: np.ndarray, bounds: np.ndarray, timestamps: np.ndarray, n: int) -> Trajectory:

@@ -1,0 +1,112 @@
+"""plan(): collision-free, global, smooth and timed; the velocity optimiser; the learner's update."""
+
+import json
+
+import numpy as np
+import pytest
+
+from planner import (
+    Context,
+    OptimizationError,
+    SearchRegion,
+    VelocityLimits,
+    Weights,
+    coactive_update,
+    feature_counts,
+    learn,
+    load_scenario,
+    metrics,
+    optimize_velocity,
+    plan,
+)
+from planner.demonstrators import PRESETS, mean_demonstration
+from planner.features import path_size
+from planner.path_model import sample_path
+
+SCENARIOS = [load_scenario(f"scenario-{i}") for i in (1, 2, 3)]
+
+
+@pytest.mark.parametrize("ctx", SCENARIOS, ids=lambda c: c.name)
+def test_untrained_plan_is_timed_smooth_at_rest_and_collision_free(ctx):
+    p = plan(ctx)
+    tr = p.trajectory
+    assert tr.x.shape == (80, 3) and np.allclose(tr.v[[0, -1]], 0)
+    assert np.allclose(tr.x[0], ctx.start) and np.allclose(tr.x[-1], ctx.goal, atol=1e-6)
+    fd = np.gradient(tr.x, tr.t, axis=0)
+    assert np.max(np.abs(fd[2:-2] - tr.v[2:-2])) < 0.02  # v is the derivative of x
+    dense = sample_path(ctx, p.waypoints[1], 2000)
+    assert np.min(np.linalg.norm(dense - ctx.obstacle_center, axis=1)) > ctx.obstacle_radius
+    assert dense[:, 2].min() >= ctx.table_height
+    lim = VelocityLimits()
+    assert np.all((p.segment_speeds >= lim.v_min) & (p.segment_speeds <= lim.v_max))
+    assert np.all(p.segment_speeds == pytest.approx(lim.robot_speed, abs=0.01))  # the robot's own default
+    assert set(p.timings) == {"path", "velocity"}
+    doc = json.loads(json.dumps(p.to_dict()))
+    assert {"trajectory", "waypoints", "timings"} <= set(doc) and len(doc["trajectory"]["t"]) == 80
+
+
+def test_global_search_finds_an_attraction_outside_the_features_reach():
+    # the straight line passes 45 cm from the obstacle centre, where ∂φ_d is ≈ 0
+    ctx = Context.from_dict({"start": [0.3, 0.4, 0.1], "goal": [0.3, -0.4, 0.1], "obstacle": {"center": [0.75, 0.0, 0.12], "radius": 0.1}, "table_height": 0.0, "robot_base": [0, 0, 0]})
+    before = metrics.closest_approach(ctx, plan(ctx, Weights("paper")).trajectory)["clearance"]
+    attract = Weights("paper", path=[0.0, 4.0, 0.0])
+    after = metrics.closest_approach(ctx, plan(ctx, attract).trajectory)["clearance"]
+    assert before > 0.3 and after < 0.1
+
+
+def test_no_feasible_waypoint_raises_a_clear_error():
+    inside = SearchRegion(x=(0.45, 0.55), y=(-0.07, 0.03), z_above_table=0.1, z_max=0.14)
+    with pytest.raises(OptimizationError, match="no collision-free"):
+        plan(SCENARIOS[0], region=inside)
+
+
+def test_velocity_optimiser_follows_the_weights_and_the_duration_bound():
+    ctx = SCENARIOS[2]
+    path = sample_path(ctx, plan(ctx).waypoints[1], 801)
+    fast_far = np.zeros((2, 9))
+    fast_far[1, 5] = 2.0  # reward 0.30 m/s far from the obstacle
+    sol = optimize_velocity(ctx, path, fast_far)
+    assert np.allclose(sol.speeds[~sol.near], 0.30, atol=0.01)
+    crawl = np.zeros((2, 9))
+    crawl[:, 0] = 5.0  # reward 0.05 m/s everywhere: ≈ 18 s, too slow for a 10 s bound
+    assert optimize_velocity(ctx, path, crawl).trajectory.duration > 15
+    slow = optimize_velocity(ctx, path, crawl, VelocityLimits(max_duration=10.0))
+    assert 9.0 <= slow.trajectory.duration <= 10.0  # at the bound, to one segment
+    assert np.all(np.diff(np.linalg.norm(np.diff(slow.trajectory.x, axis=0), axis=1)) > -0.01)
+
+
+def test_far_side_demonstration_flips_a_close_side_plan():
+    ctx = SCENARIOS[1]
+    assert metrics.obstacle_side(ctx, plan(ctx).trajectory) == "close"
+    demo = mean_demonstration(PRESETS["far-high"].ground_truth(ctx, 2, np.random.default_rng(5)))
+    w = learn(ctx, demo)
+    assert w.path[2] < 0  # the side weight moved towards the far side (φ_s < 0 there)
+    assert metrics.obstacle_side(ctx, plan(ctx, w).trajectory) == "far"
+    again = learn(ctx, demo, w)  # a second identical demonstration changes little
+    assert np.linalg.norm(again.path - w.path) < np.linalg.norm(w.path)
+
+
+def test_parts_update_separately():
+    ctx = SCENARIOS[0]
+    demo = mean_demonstration(PRESETS["slow-near"].ground_truth(ctx, 2, np.random.default_rng(2)))
+    path_only = learn(ctx, demo, part="path")
+    vel_only = learn(ctx, demo, part="velocity")
+    assert not path_only.velocity.any() and path_only.path.any()
+    assert not vel_only.path.any() and vel_only.velocity.any()
+    both = learn(ctx, demo)
+    assert np.allclose(both.path, path_only.path) and np.allclose(both.velocity, vel_only.velocity)
+
+
+def test_coactive_update_is_the_feature_difference():
+    ctx = SCENARIOS[0]
+    line = mean_demonstration([PRESETS["close-low"].demonstrate(ctx, np.random.default_rng(0))])
+    robot = plan(ctx).trajectory
+    h, r = feature_counts(ctx, line), feature_counts(ctx, robot)
+    w0 = Weights(path=np.full(path_size("rbf"), 0.1))
+    w1 = coactive_update(w0, h, r, alpha=0.5)
+    expected = 0.1 + 0.5 * (Weights.from_dict(h).path - Weights.from_dict(r).path)
+    assert np.allclose(w1.path, expected)
+    with pytest.raises(ValueError, match="alpha"):
+        coactive_update(w0, h, r, alpha=2.0)
+    with pytest.raises(ValueError, match="part"):
+        coactive_update(w0, h, r, part="speed")

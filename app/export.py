@@ -55,6 +55,13 @@ def write_csv(tables: dict[str, list[dict[str, Any]]], out_dir: str) -> dict[str
     return paths
 
 
+def export_csv(db_path: str, out_dir: str, participant: str | None = None) -> dict[str, list[dict[str, Any]]]:
+    """Export ``db_path`` into ``out_dir`` as CSV files; the tables written."""
+    tables = export_tables(db_path, participant)
+    write_csv(tables, out_dir)
+    return tables
+
+
 def _select(store: Store, table: str, participant: str | None, order: str = "id") -> list[dict[str, Any]]:
     where, params = ("WHERE participant = ?", (participant,)) if participant is not None else ("", ())
     return store.rows(f"SELECT * FROM {table} {where} ORDER BY participant, {order}", params)

@@ -18,12 +18,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.export import export_tables, write_csv
+    from app.export import export_csv
 
-    tables = export_tables(args.db, args.participant)
-    paths = write_csv(tables, args.out)
+    tables = export_csv(args.db, args.out, args.participant)
     counts = ", ".join(f"{name} {len(rows)}" for name, rows in tables.items())
-    print(f"wrote {len(paths)} CSV files to {args.out} (rows: {counts})", file=sys.stderr)
+    print(f"wrote {len(tables)} CSV files to {args.out} (rows: {counts})", file=sys.stderr)
     if args.json:
         write_output(tables, as_json=True, out=None)
     return 0

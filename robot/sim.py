@@ -24,7 +24,7 @@ Example:
 from __future__ import annotations
 
 import math
-from typing import Literal
+import time as _time
 
 import mujoco
 import numpy as np
@@ -35,18 +35,13 @@ from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
 from robot.ik import PandaIK, _as_point
 from robot.model import FINGER_OPENING_M, TIMESTEP_S
+from robot.modes import FREE_DAMPING, MODES, LineGuide, Mode, hand_force
 from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
 from robot.scene import apply_context, build_scene
 from robot.tracking import ExecutionResult, ExecutionTracker
 from robot.workspace import check_plan
 
-Mode = Literal["hold", "kinesthetic", "velocity", "execute"]
-MODES: tuple[str, ...] = ("hold", "kinesthetic", "velocity", "execute")
-HAND_STIFFNESS = 300.0  # N/m: a firm but yielding grip (20 cm lag → 60 N, clipped at 30 N)
-HAND_DAMPING = 60.0  # N s/m: ≈ critical for the arm's ~3 kg TCP mass
-MAX_HAND_FORCE = 30.0  # N: what a person comfortably applies to guide an arm
-FREE_DAMPING = 5.0  # N s/m Cartesian damping in the compliant modes: a released arm settles, drags stay light
 SETTLE_S = 0.5  # s held at the goal after a plan before the final error is measured
 MAX_STEP_S = 60.0  # a single step() call; longer means a unit mistake
 _INSTABILITY = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
@@ -101,7 +96,7 @@ class PandaSim:
         self.context = context
         mujoco.mj_forward(self.model, self.data)
         if self._mode == "velocity":
-            self._enter_velocity()
+            self._guide = LineGuide(context.start, context.goal, self.controller.gains)
 
     def _rebuild(self, context: Context) -> None:
         # a moved base changes the static kinematic tree: recompile, keep the joint angles
@@ -160,18 +155,7 @@ class PandaSim:
         self._hand_target = None
         self._mode = mode  # type: ignore[assignment]
         if mode == "velocity":
-            self._enter_velocity()
-
-    def _enter_velocity(self) -> None:
-        start, goal = self.context.start, self.context.goal
-        self._line_start = np.array(start)
-        self._line_length = float(np.linalg.norm(goal - start))
-        u = (goal - start) / self._line_length
-        self._line_dir = u
-        across = np.eye(3) - np.outer(u, u)
-        g = self.controller.gains
-        self._velocity_k = g.stiffness * across
-        self._velocity_d = g.translational_damping * across + FREE_DAMPING * np.outer(u, u)
+            self._guide = LineGuide(self.context.start, self.context.goal, self.controller.gains)
 
     def set_hand_target(self, xyz) -> None:
         """Where the user's hand pulls the TCP (kinesthetic/velocity modes); None lets go."""
@@ -217,21 +201,9 @@ class PandaSim:
         """Statistics of the current/last execution; ``wall_seconds`` (default: time spent in step()) sets the realtime factor."""
         if self._tracker is None or self._ref is None:
             raise ModeError("no plan has been executed; call start_execution(trajectory) first")
-        tr = self._tracker
         executed = self._executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([self.tcp_position] * 2))
-        sim_s = min(self.time, tr.end_time) - tr.start_time
         wall = self._wall_s if wall_seconds is None else wall_seconds
-        return ExecutionResult(
-            rms_error_m=tr.rms_error,
-            max_error_m=tr.max_error,
-            final_error_m=tr.final_error if math.isfinite(tr.final_error) else float(np.linalg.norm(self._ref.x[-1] - self.tcp_position)),
-            realtime_factor=sim_s / wall if wall > 0 else math.inf,
-            max_torque_ratio=tr.max_torque_ratio,
-            joint_limit_violations=tr.joint_limit_violations,
-            contacts=list(self._monitor.events),
-            executed=executed,
-            duration_s=sim_s,
-        )
+        return self._tracker.result(self.time, wall, self._monitor.events, executed)
 
     # ---- recording ---------------------------------------------------------------------------
     def start_recording(self) -> None:
@@ -254,8 +226,6 @@ class PandaSim:
             raise InvalidRobotInputError("seconds", f"expected a finite number, got {seconds!r}")
         if not 0 <= seconds <= MAX_STEP_S:
             raise InvalidRobotInputError("seconds", f"{seconds:g} is outside [0, {MAX_STEP_S:g}]; step in smaller chunks")
-        import time as _time
-
         # carry the sub-tick remainder: 30 Hz frames of 33.3 ms must not run the clock 1 % slow
         n = int(math.floor((seconds + self._time_debt) / TIMESTEP_S + 1e-6))
         self._time_debt = max(0.0, seconds + self._time_debt - n * TIMESTEP_S)
@@ -278,7 +248,10 @@ class PandaSim:
         ctl = self.controller
         x = d.site_xpos[s.tcp_site]
         # the hand acts on last tick's velocity (1 ms old): a person's hand is far slower than that
-        force = self._hand_force(x, ctl.tcp_velocity[:3]) if self._hand_target is not None else None
+        force = None
+        if self._hand_target is not None:
+            v = ctl.tcp_velocity[:3]
+            force = hand_force(self._hand_target, x, v) if mode == "kinesthetic" else self._guide.hand_force(self._hand_target, x, v)
         accounting = False
         if mode == "execute":
             ref, tracker = self._ref, self._tracker
@@ -295,8 +268,9 @@ class PandaSim:
         elif mode == "kinesthetic":
             ctl.apply(x, self._zero3, None, self._zero_k, self._free_d)
         else:
-            along = None if force is None else (self._line_dir, float(force @ self._line_dir))
-            ctl.apply(self._line_start, self._zero3, None, self._velocity_k, self._velocity_d, line_force=along)
+            g = self._guide
+            along = None if force is None else (g.direction, float(force @ g.direction))
+            ctl.apply(g.start, self._zero3, None, g.stiffness, g.damping, line_force=along)
         if force is not None or self._pushing:
             total = self._external if force is None else force + self._external
             d.qfrc_applied[:] = ctl._jac[:3].T @ total
@@ -313,19 +287,6 @@ class PandaSim:
                 self.recorder.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
             if accounting:
                 self._executed.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
-
-    def _hand_force(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
-        offset = self._hand_target - x
-        if self._mode == "velocity":
-            u = self._line_dir
-            # the hand pulls along the line only, toward the target's projection kept on the segment
-            s_target = min(max(float((self._hand_target - self._line_start) @ u), 0.0), self._line_length)
-            s_now = float((x - self._line_start) @ u)
-            force = (HAND_STIFFNESS * (s_target - s_now) - HAND_DAMPING * float(v @ u)) * u
-        else:
-            force = HAND_STIFFNESS * offset - HAND_DAMPING * v
-        norm = math.sqrt(float(force @ force))
-        return force * (MAX_HAND_FORCE / norm) if norm > MAX_HAND_FORCE else force
 
     def _instability_warnings(self) -> int:
         w = self.data.warning

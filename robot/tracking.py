@@ -88,6 +88,21 @@ class ExecutionTracker:
             self.joint_limit_violations += 1
         self.final_error = error
 
+    def result(self, now: float, wall_s: float, contacts: list[ContactEvent], executed: Trajectory) -> ExecutionResult:
+        """The :class:`ExecutionResult` at sim time ``now`` after ``wall_s`` seconds of stepping."""
+        sim_s = min(now, self.end_time) - self.start_time
+        return ExecutionResult(
+            rms_error_m=self.rms_error,
+            max_error_m=self.max_error,
+            final_error_m=self.final_error if math.isfinite(self.final_error) else 0.0,
+            realtime_factor=sim_s / wall_s if wall_s > 0 else 0.0,  # JSON has no infinity
+            max_torque_ratio=self.max_torque_ratio,
+            joint_limit_violations=self.joint_limit_violations,
+            contacts=list(contacts),
+            executed=executed,
+            duration_s=sim_s,
+        )
+
     @property
     def rms_error(self) -> float:
         """RMS of the per-tick error while the plan ran (m)."""

@@ -1,0 +1,59 @@
+"""What the user's hand does in the two demonstration modes, as forces on the TCP.
+
+- kinesthetic: a virtual spring-damper from the TCP toward the dragged target,
+  F = k_h (target − x) − d_h ẋ, saturated at :data:`MAX_HAND_FORCE` (a drag gizmo far away must
+  not yank the arm);
+- velocity: :class:`LineGuide` keeps the arm stiff across the straight start→goal line (an
+  impedance with K·(I − uuᵀ)) and lets the hand push only along u, toward the target's
+  projection clamped to the segment, so the user demonstrates speed while the path stays the line.
+
+Example:
+    >>> guide = LineGuide(ctx.start, ctx.goal, ImpedanceGains())
+    >>> f = guide.hand_force(ctx.goal, x=ctx.start, v=np.zeros(3))   # 30 N along u, toward the goal
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+
+from robot.controller import ImpedanceGains
+
+Mode = Literal["hold", "kinesthetic", "velocity", "execute"]
+MODES: tuple[str, ...] = ("hold", "kinesthetic", "velocity", "execute")
+HAND_STIFFNESS = 300.0  # N/m: a firm but yielding grip (20 cm lag → 60 N, clipped at 30 N)
+HAND_DAMPING = 60.0  # N s/m: ≈ critical for the arm's ~3 kg TCP mass
+MAX_HAND_FORCE = 30.0  # N: what a person comfortably applies to guide an arm
+FREE_DAMPING = 5.0  # N s/m Cartesian damping in the compliant modes: a released arm settles, drags stay light
+
+
+def _saturate(force: np.ndarray) -> np.ndarray:
+    norm = math.sqrt(float(force @ force))
+    return force * (MAX_HAND_FORCE / norm) if norm > MAX_HAND_FORCE else force
+
+
+def hand_force(target: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Kinesthetic hand: spring-damper force (N) on the TCP at ``x`` moving at ``v`` toward ``target``."""
+    return _saturate(HAND_STIFFNESS * (target - x) - HAND_DAMPING * v)
+
+
+class LineGuide:
+    """The velocity-demonstration constraint along the segment start→goal (metres, N/m, N s/m)."""
+
+    def __init__(self, start: np.ndarray, goal: np.ndarray, gains: ImpedanceGains) -> None:
+        self.start = np.array(start, dtype=float)
+        self.length = float(np.linalg.norm(goal - start))
+        self.direction = (goal - start) / self.length
+        along = np.outer(self.direction, self.direction)
+        across = np.eye(3) - along
+        self.stiffness = gains.stiffness * across  # free along the line: no spring pulls it back
+        self.damping = gains.translational_damping * across + FREE_DAMPING * along
+
+    def hand_force(self, target: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """The hand's pull along the line only, toward ``target``'s projection kept on the segment."""
+        u = self.direction
+        s_target = min(max(float((target - self.start) @ u), 0.0), self.length)
+        s_now = float((x - self.start) @ u)
+        return _saturate((HAND_STIFFNESS * (s_target - s_now) - HAND_DAMPING * float(v @ u)) * u)

@@ -1,0 +1,33 @@
+"""``prefteach features``: the normalised feature counts Φ of a trajectory in a context."""
+
+from __future__ import annotations
+
+import argparse
+
+from app.contextarg import load_context
+from app.errors import read_json, write_output
+
+HELP = "Print the feature counts (and metrics) of a trajectory or plan in a context."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    parser.add_argument("--traj", required=True, help="trajectory JSON {t, x, v?} or a `prefteach plan` output")
+    parser.add_argument("--feature-set", choices=("rbf", "paper"), default="rbf", help="which features to count")
+    parser.add_argument("--demo", action="store_true", help="treat it as a raw demonstration: validate, filter, resample first")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON alone on stdout")
+    parser.add_argument("--out", help="also write the JSON result to this file")
+
+
+def run(args: argparse.Namespace) -> int:
+    from planner import Trajectory, feature_counts, metrics, validate_demonstration
+
+    context = load_context(args.context)
+    doc = read_json(args.traj, "trajectory")
+    if isinstance(doc, dict) and "trajectory" in doc:  # a plan document
+        doc = doc["trajectory"]
+    trajectory = validate_demonstration(context, doc) if args.demo else Trajectory.from_dict(doc)
+    result = {"feature_set": args.feature_set, **feature_counts(context, trajectory, args.feature_set)}
+    result["metrics"] = metrics.summary(context, trajectory)
+    write_output(result, as_json=args.json, out=args.out)
+    return 0

@@ -1,0 +1,32 @@
+"""``prefteach learn``: one coactive update of the weights from one demonstration."""
+
+from __future__ import annotations
+
+import argparse
+
+from app.commands._weights import add_weights_arguments, load_weights
+from app.contextarg import load_context
+from app.errors import read_json, write_output
+
+HELP = "Update the weights from one demonstration (plan with the current weights, compare, update)."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    parser.add_argument("--demo", required=True, help="demonstration JSON {t, x}: timestamped positions at any rate")
+    add_weights_arguments(parser)
+    parser.add_argument("--part", choices=("path", "velocity", "both"), default="both", help="which weights the demonstration teaches")
+    parser.add_argument("--json", action="store_true", help="print the new weights as JSON alone on stdout")
+    parser.add_argument("--out", help="also write the new weights JSON to this file (feed it back with --weights)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from planner import learn
+    from planner.learning import weight_change
+
+    context = load_context(args.context)
+    before = load_weights(args)
+    after = learn(context, read_json(args.demo, "demonstration"), before, part=args.part)
+    summary = f"updated the {args.part} weights ({after.feature_set} features): |Δθ| = {weight_change(before, after):.3f}"
+    write_output(after.to_dict(), as_json=args.json, out=args.out, summary=summary if args.out else None)
+    return 0

@@ -1,0 +1,35 @@
+"""``prefteach plan``: plan a trajectory for a context with learned (or untrained) weights."""
+
+from __future__ import annotations
+
+import argparse
+
+from app.commands._weights import add_weights_arguments, load_weights
+from app.contextarg import load_context
+from app.errors import write_output
+
+HELP = "Plan a trajectory (path, then velocity) for a context and weights."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    add_weights_arguments(parser)
+    parser.add_argument("--json", action="store_true", help="print the plan as JSON alone on stdout")
+    parser.add_argument("--out", help="also write the plan JSON to this file")
+
+
+def run(args: argparse.Namespace) -> int:
+    from planner import metrics, plan
+
+    context = load_context(args.context)
+    result = plan(context, load_weights(args))
+    doc = result.to_dict()
+    doc["metrics"] = metrics.summary(context, result.trajectory)
+    close = doc["metrics"]["closest_approach"]
+    summary = (
+        f"{result.trajectory.duration:.2f} s, {result.trajectory.length:.3f} m, {doc['metrics']['side']} side, "
+        f"closest approach {close['clearance'] * 100:.1f} cm from the obstacle at {close['height'] * 100:.1f} cm height; "
+        f"planned in {1000 * (result.timings['path'] + result.timings['velocity']):.0f} ms"
+    )
+    write_output(doc, as_json=args.json, out=args.out, summary=summary)
+    return 0

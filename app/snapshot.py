@@ -13,8 +13,9 @@ from typing import Any
 from app.protocol import GROUND_TRUTH_PER_SCENARIO, PRESENTED, Progress, Step, allowed_actions, demo_kinds, find_step
 from app.protocol import statements as step_statements
 from app.protocol import steps_for
+from app.exceptions import StoreError
 from app.store import Store
-from planner import Context, Weights
+from planner import Context, InvalidWeightsError, Weights
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,13 @@ class Participant:
 
     @classmethod
     def from_row(cls, row: dict[str, Any]) -> "Participant":
+        try:
+            weights = Weights.from_dict(json.loads(row["weights_json"]))
+        except InvalidWeightsError as exc:  # a database written by a planner with other features
+            raise StoreError(
+                f"participant {row['participant']!r}: the stored weights do not fit this planner ({exc}); "
+                "export the database (prefteach export) and continue in a new one"
+            ) from None
         return cls(
             participant=row["participant"],
             number=int(row["number"]),
@@ -43,7 +51,7 @@ class Participant:
             step=find_step(row["mode"], row["step"]),
             scenario=row["scenario"],
             context=Context.from_dict(json.loads(row["context_json"])),
-            weights=Weights.from_dict(json.loads(row["weights_json"])),
+            weights=weights,
             plan_id=row["plan_id"],
             step_started_at=float(row["step_started_at"]),
             revision=int(row["revision"]),

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from app.exceptions import (AppError, DemonstrationRejectedError, InvalidSessionInputError, ProtocolError,
-                            UnknownTrajectoryError)
+                            StoreError, UnknownTrajectoryError)
 from app.protocol import E1_STATEMENTS
 from app.session import TeachingSession
 from app.store import TABLES
@@ -122,3 +122,14 @@ def test_bad_participant_ids_modes_and_scenarios_are_named(tmp_path):
     with pytest.raises(InvalidSessionInputError, match="^obstacle.radius: must be positive"):
         free.set_scenario({**load_scenario("scenario-1").to_dict(), "obstacle": {"center": [0.5, 0, 0.1], "radius": -1}})
     assert free.state()["scenario"] == "scenario-1"
+
+
+def test_weights_from_an_incompatible_planner_are_a_clear_store_error(tmp_path):
+    db = str(tmp_path / "s.db")
+    s = TeachingSession.open(db, "P09")
+    with s._store.transaction() as conn:  # as if written by a planner with other path features
+        conn.execute("UPDATE participants SET weights_json = ? WHERE participant = 'P09'",
+                     ('{"feature_set": "rbf", "path": {"height": 1.0}, "velocity": {"near": [], "far": []}}',))
+    s.close()
+    with pytest.raises(StoreError, match="^participant 'P09': the stored weights do not fit this planner"):
+        TeachingSession.open(db, "P09")

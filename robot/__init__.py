@@ -14,7 +14,10 @@ Public API (a contract the app uses; never imports ``app``):
   ``contacts()``.
 - ``execute_plan(context, trajectory, *, gains, settle_s, pace, on_frame, frame_hz, sim) ->
   ExecutionResult`` (``.to_dict()``: rms_error_m, max_error_m, final_error_m, realtime_factor,
-  max_torque_ratio, joint_limit_violations, contacts [{with, t, depth_m}], executed {t, x}).
+  max_torque_ratio, joint_limit_violations, contacts [{with, t, depth_m}], executed {t, x},
+  duration_s, min_gripper_clearance_m). ``pace`` = 1.0 runs at real time calling ``on_frame(sim)``.
+- ``gripper_clearance(points, center, radius)``: per TCP point, the gripper's (not only the TCP's)
+  distance to the obstacle sphere, conservative boxes of ``robot.model.GRIPPER_ENVELOPE``.
 - ``PandaIK(scene).solve(xyz, q_init=None) -> IKResult`` (q, reached, position_error_m, ...).
 - ``ImpedanceGains(stiffness, rotational_stiffness, damping_ratio, nullspace_stiffness)``.
 - errors in ``robot.exceptions`` (all subclass ``RobotError``).
@@ -26,6 +29,7 @@ Example:
     True
 """
 
+from robot.clearance import gripper_clearance
 from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import (
     InvalidGainsError,
@@ -48,6 +52,7 @@ __all__ = [
     "PandaSim",
     "MODES",
     "execute_plan",
+    "gripper_clearance",
     "trajectory_from_plan_document",
     "ExecutionResult",
     "ImpedanceGains",

@@ -30,6 +30,7 @@ import mujoco
 import numpy as np
 
 from planner import Context, Trajectory
+from robot.clearance import gripper_clearance
 from robot.contacts import ContactMonitor, current_contacts
 from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
@@ -203,7 +204,10 @@ class PandaSim:
             raise ModeError("no plan has been executed; call start_execution(trajectory) first")
         executed = self._executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([self.tcp_position] * 2))
         wall = self._wall_s if wall_seconds is None else wall_seconds
-        return self._tracker.result(self.time, wall, self._monitor.events, executed)
+        result = self._tracker.result(self.time, wall, self._monitor.events, executed)
+        ctx = self.context
+        result.extras["min_gripper_clearance_m"] = float(gripper_clearance(executed.x, ctx.obstacle_center, ctx.obstacle_radius).min())
+        return result
 
     # ---- recording ---------------------------------------------------------------------------
     def start_recording(self) -> None:

@@ -60,6 +60,7 @@ def test_a_plan_through_the_obstacle_reports_the_contact(scenario1):
     hits = [e for e in doc["contacts"] if e["with"] == "obstacle"]
     assert len(hits) >= 1 and hits[0]["depth_m"] > 0 and 0.5 < hits[0]["t"] < 2.5
     assert doc["max_error_m"] > 0.01  # pushed off its path by the obstacle
+    assert doc["min_gripper_clearance_m"] < 0
 
 
 def test_paced_execution_keeps_to_the_wall_clock_and_calls_back(scenario1):

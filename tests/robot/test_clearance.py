@@ -10,7 +10,7 @@ from planner import load_scenario
 from robot import PandaSim
 from robot.clearance import gripper_clearance
 from robot.exceptions import InvalidRobotInputError
-from tests.robot.conftest import min_jerk
+from tests.robot.helpers import min_jerk
 
 
 def test_box_clearance_is_conservative_and_close_to_mujoco():

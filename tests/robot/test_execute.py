@@ -12,7 +12,7 @@ from app.cli import main
 from planner import Trajectory, Weights, load_scenario, plan, scenario_names
 from robot import PandaSim, execute_plan
 from robot.exceptions import InvalidRobotInputError, UnreachableTargetError, WorkspaceError
-from tests.robot.conftest import min_jerk
+from tests.robot.helpers import min_jerk
 
 CONTRACT_KEYS = {
     "rms_error_m", "max_error_m", "final_error_m", "realtime_factor", "max_torque_ratio",

@@ -30,6 +30,7 @@ USE_SLIDER_SPEEDS = "Use slider speeds"
 LEARN = "Learn from this demonstration"
 PLAN = "Plan"
 EXECUTE = "Execute"
+EXECUTION_SPEED = "Execution speed"  # button group "1×" | "2×" | "4×"; once chosen its label reads "Execution speed: 4×"
 
 # questionnaires
 LIKERT_NEXT = "Next"  # a Likert item is a button group labelled with the statement, options "1".."7"

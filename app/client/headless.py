@@ -35,18 +35,19 @@ from planner.trajectory import Trajectory
 BROWSER_DRAG_RATE_HZ = 20.0
 # A refusal is a new, final status that stays put this long while the expected effect is absent.
 REFUSAL_SETTLE_S = 0.6
-SETTLE_S = 0.3  # after the last drag update, before "Stop demonstration"
+SETTLE_TOLERANCE_M = 0.01  # before "Stop demonstration", wait until the arm is this close to the hand ...
+SETTLE_MAX_S = 3.0  # ... but no longer than this
 
 
 class HeadlessClient:
     """A participant session driven over viser's protocol (see the module docstring).
 
     ``speed`` scales demonstration time (5 plays a 10 s demonstration in 2 s);
-    ``timeout`` (s) bounds each wait for the server.
+    ``timeout`` (s) bounds each wait for the server; ``free_play`` signs in without the protocol.
     """
 
     def __init__(self, url: str, participant: str, *, timeout: float = 60.0, speed: float = 1.0,
-                 drag_rate_hz: float = BROWSER_DRAG_RATE_HZ) -> None:
+                 drag_rate_hz: float = BROWSER_DRAG_RATE_HZ, free_play: bool = False) -> None:
         if not isinstance(participant, str) or not participant.strip():
             raise ScriptError("participant", "must be a non-empty ID")
         if not speed > 0 or not drag_rate_hz > 0:
@@ -56,6 +57,7 @@ class HeadlessClient:
         self.timeout = timeout
         self.speed = speed
         self.drag_rate_hz = drag_rate_hz
+        self.free_play = free_play
         self.conn: ViserConnection | None = None
 
     # -- connection and sign-in --------------------------------------------------------------
@@ -93,7 +95,8 @@ class HeadlessClient:
         conn = self._conn()
         field = conn.wait_for(lambda m: _first(m, L.PARTICIPANT_ID), "the sign-in page")
         conn.set_value(field, self.participant)
-        conn.wait_for(lambda m: m.find(L.PARTICIPANT_ID).value == self.participant, "the ID to be typed", 1.0)
+        if self.free_play:
+            conn.set_value(conn.read(lambda m: m.find(L.FREE_PLAY, "Checkbox")), True)
         self._press_and_wait("sign-in", L.SIGN_IN, lambda m: (m.state or {}).get("participant") == self.participant)
         conn.wait_for(lambda m: not m.busy() and m.effective_node(L.HANDLE_NODE) is not None, "the teaching scene")
         return self.state()
@@ -132,9 +135,20 @@ class HeadlessClient:
         self._press_and_wait("start demonstration", L.START_DEMO, lambda m: _enabled(m, L.STOP_DEMO))
         handle = conn.wait_for(lambda m: m.effective_node(L.HANDLE_NODE), f"the gizmo {L.HANDLE_NODE}")
         sent = self._drag(traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner)
-        time.sleep(SETTLE_S)  # the compliant arm trails the hand by a few centimetres: let it arrive
+        self._settle(traj.x[-1])
         self._press_and_wait("stop demonstration", L.STOP_DEMO, lambda m: _enabled(m, L.LEARN))
         return {"kind": kind, "samples_sent": sent, "duration_s": traj.duration / self.speed, "status": self.status()}
+
+    def _settle(self, target: np.ndarray) -> None:
+        """Let the compliant arm, which trails the hand, arrive before "Stop" (as a person waits)."""
+        def arrived(m: Mirror) -> bool:
+            return bool(np.linalg.norm(m.world_pose(L.HANDLE_NODE)[1] - target) <= SETTLE_TOLERANCE_M)
+
+        time.sleep(0.1)  # the handle follows the arm again once the drag ended
+        try:
+            self._conn().wait_for(arrived, "the arm to reach the last point", SETTLE_MAX_S)
+        except ClientTimeoutError:
+            pass  # the server judges the demonstration; a far end is its to reject
 
     def set_speeds(self, near: float, far: float) -> dict[str, Any]:
         """A velocity demonstration from the two speed sliders (m/s) and "Use slider speeds"."""
@@ -161,10 +175,25 @@ class HeadlessClient:
         self._session_action("plan", L.PLAN)
         return dict(self.state().get("plan") or {})
 
-    def execute(self, timeout: float | None = None) -> dict[str, Any]:
-        """Press "Execute" and wait until the arm finished; returns the state."""
+    def execute(self, speed: float | None = None, timeout: float | None = None) -> dict[str, Any]:
+        """Press "Execute" (at ``speed`` × real time if given: one of the app's choices, e.g. 4)
+        and wait until the arm finished; returns the state."""
+        if speed is not None:
+            self.set_execution_speed(speed)
         self._session_action("execute", L.EXECUTE, timeout)
         return self.state()
+
+    def set_execution_speed(self, speed: float) -> None:
+        """Choose "Execution speed" (the app offers 1×, 2×, 4×); waits until the label shows it."""
+        conn = self._conn()
+        is_speed = _prefix_matcher(L.EXECUTION_SPEED)
+        group = conn.wait_for(lambda m: _first(m, is_speed, "ButtonGroup"), f"the {L.EXECUTION_SPEED!r} choice")
+        option = next((o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None)
+        if option is None:
+            raise ActionRefusedError(f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}")
+        if not group.label.endswith(option):
+            conn.set_value(group, option)
+            conn.wait_for(lambda m: m.gui[group.uuid].label.endswith(option), f"the execution speed {option}")
 
     # -- questionnaires ----------------------------------------------------------------------
     def rate(self, statement: str, value: int) -> dict[str, Any]:
@@ -339,6 +368,14 @@ def _likert_matcher(statement: str) -> Callable[[str], bool]:
     def matches(label: str) -> bool:
         return L.likert_statement(label) == statement
     matches.__doc__ = statement
+    return matches
+
+
+def _prefix_matcher(label: str) -> Callable[[str], bool]:
+    """Labels that are ``label`` or ``label`` followed by ": <current choice>"."""
+    def matches(text: str) -> bool:
+        return text == label or text.startswith(f"{label}:")
+    matches.__doc__ = label
     return matches
 
 

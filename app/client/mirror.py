@@ -40,6 +40,7 @@ class GuiElement:
     props: dict[str, Any]
     value: Any = None
     seq: int = 0  # creation order: among equal labels the newest wins
+    updates: int = 0  # updates received (viser fills a markdown's content by its first update)
 
     @property
     def label(self) -> str | None:
@@ -127,8 +128,10 @@ class Mirror:
                 element.props[key] = value
         if "value" in message.updates:
             self._track_text(element)
-        if element.kind == "Markdown" and message.updates.get("_markdown") and self._root(element) in self.modals:
+        # a page's later markdown change is a message to the participant (e.g. why Next was refused)
+        if element.kind == "Markdown" and element.updates and message.updates.get("_markdown") and self._root(element) in self.modals:
             self.notes.values.append(str(message.updates["_markdown"]))
+        element.updates += 1
 
     def _track_text(self, element: GuiElement) -> None:
         if element.kind != "Text":

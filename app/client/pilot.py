@@ -29,7 +29,7 @@ import numpy as np
 
 from app import ui_labels as L
 from app.client.headless import HeadlessClient
-from app.exceptions import AppError, ClientError
+from app.exceptions import ActionRefusedError, AppError, ClientError
 from app.speed_sliders import SPEED_RANGE, slider_demonstration
 from app.traces import trajectory_of
 from planner import Context, metrics
@@ -53,6 +53,7 @@ class ParticipantRun:
     ratings: list[dict[str, Any]] = field(default_factory=list)
     tlx: dict[str, int] = field(default_factory=dict)
     demos: list[str] = field(default_factory=list)  # kind of each demonstration the server confirmed
+    retries: int = 0  # demonstrations the server rejected and the participant redid
     error: str | None = None
     final_step: str | None = None
     stored: dict[str, int] = field(default_factory=dict)
@@ -61,7 +62,7 @@ class ParticipantRun:
     def to_dict(self) -> dict[str, Any]:
         return {"participant": self.participant, "preset": self.preset, "ok": self.error is None, "error": self.error,
                 "final_step": self.final_step, "elapsed_s": round(self.elapsed_s, 2), "corrections": self.corrections,
-                "ratings": len(self.ratings), "stored": self.stored,
+                "ratings": len(self.ratings), "retries": self.retries, "stored": self.stored,
                 "timings": {k: _stats(v) for k, v in self.timings.items()}}
 
 
@@ -69,10 +70,12 @@ class StudyDriver:
     """Drives one signed-in client through the protocol, one action per :meth:`step`."""
 
     def __init__(self, client: HeadlessClient, person: Demonstrator, rng: np.random.Generator, run: ParticipantRun,
-                 slider_velocity: bool = False, max_corrections: int = MAX_CORRECTIONS) -> None:
+                 slider_velocity: bool = False, max_corrections: int = MAX_CORRECTIONS,
+                 execution_speed: float | None = None) -> None:
         self.client, self.person, self.rng, self.run = client, person, rng, run
         self.slider_velocity = slider_velocity
         self.max_corrections = max_corrections
+        self.execution_speed = execution_speed  # None: the app's default (real time)
         self._truth: dict[str, Any] = {}
 
     def run_to(self, last_step: str = "done") -> None:
@@ -102,7 +105,7 @@ class StudyDriver:
         elif state.get("statements"):
             self._rate(state, context)
         elif "execute" in allowed and not state.get("executed"):
-            self._timed("execute", self.client.execute)
+            self._timed("execute", self.client.execute, self.execution_speed)
         elif kind == "review" and "advance" in allowed:
             self._review_done(state, context)
         elif "plan" in allowed:
@@ -111,7 +114,17 @@ class StudyDriver:
             raise ClientError(f"no action fits step {state.get('step')!r} (allowed: {sorted(allowed)})")
 
     def _demonstrate(self, person: Demonstrator, context: Context, part: str) -> None:
-        self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
+        """Demonstrate and learn; a rejected demonstration is redone once, at half the speed (as a person would)."""
+        speed = self.client.speed
+        try:
+            self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
+        except ActionRefusedError:
+            self.run.retries += 1
+            self.client.speed = speed / 2
+            try:
+                self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
+            finally:
+                self.client.speed = speed
         self._timed("learn", self.client.learn, part)
         self.run.demos.append(part)
 
@@ -157,14 +170,16 @@ class StudyDriver:
 
 
 def simulate_participant(url: str, participant: str, preset: str, seed: int, *, speed: float = 1.0,
-                         timeout: float = 120.0, last_step: str = "done", max_corrections: int = MAX_CORRECTIONS) -> ParticipantRun:
+                         timeout: float = 120.0, last_step: str = "done", max_corrections: int = MAX_CORRECTIONS,
+                         execution_speed: float | None = None) -> ParticipantRun:
     """One participant from sign-in to ``last_step``; errors are recorded, never raised."""
     run = ParticipantRun(participant, preset)
     t0 = time.perf_counter()
     try:
         with HeadlessClient(url, participant, timeout=timeout, speed=speed) as client:
             rng = np.random.default_rng(seed)
-            driver = StudyDriver(client, PRESETS[preset], rng, run, slider_velocity=seed % 2 == 1, max_corrections=max_corrections)
+            driver = StudyDriver(client, PRESETS[preset], rng, run, slider_velocity=seed % 2 == 1,
+                                 max_corrections=max_corrections, execution_speed=execution_speed)
             try:
                 driver.run_to(last_step)
             finally:
@@ -178,7 +193,7 @@ def simulate_participant(url: str, participant: str, preset: str, seed: int, *, 
 
 
 def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0, timeout: float = 120.0,
-              prefix: str = "pilot", last_step: str = "done") -> dict[str, Any]:
+              prefix: str = "pilot", last_step: str = "done", execution_speed: float | None = None) -> dict[str, Any]:
     """Run ``participants`` simulated participants at once (one thread each); returns the summary."""
     if participants < 1:
         raise ClientError(f"participants: must be at least 1, got {participants}")
@@ -187,7 +202,7 @@ def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0,
 
     def one(i: int) -> None:
         runs[i] = simulate_participant(url, f"{prefix}-{seed}-{i + 1}", presets[i % len(presets)], seed * 1000 + i,
-                                       speed=speed, timeout=timeout, last_step=last_step)
+                                       speed=speed, timeout=timeout, last_step=last_step, execution_speed=execution_speed)
 
     t0 = time.perf_counter()
     threads = [threading.Thread(target=one, args=(i,), name=f"pilot-{i + 1}") for i in range(participants)]

@@ -3,7 +3,7 @@
 Two participants take experiment 1 and experiment 2 at once, then the exported CSVs must hold,
 row by row, what the clients had confirmed; and a server killed with SIGKILL mid-study comes
 back on the same database with the participant at the same protocol step. Demonstrations play
-8× faster than their timestamps (path shape is what these tests check, not speed).
+5× faster than their timestamps (path shape is what these tests check, not speed).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from planner.demonstrators import PRESETS
 import numpy as np
 
 pytestmark = pytest.mark.e2e
-SPEED = 8.0
+SPEED = 5.0
 
 
 def _export(db: Path, out: Path) -> dict[str, list[dict[str, str]]]:
@@ -48,7 +48,8 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
     runs: dict[str, ParticipantRun] = {}
     with ServerProcess(str(db)) as server:
         def take(pid: str, preset: str, seed: int, corrections: int) -> None:
-            runs[pid] = simulate_participant(server.url, pid, preset, seed, speed=SPEED, max_corrections=corrections)
+            runs[pid] = simulate_participant(server.url, pid, preset, seed, speed=SPEED, max_corrections=corrections,
+                                             execution_speed=4)
 
         threads = [threading.Thread(target=take, args=("e2e-A", "close-low", 1, 1)),
                    threading.Thread(target=take, args=("e2e-B", "far-high", 2, 0))]
@@ -61,14 +62,16 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
         assert run.final_step == "done"
 
     tables = _export(db, tmp_path / "export")
-    assert {r["participant"] for r in tables["participants"]} == {"e2e-A", "e2e-B"}
+    assert {(r["participant"], r["step"], r["finished"]) for r in tables["participants"]} == {("e2e-A", "done", "1"), ("e2e-B", "done", "1")}
     for pid, run in runs.items():
         demos = [r for r in _of(tables["demonstrations"], pid) if r.get("purpose") != "ground_truth_mean"]
         assert [r["kind"] for r in demos] == run.demos  # every confirmed demonstration, in order
         likert = _of(tables["likert"], pid)
-        assert [(r["statement"], int(r["value"])) for r in likert] == [(x["statement"], x["value"]) for x in run.ratings]
+        assert [(r["step"], int(r["plan_id"]), r["statement"], int(r["value"])) for r in likert] == \
+            [(x["step"], x["plan_id"], x["statement"], x["value"]) for x in run.ratings]
         (tlx,) = _of(tables["tlx"], pid)
         assert {k: int(float(tlx[k])) for k in run.tlx} == run.tlx
+        assert float(tlx["raw_tlx"]) == pytest.approx(sum(run.tlx.values()) / 6)
     # experiment 1 asks three statements per reviewed trajectory, experiment 2 one per shown trajectory
     assert sum(1 for x in runs["e2e-A"].ratings if x["step"].startswith("e2-")) == 9
 

@@ -146,6 +146,11 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         lines.append(f"| {LABELS[m]} | {row['side_kept']}/{row['scenes']} | {row['clearance_kept']}/{row['scenes']} | "
                      f"{100 * row['clearance_error_mean_m']:.1f} | {row['velocity_kept']}/{row['scenes']} ({row['velocity_not_judged']}) | "
                      f"{ratio} | {row['collisions']} | {row['plan_time_median_s']:.3f} | {row['learn_time_s']:.2f} |")
+    for m, row in result["raw"]["comparison"]["methods"].items():
+        kept = [n for n, sc in row["scenes"].items() if n != "training" and sc["velocity_kept"]]
+        if m != "ours" and kept:
+            lines.append(f"\n{LABELS[m]} slows down near the obstacle in {', '.join(kept)}: there the obstacle is still "
+                         "passed at the demonstration's phase of the motion, where its time-indexed replay happens to slow down.")
     demo = result["raw"]["comparison"]["demo_metrics"]
     lines += ["", f"The demonstration: {demo['side']} side, clearance {100 * demo['clearance']:.1f} cm, near/far speed "
               f"ratio {demo['speed_ratio']:.2f}. Times are wall-clock on this machine, with {cfg['processes']} worker processes.",

@@ -1,6 +1,7 @@
 """Runs the whole simulated study on a process pool and gathers the numbers.
 
-Tasks are independent (one per participant and experiment, one per comparison method) and each
+Tasks run in freshly spawned worker processes (even with one worker) and are independent (one
+per participant and experiment, one per comparison method); each
 draws its randomness from the study seed alone, so the result does not depend on the number of
 processes or the order tasks finish in: the same seed gives the same numbers (wall-clock timings
 aside).
@@ -8,11 +9,12 @@ aside).
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,6 +25,7 @@ from app.study.participants import SimulatedParticipant, make_participants
 
 DEFAULT_PARTICIPANTS = 14  # as many as the paper's user study
 DEFAULT_SEED = 0
+_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 @dataclass(frozen=True)
@@ -44,6 +47,22 @@ def _task(job: tuple[str, Any]) -> tuple[str, Any, Any]:
     return kind, method, run_method(method, seed)
 
 
+@contextlib.contextmanager
+def _single_threaded_children() -> Iterator[None]:
+    """Start workers with one BLAS thread each: with both cores busy, OpenBLAS's spinning
+    threads made PHI 15× slower (measured: 39 s vs 2.7 s for one comparison method)."""
+    saved = {var: os.environ.get(var) for var in _THREAD_VARS}
+    os.environ.update({var: "1" for var in _THREAD_VARS})
+    try:
+        yield
+    finally:
+        for var, value in saved.items():
+            if value is None:
+                os.environ.pop(var, None)
+            else:
+                os.environ[var] = value
+
+
 def _progress_to_stderr(done: int, total: int, label: str) -> None:
     print(f"study: {done}/{total} {label}", file=sys.stderr, flush=True)
 
@@ -59,15 +78,10 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
     jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
     results: dict[str, dict[str, Any]] = {"exp1": {}, "exp2": {}, "cmp": {}}
     started = time.perf_counter()
-    if config.processes > 1:
-        ctx = multiprocessing.get_context("fork" if sys.platform.startswith("linux") else "spawn")
-        with ctx.Pool(config.processes) as pool:
-            for i, (kind, key, value) in enumerate(pool.imap_unordered(_task, jobs), 1):
-                results[kind][key] = value
-                progress(i, len(jobs), f"{kind} {key}")
-    else:
-        for i, job in enumerate(jobs, 1):
-            kind, key, value = _task(job)
+    with _single_threaded_children():
+        pool = multiprocessing.get_context("spawn").Pool(config.processes)
+    with pool:
+        for i, (kind, key, value) in enumerate(pool.imap_unordered(_task, jobs), 1):
             results[kind][key] = value
             progress(i, len(jobs), f"{kind} {key}")
     comparison = run_comparison(config.seed, map_fn=lambda _f, methods, _s: [results["cmp"][m] for m in methods])

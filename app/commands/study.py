@@ -23,10 +23,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from app.exceptions import StudyConfigError
     from app.study.participants import make_participants
-    from app.study.report import public_summary, targets, write_report
+    from app.study.report import prepare_out, public_summary, targets, write_report
     from app.study.runner import StudyConfig, run_study
 
     make_participants(args.participants, args.seed)  # validates both before any work
+    prepare_out(args.out)
     config = StudyConfig(participants=args.participants, seed=args.seed)
     if args.processes is not None:
         if args.processes < 1:

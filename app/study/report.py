@@ -11,7 +11,7 @@ from app.study import figures
 from app.study.comparison import METHODS
 from app.study.experiment2 import KINDS, PREFERENCES
 from app.study.participants import SCENARIOS
-from planner import Context, Trajectory
+from planner import Context, Trajectory, load_scenario
 from planner.features import DEFAULT_PARAMS
 
 # The paper's Table (real participants): mean [min, max] normalised distance error.
@@ -73,8 +73,6 @@ def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
     figures.spider(spider, os.path.join(out, files["spider"]))
     figures.feedback_counts({s: row["feedback"] for s, row in result["experiment1"].items()}, os.path.join(out, files["feedback"]))
     first = raw["experiment2"][0]
-    from planner import load_scenario  # local: only the report needs the scenario contexts here
-
     exp2_panels = [
         figures.Panel(f"{s} ({first['participant']}, trained on {first['training_scenario']})", load_scenario(s),
                       {"ground_truth": _traj(first["scenarios"][s]["ground_truth"]),
@@ -159,12 +157,19 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     return "\n".join(lines)
 
 
-def write_report(result: dict[str, Any], out: str) -> str:
-    """Write ``report.md``, the figures, ``summary.json`` and ``raw.json`` into ``out``; returns the report path."""
+def prepare_out(out: str) -> None:
+    """Create the output folder (before the study runs, so a bad ``--out`` costs no run)."""
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as exc:
-        raise StudyConfigError("out", f"cannot create {out!r}: {exc.strerror}") from None
+        raise StudyConfigError("out", f"cannot create folder {out!r}: {exc.strerror or exc}") from None
+    if not os.access(out, os.W_OK):
+        raise StudyConfigError("out", f"folder {out!r} is not writable")
+
+
+def write_report(result: dict[str, Any], out: str) -> str:
+    """Write ``report.md``, the figures, ``summary.json`` and ``raw.json`` into ``out``; returns the report path."""
+    prepare_out(out)
     files = _draw_figures(result, out)
     path = os.path.join(out, "report.md")
     with open(path, "w", encoding="utf-8") as fh:

@@ -43,6 +43,16 @@ def test_cli_refuses_bad_settings_with_one_line(capsys):
     assert "participants" in err and "Traceback" not in err
 
 
+def test_an_unusable_out_folder_is_refused_before_the_run(tmp_path, capsys):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    with pytest.raises(SystemExit) as exc:
+        main(["study", "--out", str(blocker / "report"), "--participants", "2"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "out:" in err and "study: 1/" not in err
+
+
 def test_experiment2_is_reproducible_and_the_optimised_path_beats_the_dummies():
     person = make_participants(2, seed=5)[1]
     first, again = run_experiment2(person), run_experiment2(person)

@@ -5,7 +5,8 @@ browser's 20 Hz for ``drag_s`` seconds, Stop, Learn (in familiarisation the sess
 practice). Latency of one gizmo update = arrival of the next arm pose message (a node under
 ``/panda`` in this client's scope) − the time the update was sent; the median is over every
 update of every participant. Afterwards each participant's own session state must list every
-demonstration it had confirmed: ``lost`` counts the ones missing.
+demonstration it had confirmed: ``lost`` counts the ones missing. Demonstrations the server
+rejects (the arm lagged too far behind the hand) are counted in ``rejected_by_server``.
 
 Example:
     >>> result = load_benchmark(quick=True)   # doctest: +SKIP
@@ -26,7 +27,7 @@ from viser import _messages
 
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
-from app.exceptions import AppError
+from app.exceptions import ActionRefusedError, AppError
 
 ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved
 LATENCY_GOAL_MS = 100.0  # the median target with 8 participants on 2 cores
@@ -52,14 +53,14 @@ class _LatencyProbe:
             return
         with self._lock:
             answered = [t for t in self.sent[self._next:] if t <= arrived]
-            if answered:  # one pose answers every update sent before it (latest wins on the server)
-                self.latencies.append(arrived - answered[0])
-                self._next += len(answered)
+            # one pose answers every update sent before it (the server keeps the latest hand target)
+            self.latencies.extend(arrived - t for t in answered)
+            self._next += len(answered)
 
 
 def _participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, out: dict[str, Any]) -> None:
     probe = _LatencyProbe()
-    out.update(confirmed=0, stored=0, error=None, probe=probe)
+    out.update(confirmed=0, rejected=0, stored=0, error=None, probe=probe)
     try:
         with HeadlessClient(url, pid, timeout=timeout) as client:
             client.conn.add_listener(probe.on_message)
@@ -70,7 +71,11 @@ def _participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, 
                 t = np.linspace(0.0, drag_s, max(2, int(drag_s * 20)))
                 s = 0.5 - 0.5 * np.cos(np.pi * t / drag_s)  # start and end at rest
                 lift = 0.12 * np.sin(np.pi * s)[:, None] * np.array([0.0, 0.0, 1.0])
-                client.demonstrate({"t": t.tolist(), "x": (start + s[:, None] * (goal - start) + lift).tolist()}, "path")
+                try:
+                    client.demonstrate({"t": t.tolist(), "x": (start + s[:, None] * (goal - start) + lift).tolist()}, "path")
+                except ActionRefusedError:
+                    out["rejected"] += 1  # the arm did not follow well enough: nothing to learn, nothing stored
+                    continue
                 client.learn("path")
                 out["confirmed"] += 1
             out["stored"] = len(client.state().get("demonstrations") or [])
@@ -99,6 +104,7 @@ def run_load(url: str, participants: int = 8, *, demos: int = 2, drag_s: float =
         "latency_ms": {"median": _r(np.median(latencies)), "p90": _r(np.percentile(latencies, 90)), "max": _r(latencies.max()),
                        "n": int(latencies.size), "goal_median": LATENCY_GOAL_MS} if latencies.size else {"n": 0},
         "confirmed": sum(o["confirmed"] for o in outs),
+        "rejected_by_server": sum(o["rejected"] for o in outs),
         "stored": sum(o["stored"] for o in outs),
         "lost": sum(max(0, o["confirmed"] - o["stored"]) for o in outs),
         "errors": [o["error"] for o in outs if o["error"]],

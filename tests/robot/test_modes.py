@@ -133,3 +133,14 @@ def test_frame_sized_steps_keep_the_clock_exact(scenario1):
     for _ in range(30):
         sim.step(1.0 / 30.0)  # a viewer's 30 Hz frames are not whole milliseconds
     assert sim.time == pytest.approx(1.0, abs=1e-3)
+
+
+def test_unreachable_reset_is_refused_and_the_arm_stays(scenario1):
+    from robot.exceptions import UnreachableTargetError
+
+    sim = PandaSim(scenario1)
+    sim.step(0.1)
+    before, t = sim.tcp_position, sim.time
+    with pytest.raises(UnreachableTargetError, match="reset position"):
+        sim.reset([1.5, 0.0, 0.2])
+    assert np.allclose(sim.tcp_position, before) and sim.time == t and sim.mode == "hold"

@@ -11,16 +11,17 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from planner import Context, Trajectory, Weights, learn, load_scenario, plan, validate_demonstration
+from planner import Context, PlannerError, Trajectory, Weights, learn, load_scenario, plan, validate_demonstration
 from planner.baselines.dmp import DMP
 from planner.baselines.phi import PhiPlanner, phi_learn, phi_plan
 from planner.baselines.phi_features import original_features, our_features
 from planner.demonstrators import Demonstrator
-from planner.metrics import arclength_points, closest_approach, obstacle_side, speed_ratio
+from planner.metrics import arclength_points, closest_approach, distance_error, obstacle_side, speed_ratio
 
 METHODS = ("ours", "dmp", "phi", "phi_ours")
 # The demonstrated person: close side, 4 cm from the bag, slow (7 cm/s) near it and 22 cm/s away.
@@ -74,19 +75,37 @@ def scene_metrics(context: Context, traj: Trajectory, demo_clearance: float, dem
     }
 
 
-def _learn(method: str, train: Context, demo: Trajectory) -> Callable[[Context], Trajectory]:
-    """A planner for new contexts, learned by ``method`` from the one demonstration."""
+@dataclass(frozen=True)
+class Learned:
+    """What a method learned: its planner for any context, and (PHI only) the planner with the
+    weights it had after 45 % of the demonstration (the paper's PHI_τ=0.45)."""
+
+    plan: Callable[[Context], Trajectory]
+    intermediate: Callable[[Context], Trajectory] | None = None
+
+
+def _learn(method: str, train: Context, demo: Trajectory) -> Learned:
+    """Learn ``method`` from the one demonstration."""
     if method == "ours":
         weights = learn(train, demo, Weights(), part="both")
-        return lambda ctx: plan(ctx, weights).trajectory
+        return Learned(lambda ctx: plan(ctx, weights).trajectory)
     if method == "dmp":
-        dmp = DMP().fit(demo)
-        return dmp.rollout
+        return Learned(DMP().fit(demo).rollout)
     if method in ("phi", "phi_ours"):
         planner = PhiPlanner(original_features() if method == "phi" else our_features())
-        learned = phi_learn(planner, train, demo)
-        return lambda ctx: phi_plan(planner, ctx, learned)
+        result = phi_learn(planner, train, demo)
+        return Learned(
+            lambda ctx: phi_plan(planner, ctx, result),
+            lambda ctx: planner.plan(ctx, result.weights_at(0.45), result.duration),
+        )
     raise ValueError(f"unknown method {method!r} (known: {', '.join(METHODS)})")
+
+
+def _failed(exc: PlannerError, elapsed: float) -> dict[str, Any]:
+    """A scene where the method found no plan: every preference counts as not kept."""
+    return {"failed": str(exc), "side": None, "side_kept": False, "clearance": None, "clearance_error": None,
+            "clearance_kept": False, "speed_ratio": None, "velocity_kept": False, "collision": False,
+            "plan_s": elapsed, "trajectory": None}
 
 
 def demonstration(seed: int) -> Trajectory:
@@ -100,15 +119,24 @@ def run_method(method: str, seed: int) -> dict[str, Any]:
     train, demo = training_scene(), demonstration(seed)
     demo_metrics = scene_metrics(train, demo, closest_approach(train, demo)["clearance"], None)
     t0 = time.perf_counter()
-    planner = _learn(method, train, demo)
+    learned = _learn(method, train, demo)
     learn_s = time.perf_counter() - t0
     per_scene = {}
     for ctx in [train, *new_scenes()]:
         t0 = time.perf_counter()
-        traj = planner(ctx)
+        try:
+            traj = learned.plan(ctx)
+        except PlannerError as exc:  # e.g. no collision-free path: recorded, the study goes on
+            per_scene[ctx.name] = _failed(exc, time.perf_counter() - t0)
+            continue
         elapsed = time.perf_counter() - t0
         metrics = scene_metrics(ctx, traj, demo_metrics["clearance"], demo_metrics["speed_ratio"])
-        per_scene[ctx.name] = {**metrics, "plan_s": elapsed, "trajectory": traj.to_dict()}
+        per_scene[ctx.name] = {**metrics, "failed": None, "plan_s": elapsed, "trajectory": traj.to_dict()}
+    training = per_scene["training"]
+    if training["trajectory"] is not None:
+        training["distance_error"] = distance_error(train, Trajectory.from_dict(training["trajectory"]), demo)
+    if learned.intermediate is not None:
+        training["intermediate_trajectory"] = learned.intermediate(train).to_dict()
     return {"learn_s": learn_s, "scenes": per_scene}
 
 
@@ -131,17 +159,19 @@ def summarise_comparison(run: dict[str, Any]) -> dict[str, Any]:
     for method, row in run["methods"].items():
         new = [m for name, m in row["scenes"].items() if name != "training"]
         ratios = [m["speed_ratio"] for m in new if m["speed_ratio"] is not None]
+        errors = [m["clearance_error"] for m in new if m["clearance_error"] is not None]
         out[method] = {
             "scenes": len(new),
             "side_kept": sum(m["side_kept"] for m in new),
             "clearance_kept": sum(m["clearance_kept"] for m in new),
             "velocity_kept": sum(bool(m["velocity_kept"]) for m in new),
             "velocity_not_judged": sum(m["velocity_kept"] is None for m in new),
+            "failed": sum(m["failed"] is not None for m in new),
             "collisions": sum(m["collision"] for m in new),
-            "clearance_error_mean_m": float(np.mean([m["clearance_error"] for m in new])),
+            "clearance_error_mean_m": float(np.mean(errors)) if errors else None,
             "speed_ratio_mean": float(np.mean(ratios)) if ratios else None,
             "plan_time_median_s": float(np.median([m["plan_s"] for m in new])),
             "learn_time_s": row["learn_s"],
-            "training": {k: v for k, v in row["scenes"]["training"].items() if k != "trajectory"},
+            "training": {k: v for k, v in row["scenes"]["training"].items() if not k.endswith("trajectory")},
         }
     return out

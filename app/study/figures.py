@@ -30,6 +30,7 @@ STYLES: dict[str, tuple[str, str]] = {
     "dmp": ("#d4a017", "s"),
     "phi": ("#d62728", "+"),
     "phi_ours": ("#8e44ad", "x"),
+    "phi_tau_0.45": ("#d62728", "."),
     "optimized": ("#1f3b99", "o"),
     "dummy1": ("#7fb3e6", "^"),
     "dummy2": ("#0b5394", "v"),

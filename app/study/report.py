@@ -64,9 +64,12 @@ def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
     cmp = raw["comparison"]
     panels = []
     for name, ctx_doc in cmp["scenes"].items():
-        trajs = {m: _traj(cmp["methods"][m]["scenes"][name]["trajectory"]) for m in METHODS}
+        rows = {m: cmp["methods"][m]["scenes"][name] for m in METHODS}
+        trajs = {m: _traj(row["trajectory"]) for m, row in rows.items() if row["trajectory"] is not None}
         if name == "training":
             trajs = {"demonstration": _traj(cmp["demonstration"]), **trajs}
+            if rows["phi"].get("intermediate_trajectory"):
+                trajs["phi_tau_0.45"] = _traj(rows["phi"]["intermediate_trajectory"])
         panels.append(figures.Panel(name, Context.from_dict(ctx_doc), trajs))
     figures.top_view(panels, os.path.join(out, files["comparison"]), near_distance=DEFAULT_PARAMS.near_distance)
     spider = {s: {k: row["feature_errors"] for k, row in kinds.items()} for s, kinds in result["experiment2"].items()}
@@ -137,13 +140,15 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
               f"d_c = {DEFAULT_PARAMS.near_distance * 100:.1f} cm of the obstacle centre. Velocity is kept when the "
               "near/far speed ratio is closer to the demonstration's than to 1; 'not judged' when the path never "
               "comes within d_c.", "",
-              "| method | side kept | clearance within 5 cm | mean clearance error (cm) | velocity kept (not judged) | mean near/far speed ratio | collisions | median plan time (s) | learn time (s) |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "| method | training-scene error | side kept | clearance within 5 cm | mean clearance error (cm) | velocity kept (not judged) | mean near/far speed ratio | collisions | no plan | median plan time (s) | learn time (s) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for m, row in cmp.items():
         ratio = "—" if row["speed_ratio_mean"] is None else f"{row['speed_ratio_mean']:.2f}"
-        lines.append(f"| {LABELS[m]} | {row['side_kept']}/{row['scenes']} | {row['clearance_kept']}/{row['scenes']} | "
-                     f"{100 * row['clearance_error_mean_m']:.1f} | {row['velocity_kept']}/{row['scenes']} ({row['velocity_not_judged']}) | "
-                     f"{ratio} | {row['collisions']} | {row['plan_time_median_s']:.3f} | {row['learn_time_s']:.2f} |")
+        clearance = "—" if row["clearance_error_mean_m"] is None else f"{100 * row['clearance_error_mean_m']:.1f}"
+        train_err = row["training"].get("distance_error")
+        lines.append(f"| {LABELS[m]} | {'—' if train_err is None else f'{train_err:.3f}'} | {row['side_kept']}/{row['scenes']} | "
+                     f"{row['clearance_kept']}/{row['scenes']} | {clearance} | {row['velocity_kept']}/{row['scenes']} ({row['velocity_not_judged']}) | "
+                     f"{ratio} | {row['collisions']} | {row['failed']} | {row['plan_time_median_s']:.3f} | {row['learn_time_s']:.2f} |")
     for m, row in result["raw"]["comparison"]["methods"].items():
         kept = [n for n, sc in row["scenes"].items() if n != "training" and sc["velocity_kept"]]
         if m != "ours" and kept:
@@ -153,7 +158,10 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     lines += ["", f"The demonstration: {demo['side']} side, clearance {100 * demo['clearance']:.1f} cm, near/far speed "
               f"ratio {demo['speed_ratio']:.2f}. Times are wall-clock on this machine, with {cfg['processes']} worker processes.",
               "", f"![comparison]({files['comparison']})", "",
-              "Top views: markers at equal time intervals (close together = slow), line width ∝ 1 / normalised speed.", ""]
+              "Top views: markers at equal time intervals (close together = slow), line width ∝ 1 / normalised speed. "
+              "In the training panel, phi_tau_0.45 is PHI_φorig with the weights it had after 45 % of the demonstration "
+              "(PHI updates at every time step, so later parts of the demonstration can partly unlearn earlier ones). "
+              "Training-scene error: the normalised distance error of each method's reproduction to the demonstration.", ""]
     return "\n".join(lines)
 
 

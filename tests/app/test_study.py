@@ -98,3 +98,22 @@ def test_study_command_writes_the_report_and_prints_the_contract(tmp_path, capsy
         assert img.shape[0] > 200 and float((img.min(axis=-1) < 0.9).mean()) > 0.01, png
         assert png in report
     assert json.loads((out / "summary.json").read_text())["seed"] == 1
+
+
+def test_a_scene_without_a_plan_is_recorded_and_the_comparison_goes_on(monkeypatch):
+    import app.study.comparison as comparison
+    from planner import OptimizationError
+
+    real_plan = comparison.plan
+
+    def plan_or_fail(ctx, weights):
+        if ctx.name == "goal-2":
+            raise OptimizationError("no collision-free path in this region")
+        return real_plan(ctx, weights)
+
+    monkeypatch.setattr(comparison, "plan", plan_or_fail)
+    run = {"methods": {"ours": comparison.run_method("ours", 0)}}
+    failed = run["methods"]["ours"]["scenes"]["goal-2"]
+    assert "no collision-free path" in failed["failed"] and failed["trajectory"] is None
+    summary = comparison.summarise_comparison(run)["ours"]
+    assert summary["failed"] == 1 and summary["side_kept"] <= 8 and summary["scenes"] == 9

@@ -24,6 +24,7 @@ E2_STATEMENTS = ("The robot adhered to the demonstrated preferences",)
 TLX_SCALES = ("mental", "physical", "temporal", "performance", "effort", "frustration")
 LIKERT_MIN, LIKERT_MAX = 1, 7
 GROUND_TRUTH_PER_SCENARIO = 4  # the paper collected four demonstrations per scenario
+REVIEW_TIME_LIMIT_S = 600.0  # the paper allowed corrections for at most 10 minutes per scenario
 DEMO_KINDS = ("path", "velocity", "both")
 ACTIONS = ("set_scenario", "demonstrate", "plan", "execute", "rate", "submit_tlx", "advance")
 

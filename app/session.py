@@ -54,15 +54,8 @@ class TeachingSession:
 
     # ----------------------------------------------------------------- opening
     @classmethod
-    def open(
-        cls,
-        db_path: str,
-        participant: str,
-        *,
-        mode: str | None = None,
-        executor: Executor | None = None,
-        feature_set: str | None = None,
-    ) -> "TeachingSession":
+    def open(cls, db_path: str, participant: str, *, mode: str | None = None, executor: Executor | None = None,
+             feature_set: str | None = None) -> "TeachingSession":
         """Create the participant's session or resume it; ``mode`` is ``"study"`` (default) or ``"free"``.
 
         ``executor(context, trajectory)`` runs plans (default: :func:`robot.execute_plan`, headless,
@@ -75,15 +68,13 @@ class TeachingSession:
         session = cls(store, participant, executor)
         existing = load_participant(store, participant)
         if existing is None:
-            session._create(mode or "study", Weights.default(feature_set) if feature_set else Weights.default())
+            weights = Weights.default(feature_set) if feature_set else Weights.default()
+            with store.transaction() as conn:
+                records.create_participant(conn, participant, mode or "study", weights, time.time())
         elif mode is not None and existing.mode != mode:
             store.close()
             raise InvalidSessionInputError("mode", f"participant {participant!r} already runs the {existing.mode} protocol")
         return session
-
-    def _create(self, mode: str, weights: Weights) -> None:
-        with self._store.transaction() as conn:
-            records.create_participant(conn, self.participant, mode, weights, time.time())
 
     def close(self) -> None:
         """Close the database connection."""
@@ -264,11 +255,16 @@ class TeachingSession:
 
             self._commit(p, work, ("submit_tlx", scales))
 
-    def advance(self) -> dict[str, Any]:
-        """The participant's "Continue": end a step that ends by their choice; returns the new state."""
+    def advance(self, force: bool = False) -> dict[str, Any]:
+        """The participant's "Continue": end a step that ends by their choice; the new state.
+
+        ``force=True`` is the experimenter's skip of an unfinished familiarisation, review, rating or
+        TLX step (the paper capped corrections at 10 minutes per scenario); it is logged as such.
+        """
         with self._lock:
             p = self._participant()
-            self._require(p, "advance")
+            if not force or p.step.kind not in ("familiarisation", "review", "rate", "tlx"):
+                self._require(p, "advance")
             now = time.time()
 
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
@@ -276,7 +272,7 @@ class TeachingSession:
                     records.record_feedback(conn, p, now)
                 return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now)
 
-            self._commit(p, work, ("advance", {"from": p.step.id}))
+            self._commit(p, work, ("advance", {"from": p.step.id, "forced": bool(force)}))
             return self.state()
 
     # ----------------------------------------------------------------- internals

@@ -10,7 +10,7 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
-from app.protocol import GROUND_TRUTH_PER_SCENARIO, PRESENTED, Progress, Step, allowed_actions, demo_kinds, find_step
+from app.protocol import GROUND_TRUTH_PER_SCENARIO, PRESENTED, REVIEW_TIME_LIMIT_S, Progress, Step, allowed_actions, demo_kinds, find_step
 from app.protocol import statements as step_statements
 from app.protocol import steps_for
 from app.exceptions import StoreError
@@ -131,6 +131,8 @@ def state_dict(store: Store, p: Participant, prog: Progress) -> dict[str, Any]:
         "rated": sorted(prog.rated),
         "executed": prog.executed,
         "progress": counts,
+        "step_started_at": p.step_started_at,
+        "time_limit_s": REVIEW_TIME_LIMIT_S if p.step.kind == "review" else None,
         "scenario": p.scenario,
         "context": p.context.to_dict(),
         "plan": plan_document(store, p.participant, p.plan_id) if p.plan_id is not None else None,

@@ -133,3 +133,16 @@ def test_weights_from_an_incompatible_planner_are_a_clear_store_error(tmp_path):
     s.close()
     with pytest.raises(StoreError, match="^participant 'P09': the stored weights do not fit this planner"):
         TeachingSession.open(db, "P09")
+
+
+def test_the_experimenter_can_skip_an_unfinished_review_but_not_a_demonstration(review):
+    s, plan = review
+    st = s.state()
+    assert st["time_limit_s"] == 600 and st["step_started_at"] <= s._store.rows("SELECT MAX(created_at) AS t FROM events")[0]["t"]
+    assert s.advance(force=True)["step"] == "e1-scenario-2-review"  # unrated: the participant ran out of time
+    forced = s._store.rows("SELECT detail_json FROM events WHERE participant = ? AND kind = 'advance'", (s.participant,))
+    assert '"forced": true' in forced[-1]["detail_json"]
+    assert s._store.rows("SELECT scenario FROM feedback WHERE participant = ?", (s.participant,))[-1]["scenario"] == "scenario-1"
+    other = TeachingSession.open(s._store.path, "P10", executor=ideal_arm)
+    other.advance()
+    _refused(other, lambda: other.advance(force=True), ProtocolError, "step 'e1-scenario-1-path': cannot advance now")

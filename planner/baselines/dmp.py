@@ -97,11 +97,12 @@ class DMP:
     well-posed when an axis has g ≈ x₀, as the study scenes do.
 
     Example:
-        >>> demo = Trajectory(t=np.linspace(0, 2, 50), x=np.linspace([0.4, 0.4, 0.1], [0.4, -0.4, 0.1], 50))
-        >>> ctx = Context(start=[0.45, 0.4, 0.1], goal=[0.45, -0.4, 0.1],
-        ...               obstacle_center=[0.7, 0, 0.1], obstacle_radius=0.05)
-        >>> traj = DMP().fit(demo).rollout(ctx)
-        >>> bool(np.linalg.norm(traj.x[-1] - ctx.goal) < 0.01)
+        >>> from planner import load_scenario, validate_demonstration
+        >>> from planner.demonstrators import PRESETS
+        >>> train, new = load_scenario("scenario-1"), load_scenario("scenario-2")
+        >>> raw = PRESETS["slow-near"].demonstrate(train, np.random.default_rng(0))
+        >>> traj = DMP().fit(validate_demonstration(train, raw)).rollout(new)
+        >>> bool(np.linalg.norm(traj.x[-1] - new.goal) < 0.01)
         True
     """
 

@@ -39,6 +39,10 @@ NOMINAL_INERTIA = 0.05
 # ~5000 N/m the 1 ms explicit torque loop on the light wrist starts to ring.
 MAX_STIFFNESS = 5000.0
 MAX_ROTATIONAL_STIFFNESS = 300.0
+# Lower bounds: below ~100 N/m a plan's tracking error reaches centimetres and the gripper sags
+# off vertical (the compliant demonstration modes set their own zero stiffness, not through gains).
+MIN_STIFFNESS = 100.0
+MIN_ROTATIONAL_STIFFNESS = 10.0
 # Dry friction is compensated with tanh(q̇/0.01): full above 0.01 rad/s, no chatter at rest.
 FRICTION_SMOOTHING_RAD_S = 0.01
 
@@ -73,8 +77,8 @@ class ImpedanceGains:
     nullspace_stiffness: float = 10.0
 
     def __post_init__(self) -> None:
-        _bounded("stiffness", self.stiffness, 0.0, MAX_STIFFNESS)
-        _bounded("rotational_stiffness", self.rotational_stiffness, 0.0, MAX_ROTATIONAL_STIFFNESS)
+        _bounded("stiffness", self.stiffness, MIN_STIFFNESS, MAX_STIFFNESS)
+        _bounded("rotational_stiffness", self.rotational_stiffness, MIN_ROTATIONAL_STIFFNESS, MAX_ROTATIONAL_STIFFNESS)
         _bounded("damping_ratio", self.damping_ratio, 0.1, 2.0)
         _bounded("nullspace_stiffness", self.nullspace_stiffness, 0.0, 50.0)
 

@@ -14,6 +14,7 @@ from robot.exceptions import InvalidGainsError, InvalidRobotInputError
     [
         ({"stiffness": float("nan")}, "gains.stiffness"),
         ({"stiffness": -5.0}, "gains.stiffness"),
+        ({"stiffness": 0.0}, "gains.stiffness"),
         ({"stiffness": 1e6}, "gains.stiffness"),
         ({"rotational_stiffness": 5000.0}, "gains.rotational_stiffness"),
         ({"damping_ratio": 0.0}, "gains.damping_ratio"),

@@ -2,8 +2,9 @@
 
 As modified in the paper's comparison study: the "human correction" at each time step is the
 mismatch between the current plan and the demonstration at that time; the plan is a trajectory
-of a fully actuated point mass with waypoints equally spaced in time (interpolated by a spline),
-so PHI has no way to express a velocity preference.
+of a fully actuated point mass with waypoints equally spaced in time (interpolated by a spline)
+and is executed at constant speed along its path, so PHI has no way to express a velocity
+preference.
 """
 
 from __future__ import annotations
@@ -30,6 +31,10 @@ class PhiConfig:
     a straight line at constant speed) and ``C`` CHOMP's obstacle cost with margin
     ``collision_margin`` (m). Learning takes ``steps`` corrections along the demonstration (at
     the feature set's own rate) and deforms a window of ``window`` samples around each.
+
+    Example:
+        >>> PhiConfig(steps=10).window
+        21
     """
 
     n_waypoints: int = 6
@@ -197,7 +202,13 @@ class PhiResult:
     """What PHI learned from one demonstration: final cost weights and their path over time.
 
     ``history[k]`` is θ after the k-th correction (row 0: the initial weights), so
-    ``weights_at(0.45)`` gives the paper's PHI_τ=0.45 intermediate model.
+    ``weights_at(0.45)`` gives the paper's PHI_τ=0.45 intermediate model. θ are cost weights
+    (dimensionless, on the feature set's scaled counts); ``duration`` (s) is the demonstration's.
+
+    Example:
+        >>> r = PhiResult(theta=np.ones(3), history=np.array([np.zeros(3), np.ones(3)]), duration=4.0)
+        >>> r.weights_at(0.0).tolist()
+        [0.0, 0.0, 0.0]
     """
 
     theta: np.ndarray

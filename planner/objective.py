@@ -56,6 +56,8 @@ class RobotPathObjective:
 
 
 ROBOT = RobotPathObjective()
+SCREEN_SAMPLES = 40  # samples per candidate when ranking the global grid
+SCREEN_MARGIN = 0.01  # m of extra clearance demanded while screening with fewer samples
 
 
 def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], reward: Any) -> Any:
@@ -110,23 +112,29 @@ def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> t
     return q - ROBOT.margin, points[2] - scene.table
 
 
-def evaluate_candidates(
-    context: Context, weights: Weights, waypoints: np.ndarray, exact: bool = True
-) -> tuple[np.ndarray, np.ndarray]:
-    """Vectorised J and feasibility of K candidate waypoints (K×3): arrays (K,) and bool (K,).
-
-    ``exact=False`` uses :func:`table_reward` (for screening a grid); True evaluates every feature.
-    """
+def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Exact J and feasibility of K candidate waypoints (K×3): arrays (K,) and bool (K,)."""
     scene = numeric_scene(context)
     w = np.asarray(waypoints, dtype=float)
     points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, N_SAMPLES))
-    if exact:
-        reward = exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points)
-    else:
-        reward = table_reward(scene, weights)(points)
+    reward = exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points)
     g_obs, g_table = constraint_values(NumpyOps, scene, points)
     feasible = (g_obs.min(axis=-1) >= 0) & (g_table.min(axis=-1) >= 0)
     return path_value(NumpyOps, scene, points, reward), feasible
+
+
+def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Approximate J and feasibility for ranking a grid: :func:`table_reward`, SCREEN_SAMPLES samples.
+
+    Half the samples halves the cost; the coarser sampling could miss a graze between samples,
+    so screening demands SCREEN_MARGIN more clearance. The local stage re-checks exactly.
+    """
+    scene = numeric_scene(context)
+    w = np.asarray(waypoints, dtype=float)
+    points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, SCREEN_SAMPLES))
+    g_obs, g_table = constraint_values(NumpyOps, scene, points)
+    feasible = (g_obs.min(axis=-1) >= SCREEN_MARGIN) & (g_table.min(axis=-1) >= 0)
+    return path_value(NumpyOps, scene, points, table_reward(scene, weights)(points)), feasible
 
 
 def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:

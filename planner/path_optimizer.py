@@ -1,10 +1,11 @@
 """Global path optimisation: p_m* = argmax J(p_m) over the search region, collision-free.
 
-Two stages. Global: J is evaluated, vectorised, on a fixed grid over the search region (the paper
+Two stages. Global: J is screened, vectorised, on a fixed grid over the search region (the paper
 stresses global search: a negative obstacle-distance weight must attract a path that starts
 outside the feature's reach, where the local gradient is zero). Local: from the best few
-well-separated feasible grid points, SLSQP with casadi's exact gradients refines p_m under the
-box bounds, the reach ball and the per-sample collision/table constraints.
+well-separated feasible grid points, SLSQP with casadi's exact gradient refines p_m under the
+box; should that leave the feasible set, a second SLSQP run with exact Jacobians enforces the
+reach ball and the per-sample collision/table constraints.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from scipy.optimize import minimize
 from planner._scene import scene_vector
 from planner.context import Context
 from planner.exceptions import OptimizationError
-from planner.objective import casadi_functions, evaluate_candidates
+from planner.objective import casadi_functions, evaluate_candidates, screen_candidates
 from planner.weights import Weights
 
 
@@ -61,8 +62,9 @@ class SearchRegion:
 
 
 DEFAULT_REGION = SearchRegion()
-GRID_SPACING = 0.07  # m: ≈ 900 candidates; the local stage closes the remaining gap
+GRID_SPACING = 0.09  # m: ≈ 800 candidates; the local stage closes the remaining gap
 N_SEEDS = 3  # local refinements from the best well-separated grid points
+LOCAL_FTOL = 1e-7  # J is O(1): far below the 0.5 % optimality budget
 SEED_SEPARATION = 0.12  # m between seeds, so they sit in different basins (sides, heights)
 
 
@@ -81,7 +83,7 @@ def optimize_path(
 ) -> PathSolution:
     """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists."""
     grid = region.grid(context.table_height, context.robot_base, spacing)
-    values, feasible = evaluate_candidates(context, weights, grid, exact=False)
+    values, feasible = screen_candidates(context, weights, grid)
     if not feasible.any():
         raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
     order = np.flatnonzero(feasible)[np.argsort(-values[feasible])]
@@ -92,18 +94,23 @@ def optimize_path(
         if len(seeds) == N_SEEDS:
             break
     best_w, best_v = grid[order[0]], -np.inf
-    grid_value = float(values[order[0]])
     for i in seeds:
         w, v = _refine(context, weights, region, grid[i])
         if v > best_v:
             best_w, best_v = w, v
-    return PathSolution(best_w, best_v, grid_value, len(seeds))
+    if not np.isfinite(best_v):  # every seed failed the exact check: rank the grid exactly instead
+        exact, ok = evaluate_candidates(context, weights, grid)
+        if not ok.any():
+            raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
+        k = int(np.argmax(np.where(ok, exact, -np.inf)))
+        best_w, best_v = grid[k], float(exact[k])
+    return PathSolution(best_w, best_v, float(values[order[0]]), len(seeds))
 
 
 def _refine(context: Context, weights: Weights, region: SearchRegion, seed: np.ndarray) -> tuple[np.ndarray, float]:
-    """Exact-gradient local ascent from ``seed``; returns the seed itself if that stays better.
+    """Exact-derivative local ascent from ``seed``; returns the seed itself if that stays better.
 
-    L-BFGS-B under the box first (cheap: the optimum rarely touches the obstacle); if its result
+    SLSQP under the box first (cheap: the optimum rarely touches the obstacle); if its result
     leaves the feasible set, SLSQP with the per-sample collision/table and reach constraints.
     """
     f, g = casadi_functions(weights.feature_set)
@@ -111,26 +118,28 @@ def _refine(context: Context, weights: Weights, region: SearchRegion, seed: np.n
     theta = weights.path
     centre = context.robot_base + np.asarray(region.shoulder)
     lo, hi = region.bounds(context.table_height)
-    box = list(zip(lo, hi))
 
     def neg(p: np.ndarray) -> tuple[float, np.ndarray]:
         value, grad = f(p, scene, theta)
         return -float(value), -np.asarray(grad).ravel()
 
-    def pick(points: np.ndarray) -> tuple[np.ndarray, float, bool]:
+    def pick(candidate: np.ndarray) -> tuple[np.ndarray, float, bool]:
+        points = np.stack([seed, np.clip(candidate, lo, hi)])
         values, feasible = evaluate_candidates(context, weights, points)
         feasible &= region.contains(points, context.table_height, context.robot_base)
         k = int(np.argmax(np.where(feasible, values, -np.inf)))
-        return points[k], float(values[k]), bool(feasible[k]) and k > 0
+        return points[k], float(values[k]), bool(feasible[1])
 
-    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, options={"maxiter": 50, "ftol": 1e-8})
-    best, value, moved = pick(np.stack([seed, np.clip(res.x, lo, hi)]))
-    if moved:
+    box = list(zip(lo, hi))
+    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, options={"maxiter": 50, "ftol": LOCAL_FTOL})
+    best, value, ok = pick(res.x)
+    if ok:
         return best, value
+
     constraints = [
         {"type": "ineq", "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(), "jac": lambda p: np.asarray(g(p, scene, theta)[1])},
         {"type": "ineq", "fun": lambda p: np.array([region.reach**2 - np.sum((p - centre) ** 2)]), "jac": lambda p: -2 * (p - centre)[None, :]},
     ]
-    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, constraints=constraints, options={"maxiter": 60, "ftol": 1e-10})
-    best, value, _ = pick(np.stack([seed, np.clip(res.x, lo, hi)]))
+    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, constraints=constraints, options={"maxiter": 60, "ftol": LOCAL_FTOL})
+    best, value, _ = pick(res.x)
     return best, value

@@ -62,12 +62,14 @@ def test_objective_is_finite_everywhere_in_the_search_region():
 
 
 def test_table_screening_agrees_with_the_exact_objective():
-    from planner.objective import evaluate_candidates
+    from planner.objective import SCREEN_MARGIN, evaluate_candidates, screen_candidates
     from planner.path_optimizer import DEFAULT_REGION
 
     grid = DEFAULT_REGION.grid(CTX.table_height, CTX.robot_base, 0.1)
     w = Weights(path=np.random.default_rng(1).normal(0, 1, path_size("rbf")))
-    exact, feas_a = evaluate_candidates(CTX, w, grid)
-    table, feas_b = evaluate_candidates(CTX, w, grid, exact=False)
-    assert np.array_equal(feas_a, feas_b)
-    assert np.max(np.abs(exact - table)) < 1e-3
+    exact, feasible = evaluate_candidates(CTX, w, grid)
+    screened, passed = screen_candidates(CTX, w, grid)
+    assert not np.any(passed & ~feasible)  # screening never admits a colliding candidate
+    assert passed.sum() >= 0.9 * feasible.sum()
+    assert np.corrcoef(exact, screened)[0, 1] > 0.999 and np.median(np.abs(exact - screened)) < 0.005
+    assert SCREEN_MARGIN > 0

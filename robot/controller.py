@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from robot._validate import as_number
 from robot.exceptions import InvalidGainsError
 from robot.model import HOME_Q, JOINT_DAMPING, JOINT_FRICTION, TORQUE_LIMITS
 from robot.scene import Scene
@@ -47,17 +48,6 @@ MIN_ROTATIONAL_STIFFNESS = 10.0
 FRICTION_SMOOTHING_RAD_S = 0.01
 
 
-def _bounded(name: str, value: float, low: float, high: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise InvalidGainsError(f"gains.{name}", f"expected a number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise InvalidGainsError(f"gains.{name}", "is NaN or infinity")
-    if not low <= value <= high:
-        raise InvalidGainsError(f"gains.{name}", f"{value:g} is outside [{low:g}, {high:g}]")
-    return value
-
-
 @dataclass(frozen=True)
 class ImpedanceGains:
     """Stiffness (N/m, Nm/rad) and damping ratio of the TCP spring, and the null-space posture gain (Nm/rad).
@@ -77,10 +67,10 @@ class ImpedanceGains:
     nullspace_stiffness: float = 10.0
 
     def __post_init__(self) -> None:
-        _bounded("stiffness", self.stiffness, MIN_STIFFNESS, MAX_STIFFNESS)
-        _bounded("rotational_stiffness", self.rotational_stiffness, MIN_ROTATIONAL_STIFFNESS, MAX_ROTATIONAL_STIFFNESS)
-        _bounded("damping_ratio", self.damping_ratio, 0.1, 2.0)
-        _bounded("nullspace_stiffness", self.nullspace_stiffness, 0.0, 50.0)
+        as_number(self.stiffness, "gains.stiffness", MIN_STIFFNESS, MAX_STIFFNESS, InvalidGainsError)
+        as_number(self.rotational_stiffness, "gains.rotational_stiffness", MIN_ROTATIONAL_STIFFNESS, MAX_ROTATIONAL_STIFFNESS, InvalidGainsError)
+        as_number(self.damping_ratio, "gains.damping_ratio", 0.1, 2.0, InvalidGainsError)
+        as_number(self.nullspace_stiffness, "gains.nullspace_stiffness", 0.0, 50.0, InvalidGainsError)
 
     @property
     def translational_damping(self) -> float:

@@ -12,14 +12,13 @@ Example:
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from typing import Any
 
 from planner import Context, Trajectory
 from robot.controller import ImpedanceGains
-from robot.exceptions import InvalidRobotInputError
+from robot._validate import as_number
 from robot.sim import SETTLE_S, PandaSim
 from robot.tracking import ExecutionResult
 
@@ -48,10 +47,9 @@ def execute_plan(
     Raises :class:`WorkspaceError` / :class:`UnreachableTargetError` before moving if the plan
     cannot be executed; ``realtime_factor`` is simulated seconds per wall second of stepping.
     """
-    if pace is not None and not (isinstance(pace, (int, float)) and math.isfinite(pace) and 0.05 <= pace <= 100):
-        raise InvalidRobotInputError("pace", f"expected a speed-up in [0.05, 100] (1 = real time), got {pace!r}")
-    if not (isinstance(frame_hz, (int, float)) and math.isfinite(frame_hz) and 1 <= frame_hz <= 1000):
-        raise InvalidRobotInputError("frame_hz", f"expected 1-1000 frames per simulated second, got {frame_hz!r}")
+    if pace is not None:
+        as_number(pace, "pace", 0.05, 100.0)  # a speed-up: 1 = real time
+    as_number(frame_hz, "frame_hz", 1.0, 1000.0)  # frames per simulated second
     if sim is None:
         sim = PandaSim(context, gains)
     else:

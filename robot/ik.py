@@ -22,7 +22,8 @@ import mujoco
 import numpy as np
 
 from robot.controller import GRIPPER_DOWN, posture_yaw
-from robot.exceptions import InvalidRobotInputError, UnreachableTargetError
+from robot._validate import as_point
+from robot.exceptions import UnreachableTargetError
 from robot.model import FINGER_OPENING_M, HOME_Q
 from robot.scene import Scene
 
@@ -76,7 +77,7 @@ class PandaIK:
 
     def solve(self, target, q_init: np.ndarray | None = None) -> IKResult:
         """Joints that put the TCP at ``target`` (world, m) with the gripper down, starting from ``q_init``."""
-        target = _as_point(target, "target")
+        target = as_point(target, "target")
         m, d, s = self.scene.model, self._data, self.scene
         base = m.body_pos[s.base_body]
         posture = comfortable_posture(target, base)
@@ -123,14 +124,3 @@ class PandaIK:
             raise UnreachableTargetError(what, result.position_error_m)
         return result
 
-
-def _as_point(value, field: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidRobotInputError(field, f"expected 3 numbers, got {value!r}") from None
-    if arr.shape != (3,):
-        raise InvalidRobotInputError(field, f"expected 3 numbers (x, y, z in metres), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InvalidRobotInputError(field, "contains NaN or infinity")
-    return arr

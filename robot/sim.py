@@ -34,7 +34,8 @@ from robot.clearance import gripper_clearance
 from robot.contacts import ContactMonitor, current_contacts
 from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
-from robot.ik import PandaIK, _as_point
+from robot._validate import as_number, as_point
+from robot.ik import PandaIK
 from robot.model import FINGER_OPENING_M, TIMESTEP_S
 from robot.modes import FREE_DAMPING, MODES, LineGuide, Mode, hand_force
 from robot.recorder import TcpRecorder
@@ -113,7 +114,7 @@ class PandaSim:
 
     def reset(self, position=None) -> None:
         """Place the arm by IK at ``position`` (default: the context's start), at rest, mode ``"hold"``."""
-        target = self.context.start if position is None else _as_point(position, "position")
+        target = self.context.start if position is None else as_point(position, "position")
         result = self.ik.require_reachable(target, what=f"reset position {np.round(target, 3).tolist()}")
         self._place(result.q)
         self.set_mode("hold")
@@ -162,11 +163,11 @@ class PandaSim:
         """Where the user's hand pulls the TCP (kinesthetic/velocity modes); None lets go."""
         if self._mode not in ("kinesthetic", "velocity"):
             raise ModeError(f"a hand target needs mode 'kinesthetic' or 'velocity' (now {self._mode!r})")
-        self._hand_target = None if xyz is None else _as_point(xyz, "hand_target")
+        self._hand_target = None if xyz is None else as_point(xyz, "hand_target")
 
     def apply_external_force(self, force) -> None:
         """A constant external force (N, world) on the TCP until changed; [0, 0, 0] removes it."""
-        self._external = _as_point(force, "force")
+        self._external = as_point(force, "force")
         self._pushing = bool(self._external.any())
 
     # ---- execution ---------------------------------------------------------------------------
@@ -174,8 +175,7 @@ class PandaSim:
         """Check the plan, place the arm at its first point and track it from the next step on."""
         if not isinstance(trajectory, Trajectory):
             raise InvalidRobotInputError("trajectory", f"expected a planner.Trajectory, got {type(trajectory).__name__}")
-        if not (isinstance(settle_s, (int, float)) and math.isfinite(settle_s) and 0 <= settle_s <= 10):
-            raise InvalidRobotInputError("settle_s", f"expected seconds in [0, 10], got {settle_s!r}")
+        as_number(settle_s, "settle_s", 0.0, 10.0)
         ref = TrajectoryReference(trajectory, TIMESTEP_S)
         q_start = check_plan(self.scene, self.ik, ref, self.context.table_height)  # raises before any change
         self._place(q_start)
@@ -226,10 +226,7 @@ class PandaSim:
     # ---- stepping ----------------------------------------------------------------------------
     def step(self, seconds: float) -> None:
         """Advance ``seconds`` of simulated time in 1 ms physics + control ticks (rounded to whole ticks)."""
-        if isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or not math.isfinite(seconds):
-            raise InvalidRobotInputError("seconds", f"expected a finite number, got {seconds!r}")
-        if not 0 <= seconds <= MAX_STEP_S:
-            raise InvalidRobotInputError("seconds", f"{seconds:g} is outside [0, {MAX_STEP_S:g}]; step in smaller chunks")
+        seconds = as_number(seconds, "seconds", 0.0, MAX_STEP_S)  # longer: step in smaller chunks
         # carry the sub-tick remainder: 30 Hz frames of 33.3 ms must not run the clock 1 % slow
         n = int(math.floor((seconds + self._time_debt) / TIMESTEP_S + 1e-6))
         self._time_debt = max(0.0, seconds + self._time_debt - n * TIMESTEP_S)

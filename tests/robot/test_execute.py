@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from app.cli import main
-from planner import Trajectory, Weights, load_scenario, plan, scenario_names
+from planner import Weights, load_scenario, plan, scenario_names
 from robot import PandaSim, execute_plan
 from robot.exceptions import InvalidRobotInputError, UnreachableTargetError, WorkspaceError
 from tests.robot.helpers import min_jerk

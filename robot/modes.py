@@ -26,6 +26,9 @@ MODES: tuple[str, ...] = ("hold", "kinesthetic", "velocity", "execute")
 HAND_STIFFNESS = 300.0  # N/m: a firm but yielding grip (20 cm lag → 60 N, clipped at 30 N)
 HAND_DAMPING = 60.0  # N s/m: ≈ critical for the arm's ~3 kg TCP mass
 MAX_HAND_FORCE = 30.0  # N: what a person comfortably applies to guide an arm
+# An arm off the line when the mode starts is pulled back by at most K·2 cm (40 N at 2000 N/m),
+# not thrown onto it with K times the full offset.
+MAX_LINE_PULL_M = 0.02
 FREE_DAMPING = 5.0  # N s/m Cartesian damping in the compliant modes: a released arm settles, drags stay light
 
 
@@ -50,6 +53,15 @@ class LineGuide:
         across = np.eye(3) - along
         self.stiffness = gains.stiffness * across  # free along the line: no spring pulls it back
         self.damping = gains.translational_damping * across + FREE_DAMPING * along
+
+    def anchor(self, x: np.ndarray) -> np.ndarray:
+        """The spring's set point for a TCP at ``x``: toward the line, at most :data:`MAX_LINE_PULL_M` away."""
+        rel = x - self.start
+        off = rel - float(rel @ self.direction) * self.direction  # ⊥ offset from the line
+        dist = math.sqrt(float(off @ off))
+        if dist <= MAX_LINE_PULL_M:
+            return self.start  # K·(I − uuᵀ) sees only the ⊥ part: any point on the line will do
+        return x - off * (MAX_LINE_PULL_M / dist)
 
     def hand_force(self, target: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The hand's pull along the line only, toward ``target``'s projection kept on the segment."""

@@ -271,7 +271,7 @@ class PandaSim:
         else:
             g = self._guide
             along = None if force is None else (g.direction, float(force @ g.direction))
-            ctl.apply(g.start, self._zero3, None, g.stiffness, g.damping, line_force=along)
+            ctl.apply(g.anchor(x), self._zero3, None, g.stiffness, g.damping, line_force=along)
         if force is not None or self._pushing:
             total = self._external if force is None else force + self._external
             d.qfrc_applied[:] = ctl._jac[:3].T @ total

@@ -144,3 +144,16 @@ def test_unreachable_reset_is_refused_and_the_arm_stays(scenario1):
     with pytest.raises(UnreachableTargetError, match="reset position"):
         sim.reset([1.5, 0.0, 0.2])
     assert np.allclose(sim.tcp_position, before) and sim.time == t and sim.mode == "hold"
+
+
+def test_velocity_mode_pulls_an_off_line_arm_back_gently(scenario1):
+    sim = PandaSim(scenario1)
+    sim.reset(scenario1.start + [0.0, 0.0, 0.15])  # 15 cm above the line's start
+    sim.set_mode("velocity")
+    sim.step(0.05)
+    assert sim.controller.tcp_velocity[:3] @ [0, 0, -1] < 0.5  # no violent snap (a full K·15 cm = 300 N would)
+    sim.step(3.0)
+    start, goal = scenario1.start, scenario1.goal
+    u = (goal - start) / np.linalg.norm(goal - start)
+    rel = sim.tcp_position - start
+    assert np.linalg.norm(rel - (rel @ u) * u) < 2e-3  # back on the line

@@ -53,6 +53,7 @@ class RobotPathObjective:
     obstacle_weight: float = 2.0  # makes grazing the obstacle cost about as much as a 10 % detour
     chomp_epsilon: float = 0.05  # CHOMP starts to push 5 cm from the surface
     margin: float = 0.01  # hard clearance from the surface (m): covers the gaps between samples
+    table_margin: float = 0.003  # m above the table at the samples, for the same reason
 
 
 ROBOT = RobotPathObjective()
@@ -105,11 +106,25 @@ def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, An
     return reward
 
 
+def clearance_margin(ops: Any, scene: Scene) -> Any:
+    """The hard clearance margin: ROBOT.margin, or half the start's/goal's clearance if smaller
+    (a context may put them closer than the margin; the path must still be able to leave)."""
+    c = scene.center
+    q_start = safe_norm(ops, *(a - b for a, b in zip(scene.start, c))) - scene.radius
+    q_goal = safe_norm(ops, *(a - b for a, b in zip(scene.goal, c))) - scene.radius
+    return ops.minimum(ops.minimum(0.5 * q_start, 0.5 * q_goal), ROBOT.margin)
+
+
 def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any]:
-    """(clearance − margin, height above the table) per sample; feasible when both are ≥ 0."""
+    """(clearance − margin, height above the table floor) per sample; feasible when both are ≥ 0.
+
+    The floor sits ROBOT.table_margin above the table (less if the start or goal is lower):
+    the spline may dip slightly between samples.
+    """
     c = scene.center
     q = safe_norm(ops, points[0] - c[0], points[1] - c[1], points[2] - c[2]) - scene.radius
-    return q - ROBOT.margin, points[2] - scene.table
+    lift = ops.minimum(ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), ROBOT.table_margin)
+    return q - clearance_margin(ops, scene), points[2] - (scene.table + lift)
 
 
 def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -133,7 +148,8 @@ def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray)
     w = np.asarray(waypoints, dtype=float)
     points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, SCREEN_SAMPLES))
     g_obs, g_table = constraint_values(NumpyOps, scene, points)
-    feasible = (g_obs.min(axis=-1) >= SCREEN_MARGIN) & (g_table.min(axis=-1) >= 0)
+    extra = min(SCREEN_MARGIN, float(clearance_margin(NumpyOps, scene)))
+    feasible = (g_obs.min(axis=-1) >= extra) & (g_table.min(axis=-1) >= 0)
     return path_value(NumpyOps, scene, points, table_reward(scene, weights)(points)), feasible
 
 

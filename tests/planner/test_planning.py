@@ -110,3 +110,34 @@ def test_coactive_update_is_the_feature_difference():
         coactive_update(w0, h, r, alpha=2.0)
     with pytest.raises(ValueError, match="part"):
         coactive_update(w0, h, r, part="speed")
+
+
+def test_random_scenes_and_weights_always_give_a_feasible_plan():
+    rng = np.random.default_rng(11)
+    checked = 0
+    while checked < 12:
+        try:
+            ctx = Context(
+                start=rng.uniform([0.25, -0.6, 0.0], [0.75, 0.6, 0.5]),
+                goal=rng.uniform([0.25, -0.6, 0.0], [0.75, 0.6, 0.5]),
+                obstacle_center=rng.uniform([0.3, -0.4, 0.0], [0.7, 0.4, 0.3]),
+                obstacle_radius=rng.uniform(0.03, 0.2),
+            )
+        except ValueError:
+            continue  # start or goal inside the obstacle
+        w = Weights(path=rng.normal(0, 2, path_size("rbf")), velocity=rng.normal(0, 1, (2, 9)))
+        p = plan(ctx, w)
+        dense = sample_path(ctx, p.waypoints[1], 3000)
+        assert np.min(np.linalg.norm(dense - ctx.obstacle_center, axis=1)) > ctx.obstacle_radius
+        assert dense[:, 2].min() >= ctx.table_height
+        assert np.all(np.isfinite(p.trajectory.x)) and np.allclose(p.trajectory.v[[0, -1]], 0)
+        checked += 1
+
+
+def test_a_start_that_grazes_the_obstacle_can_still_leave():
+    base = SCENARIOS[1].to_dict()
+    c = np.array(base["obstacle"]["center"])
+    start = c + np.array([-1.0, 0.0, 0.0]) * (base["obstacle"]["radius"] + 0.003)
+    ctx = Context.from_dict({**base, "start": start.tolist()})
+    dense = sample_path(ctx, plan(ctx).waypoints[1], 3000)
+    assert np.min(np.linalg.norm(dense - c, axis=1)) > ctx.obstacle_radius

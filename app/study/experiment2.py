@@ -22,6 +22,8 @@ from planner.metrics import distance_error
 # The paper's two dummies: dummy 1 misses the height preference, dummy 2 the obstacle side.
 DUMMIES = {"dummy1": "low", "dummy2": "far_side"}
 KINDS = ("optimized", *DUMMIES)
+# Also reported: ours with exactly the paper's three path features (no height/clearance RBFs).
+PAPER_KIND = "optimized_paper"
 # The spider plot's axes: the three predefined path preferences, as the paper's features count them.
 PREFERENCES = ("height", "obstacle_distance", "obstacle_side")
 
@@ -43,11 +45,12 @@ def run_experiment2(participant: SimulatedParticipant) -> dict[str, Any]:
     truth = {s: mean_demonstration(participant.predefined.ground_truth(load_scenario(s), 4, rng)) for s in SCENARIOS}
     train = participant.training_scenario
     weights = learn(load_scenario(train), truth[train], Weights(), part="path")
+    paper_weights = learn(load_scenario(train), truth[train], Weights("paper"), part="path")
     scenarios: dict[str, Any] = {}
     for name in SCENARIOS:
         ctx = load_scenario(name)
         reference = truth[name]
-        candidates = {"optimized": plan(ctx, weights).trajectory}
+        candidates = {"optimized": plan(ctx, weights).trajectory, PAPER_KIND: plan(ctx, paper_weights).trajectory}
         for label, kind in DUMMIES.items():
             candidates[label] = dummy_trajectory(ctx, kind, reference=reference)
         scenarios[name] = {
@@ -68,7 +71,7 @@ def summarise_experiment2(runs: list[dict[str, Any]]) -> dict[str, Any]:
     table: dict[str, Any] = {}
     for name in SCENARIOS:
         row: dict[str, Any] = {}
-        for kind in KINDS:
+        for kind in (*KINDS, PAPER_KIND):
             errors = np.array([run["scenarios"][name][kind]["distance_error"] for run in runs])
             feats = {f: float(np.mean([run["scenarios"][name][kind]["feature_errors"][f] for run in runs])) for f in PREFERENCES}
             row[kind] = {

@@ -9,7 +9,7 @@ from typing import Any
 from app.exceptions import StudyConfigError
 from app.study import figures
 from app.study.comparison import METHODS
-from app.study.experiment2 import KINDS, PREFERENCES
+from app.study.experiment2 import KINDS, PAPER_KIND, PREFERENCES
 from app.study.participants import SCENARIOS
 from planner import Context, Trajectory, load_scenario
 from planner.features import DEFAULT_PARAMS
@@ -22,7 +22,7 @@ PAPER_TABLE = {
 }
 TARGET_ERROR = 0.12  # the bar for the optimised trajectory, per scenario
 LABELS = {"ours": "Ours", "dmp": "DMP", "phi": "PHI_φorig", "phi_ours": "PHI_φours",
-          "optimized": "Optimized", "dummy1": "Dummy 1 (low)", "dummy2": "Dummy 2 (far side)"}
+          "optimized": "Optimized", PAPER_KIND: "Optimized, paper features only", "dummy1": "Dummy 1 (low)", "dummy2": "Dummy 2 (far side)"}
 
 
 def public_summary(result: dict[str, Any]) -> dict[str, Any]:
@@ -72,7 +72,7 @@ def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
                 trajs["phi_tau_0.45"] = _traj(rows["phi"]["intermediate_trajectory"])
         panels.append(figures.Panel(name, Context.from_dict(ctx_doc), trajs))
     figures.top_view(panels, os.path.join(out, files["comparison"]), near_distance=DEFAULT_PARAMS.near_distance)
-    spider = {s: {k: row["feature_errors"] for k, row in kinds.items()} for s, kinds in result["experiment2"].items()}
+    spider = {s: {k: kinds[k]["feature_errors"] for k in KINDS} for s, kinds in result["experiment2"].items()}
     figures.spider(spider, os.path.join(out, files["spider"]))
     figures.feedback_counts({s: row["feedback"] for s, row in result["experiment1"].items()}, os.path.join(out, files["feedback"]))
     first = raw["experiment2"][0]
@@ -119,6 +119,9 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     for kind in KINDS:
         cells = [f"{_fmt(exp2[s][kind])} ({PAPER_TABLE[kind][i]})" for i, s in enumerate(SCENARIOS)]
         lines.append(f"| {LABELS[kind]} | " + " | ".join(cells) + " |")
+    lines.append(f"| {LABELS[PAPER_KIND]} | " + " | ".join(_fmt(exp2[s][PAPER_KIND]) for s in SCENARIOS) + " |")
+    lines += ["", f"{LABELS[PAPER_KIND]}: the same learner restricted to the paper's three path features; its monotone "
+              "height sigmoid cannot say \"about this high\" when start and goal heights differ, hence the default RBF set."]
     lines += ["", "Mean feature-count error |ΔΦ| per preference (the spider plot; smaller is better):", "",
               "| scenario | trajectory | " + " | ".join(PREFERENCES) + " |", "|---|---|" + "---|" * len(PREFERENCES)]
     for s in SCENARIOS:

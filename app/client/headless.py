@@ -35,6 +35,9 @@ from planner.trajectory import Trajectory
 BROWSER_DRAG_RATE_HZ = 20.0
 # A refusal is a new, final status that stays put this long while the expected effect is absent.
 REFUSAL_SETTLE_S = 0.6
+# actions end with their status, after the app refreshed the buttons: a button still disabled a
+# moment later is disabled at this step (the wait only absorbs a slow refresh under load)
+ENABLE_WAIT_S = 1.5
 SETTLE_TOLERANCE_M = 0.01  # before "Stop demonstration", wait until the arm is this close to the hand ...
 SETTLE_MAX_S = 3.0  # ... but no longer than this
 
@@ -201,8 +204,11 @@ class HeadlessClient:
         if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 7:
             raise ScriptError("rate.value", f"must be an integer 1..7, got {value!r}")
         conn = self._conn()
-        is_item = _likert_matcher(statement)
-        group = conn.wait_for(lambda m: _first(m, is_item, "ButtonGroup"), f"the Likert item {statement!r}")
+        conn.wait_for(_likert_items, f"a Likert page (to rate {statement!r})")
+        group = conn.read(lambda m: _first(m, _likert_matcher(statement), "ButtonGroup"))
+        if group is None:
+            asked = [L.likert_statement(g.label) for g in conn.read(_likert_items)]
+            raise ActionRefusedError(f"rating {statement!r}", f"the open page asks about {asked}")
         conn.set_value(group, str(value))
         chosen = L.likert_label(statement, str(value))
         conn.wait_for(lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}")
@@ -301,18 +307,18 @@ class HeadlessClient:
         conn = self._conn()
         # a control may be disabled for a moment while the app refreshes after the last answer
         try:
-            conn.wait_for(lambda m: not m.gui.get(button.uuid, button).disabled and not m.busy(), f"{button.label!r} to be enabled", 5.0)
+            conn.wait_for(lambda m: not m.gui.get(button.uuid, button).disabled and not m.busy(), f"{button.label!r} to be enabled", ENABLE_WAIT_S)
         except ClientTimeoutError:
             state = self.state()
             raise ActionRefusedError(action, f"{button.label!r} is disabled at step {state.get('step')!r} "
                                      f"(allowed now: {', '.join(state.get('allowed', [])) or 'nothing'}; status: {self.status()!r})") from None
         conn.set_value(button, True)
 
-    def _marks(self) -> tuple[int, int]:
-        return self._conn().read(lambda m: (m.status.seq, m.notes.seq))
+    def _marks(self) -> tuple[int, int, int]:
+        return self._conn().read(Mirror.marks)
 
-    def _await(self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int], timeout: float | None = None) -> None:
-        """Wait for the answer to an action that started at ``marks`` (status and page-note counts).
+    def _await(self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int, int], timeout: float | None = None) -> None:
+        """Wait for the answer to an action that started at ``marks`` (see :meth:`Mirror.marks`).
 
         The app ends every action by writing its outcome into "Status" (after the session state),
         so an action is done once its effect is visible AND a new status arrived; a new status or
@@ -323,7 +329,7 @@ class HeadlessClient:
         deadline = time.monotonic() + limit
 
         def outcome(m: Mirror) -> str | None:
-            news = m.status.values[marks[0]:] + m.notes.values[marks[1]:]
+            news = m.news_since(marks)
             if news and _reads_as_refusal(news[-1]) and not m.busy():
                 return "refused"
             if done(m) and m.status.seq > marks[0]:
@@ -335,17 +341,17 @@ class HeadlessClient:
             if remaining <= 0:
                 raise ClientTimeoutError(action, limit, self.status())
             result = conn.wait_for(outcome, action, remaining)
-            news = conn.read(lambda m: m.status.values[marks[0]:] + m.notes.values[marks[1]:])
+            news = conn.read(lambda m: m.news_since(marks))
             if result == "done":
                 return
             if result == "refused":
-                raise ActionRefusedError(action, news[-1])
+                raise ActionRefusedError(action, news[-1].strip("* "))
             seen = self._marks()
             time.sleep(REFUSAL_SETTLE_S)  # a refusal stays; a success follows with its effect at once
             if conn.read(outcome) == "done":
                 return
             if self._marks() == seen and conn.read(lambda m: not m.busy()) and not conn.read(done):
-                raise ActionRefusedError(action, news[-1])
+                raise ActionRefusedError(action, news[-1].strip("* "))
 
 
 def _reads_as_refusal(text: str) -> bool:

@@ -16,7 +16,6 @@ Example:
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import json
 from collections.abc import Callable
 from typing import Any
@@ -40,7 +39,6 @@ class GuiElement:
     props: dict[str, Any]
     value: Any = None
     seq: int = 0  # creation order: among equal labels the newest wins
-    updates: int = 0  # updates received (viser fills a markdown's content by its first update)
 
     @property
     def label(self) -> str | None:
@@ -93,11 +91,11 @@ class Mirror:
         self.notifications: dict[str, dict[str, Any]] = {}
         self.nodes: dict[tuple[str, str], SceneNode] = {}
         self.status = TextLog()
-        self.notes = TextLog()  # messages a modal page shows (e.g. why a sign-in was refused)
+        self.notes: list[tuple[int, str]] = []  # (element seq, text) a modal page's markdown changed to
         self.state: dict[str, Any] | None = None  # parsed "Session state"
         self.state_seq = 0
         self.replay_done = False
-        self._counter = itertools.count(1)
+        self.created = 0  # GUI elements created so far (the next one gets seq created + 1)
 
     # -- applying messages -------------------------------------------------------------------
     def apply(self, message: _messages.Message) -> None:
@@ -113,7 +111,8 @@ class Mirror:
     def _add_gui(self, message: Any) -> None:
         kind = type(message).__name__.removeprefix("Gui").removesuffix("Message")
         props = dict(message.props) if isinstance(message.props, dict) else dict(vars(message.props))
-        element = GuiElement(message.uuid, kind, getattr(message, "container_uuid", ""), props, getattr(message, "value", None), next(self._counter))
+        self.created += 1
+        element = GuiElement(message.uuid, kind, getattr(message, "container_uuid", ""), props, getattr(message, "value", None), self.created)
         self.gui[message.uuid] = element
         self._track_text(element)
 
@@ -128,10 +127,10 @@ class Mirror:
                 element.props[key] = value
         if "value" in message.updates:
             self._track_text(element)
-        # a page's later markdown change is a message to the participant (e.g. why Next was refused)
-        if element.kind == "Markdown" and element.updates and message.updates.get("_markdown") and self._root(element) in self.modals:
-            self.notes.values.append(str(message.updates["_markdown"]))
-        element.updates += 1
+        # a page's markdown change may be a message to the participant (e.g. why Next was refused);
+        # viser also fills every new markdown by an update, so readers compare the element's seq
+        if element.kind == "Markdown" and message.updates.get("_markdown") and self._root(element) in self.modals:
+            self.notes.append((element.seq, str(message.updates["_markdown"])))
 
     def _track_text(self, element: GuiElement) -> None:
         if element.kind != "Text":
@@ -246,6 +245,16 @@ class Mirror:
             seen.add(element.container_uuid)
             element = self.gui[element.container_uuid]
         return element.container_uuid
+
+    def news_since(self, marks: tuple[int, int, int]) -> list[str]:
+        """Status texts and page notes that arrived after ``marks`` (from :meth:`marks`), in order
+        (notes only from elements that already existed then: a new page's own text is no news)."""
+        status, notes, created = marks
+        return self.status.values[status:] + [text for seq, text in self.notes[notes:] if seq <= created]
+
+    def marks(self) -> tuple[int, int, int]:
+        """Where the status log, the notes and the element count stand now."""
+        return (self.status.seq, len(self.notes), self.created)
 
     def in_top_modal(self, element: GuiElement) -> bool:
         """True when ``element`` sits in the most recently opened modal."""

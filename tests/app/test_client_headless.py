@@ -1,0 +1,70 @@
+"""HeadlessClient against the real teaching app, served in-process on a free port."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from app.cli import main
+from app.client.headless import HeadlessClient
+from app.exceptions import ActionRefusedError
+from app.server import TeachingServer
+from planner import load_scenario
+from planner.demonstrators import PRESETS
+
+
+@pytest.fixture(scope="module")
+def url(tmp_path_factory):
+    server = TeachingServer(tmp_path_factory.mktemp("db") / "study.sqlite", host="127.0.0.1", port=0)
+    yield f"http://127.0.0.1:{server.port}"
+    server.stop()
+
+
+def _demo(rng_seed: int = 0) -> dict:
+    return PRESETS["close-low"].demonstrate(load_scenario("scenario-1"), np.random.default_rng(rng_seed)).to_dict()
+
+
+def test_a_refused_sign_in_reports_the_pages_reason(url):
+    with pytest.raises(ActionRefusedError, match="participant: must be"):
+        HeadlessClient(url, "not an id!", timeout=20).connect()
+
+
+def test_out_of_order_actions_are_refused_naming_the_step_and_the_session_goes_on(url):
+    with HeadlessClient(url, "hc-order", timeout=30, speed=4) as client:
+        assert client.continue_()["step"] == "e1-scenario-1-path"
+        with pytest.raises(ActionRefusedError, match="e1-scenario-1-path") as info:
+            client.plan()
+        assert "allowed now: demonstrate" in str(info.value)
+        short = {"t": [0.0, 0.5, 1.0], "x": [[0.45, 0.5, 0.1], [0.45, 0.45, 0.12], [0.45, 0.4, 0.14]]}
+        with pytest.raises(ActionRefusedError, match="Demonstration rejected"):
+            client.demonstrate(short, "path")
+        assert client.state()["demonstrations"] == []  # nothing half-written
+        client.demonstrate(_demo(), "path")
+        state = client.learn("path")
+        assert state["step"] == "e1-scenario-1-velocity" and len(state["demonstrations"]) == 1
+        assert state["demonstrations"][0]["kind"] == "path"
+
+
+def test_reconnecting_resumes_the_same_participant(url):
+    with HeadlessClient(url, "hc-resume", timeout=30) as client:
+        client.continue_()
+        before = client.state()
+        after = client.reconnect()
+        assert (after["participant"], after["step"], after["revision"]) == ("hc-resume", before["step"], before["revision"])
+
+
+def test_cli_script_prints_each_step_and_names_the_failing_one(url, tmp_path, capsys):
+    script = tmp_path / "script.json"
+    script.write_text(json.dumps([{"continue": True}, {"demonstrate": "path", "trajectory": _demo(1)},
+                                  {"learn": "path"}, {"plan": True}]))
+    with pytest.raises(SystemExit) as info:
+        main(["client", "--url", url, "--participant", "hc-cli", "--script", str(script), "--json", "--speed", "4"])
+    assert info.value.code == 2
+    out, err = capsys.readouterr()
+    doc = json.loads(out)
+    assert [(s["step"], s["kind"], s["ok"]) for s in doc["steps"]] == [(1, "continue", True), (2, "demonstrate", True),
+                                                                        (3, "learn", True), (4, "plan", False)]
+    assert doc["final_step"] == "e1-scenario-1-velocity"
+    assert "step 4 (plan) failed" in err.strip().splitlines()[-1]

@@ -3,7 +3,8 @@
 Public API (a contract the app uses; never imports ``app``):
 
 - ``robot.model``: ``panda_description_dir()``, ``panda_urdf_path()``, ``load_panda_urdf()``
-  (yourdfpy URDF for ``viser.extras.ViserUrdf``), ``HOME_Q``, ``TORQUE_LIMITS``, ``JOINT_NAMES``.
+  (yourdfpy URDF for ``viser.extras.ViserUrdf``), ``build_model(context) -> MjModel``, ``HOME_Q``,
+  ``TORQUE_LIMITS``, ``JOINT_NAMES``, ``GRIPPER_ENVELOPE`` (the gripper's boxes around the TCP).
 - ``robot.scene``: ``build_scene(context) -> Scene`` (compiled MjModel + ids), ``apply_context``.
 - ``PandaSim(context, gains=None)``: ``reset(position=None)``, ``set_mode("hold" | "kinesthetic" |
   "velocity" | "execute", trajectory=None)``, ``set_hand_target(xyz | None)``, ``step(seconds)``,
@@ -11,7 +12,7 @@ Public API (a contract the app uses; never imports ``app``):
   ``start_recording()`` / ``stop_recording() -> Trajectory``, ``set_context(context)``,
   ``set_gains(ImpedanceGains)``, ``apply_external_force(f)``; read-outs ``time``, ``mode``,
   ``tcp_position``, ``tcp_velocity``, ``joint_positions``, ``viewer_configuration()`` (8 values),
-  ``contacts()``.
+  ``contacts()``, ``execution_remaining_s``; ``recorder.snapshot()`` (the recording so far).
 - ``execute_plan(context, trajectory, *, gains, settle_s, pace, on_frame, frame_hz, sim) ->
   ExecutionResult`` (``.to_dict()``: rms_error_m, max_error_m, final_error_m, realtime_factor,
   max_torque_ratio, joint_limit_violations, contacts [{with, t, depth_m}], executed {t, x},

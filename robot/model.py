@@ -142,3 +142,10 @@ def panda_spec() -> mujoco.MjSpec:
     site.size = [0.005, 0.005, 0.005]
     site.rgba = [1.0, 0.6, 0.0, 1.0]
     return spec
+
+
+def build_model(context) -> mujoco.MjModel:
+    """The compiled MuJoCo model of the Panda in ``context``'s scene (see :func:`robot.scene.build_scene`)."""
+    from robot.scene import build_scene  # local: the scene module builds on this one
+
+    return build_scene(context).model

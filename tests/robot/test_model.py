@@ -8,7 +8,15 @@ import mujoco
 import numpy as np
 import pytest
 
-from robot.model import HOME_Q, JOINT_NAMES, TORQUE_LIMITS, load_panda_urdf, panda_description_dir, panda_urdf_path
+from robot.model import (
+    HOME_Q,
+    JOINT_NAMES,
+    TORQUE_LIMITS,
+    build_model,
+    load_panda_urdf,
+    panda_description_dir,
+    panda_urdf_path,
+)
 from robot.scene import build_scene
 
 
@@ -20,7 +28,7 @@ def test_assets_come_from_the_installed_distribution():
 
 
 def test_mujoco_model_has_torque_motors_with_panda_limits(scenario1):
-    m = build_scene(scenario1).model
+    m = build_model(scenario1)
     assert m.opt.timestep == pytest.approx(0.001)
     for i, name in enumerate(JOINT_NAMES):
         act = m.actuator(f"tau{i + 1}")

@@ -103,6 +103,12 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
         "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",
         "",
+        "| participant | exp. 1: side, height, clearance, speed style | exp. 2: height, clearance (close side) | exp. 2 trains on |",
+        "|---|---|---|---|",
+        *[f"| {p['id']} | {p['free']['side']}, {100 * p['free']['height_m']:.0f} cm, {100 * p['free']['clearance_m']:.0f} cm, "
+          f"{p['speed_style']} | {100 * p['predefined']['height_m']:.0f} cm, {100 * p['predefined']['clearance_m']:.0f} cm | "
+          f"{p['training_scenario']} |" for p in result["participants"]],
+        "",
         "## Targets",
         "",
         *[f"- {'PASS' if ok else 'FAIL'} — {name.replace('_', ' ')}" for name, ok in targets(result).items()],

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.exceptions import (AppError, DemonstrationRejectedError, InvalidSessionInputError, ProtocolError,
+from app.exceptions import (AppError, DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError, ProtocolError,
                             StoreError, UnknownTrajectoryError)
 from app.protocol import E1_STATEMENTS
 from app.session import TeachingSession
@@ -16,7 +16,8 @@ from tests.app.session_driver import FREE, TLX, ideal_arm, run_until
 
 def _snapshot(session):
     counts = {t: session._store.rows(f"SELECT COUNT(*) AS n FROM {t} WHERE participant = ? AND "
-                                     + ("kind != 'demonstration_rejected'" if t == "events" else "1"),
+                                     + ("kind NOT IN ('demonstration_rejected', 'execution_failed', 'plan_failed')"  # logged refusals
+                                        if t == "events" else "1"),
                                      (session.participant,))[0]["n"] for t in TABLES}
     return counts, session.state()
 
@@ -146,3 +147,14 @@ def test_the_experimenter_can_skip_an_unfinished_review_but_not_a_demonstration(
     other = TeachingSession.open(s._store.path, "P10", executor=ideal_arm)
     other.advance()
     _refused(other, lambda: other.advance(force=True), ProtocolError, "step 'e1-scenario-1-path': cannot advance now")
+
+
+def test_a_plan_the_arm_cannot_reach_is_a_clear_error_and_stays_shown(tmp_path):
+    s = TeachingSession.open(str(tmp_path / "s.db"), "dev", mode="free")  # the real simulated arm
+    far = {**load_scenario("scenario-1").to_dict(), "goal": [0.95, -0.5, 0.32], "name": "far goal"}
+    s.set_scenario(far)
+    plan = s.plan()
+    _refused(s, s.execute, ExecutionFailedError, f"^the arm could not execute plan {plan['id']}: .*reach")
+    assert s.state()["plan"]["id"] == plan["id"]
+    failures = s._store.rows("SELECT kind FROM events WHERE participant = 'dev' AND kind = 'execution_failed'")
+    assert len(failures) == 1

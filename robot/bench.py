@@ -83,7 +83,7 @@ def _ik_timings() -> dict[str, float]:
     return {"cold_ms": cold, "warm_drag_ms": warm, "reached_fraction": float(np.mean([r.reached for r in results]))}
 
 
-def _gravity_compensation() -> dict[str, float]:
+def _gravity_compensation() -> dict[str, float | None]:
     sim = PandaSim(load_scenario("scenario-1"))
     sim.reset([0.5, 0.1, 0.3])
     sim.set_mode("kinesthetic")
@@ -99,7 +99,7 @@ def _gravity_compensation() -> dict[str, float]:
         if np.linalg.norm(sim.tcp_velocity) < 1e-3:
             settle = k * 0.01
             break
-    return {"drift_10s_mm": drift * 1e3, "push_settle_s": settle if settle is not None else float("inf")}
+    return {"drift_10s_mm": drift * 1e3, "push_settle_s": settle}  # None: not at rest within 5 s
 
 
 def run_benchmarks(quick: bool) -> dict[str, Any]:

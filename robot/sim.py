@@ -184,6 +184,7 @@ class PandaSim:
         self._tracker = ExecutionTracker(ref, self.time, settle_s, self.joint_low, self.joint_high)
         self._monitor = ContactMonitor(self.scene)
         self._executed.start(self.time)
+        self._executed.sample(self.time, self.tcp_position, self._zero3)  # t = 0: the arm placed at rest
         self._wall_s = 0.0
 
     @property
@@ -211,8 +212,9 @@ class PandaSim:
 
     # ---- recording ---------------------------------------------------------------------------
     def start_recording(self) -> None:
-        """Record the TCP path from now on (every ``record_period_steps`` steps)."""
+        """Record the TCP path from now on (at t = 0, then every ``record_period_steps`` steps)."""
         self.recorder.start(self.time)
+        self.recorder.sample(self.time, self.tcp_position, self.tcp_velocity)
 
     def stop_recording(self) -> Trajectory:
         """The recorded demonstration as a Trajectory (t from 0, x, v)."""

@@ -47,7 +47,8 @@ def test_result_dictionary_keeps_the_contract(scenario1):
     assert CONTRACT_KEYS <= set(doc)
     assert isinstance(doc["joint_limit_violations"], int) and doc["realtime_factor"] > 0
     assert doc["rms_error_m"] < 0.005 and doc["max_error_m"] >= doc["rms_error_m"]
-    assert len(doc["executed"]["t"]) == len(doc["executed"]["x"]) == 420  # 4.2 s at 100 Hz
+    assert len(doc["executed"]["t"]) == len(doc["executed"]["x"]) == 421  # 0 … 4.2 s at 100 Hz
+    assert doc["executed"]["t"][0] == 0.0 and np.linalg.norm(np.subtract(doc["executed"]["x"][0], scenario1.start)) < 1e-3
     assert np.allclose(np.diff(doc["executed"]["t"]), 0.01)
 
 

@@ -62,7 +62,7 @@ def test_kinesthetic_drag_follows_the_hand_and_records_a_timed_demo(scenario1):
     sim.step(2.0)
     assert np.linalg.norm(sim.tcp_position - target) < 0.01
     demo = sim.stop_recording()
-    assert demo.t[0] == pytest.approx(0.01) and demo.t[-1] == pytest.approx(2.0)
+    assert demo.t[0] == 0.0 and demo.t[-1] == pytest.approx(2.0)
     assert np.allclose(np.diff(demo.t), 0.01)
     assert np.linalg.norm(demo.x[0] - scenario1.start) < 2e-3
     assert np.linalg.norm(demo.x[-1] - sim.tcp_position) < 1e-9

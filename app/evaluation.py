@@ -69,16 +69,14 @@ def compose_plan(context: Context, weights: Weights, label: str) -> Composed:
 
 def compose_shown(number: int, scenario: str, position: int, context: Context, weights: Weights,
                   ground_truth: Trajectory) -> Composed:
-    """Experiment 2's ``position``-th trajectory in the participant's counterbalanced order:
-    the optimised plan or a dummy (``dummy-1`` low, ``dummy-2`` far side). Dummies take the
-    optimised plan's duration so that speed does not give them away."""
+    """Experiment 2's ``position``-th trajectory in the participant's counterbalanced order: the
+    optimised plan or a dummy (``dummy-1`` low, ``dummy-2`` far side). The document is the same
+    shape for all three (label and trajectory only) and dummies take the optimised plan's
+    duration, so neither the UI nor the speed can give away which is which."""
     source = presentation_order(number, scenario)[position]
-    plan = planner.plan(context, weights)
-    extras = {k: v for k, v in plan.to_dict().items() if k != "trajectory"}
-    traj = plan.trajectory
+    traj = planner.plan(context, weights).trajectory
     if source != "optimized":
-        extras = {}
-        traj = dummy_trajectory(context, DUMMY_SOURCES[source], reference=ground_truth, duration=plan.trajectory.duration)
+        traj = dummy_trajectory(context, DUMMY_SOURCES[source], reference=ground_truth, duration=traj.duration)
     err, feature_errors = scores(context, traj, ground_truth)
-    doc = {"label": f"Trajectory {position + 1} of {len(PRESENTED)}", **extras, "trajectory": traj.to_dict()}
+    doc = {"label": f"Trajectory {position + 1} of {len(PRESENTED)}", "trajectory": traj.to_dict()}
     return Composed(source, doc, position, err, feature_errors)

@@ -119,3 +119,11 @@ def test_free_play_allows_any_order_and_learns_every_kind(tmp_path):
     s.add_demonstration(demo.to_dict(), "both")
     st = s.state()
     assert st["step"] == "free-play" and st["history"][-1]["part"] == "both" and st["plan"] is None
+
+
+def test_experiment_2_documents_do_not_give_the_dummies_away(finished):
+    session, _ = finished
+    rows = _rows(session, "SELECT source, duration_s, plan_json FROM plans WHERE participant = ? AND experiment = 'experiment-2'")
+    for scenario_rows in (rows[0:3], rows[3:6], rows[6:9]):
+        assert {tuple(sorted(json.loads(r["plan_json"]))) for r in scenario_rows} == {("id", "label", "scenario", "trajectory")}
+        assert max(r["duration_s"] for r in scenario_rows) - min(r["duration_s"] for r in scenario_rows) < 1e-6

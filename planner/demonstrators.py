@@ -13,7 +13,7 @@ Example:
     >>> import numpy as np
     >>> from planner import load_scenario
     >>> demo = PRESETS["far-high"].demonstrate(load_scenario("scenario-1"), np.random.default_rng(0))
-    >>> demo.x.shape[1], demo.t[0]
+    >>> demo.x.shape[1], float(demo.t[0])
     (3, 0.0)
 """
 
@@ -26,6 +26,7 @@ from scipy.interpolate import CubicSpline
 
 from planner._scene import side_normal
 from planner.context import Context
+from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.preprocess import resample_arclength
 from planner.trajectory import Trajectory
 
@@ -38,7 +39,16 @@ REST_S = 0.3  # s held still before moving and after arriving
 class Demonstrator:
     """A simulated person's carrying preference (metres, m/s) and demonstration habits.
 
-    ``side`` is ``"close"`` (nearer the robot base) or ``"far"``.
+    ``side`` is ``"close"`` (nearer the robot base) or ``"far"``; ``height_m`` is the height above
+    the table and ``clearance_m`` the distance from the obstacle surface where they pass it.
+
+    Example:
+        >>> import numpy as np
+        >>> from planner import load_scenario
+        >>> person = Demonstrator(side="far", height_m=0.25, clearance_m=0.08, speed_near=0.08, speed_far=0.2)
+        >>> demos = person.ground_truth(load_scenario("scenario-2"), n=4, rng=np.random.default_rng(1))
+        >>> len(demos), mean_demonstration(demos).x.shape
+        (4, (80, 3))
     """
 
     side: str = "close"
@@ -51,7 +61,11 @@ class Demonstrator:
 
     def __post_init__(self) -> None:
         if self.side not in ("close", "far"):
-            raise ValueError(f"side must be 'close' or 'far', got {self.side!r}")
+            raise InvalidInputError("side", f"must be 'close' or 'far', got {self.side!r}")
+        for name in ("height_m", "clearance_m", "speed_near", "speed_far", "noise_m", "variation_m"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0) or (name.startswith("speed") and value <= 0):
+                raise InvalidInputError(name, f"must be a finite {'positive' if name.startswith('speed') else 'non-negative'} number, got {value!r}")
 
     def via_points(self, context: Context, rng: np.random.Generator | None = None) -> np.ndarray:
         """The five via points (5×3) for one demonstration in ``context``."""
@@ -104,7 +118,7 @@ class Demonstrator:
 def mean_demonstration(trajectories: list[Trajectory], n: int = 80) -> Trajectory:
     """Arc-length-resampled mean: filter and resample each to n states, then average x, t and v."""
     if not trajectories:
-        raise ValueError("mean_demonstration needs at least one trajectory")
+        raise InvalidTrajectoryError("trajectories", "mean_demonstration needs at least one trajectory")
     resampled = [resample_arclength(tr, n) for tr in trajectories]
     t = np.mean([r.t for r in resampled], axis=0)
     return Trajectory(

@@ -31,6 +31,7 @@ import numpy as np
 from planner._ops import NumpyOps, safe_norm
 from planner._scene import Scene, numeric_scene
 from planner.context import Context
+from planner.exceptions import InvalidWeightsError
 from planner.trajectory import Trajectory
 
 FEATURE_SETS = ("rbf", "paper")
@@ -77,7 +78,7 @@ def path_layout(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tup
         return base
     if feature_set == "rbf":
         return base + (("height_rbf", len(params.height_centers)), ("clearance_rbf", len(params.clearance_centers)))
-    raise ValueError(f"unknown feature set {feature_set!r} (known: {', '.join(FEATURE_SETS)})")
+    raise InvalidWeightsError("feature_set", f"unknown {feature_set!r} (known: {', '.join(FEATURE_SETS)})")
 
 
 def path_size(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> int:

@@ -10,7 +10,7 @@ import numpy as np
 from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import feature_counts
-from planner.planning import plan
+from planner.planning import as_inputs, plan
 from planner.preprocess import validate_demonstration
 from planner.trajectory import Trajectory
 from planner.weights import Weights
@@ -38,8 +38,7 @@ def coactive_update(
         -1.0
     """
     _check_part(part)
-    if not (isinstance(alpha, (int, float)) and 0 < alpha <= 1):
-        raise InvalidInputError("alpha", f"the learning rate must be in (0, 1], got {alpha!r}")
+    _check_alpha(alpha)
     h = Weights.from_dict({**human_counts, "feature_set": weights.feature_set})
     r = Weights.from_dict({**robot_counts, "feature_set": weights.feature_set})
     path = weights.path + alpha * (h.path - r.path) if part in ("path", "both") else None
@@ -61,10 +60,8 @@ def learn(
     iterated to exact feature matching (that over-fits the training scene).
     """
     _check_part(part)
-    if weights is None:
-        weights = Weights()
-    elif not isinstance(weights, Weights):
-        weights = Weights.from_dict(weights)
+    _check_alpha(alpha)
+    context, weights = as_inputs(context, weights)
     human = validate_demonstration(context, demonstration)
     robot = plan(context, weights).trajectory
     h = feature_counts(context, human, weights.feature_set)
@@ -75,6 +72,11 @@ def learn(
 def _check_part(part: str) -> None:
     if part not in PARTS:
         raise InvalidInputError("part", f"must be one of {', '.join(PARTS)}, got {part!r}")
+
+
+def _check_alpha(alpha: float) -> None:
+    if isinstance(alpha, bool) or not (isinstance(alpha, (int, float)) and 0 < alpha <= 1):
+        raise InvalidInputError("alpha", f"the learning rate must be in (0, 1], got {alpha!r}")
 
 
 def weight_change(before: Weights, after: Weights) -> float:

@@ -24,7 +24,9 @@ import numpy as np
 
 from planner._ops import CasadiOps, NumpyOps, safe_norm
 from planner._scene import SCENE_SIZE, Scene, numeric_scene
+from planner._validate import as_array
 from planner.context import Context
+from planner.exceptions import InvalidInputError
 from planner.features import (
     DEFAULT_PARAMS,
     arc_weights,
@@ -162,9 +164,7 @@ def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:
         >>> bool(np.isfinite(j))
         True
     """
-    w = np.asarray(waypoints, dtype=float).reshape(-1, 3)
-    if w.shape[0] != 1:
-        raise ValueError(f"the path model has one middle waypoint, got {w.shape[0]}")
+    w = as_array(np.reshape(np.asarray(waypoints, dtype=object), (-1,)), "waypoints", (3,), InvalidInputError)[None, :]
     value, _ = evaluate_candidates(context, weights, w)
     return float(value[0])
 

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from planner.context import Context
+from planner.exceptions import InvalidContextError, InvalidWeightsError
 from planner.path_model import sample_path
 from planner.path_optimizer import DEFAULT_REGION, SearchRegion, optimize_path
 from planner.trajectory import Trajectory
@@ -54,6 +56,21 @@ class Plan:
         }
 
 
+def as_inputs(context: Any, weights: Any) -> tuple[Context, Weights]:
+    """Accept a Context or its JSON dict, and Weights, their JSON dict or None (untrained)."""
+    if isinstance(context, Mapping):
+        context = Context.from_dict(context)
+    elif not isinstance(context, Context):
+        raise InvalidContextError("context", f"expected a Context or its JSON object, got {type(context).__name__}")
+    if weights is None:
+        return context, Weights()
+    if isinstance(weights, Mapping):
+        return context, Weights.from_dict(weights)
+    if not isinstance(weights, Weights):
+        raise InvalidWeightsError("weights", f"expected Weights or their JSON object, got {type(weights).__name__}")
+    return context, weights
+
+
 def plan(
     context: Context,
     weights: Weights | dict | None = None,
@@ -62,13 +79,11 @@ def plan(
 ) -> Plan:
     """Optimise the path (global + exact-gradient local) and then its timing for ``weights``.
 
-    ``weights`` may be a :class:`Weights`, its JSON dict, or None for the untrained learner.
+    ``context`` may be a :class:`Context` or its JSON dict; ``weights`` a :class:`Weights`, its
+    JSON dict, or None for the untrained learner.
     Raises :class:`planner.OptimizationError` if no collision-free path exists.
     """
-    if weights is None:
-        weights = Weights()
-    elif not isinstance(weights, Weights):
-        weights = Weights.from_dict(weights)
+    context, weights = as_inputs(context, weights)
     t0 = time.perf_counter()
     sol = optimize_path(context, weights, region)
     t1 = time.perf_counter()

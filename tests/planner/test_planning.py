@@ -141,3 +141,18 @@ def test_a_start_that_grazes_the_obstacle_can_still_leave():
     ctx = Context.from_dict({**base, "start": start.tolist()})
     dense = sample_path(ctx, plan(ctx).waypoints[1], 3000)
     assert np.min(np.linalg.norm(dense - c, axis=1)) > ctx.obstacle_radius
+
+
+def test_plan_and_learn_name_bad_arguments():
+    from planner import InvalidContextError, InvalidInputError, InvalidWeightsError
+
+    with pytest.raises(InvalidContextError) as info:
+        plan("scenario-1")
+    assert info.value.field == "context"
+    with pytest.raises(InvalidWeightsError) as info:
+        plan(SCENARIOS[0], {"path": {}, "velocity": {}, "extra": 1})
+    assert info.value.field == "extra"
+    assert plan(SCENARIOS[0].to_dict()).trajectory.x.shape == (80, 3)  # a context's JSON is accepted
+    with pytest.raises(InvalidInputError) as info:
+        learn(SCENARIOS[0], {"t": [0, 1, 2, 3, 4], "x": [[0, 0, 0]] * 5}, alpha=0)
+    assert info.value.field == "alpha"

@@ -49,7 +49,8 @@ class ExecutionResult:
             "max_torque_ratio": self.max_torque_ratio,
             "joint_limit_violations": self.joint_limit_violations,
             "contacts": [c.to_dict() for c in self.contacts],
-            "executed": {"t": self.executed.t.tolist(), "x": self.executed.x.tolist()},
+            # µm and 0.1 ms: far below the tracking error, and a third of the JSON of full floats
+            "executed": {"t": np.round(self.executed.t, 4).tolist(), "x": np.round(self.executed.x, 6).tolist()},
             "duration_s": self.duration_s,
             **self.extras,
         }

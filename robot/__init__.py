@@ -16,7 +16,8 @@ Public API (a contract the app uses; never imports ``app``):
 - ``execute_plan(context, trajectory, *, gains, settle_s, pace, on_frame, frame_hz, sim) ->
   ExecutionResult`` (``.to_dict()``: rms_error_m, max_error_m, final_error_m, realtime_factor,
   max_torque_ratio, joint_limit_violations, contacts [{with, t, depth_m}], executed {t, x},
-  duration_s, min_gripper_clearance_m). ``pace`` = 1.0 runs at real time calling ``on_frame(sim)``.
+  duration_s, cpu_realtime_factor, min_gripper_clearance_m). ``pace`` = 1.0 runs at real time
+  calling ``on_frame(sim)``.
 - ``gripper_clearance(points, center, radius)``: per TCP point, the gripper's (not only the TCP's)
   distance to the obstacle sphere, conservative boxes of ``robot.model.GRIPPER_ENVELOPE``.
 - ``PandaIK(scene).solve(xyz, q_init=None) -> IKResult`` (q, reached, position_error_m, ...).

@@ -81,7 +81,7 @@ class PandaSim:
         self._tracker: ExecutionTracker | None = None
         self._monitor = ContactMonitor(self.scene)
         self._executed = TcpRecorder(record_period_steps)
-        self._wall_s = 0.0
+        self._wall_s = self._cpu_s = 0.0
         self.reset()
 
     # ---- scene and state -------------------------------------------------------------------
@@ -185,7 +185,7 @@ class PandaSim:
         self._monitor = ContactMonitor(self.scene)
         self._executed.start(self.time)
         self._executed.sample(self.time, self.tcp_position, self._zero3)  # t = 0: the arm placed at rest
-        self._wall_s = 0.0
+        self._wall_s = self._cpu_s = 0.0
 
     @property
     def execution_finished(self) -> bool:
@@ -207,6 +207,8 @@ class PandaSim:
         wall = self._wall_s if wall_seconds is None else wall_seconds
         result = self._tracker.result(self.time, wall, self._monitor.events, executed)
         ctx = self.context
+        # CPU seconds tell what an idle machine reaches when other processes share the cores
+        result.extras["cpu_realtime_factor"] = result.duration_s / self._cpu_s if self._cpu_s > 0 else 0.0
         result.extras["min_gripper_clearance_m"] = float(gripper_clearance(executed.x, ctx.obstacle_center, ctx.obstacle_radius).min())
         return result
 
@@ -233,10 +235,11 @@ class PandaSim:
         n = int(math.floor((seconds + self._time_debt) / TIMESTEP_S + 1e-6))
         self._time_debt = max(0.0, seconds + self._time_debt - n * TIMESTEP_S)
         warnings = self._instability_warnings()
-        wall0 = _time.perf_counter()
+        wall0, cpu0 = _time.perf_counter(), _time.process_time()
         for _ in range(n):
             self._tick()
         self._wall_s += _time.perf_counter() - wall0
+        self._cpu_s += _time.process_time() - cpu0
         finite = np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))
         # MuJoCo resets the data itself on a non-finite state and only counts a warning
         if not finite or self._instability_warnings() != warnings:

@@ -29,7 +29,7 @@ import numpy as np
 
 from app import ui_labels as L
 from app.client.headless import HeadlessClient
-from app.exceptions import ActionRefusedError, AppError, ClientError
+from app.exceptions import ActionRefusedError, AppError, ClientError, ConnectionLostError
 from app.speed_sliders import SPEED_RANGE, slider_demonstration
 from app.traces import trajectory_of
 from planner import Context, metrics
@@ -40,6 +40,7 @@ E2_PERSON = Demonstrator(side="close", height_m=0.30, clearance_m=0.15, speed_ne
 SATISFIED_ERROR = 0.12  # a person is satisfied once the plan is this close to what they showed
 MAX_CORRECTIONS = 2  # ... or after this many corrections in one scenario (people give up)
 MAX_ACTIONS = 200  # a full study takes ~60 actions; more means the protocol is stuck
+MAX_RECONNECTS = 3  # a server that keeps dying fails the participant instead of looping
 
 
 @dataclass
@@ -54,6 +55,7 @@ class ParticipantRun:
     tlx: dict[str, int] = field(default_factory=dict)
     demos: list[str] = field(default_factory=list)  # kind of each demonstration the server confirmed
     retries: int = 0  # demonstrations the server rejected and the participant redid
+    resumes: list[dict[str, Any]] = field(default_factory=list)  # protocol position before/after each reconnect
     error: str | None = None
     final_step: str | None = None
     stored: dict[str, int] = field(default_factory=dict)
@@ -62,7 +64,7 @@ class ParticipantRun:
     def to_dict(self) -> dict[str, Any]:
         return {"participant": self.participant, "preset": self.preset, "ok": self.error is None, "error": self.error,
                 "final_step": self.final_step, "elapsed_s": round(self.elapsed_s, 2), "corrections": self.corrections,
-                "ratings": len(self.ratings), "retries": self.retries, "stored": self.stored,
+                "ratings": len(self.ratings), "retries": self.retries, "resumes": self.resumes, "stored": self.stored,
                 "timings": {k: _stats(v) for k, v in self.timings.items()}}
 
 
@@ -78,13 +80,24 @@ class StudyDriver:
         self.execution_speed = execution_speed  # None: the app's default (real time)
         self._truth: dict[str, Any] = {}
 
-    def run_to(self, last_step: str = "done") -> None:
-        """Act until the protocol reaches ``last_step`` (raises if it gets stuck)."""
+    def run_to(self, last_step: str = "done", reconnect_within: float = 60.0) -> None:
+        """Act until the protocol reaches ``last_step`` (raises if it gets stuck).
+
+        A lost connection (server restarted, network drop) is a reload: the driver reconnects
+        within ``reconnect_within`` s, checks it resumed where the server had confirmed, and
+        goes on; an unconfirmed action (a demonstration in progress) is simply done again.
+        """
         for _ in range(MAX_ACTIONS):
             state = self.client.state()
             if state.get("step") == last_step or state.get("step_kind") == "done":
                 return
-            self.step(state)
+            try:
+                self.step(state)
+            except ConnectionLostError:
+                if len(self.run.resumes) >= MAX_RECONNECTS:
+                    raise
+                after = self.client.reconnect(within=reconnect_within)
+                self.run.resumes.append({"before": _position(state), "after": _position(after)})
         raise ClientError(f"the protocol did not reach {last_step!r} after {MAX_ACTIONS} actions (stuck at {self.client.state().get('step')!r})")
 
     def step(self, state: dict[str, Any]) -> None:
@@ -223,6 +236,11 @@ def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0,
         "timings": {name: _stats(values) for name, values in sorted(timings.items())},
         "seed": seed,
     }
+
+
+def _position(state: dict[str, Any]) -> dict[str, Any]:
+    """Where a participant stands: protocol step, session revision, confirmed demonstrations."""
+    return {"step": state.get("step"), "revision": state.get("revision"), "demonstrations": len(state.get("demonstrations") or [])}
 
 
 def _stored(state: dict[str, Any]) -> dict[str, int]:

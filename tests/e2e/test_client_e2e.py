@@ -1,8 +1,9 @@
 """End to end: the real ``prefteach serve`` as a subprocess, driven by headless participants.
 
 Two participants take experiment 1 and experiment 2 at once, then the exported CSVs must hold,
-row by row, what the clients had confirmed; and a server killed with SIGKILL mid-study comes
-back on the same database with the participant at the same protocol step. Demonstrations play
+row by row, what the clients had confirmed; and a server killed with SIGKILL mid-study (once
+between actions, once mid-demonstration) comes back on the same database with the participant at
+the same protocol step, and the driver reconnects by itself and goes on. Demonstrations play
 5× faster than their timestamps (path shape is what these tests check, not speed).
 """
 
@@ -15,14 +16,15 @@ import sys
 import threading
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from app import ui_labels as L
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
 from app.client.pilot import ParticipantRun, StudyDriver, simulate_participant
 from app.exceptions import ConnectionLostError
 from planner.demonstrators import PRESETS
-import numpy as np
 
 pytestmark = pytest.mark.e2e
 SPEED = 5.0
@@ -76,6 +78,11 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
     assert sum(1 for x in runs["e2e-A"].ratings if x["step"].startswith("e2-")) == 9
 
 
+def _recording(m) -> bool:
+    stop = m.candidates(L.STOP_DEMO, "Button")
+    return bool(stop) and not stop[0].disabled
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -101,8 +108,20 @@ def test_server_killed_mid_study_resumes_at_the_same_step(tmp_path):
         after = client.reconnect(within=60)
         for key in ("step", "revision", "weights", "demonstrations", "scenario"):
             assert after[key] == before[key], key
-        driver.run_to("e1-scenario-1-review")  # and the session goes on from there
-        assert client.state()["step"] == "e1-scenario-1-review"
+
+        # killed again while the driver is half-way through a demonstration: it reconnects by itself
+        driving = threading.Thread(target=driver.run_to, args=("e1-scenario-1-review",))
+        driving.start()
+        client.conn.wait_for(lambda m: _recording(m), "the velocity demonstration to be recording", 30)
+        server.kill()
+        server = ServerProcess(db, port).start()
+        driving.join(120)
+        assert not driving.is_alive()
+        assert run.resumes == [{"before": {"step": "e1-scenario-1-velocity", "revision": before["revision"], "demonstrations": 1},
+                                "after": {"step": "e1-scenario-1-velocity", "revision": before["revision"], "demonstrations": 1}}]
+        final = client.state()
+        assert final["step"] == "e1-scenario-1-review"
+        assert [d["kind"] for d in final["demonstrations"]] == ["path", "velocity"]  # the interrupted one was redone once
         client.close()
     finally:
         server.stop()

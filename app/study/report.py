@@ -98,7 +98,8 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         f"Seed **{cfg['seed']}**, **{cfg['participants']}** simulated participants. Reproduce with "
         f"`prefteach study --out DIR --participants {cfg['participants']} --seed {cfg['seed']}`: every number "
         "below except wall-clock times is a function of the seed alone (each participant draws from "
-        f"`numpy.random.default_rng([seed, index, stream])`, the comparison's demonstration from `[seed, 7919]`).",
+        f"`numpy.random.default_rng([seed, index, stream])`, the comparison's demonstration from `[seed, 7919]`), "
+        "and the same for any `--processes` (each task seeds itself; checked with 1 and 2 workers).",
         "",
         "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
         "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",

@@ -138,11 +138,17 @@ def _flatten(row: dict[str, Any], key: str, value: Any) -> None:
 
 def _likert(store: Store, participant: str | None) -> list[dict[str, Any]]:
     plans = {r["id"]: r for r in _select(store, "plans", participant)}
+    attempt: dict[int, int] = {}  # 1 = the first trajectory of its step (the paper's Fig. 5B)
+    per_step: dict[tuple[str, str], int] = {}
+    for pid, r in sorted(plans.items()):
+        key = (r["participant"], r["step"])
+        per_step[key] = attempt[pid] = per_step.get(key, 0) + 1
     out = []
     for r in _select(store, "likert", participant):
         row = _stamp(r)
         shown = plans.get(r["plan_id"], {})
         row["plan_source"], row["plan_position"] = shown.get("source"), shown.get("position")
+        row["plan_attempt"] = attempt.get(r["plan_id"])
         out.append(row)
     return out
 
@@ -181,7 +187,8 @@ _BASE = ["participant", "id", "created_at", "created_at_utc"]
 # headers of empty tables, so an empty export still reads as typed, named columns
 _EMPTY_COLUMNS = {
     "participants": ["participant", "created_at", "created_at_utc", "number", "mode", "training_scenario", "step", "finished"],
-    "likert": _BASE + ["experiment", "step", "scenario", "plan_id", "statement", "value", "plan_source", "plan_position"],
+    "likert": _BASE + ["experiment", "step", "scenario", "plan_id", "statement", "value", "plan_source", "plan_position",
+                         "plan_attempt"],
     "tlx": _BASE + ["experiment", "step", *TLX_SCALES, "raw_tlx"],
     "events": _BASE + ["step", "scenario", "kind", "detail"],
 }

@@ -27,15 +27,18 @@ def log_event(conn: sqlite3.Connection, participant: str, step: Step | str, scen
 def create_participant(conn: sqlite3.Connection, participant: str, mode: str, weights: Weights, now: float) -> None:
     """Sign a new participant in at the mode's first step (no-op if another process just did).
 
-    Participants are numbered 0, 1, … in sign-in order; the number drives counterbalancing.
+    Participants are numbered 0, 1, … in sign-in order; counterbalancing (training scenario,
+    presentation order) follows the order among study participants only, so free-play sessions of
+    the experimenter do not unbalance it.
     """
     if conn.execute("SELECT 1 FROM participants WHERE participant = ?", (participant,)).fetchone():
         return
     first, scenario = steps_for(mode)[0], SCENARIOS[0]
     number = conn.execute("SELECT COALESCE(MAX(number) + 1, 0) FROM participants").fetchone()[0]
+    study_index = conn.execute("SELECT COUNT(*) FROM participants WHERE mode = 'study'").fetchone()[0]
     insert(conn, "participants", {
         "participant": participant, "number": number, "created_at": now, "mode": mode,
-        "training_scenario": training_scenario(number) if mode == "study" else None,
+        "training_scenario": training_scenario(study_index) if mode == "study" else None,
         "step": first.id, "scenario": scenario, "context_json": planner.load_scenario(scenario).to_dict(),
         "weights_json": weights.to_dict(), "plan_id": None, "step_started_at": now, "revision": 1, "updated_at": now,
     })

@@ -166,7 +166,7 @@ class TeachingSession:
             try:
                 if p.step.kind == "rate":
                     gt = records.ground_truth_mean(self._store, self.participant, p.step.scenario)
-                    c = evaluation.compose_shown(p.number, p.step.scenario, prog.shown, p.context, p.weights, gt)
+                    c = evaluation.compose_shown(p.study_index, p.step.scenario, prog.shown, p.context, p.weights, gt)
                 else:
                     c = evaluation.compose_plan(p.context, p.weights, f"Plan {prog.shown + 1}")
             except PlannerError as exc:

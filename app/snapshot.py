@@ -24,6 +24,7 @@ class Participant:
 
     participant: str
     number: int
+    study_index: int  # how many study participants signed in before (counterbalancing skips free play)
     mode: str
     training_scenario: str | None
     step: Step
@@ -46,6 +47,7 @@ class Participant:
         return cls(
             participant=row["participant"],
             number=int(row["number"]),
+            study_index=int(row["study_index"]),
             mode=row["mode"],
             training_scenario=row["training_scenario"],
             step=find_step(row["mode"], row["step"]),
@@ -60,7 +62,8 @@ class Participant:
 
 def load_participant(store: Store, participant: str) -> Participant | None:
     """The participant's current row, or ``None`` if they never signed in."""
-    rows = store.rows("SELECT * FROM participants WHERE participant = ?", (participant,))
+    rows = store.rows("SELECT p.*, (SELECT COUNT(*) FROM participants q WHERE q.mode = 'study' AND q.number < p.number) "
+                      "AS study_index FROM participants p WHERE p.participant = ?", (participant,))
     return Participant.from_row(rows[0]) if rows else None
 
 

@@ -63,6 +63,8 @@ def test_one_row_per_observation_matching_the_database(study, exported):
 
 
 def test_values_round_trip_as_typed_cells(exported):
+    e1 = [r for r in exported["likert"] if r["experiment"] == "experiment-1"]
+    assert e1 and {r["plan_attempt"] for r in e1} == {"1"}  # the driver was satisfied with every first plan
     rating = [r for r in exported["likert"] if r["plan_source"]][-1]
     assert rating["value"] == "2" and rating["experiment"] == "experiment-2" and rating["plan_position"] == "0"
     tlx = {r["participant"]: r for r in exported["tlx"]}

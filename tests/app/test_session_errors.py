@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.exceptions import (AppError, DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError, ProtocolError,
-                            StoreError, UnknownTrajectoryError)
+from app.exceptions import (AppError, DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError,
+                            LearningFailedError, ProtocolError, StoreError, UnknownTrajectoryError)
 from app.protocol import E1_STATEMENTS
 from app.session import TeachingSession
 from app.store import TABLES
+import planner
 from planner import load_scenario
 from tests.app.session_driver import FREE, TLX, ideal_arm, run_until
 
@@ -158,3 +159,23 @@ def test_a_plan_the_arm_cannot_reach_is_a_clear_error_and_stays_shown(tmp_path):
     assert s.state()["plan"]["id"] == plan["id"]
     failures = s._store.rows("SELECT kind FROM events WHERE participant = 'dev' AND kind = 'execution_failed'")
     assert len(failures) == 1
+
+
+def test_a_learning_failure_keeps_the_demonstration_and_the_weights(tmp_path, monkeypatch):
+    s = TeachingSession.open(str(tmp_path / "s.db"), "P11", executor=ideal_arm)
+    s.advance()
+    before = s.state()
+
+    def no_feasible_plan(*args, **kwargs):
+        raise planner.OptimizationError("no collision-free path in this scene")
+
+    monkeypatch.setattr(planner, "learn", no_feasible_plan)
+    demo = FREE.demonstrate(load_scenario("scenario-1"), np.random.default_rng(0)).to_dict()
+    with pytest.raises(LearningFailedError, match="was stored but learning from it failed: no collision-free"):
+        s.add_demonstration(demo, "path")
+    after = s.state()
+    assert after["step"] == before["step"] and after["weights"] == before["weights"]
+    assert [d["learned"] for d in after["demonstrations"]] == [0]  # accepted data is never lost
+    monkeypatch.undo()
+    s.add_demonstration(demo, "path")  # the participant simply demonstrates again
+    assert s.state()["step"] == "e1-scenario-1-velocity"

@@ -20,10 +20,13 @@ def finished(tmp_path_factory):
     db = str(tmp_path_factory.mktemp("flow") / "study.db")
     session = TeachingSession.open(db, "P01")
     rng = np.random.default_rng(1)
-    seen = [session.state()["step"]]
+    seen, revisions = [session.state()["step"]], [session.state()["revision"]]
     while step_once(session, rng, corrections={"scenario-2": 1}) is not None:
-        if session.state()["step"] != seen[-1]:
-            seen.append(session.state()["step"])
+        st = session.state()
+        revisions.append(st["revision"])
+        if st["step"] != seen[-1]:
+            seen.append(st["step"])
+    assert all(b > a for a, b in zip(revisions, revisions[1:]))  # every action is a visible change
     return session, seen
 
 
@@ -99,6 +102,7 @@ def test_the_finished_study_allows_nothing_more(finished):
 def test_experiment_2_trains_on_scenario_3_for_the_next_participant(tmp_path):
     db = str(tmp_path / "s.db")
     TeachingSession.open(db, "first").close()
+    TeachingSession.open(db, "experimenter", mode="free").close()  # free play does not count
     second = TeachingSession.open(db, "second", executor=lambda c, t: {"rms_error_m": 0.0})
     run_until(second, "e2-scenario-1-rate", np.random.default_rng(2))
     means = _rows(second, "SELECT scenario FROM demonstrations WHERE participant = ? AND purpose = 'ground_truth_mean' AND learned = 1")

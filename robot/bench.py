@@ -7,6 +7,7 @@
   2-core machine), ``cpu_realtime_factor`` the same from CPU time (what an idle machine reaches).
 - ``execution``: per scenario, tracking errors of the default plan and its run's realtime factor.
 - ``ik_ms``: cold and warm-started solve times for gripper-down targets across the workspace.
+- ``simulator``: resident MB per extra PandaSim (one per browser client) and its build time.
 - ``gravity_compensation``: drift of a released arm over 10 s (goal < 1 mm) and the time a 10 N,
   0.2 s push needs to come to rest (goal < 2 s).
 
@@ -102,6 +103,22 @@ def _gravity_compensation() -> dict[str, float | None]:
     return {"drift_10s_mm": drift * 1e3, "push_settle_s": settle}  # None: not at rest within 5 s
 
 
+def _memory_per_sim_mb(count: int = 8) -> dict[str, float]:
+    # each browser client owns one PandaSim: resident memory per extra simulator (Linux /proc)
+    def rss_mb() -> float:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * 4096 / 1e6
+
+    ctx = load_scenario("scenario-1")
+    keep = [PandaSim(ctx)]
+    before = rss_mb()
+    keep += [PandaSim(ctx) for _ in range(count)]
+    per_sim = (rss_mb() - before) / count
+    build = time.perf_counter()
+    keep.append(PandaSim(ctx))
+    return {"memory_per_sim_mb": per_sim, "build_ms": (time.perf_counter() - build) * 1e3}
+
+
 def run_benchmarks(quick: bool) -> dict[str, Any]:
     """Robot figures (quick: shorter runs, one scenario)."""
     _log("timing 1 kHz ticks per mode ...")
@@ -124,6 +141,8 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
     ik = _ik_timings()
     _log("gravity compensation ...")
     gravity = _gravity_compensation()
+    _log("memory per simulator ...")
+    memory = _memory_per_sim_mb()
     return {
         "tick_us": {k: round(v[0], 2) for k, v in ticks.items()},
         "tick_cpu_us": {k: round(v[1], 2) for k, v in ticks.items()},
@@ -132,4 +151,5 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
         "execution": execution,
         "ik_ms": ik,
         "gravity_compensation": gravity,
+        "simulator": memory,
     }

@@ -157,3 +157,15 @@ def test_velocity_mode_pulls_an_off_line_arm_back_gently(scenario1):
     u = (goal - start) / np.linalg.norm(goal - start)
     rel = sim.tcp_position - start
     assert np.linalg.norm(rel - (rel @ u) * u) < 2e-3  # back on the line
+
+
+def test_moved_robot_base_rebuilds_and_reaches_the_start(scenario1):
+    sim = PandaSim(scenario1)
+    moved = scenario1.replace(robot_base=[0.05, 0.05, 0.0])
+    sim.set_context(moved)
+    sim.reset()
+    assert np.linalg.norm(sim.tcp_position - moved.start) < 1e-3
+    base = sim.model.body("panda_link0").id
+    assert np.allclose(sim.data.xpos[base], [0.05, 0.05, 0.0])
+    sim.step(0.5)
+    assert np.linalg.norm(sim.tcp_position - moved.start) < 1e-3

@@ -31,7 +31,7 @@ from app.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLos
 from planner.trajectory import Trajectory
 
 # A browser sends gizmo updates at most every 50 ms; sending denser samples would test a load no
-# participant produces, so the client keeps the latest sample per 50 ms slot (as the browser does).
+# participant produces, so the client sends samples at least 50 ms apart (as the browser does).
 BROWSER_DRAG_RATE_HZ = 20.0
 # A refusal is a new, final status that stays put this long while the expected effect is absent.
 REFUSAL_SETTLE_S = 0.6
@@ -53,8 +53,9 @@ class HeadlessClient:
                  drag_rate_hz: float = BROWSER_DRAG_RATE_HZ, free_play: bool = False) -> None:
         if not isinstance(participant, str) or not participant.strip():
             raise ScriptError("participant", "must be a non-empty ID")
-        if not speed > 0 or not drag_rate_hz > 0:
-            raise ScriptError("speed" if not speed > 0 else "drag_rate_hz", "must be positive")
+        for name, value in (("speed", speed), ("drag_rate_hz", drag_rate_hz), ("timeout", timeout)):
+            if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+                raise ScriptError(name, f"must be a positive number, got {value!r}")
         self.url = url
         self.participant = participant.strip()
         self.timeout = timeout
@@ -83,7 +84,8 @@ class HeadlessClient:
         while True:
             try:
                 return self.connect()
-            except ConnectionLostError:
+            except (ConnectionLostError, ClientTimeoutError):  # not up yet, or still starting
+                self.close()
                 if time.monotonic() > deadline:
                     raise
                 time.sleep(0.5)

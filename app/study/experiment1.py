@@ -1,7 +1,9 @@
 """Experiment 1 (user-defined preferences): feedback given until the participant is satisfied.
 
 As in the paper: in scenario 1 the participant gives a path demonstration and a separate
-velocity demonstration (the training step counts as one feedback); the robot plans; while the
+velocity demonstration (the training step counts as one feedback; the velocity one is a second
+full carrying demonstration learned with ``part="velocity"``, where the paper's participants
+moved along a straight line — our demonstrators always carry around the obstacle); the robot plans; while the
 participant is not satisfied they give a corrective (path) demonstration, up to a cap; then
 scenarios 2 and 3 start from what was learned so far, where only corrections count. Speed is
 trained once and never corrected, as the paper's participants were told.

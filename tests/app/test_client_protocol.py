@@ -5,6 +5,8 @@ from __future__ import annotations
 import asyncio
 import importlib.metadata
 import threading
+import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,6 +28,9 @@ def server():
 def test_client_and_server_speak_the_same_viser_version():
     assert SUBPROTOCOL == f"viser-v{viser.__version__}"
     assert VISER_VERSION == importlib.metadata.version("viser")
+    pyproject = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())
+    pins = [d for d in pyproject["project"]["dependencies"] if d.replace(" ", "").startswith("viser")]
+    assert pins == [f"viser=={VISER_VERSION}"]  # pinned exactly: the wire protocol changes between versions
 
 
 def test_server_frames_decode_with_aligned_binary_buffers():

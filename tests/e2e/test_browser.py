@@ -1,0 +1,140 @@
+"""One real browser (Debian's Chromium, software WebGL) through the whole teaching loop.
+
+Sees the arm, drags the gizmo with the mouse (points projected with the page's own camera),
+demonstrates → learns → plans → executes, fills a Likert page; then the database holds the
+demonstration and the ratings. Timing is asserted elsewhere (protocol client, ``prefteach bench``):
+SwiftShader renders 2–3 frames per second, so every wait here is generous.
+"""
+
+from __future__ import annotations
+
+import io
+import shutil
+import sqlite3
+
+import numpy as np
+import pytest
+
+from app import ui_labels as L
+from app.arm_view import HANDLE_SCALE
+from app.server import TeachingServer
+from planner import load_scenario
+
+pytestmark = [pytest.mark.browser, pytest.mark.e2e]
+CHROMIUM = "/usr/bin/chromium"
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync", "--no-first-run"]
+WAIT_MS = 90_000
+
+# Screen point of a point given in the drag handle's own frame, through the page's camera.
+_PROJECT = """([x, y, z]) => {
+  const m = window.__viserMutable;
+  const key = Object.keys(m.nodeRefFromName).find((k) => k.endsWith("%s") && m.nodeRefFromName[k]);
+  const obj = m.nodeRefFromName[key];
+  obj.updateWorldMatrix(true, false);
+  const p = obj.localToWorld(new obj.position.constructor(x, y, z)).project(m.camera);
+  const r = m.canvas.getBoundingClientRect();
+  return [r.left + (p.x + 1) / 2 * r.width, r.top + (1 - p.y) / 2 * r.height];
+}""" % L.HANDLE_NODE
+
+
+@pytest.fixture()
+def server(tmp_path):
+    srv = TeachingServer(tmp_path / "study.sqlite", port=0)
+    yield srv
+    srv.stop()
+
+
+def _row(page, label: str):
+    """The GUI row whose label is ``label`` (viser's <label> is not bound to its input)."""
+    return page.locator("div.mantine-Flex-root", has=page.locator("label", has_text=label)).first
+
+
+def _status(page) -> str:
+    return _row(page, L.STATUS).locator("textarea").input_value()
+
+
+def _wait_status(page, starts: str) -> str:
+    page.wait_for_function(
+        "([label, starts]) => [...document.querySelectorAll('label')].some((l) => l.textContent === label"
+        " && l.closest('div.mantine-Flex-root').querySelector('textarea').value.startsWith(starts))",
+        arg=[L.STATUS, starts], timeout=WAIT_MS,
+    )
+    return _status(page)
+
+
+def _drag_axis(page, axis: int, distance: float) -> None:
+    """Press the handle's ``axis`` arrow at 0.8 × its length, move ``distance`` (m) along it, release."""
+    grab = np.zeros(3)
+    grab[axis] = 0.8 * HANDLE_SCALE
+    to = grab.copy()
+    to[axis] += distance
+    x0, y0 = page.evaluate(_PROJECT, grab.tolist())
+    x1, y1 = page.evaluate(_PROJECT, to.tolist())
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    page.mouse.move(x1, y1, steps=3)  # each move costs ~1 s of software rendering: few, long steps
+    page.wait_for_timeout(300)
+    page.mouse.up()
+    page.wait_for_timeout(2000)  # the compliant arm catches up with the hand; the handle returns to it
+
+
+def _scene_is_drawn(png: bytes) -> bool:
+    """The 3-D area (left of the control panel) shows more than a blank background."""
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(io.BytesIO(png), format="png")[:, :650, :3]
+    distinct = len(np.unique((img * 255).astype(np.uint8).reshape(-1, 3), axis=0))
+    return float(img.std()) > 0.05 and distinct > 500
+
+
+def test_a_participant_teaches_the_arm_in_a_real_browser(server, tmp_path):
+    from playwright.sync_api import sync_playwright
+
+    assert shutil.which(CHROMIUM), "Debian's chromium is missing: bash scripts/setup --browser installs it"
+    ctx = load_scenario("scenario-1")
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        try:
+            page = browser.new_page(viewport={"width": 1100, "height": 700})
+            page.goto(f"http://127.0.0.1:{server.port}")
+            _row(page, L.PARTICIPANT_ID).locator("input").fill("B01", timeout=WAIT_MS)
+            _row(page, L.FREE_PLAY).locator("input").check()
+            page.get_by_role("button", name=L.SIGN_IN).click()
+            _wait_status(page, "Signed in as B01")
+            page.wait_for_timeout(3000)  # meshes arrive and render at software speed
+            shot = page.screenshot()
+            (tmp_path / "scene.png").write_bytes(shot)
+            assert _scene_is_drawn(shot)
+
+            page.get_by_role("button", name=L.START_DEMO).click()
+            _wait_status(page, "Recording a path demonstration")
+            page.wait_for_timeout(2000)
+            # Up above the bag first, then across to the goal: two drags along the handle's own axes.
+            _drag_axis(page, 2, float(ctx.goal[2] - ctx.start[2]))
+            _drag_axis(page, 1, float(ctx.goal[1] - ctx.start[1]))
+            page.get_by_role("button", name=L.STOP_DEMO).click()
+            status = _wait_status(page, "Demonstration")
+            assert status.startswith("Demonstration recorded"), status
+
+            page.get_by_role("button", name=L.LEARN).click()
+            _wait_status(page, "Learned from demonstration")
+            page.get_by_role("button", name=L.PLAN).click()
+            _wait_status(page, "New plan shown")
+            page.get_by_role("button", name=L.EXECUTE).click()
+            assert "tracking error" in _wait_status(page, "Executed at")
+
+            statements = server.participants[next(iter(server.participants))].state["statements"]
+            for statement in statements:
+                group = page.locator("div.mantine-Flex-root", has=page.get_by_text(statement, exact=True)).last
+                group.get_by_role("button", name="5", exact=True).click(timeout=WAIT_MS)
+            for statement in statements:  # each item's label now shows the choice
+                page.get_by_text(L.likert_label(statement, "5")).wait_for(timeout=WAIT_MS)
+            page.get_by_role("button", name=L.LIKERT_NEXT).click()
+            _wait_status(page, "Thank you, your ratings are saved")
+        finally:
+            browser.close()
+    with sqlite3.connect(server.db_path) as conn:
+        assert conn.execute("SELECT COUNT(*) FROM demonstrations WHERE participant = 'B01'").fetchone() == (1,)
+        ratings = conn.execute("SELECT statement, value FROM likert WHERE participant = 'B01'").fetchall()
+    assert sorted(ratings) == sorted((s, 5) for s in statements) and len(ratings) >= 3

@@ -90,6 +90,14 @@ def _fmt(row: dict[str, Any]) -> str:
     return f"{row['mean']:.3f} [{row['min']:.3f}, {row['max']:.3f}]"
 
 
+def _scene_cell(row: dict[str, Any]) -> str:
+    if row["failed"] is not None:
+        return "—"
+    velocity = "·" if row["velocity_kept"] is None else ("V" if row["velocity_kept"] else "")
+    marks = ("S" if row["side_kept"] else "") + ("C" if row["clearance_kept"] else "") + velocity
+    return (marks or "none") + (" ✗" if row["collision"] else "")
+
+
 def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     cfg, exp1, exp2, cmp = result["config"], result["experiment1"], result["experiment2"], result["comparison"]
     lines = [
@@ -164,6 +172,11 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         if m != "ours" and kept:
             lines.append(f"\n{LABELS[m]} slows down near the obstacle in {', '.join(kept)}: there the obstacle is still "
                          "passed at the demonstration's phase of the motion, where its time-indexed replay happens to slow down.")
+    methods = result["raw"]["comparison"]["methods"]
+    lines += ["", "Per scene — S: side kept, C: clearance within 5 cm, V: slows near (· not judged), ✗: collision, "
+              "—: no plan:", "", "| scene | " + " | ".join(LABELS[m] for m in methods) + " |", "|---|" + "---|" * len(methods)]
+    for scene in result["raw"]["comparison"]["scenes"]:
+        lines.append(f"| {scene} | " + " | ".join(_scene_cell(methods[m]["scenes"][scene]) for m in methods) + " |")
     demo = result["raw"]["comparison"]["demo_metrics"]
     lines += ["", f"The demonstration: {demo['side']} side, clearance {100 * demo['clearance']:.1f} cm, near/far speed "
               f"ratio {demo['speed_ratio']:.2f}. Times are wall-clock on this machine, with {cfg['processes']} worker processes.",

@@ -220,7 +220,7 @@ class TeachingSession:
         with self._lock:
             p = self._participant()
             prog = self._require(p, "rate")
-            plan_id = check_trajectory_id(trajectory_id, plan_document(self._store, self.participant, trajectory_id) is not None)
+            plan_id = check_trajectory_id(trajectory_id, lambda i: plan_document(self._store, self.participant, i) is not None)
             value = check_rating(value)
             if statement not in prog.statements:
                 raise InvalidSessionInputError("statement", f"unknown statement {statement!r} here (rate: {'; '.join(prog.statements)})")

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from app.exceptions import InvalidSessionInputError, UnknownTrajectoryError
@@ -49,10 +49,10 @@ def check_rating(value: Any) -> int:
     return out
 
 
-def check_trajectory_id(value: Any, known: bool) -> int:
-    """A plan id this participant was shown (``known`` says whether the store has it for them)."""
+def check_trajectory_id(value: Any, known: Callable[[int], bool]) -> int:
+    """A plan id this participant was shown (``known(id)`` asks the store whether it is theirs)."""
     out = _integer(value, "trajectory_id")
-    if not known:
+    if not known(out):
         raise UnknownTrajectoryError("trajectory_id", f"no trajectory {out} was shown to this participant")
     return out
 

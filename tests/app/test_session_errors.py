@@ -50,6 +50,7 @@ def test_bad_ratings_are_refused_then_a_good_one_is_accepted(review):
     _refused(s, lambda: s.rate(plan["id"], good, True), InvalidSessionInputError, "^value:")
     _refused(s, lambda: s.rate(plan["id"], "The robot was cute", 5), InvalidSessionInputError, "^statement: unknown")
     _refused(s, lambda: s.rate(plan["id"] + 100, good, 5), UnknownTrajectoryError, "^trajectory_id: no trajectory")
+    _refused(s, lambda: s.rate("latest", good, 5), InvalidSessionInputError, "^trajectory_id: expected an integer")
     s.rate(plan["id"], good, "5")  # a button group's "5" counts as 5
     _refused(s, lambda: s.rate(plan["id"], good, 6), ProtocolError, "already rated")
     assert s.state()["rated"] == [good]

@@ -53,19 +53,24 @@ class SearchRegion:
         inside = np.all((points >= lo - 1e-9) & (points <= hi + 1e-9), axis=-1)
         return inside & (np.linalg.norm(points - (robot_base + self.shoulder), axis=-1) <= self.reach + 1e-9)
 
-    def grid(self, table_height: float, robot_base: np.ndarray, spacing: float) -> np.ndarray:
-        """Grid points of the region at roughly ``spacing`` metres (K×3)."""
+    def lattice(self, table_height: float, robot_base: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+        """The box's regular lattice at roughly ``spacing`` metres (A×B×C×3) and which points are inside."""
         lo, hi = self.bounds(table_height)
         axes = [np.linspace(a, b, max(2, int(round((b - a) / spacing)) + 1)) for a, b in zip(lo, hi)]
-        pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-        return pts[self.contains(pts, table_height, robot_base)]
+        pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+        return pts, self.contains(pts, table_height, robot_base)
+
+    def grid(self, table_height: float, robot_base: np.ndarray, spacing: float) -> np.ndarray:
+        """Grid points of the region at roughly ``spacing`` metres (K×3)."""
+        pts, inside = self.lattice(table_height, robot_base, spacing)
+        return pts[inside]
 
 
 DEFAULT_REGION = SearchRegion()
 GRID_SPACING = 0.09  # m: ≈ 800 candidates; the local stage closes the remaining gap
-N_SEEDS = 3  # local refinements from the best well-separated grid points
+N_SEEDS = 3  # local refinements, from the best local maxima of the screened grid (distinct basins)
+SEED_WINDOW = 0.15  # a peak screened this far below the best cannot win: local ascent gains ≤ ≈ 0.13
 LOCAL_FTOL = 1e-7  # J is O(1): far below the 0.5 % optimality budget
-SEED_SEPARATION = 0.12  # m between seeds, so they sit in different basins (sides, heights)
 
 
 @dataclass(frozen=True)
@@ -82,18 +87,17 @@ def optimize_path(
     context: Context, weights: Weights, region: SearchRegion = DEFAULT_REGION, spacing: float = GRID_SPACING
 ) -> PathSolution:
     """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists."""
-    grid = region.grid(context.table_height, context.robot_base, spacing)
+    pts, inside = region.lattice(context.table_height, context.robot_base, spacing)
+    grid = pts[inside]
     values, feasible = screen_candidates(context, weights, grid)
     if not feasible.any():
         raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
-    order = np.flatnonzero(feasible)[np.argsort(-values[feasible])]
-    seeds: list[int] = []
-    for i in order:
-        if all(np.linalg.norm(grid[i] - grid[j]) >= SEED_SEPARATION for j in seeds):
-            seeds.append(int(i))
-        if len(seeds) == N_SEEDS:
-            break
-    best_w, best_v = grid[order[0]], -np.inf
+    field = np.full(inside.shape, -np.inf)
+    field[inside] = np.where(feasible, values, -np.inf)
+    peaks = np.flatnonzero(_local_maxima(field)[inside])
+    seeds = peaks[np.argsort(-values[peaks])][:N_SEEDS]
+    seeds = seeds[values[seeds] >= values[seeds[0]] - SEED_WINDOW]
+    best_w, best_v = grid[seeds[0]], -np.inf
     for i in seeds:
         w, v = _refine(context, weights, region, grid[i])
         if v > best_v:
@@ -104,7 +108,20 @@ def optimize_path(
             raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
         k = int(np.argmax(np.where(ok, exact, -np.inf)))
         best_w, best_v = grid[k], float(exact[k])
-    return PathSolution(best_w, best_v, float(values[order[0]]), len(seeds))
+    return PathSolution(best_w, best_v, float(values[seeds[0]]), len(seeds))
+
+
+def _local_maxima(field: np.ndarray) -> np.ndarray:
+    """Finite lattice points at least as high as all 26 neighbours (one per basin, ties aside)."""
+    padded = np.pad(field, 1, constant_values=-np.inf)
+    a, b, c = field.shape
+    best = np.full(field.shape, -np.inf)
+    for i in range(3):
+        for j in range(3):
+            for k in range(3):
+                if (i, j, k) != (1, 1, 1):
+                    best = np.maximum(best, padded[i : i + a, j : j + b, k : k + c])
+    return np.isfinite(field) & (field >= best)
 
 
 def _refine(context: Context, weights: Weights, region: SearchRegion, seed: np.ndarray) -> tuple[np.ndarray, float]:

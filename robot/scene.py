@@ -147,6 +147,11 @@ def _exclude_resting_self_contacts(spec: mujoco.MjSpec, scene: Scene) -> None:
         exclude.bodyname2 = model.body(b2).name
 
 
+def set_obstacle_solid(scene: Scene, solid: bool) -> None:
+    """Let the arm collide with the obstacle (the default) or pass through it."""
+    scene.model.geom_conaffinity[scene.obstacle_geom] = _ROBOT_BIT if solid else 0
+
+
 def apply_context(scene: Scene, context: Context, data: mujoco.MjData | None = None) -> None:
     """Move table, obstacle and markers to ``context`` in place (no recompilation).
 

@@ -7,7 +7,8 @@ Modes (what the 1 kHz controller does each tick):
   F = k_h (target − x) − d_h ẋ on the TCP (|F| ≤ 30 N) toward :meth:`set_hand_target`'s target.
   The orientation is held gripper-down. No target: the arm floats where it was released.
 - ``"velocity"``: stiff across the straight start→goal line, free along it; the hand force acts
-  along the line only, so the user shows *speed* while the path stays the line.
+  along the line only, so the user shows *speed* while the path stays the line. The obstacle is
+  not solid in this mode: where the line crosses it (scenario 1) the arm passes through.
 - ``"execute"``: impedance tracking of a timed plan (:meth:`start_execution`), statistics kept.
 
 The hand force is applied as a physical external force (``qfrc_applied = Jᵀ F``), the way a person
@@ -40,7 +41,7 @@ from robot.model import FINGER_OPENING_M, TIMESTEP_S
 from robot.modes import FREE_DAMPING, MODES, LineGuide, Mode, hand_force
 from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
-from robot.scene import apply_context, build_scene
+from robot.scene import apply_context, build_scene, set_obstacle_solid
 from robot.tracking import ExecutionResult, ExecutionTracker
 from robot.workspace import check_plan
 
@@ -156,6 +157,10 @@ class PandaSim:
         self._hold_point = self.tcp_position.copy()
         self._hand_target = None
         self._mode = mode  # type: ignore[assignment]
+        # the velocity demonstration's path is the straight line by construction, and in some scenes
+        # (scenario 1) that line crosses the obstacle: there the arm passes through it
+        set_obstacle_solid(self.scene, mode != "velocity")
+        mujoco.mj_forward(self.model, self.data)  # contacts() reflects the change at once
         if mode == "velocity":
             self._guide = LineGuide(self.context.start, self.context.goal, self.controller.gains)
 
@@ -180,6 +185,7 @@ class PandaSim:
         q_start = check_plan(self.scene, self.ik, ref, self.context.table_height)  # raises before any change
         self._place(q_start)
         self._mode = "execute"
+        set_obstacle_solid(self.scene, True)
         self._ref = ref
         self._tracker = ExecutionTracker(ref, self.time, settle_s, self.joint_low, self.joint_high)
         self._monitor = ContactMonitor(self.scene)

@@ -71,6 +71,12 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
         likert = _of(tables["likert"], pid)
         assert [(r["step"], int(r["plan_id"]), r["statement"], int(r["value"])) for r in likert] == \
             [(x["step"], x["plan_id"], x["statement"], x["value"]) for x in run.ratings]
+        plans = {int(r["id"]): r for r in _of(tables["plans"], pid)}
+        for row in likert:  # every rating is of a plan this participant was shown and had executed
+            assert int(plans[int(row["plan_id"])]["executions"]) >= 1
+        for scenario in ("scenario-1", "scenario-2", "scenario-3"):  # experiment 2: each trajectory once
+            shown = sorted(r["plan_source"] for r in likert if r["step"] == f"e2-{scenario}-rate")
+            assert shown == ["dummy-1", "dummy-2", "optimized"], (pid, scenario, shown)
         (tlx,) = _of(tables["tlx"], pid)
         assert {k: int(float(tlx[k])) for k in run.tlx} == run.tlx
         assert float(tlx["raw_tlx"]) == pytest.approx(sum(run.tlx.values()) / 6)

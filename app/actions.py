@@ -170,13 +170,13 @@ class Actions:
         from app.export import export_csv
 
         with tempfile.TemporaryDirectory() as out:
-            export_csv(self.db_path, out)
+            export_csv(self.db_path, out, participant=self.session.participant)  # this participant only
             buffer = io.BytesIO()
             with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as zf:
                 for path in sorted(Path(out).glob("*.csv")):
                     zf.write(path, path.name)
         self.client.send_file_download("prefteach-study.zip", buffer.getvalue())
-        return "Study data exported (prefteach-study.zip)."
+        return f"Data of {self.session.participant} exported (prefteach-study.zip); all participants: prefteach export."
 
     # ---- scene editing --------------------------------------------------------------------
 

@@ -61,5 +61,5 @@ def likert_statement(label: str) -> str:
 
 # scene editing and experimenter panel
 EDIT_SCENE = "Edit scene"  # checkbox: shows gizmos on start, goal and obstacle
-EXPORT = "Export study data"  # experimenter panel: downloads the CSV tables as a zip
+EXPORT = "Export this participant's data"  # experimenter panel: downloads their CSV tables as a zip
 FREE_PLAY = "Free play (no study protocol)"  # sign-in checkbox: opens a free-play session instead of the study

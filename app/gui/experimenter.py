@@ -24,7 +24,7 @@ class ExperimenterPanel:
     def __post_init__(self) -> None:
         with self.gui.add_folder("Experimenter", expand_by_default=False):
             self.summary = self.gui.add_markdown("")
-            self.export = self.gui.add_button(L.EXPORT, hint="Download this database's tidy CSV tables as a zip file")
+            self.export = self.gui.add_button(L.EXPORT, hint="Download this participant's tidy CSV tables as a zip file (all participants: prefteach export)")
 
     def refresh(self, state: dict[str, Any]) -> None:
         demos = state.get("demonstrations") or []

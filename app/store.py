@@ -128,6 +128,7 @@ class Store:
 
     def _migrate(self, migrations: tuple[str, ...]) -> None:
         try:
+            self._backup_before_upgrade(len(migrations))
             with self.transaction() as conn:
                 version = conn.execute("PRAGMA user_version").fetchone()[0]
                 if version > len(migrations):
@@ -142,6 +143,19 @@ class Store:
         except sqlite3.DatabaseError as exc:
             self.close()
             raise StoreError(f"{self.path!r} is not a usable study database: {exc}") from None
+
+    def _backup_before_upgrade(self, target: int) -> None:
+        """Copy a file holding study data to ``<path>.v<N>.bak`` before migrating it: a failed or
+        unwanted upgrade must never cost a study its data."""
+        with self._lock:
+            version = self._conn.execute("PRAGMA user_version").fetchone()[0]
+            if self.path == ":memory:" or version == 0 or version >= target:
+                return
+            backup = sqlite3.connect(f"{self.path}.v{version}.bak")
+            try:
+                self._conn.backup(backup)
+            finally:
+                backup.close()
 
     @property
     def version(self) -> int:

@@ -19,6 +19,7 @@ def _participant(conn: sqlite3.Connection, name: str) -> None:
 
 def test_new_file_gets_latest_schema_in_wal_mode(tmp_path):
     store = Store.open(str(tmp_path / "s.db"))
+    assert not list(tmp_path.glob("*.bak"))  # nothing to back up in a new file
     assert store.version == SCHEMA_VERSION == len(MIGRATIONS)
     assert store.rows("PRAGMA journal_mode")[0]["journal_mode"] == "wal"
     names = {r["name"] for r in store.rows("SELECT name FROM sqlite_master WHERE type = 'table'")}
@@ -36,6 +37,10 @@ def test_old_file_is_migrated_and_keeps_its_rows(tmp_path):
     assert new.version == SCHEMA_VERSION
     assert [r["participant"] for r in new.rows("SELECT participant FROM participants")] == ["p1"]
     assert new.rows("SELECT COUNT(*) AS n FROM feedback")[0]["n"] == 0
+    backup = sqlite3.connect(f"{path}.v1.bak")  # the pre-upgrade file is kept as it was
+    assert backup.execute("PRAGMA user_version").fetchone()[0] == 1
+    assert backup.execute("SELECT participant FROM participants").fetchall() == [("p1",)]
+    backup.close()
 
 
 def test_newer_schema_is_refused_with_advice(tmp_path):

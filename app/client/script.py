@@ -2,7 +2,8 @@
 
 Kinds (a contract; more may be added): ``{"scenario": "scenario-1"}``,
 ``{"demonstrate": "path"|"velocity"|"both", "trajectory": {"t": [...], "x": [...]}}``,
-``{"learn": "path"|"velocity"|"both"}``, ``{"plan": true}``, ``{"execute": true}``,
+``{"learn": "path"|"velocity"|"both"}``, ``{"plan": true}``, ``{"execute": true}`` (or
+``{"execute": {"speed": 4}}``),
 ``{"rate": {"statement": ..., "value": 1-7}}``, ``{"tlx": {"mental": 0-100, ...}}``, and
 ``{"continue": true}``, ``{"speeds": {"near": m/s, "far": m/s}}``, ``{"discard": true}``,
 ``{"state": true}`` (records the session state). The whole script is checked before the
@@ -62,8 +63,12 @@ def _parse_step(i: int, item: Any) -> Step:
         raise ScriptError(at, "must be a scenario name such as 'scenario-1'")
     if kind in ("demonstrate", "learn") and arg not in PARTS:
         raise ScriptError(at, f"must be one of {', '.join(PARTS)}, got {arg!r}")
-    if kind in ("plan", "execute", "continue", "discard", "state") and arg is not True:
+    if kind in ("plan", "continue", "discard", "state") and arg is not True:
         raise ScriptError(at, "must be true")
+    if kind == "execute" and arg is not True:
+        _need(arg, at, ("speed",))
+        if isinstance(arg["speed"], bool) or not isinstance(arg["speed"], (int, float)) or not arg["speed"] > 0:
+            raise ScriptError(f"{at}.speed", f"must be a positive factor of real time (the app offers 1, 2, 4), got {arg['speed']!r}")
     trajectory = None
     if kind == "demonstrate":
         if "trajectory" not in item:
@@ -115,7 +120,7 @@ def run_step(client: HeadlessClient, step: Step) -> Any:
         plan = client.plan()
         return {"id": plan.get("id"), "duration_s": _duration(plan)}
     if step.kind == "execute":
-        return _brief(client.execute())
+        return _brief(client.execute(None if arg is True else float(arg["speed"])))
     if step.kind == "rate":
         return client.rate(arg["statement"], arg["value"])
     if step.kind == "tlx":

@@ -18,6 +18,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the results as one JSON document on stdout")
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for each answer of the server (default 60)")
     parser.add_argument("--speed", type=float, default=1.0, help="play demonstrations this many times faster (default 1)")
+    parser.add_argument("--free-play", action="store_true", help="sign in to a free-play session (no study protocol)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -34,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
 
     results: list[dict] = []
     failure: ScriptStepFailedError | None = None
-    with HeadlessClient(args.url, args.participant, timeout=args.timeout, speed=args.speed) as client:
+    with HeadlessClient(args.url, args.participant, timeout=args.timeout, speed=args.speed, free_play=args.free_play) as client:
         try:
             results = run_script(client, steps, on_result=show)
         except ScriptStepFailedError as exc:

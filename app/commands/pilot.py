@@ -16,6 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", type=float, default=1.0, help="play demonstrations this many times faster (default 1)")
     parser.add_argument("--execution-speed", type=float, default=None, help="execute plans at this × real time (the app offers 1, 2, 4)")
     parser.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for each answer of the server")
+    parser.add_argument("--until", default="done", help="stop each participant when it reaches this protocol step (default: done)")
     parser.add_argument("--prefix", default="pilot", help="participant IDs are PREFIX-SEED-i (default pilot)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
 
@@ -28,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.speed > 0:
         raise CommandError(f"--speed: must be positive, got {args.speed}")
     report = run_pilot(args.url, args.participants, seed=args.seed, speed=args.speed, timeout=args.timeout,
-                       prefix=args.prefix, execution_speed=args.execution_speed)
+                       prefix=args.prefix, execution_speed=args.execution_speed, last_step=args.until)
     write_output(report, as_json=args.json, out=None, summary=_summary(report))
     return 1 if report["errors"] else 0  # a pilot with a failed participant must fail a CI job
 

@@ -68,3 +68,14 @@ def test_cli_script_prints_each_step_and_names_the_failing_one(url, tmp_path, ca
                                                                         (3, "learn", True), (4, "plan", False)]
     assert doc["final_step"] == "e1-scenario-1-velocity"
     assert "step 4 (plan) failed" in err.strip().splitlines()[-1]
+
+
+def test_pilot_runs_concurrent_participants_and_reports_what_was_stored(url, capsys):
+    code = main(["pilot", "--url", url, "--participants", "2", "--seed", "5", "--speed", "4",
+                 "--until", "e1-scenario-1-velocity", "--json"])
+    report = json.loads(capsys.readouterr().out)
+    assert code == 0 and report["errors"] == [] and report["completed"] == 2
+    assert {p["final_step"] for p in report["participants"]} == {"e1-scenario-1-velocity"}
+    assert len({p["preset"] for p in report["participants"]}) == 2  # different preferences
+    assert [p["stored"]["demonstrations"] for p in report["participants"]] == [1, 1]
+    assert report["timings"]["demonstrate"]["n"] == 2

@@ -18,9 +18,9 @@ def test_every_contract_kind_parses():
         {"scenario": "scenario-1"}, {"demonstrate": "path", "trajectory": LINE}, {"learn": "path"},
         {"plan": True}, {"execute": True}, {"rate": {"statement": "The robot accomplished the task well", "value": 6}},
         {"tlx": {"mental": 10, "physical": 20, "temporal": 30, "performance": 40, "effort": 50, "frustration": 60}},
-        {"continue": True}, {"speeds": {"near": 0.05, "far": 0.2}},
+        {"continue": True}, {"speeds": {"near": 0.05, "far": 0.2}}, {"execute": {"speed": 4}},
     ])
-    assert [s.index for s in steps] == list(range(1, 10))
+    assert [s.index for s in steps] == list(range(1, 11))
     assert steps[1].trajectory.duration == 2.0
 
 
@@ -37,6 +37,7 @@ def test_every_contract_kind_parses():
     ([{"tlx": {"mental": 10, "physical": 20, "temporal": 30, "performance": 40, "effort": 500, "frustration": 60}}], "steps[0].tlx.effort"),
     ([{"speeds": {"near": -1, "far": 0.2}}], "steps[0].speeds.near"),
     ([{"plan": "yes"}], "steps[0].plan"),
+    ([{"execute": {"speed": 0}}], "steps[0].execute.speed"),
 ])
 def test_bad_steps_name_their_field(doc, field):
     with pytest.raises(ScriptError) as info:

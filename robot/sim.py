@@ -57,16 +57,8 @@ class PandaSim:
         if not isinstance(context, Context):
             raise InvalidRobotInputError("context", f"expected a planner.Context, got {type(context).__name__}")
         self.context = context
-        self.scene = build_scene(context)
-        self.model = self.scene.model
-        self.data = mujoco.MjData(self.model)
-        self.ik = PandaIK(self.scene)
-        self.controller = ImpedanceController(self.scene, self.data, gains or ImpedanceGains())
+        self._build(context, gains or ImpedanceGains())
         self.recorder = TcpRecorder(record_period_steps)
-        m = self.model
-        joint_ids = m.dof_jntid[self.scene.arm_dof]
-        self.joint_low = m.jnt_range[joint_ids, 0].copy()
-        self.joint_high = m.jnt_range[joint_ids, 1].copy()
         self._zero3 = np.zeros(3)
         self._zero_k = np.zeros((3, 3))
         self._free_d = FREE_DAMPING * np.eye(3)
@@ -80,7 +72,6 @@ class PandaSim:
         self._hold_point = np.zeros(3)
         self._ref: TrajectoryReference | None = None
         self._tracker: ExecutionTracker | None = None
-        self._monitor = ContactMonitor(self.scene)
         self._executed = TcpRecorder(record_period_steps)
         self._wall_s = self._cpu_s = 0.0
         self.reset()
@@ -94,6 +85,7 @@ class PandaSim:
             raise ModeError("cannot edit the scene while a plan executes; switch to 'hold' first")
         if not np.array_equal(context.robot_base, self.context.robot_base):
             self._rebuild(context)
+            set_obstacle_solid(self.scene, self._mode != "velocity")
         else:
             apply_context(self.scene, context, self.data)
         self.context = context
@@ -101,15 +93,21 @@ class PandaSim:
         if self._mode == "velocity":
             self._guide = LineGuide(context.start, context.goal, self.controller.gains)
 
-    def _rebuild(self, context: Context) -> None:
-        # a moved base changes the static kinematic tree: recompile, keep the joint angles
-        q = self.joint_positions
+    def _build(self, context: Context, gains: ImpedanceGains) -> None:
         self.scene = build_scene(context)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
         self.ik = PandaIK(self.scene)
-        self.controller = ImpedanceController(self.scene, self.data, self.controller.gains)
+        self.controller = ImpedanceController(self.scene, self.data, gains)
         self._monitor = ContactMonitor(self.scene)
+        joint_ids = self.model.dof_jntid[self.scene.arm_dof]
+        self.joint_low = self.model.jnt_range[joint_ids, 0].copy()
+        self.joint_high = self.model.jnt_range[joint_ids, 1].copy()
+
+    def _rebuild(self, context: Context) -> None:
+        # a moved base changes the static kinematic tree: recompile, keep the joint angles
+        q = self.joint_positions
+        self._build(context, self.controller.gains)
         self._place(q)
         self._hold_point = self.tcp_position.copy()
 

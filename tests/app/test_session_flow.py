@@ -97,6 +97,7 @@ def test_the_finished_study_allows_nothing_more(finished):
     session, _ = finished
     st = session.state()
     assert st["step"] == "done" and st["allowed"] == []
+    assert len(json.dumps(st, allow_nan=False)) < 50_000  # strict JSON, small enough for the GUI's state text
 
 
 def test_experiment_2_trains_on_scenario_3_for_the_next_participant(tmp_path):

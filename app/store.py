@@ -107,6 +107,7 @@ class Store:
     def __init__(self, conn: sqlite3.Connection, path: str) -> None:
         self._conn = conn
         self._lock = threading.RLock()
+        self._closed = False
         self.path = path
 
     @classmethod
@@ -167,6 +168,7 @@ class Store:
     def transaction(self) -> Iterator[sqlite3.Connection]:
         """Hold the write lock; commit on success, roll back on any exception."""
         with self._lock:
+            self._check_open()
             self._conn.execute("BEGIN IMMEDIATE")
             try:
                 yield self._conn
@@ -179,6 +181,7 @@ class Store:
     def snapshot(self) -> Iterator[None]:
         """Reads inside see one consistent state of the file while others keep writing (WAL)."""
         with self._lock:
+            self._check_open()
             self._conn.execute("BEGIN DEFERRED")
             try:
                 yield
@@ -188,12 +191,18 @@ class Store:
     def rows(self, sql: str, params: tuple[Any, ...] = ()) -> list[dict[str, Any]]:
         """Run a read query; rows as plain dicts."""
         with self._lock:
+            self._check_open()
             return [dict(r) for r in self._conn.execute(sql, params).fetchall()]
 
     def close(self) -> None:
         """Close the connection (idempotent)."""
         with self._lock:
+            self._closed = True
             self._conn.close()
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise StoreError(f"the connection to {self.path!r} was closed; open the session again")
 
 
 def insert(conn: sqlite3.Connection, table: str, row: Mapping[str, Any]) -> int:

@@ -69,3 +69,14 @@ def test_failed_transaction_writes_nothing(tmp_path):
     with store.transaction() as conn:  # still usable afterwards
         _participant(conn, "p2")
     assert [r["participant"] for r in store.rows("SELECT participant FROM participants")] == ["p2"]
+
+
+def test_a_closed_store_says_so(tmp_path):
+    store = Store.open(str(tmp_path / "s.db"))
+    store.close()
+    store.close()  # idempotent
+    with pytest.raises(StoreError, match="was closed; open the session again"):
+        store.rows("SELECT 1")
+    with pytest.raises(StoreError, match="was closed"):
+        with store.transaction():
+            pass

@@ -16,6 +16,7 @@ Example:
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robot.exceptions import InvalidRobotInputError
 from robot.model import GRIPPER_ENVELOPE
@@ -24,7 +25,7 @@ _OFFSETS = np.array([[0.0, 0.0, (lo + hi) / 2] for _, lo, hi, _, _ in GRIPPER_EN
 _HALF = np.array([[hx, hy, (hi - lo) / 2] for _, lo, hi, hx, hy in GRIPPER_ENVELOPE])
 
 
-def gripper_clearance(points, center, radius: float) -> np.ndarray:
+def gripper_clearance(points: ArrayLike, center: ArrayLike, radius: float) -> np.ndarray:
     """Per TCP point (N, 3): the smallest distance (m) from the sphere's surface to any gripper box."""
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):

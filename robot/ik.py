@@ -16,6 +16,7 @@ Example:
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -75,7 +76,7 @@ class PandaIK:
         mujoco.mj_kinematics(s.model, d)
         return d.site_xpos[s.tcp_site].copy(), d.site_xmat[s.tcp_site].reshape(3, 3).copy()
 
-    def solve(self, target, q_init: np.ndarray | None = None) -> IKResult:
+    def solve(self, target: Sequence[float] | np.ndarray, q_init: np.ndarray | None = None) -> IKResult:
         """Joints that put the TCP at ``target`` (world, m) with the gripper down, starting from ``q_init``."""
         target = as_point(target, "target")
         m, d, s = self.scene.model, self._data, self.scene
@@ -117,7 +118,9 @@ class PandaIK:
             iterations=it,
         )
 
-    def require_reachable(self, target, q_init: np.ndarray | None = None, what: str = "target") -> IKResult:
+    def require_reachable(
+        self, target: Sequence[float] | np.ndarray, q_init: np.ndarray | None = None, what: str = "target"
+    ) -> IKResult:
         """Like :meth:`solve` but raise :class:`UnreachableTargetError` if the target is not reached."""
         result = self.solve(target, q_init)
         if not result.reached:

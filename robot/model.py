@@ -16,11 +16,17 @@ from __future__ import annotations
 import importlib.metadata
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from robot.exceptions import ModelError
+
+if TYPE_CHECKING:
+    import yourdfpy
+
+    from planner import Context
 
 JOINT_NAMES: tuple[str, ...] = tuple(f"panda_joint{i}" for i in range(1, 8))
 FINGER_JOINT = "panda_finger_joint1"
@@ -88,7 +94,7 @@ def resolve_package_uri(fname: str) -> str:
     return fname
 
 
-def load_panda_urdf(load_meshes: bool = True):  # -> yourdfpy.URDF (import kept local: trimesh is slow to import)
+def load_panda_urdf(load_meshes: bool = True) -> "yourdfpy.URDF":  # import kept local: trimesh is slow to import
     """The Panda as a ``yourdfpy.URDF`` with visual meshes, for ``viser.extras.ViserUrdf``.
 
     Each call returns a fresh object (ViserUrdf mutates its URDF; do kinematics on your own copy).
@@ -144,7 +150,7 @@ def panda_spec() -> mujoco.MjSpec:
     return spec
 
 
-def build_model(context) -> mujoco.MjModel:
+def build_model(context: "Context") -> mujoco.MjModel:
     """The compiled MuJoCo model of the Panda in ``context``'s scene (see :func:`robot.scene.build_scene`)."""
     from robot.scene import build_scene  # local: the scene module builds on this one
 

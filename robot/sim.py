@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import time as _time
+from collections.abc import Sequence
 
 import mujoco
 import numpy as np
@@ -45,6 +46,7 @@ from robot.scene import apply_context, build_scene, set_obstacle_solid
 from robot.tracking import ExecutionResult, ExecutionTracker
 from robot.workspace import check_plan
 
+Point = Sequence[float] | np.ndarray  # x, y, z (m or N)
 SETTLE_S = 0.5  # s held at the goal after a plan before the final error is measured
 MAX_STEP_S = 60.0  # a single step() call; longer means a unit mistake
 _INSTABILITY = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
@@ -111,7 +113,7 @@ class PandaSim:
         self._place(q)
         self._hold_point = self.tcp_position.copy()
 
-    def reset(self, position=None) -> None:
+    def reset(self, position: Point | None = None) -> None:
         """Place the arm by IK at ``position`` (default: the context's start), at rest, mode ``"hold"``."""
         target = self.context.start if position is None else as_point(position, "position")
         result = self.ik.require_reachable(target, what=f"reset position {np.round(target, 3).tolist()}")
@@ -136,6 +138,8 @@ class PandaSim:
         if not isinstance(gains, ImpedanceGains):
             raise InvalidRobotInputError("gains", f"expected ImpedanceGains, got {type(gains).__name__}")
         self.controller.set_gains(gains)
+        if self._mode == "velocity":
+            self._guide = LineGuide(self.context.start, self.context.goal, gains)
 
     # ---- modes -----------------------------------------------------------------------------
     @property
@@ -162,13 +166,13 @@ class PandaSim:
         if mode == "velocity":
             self._guide = LineGuide(self.context.start, self.context.goal, self.controller.gains)
 
-    def set_hand_target(self, xyz) -> None:
+    def set_hand_target(self, xyz: Point | None) -> None:
         """Where the user's hand pulls the TCP (kinesthetic/velocity modes); None lets go."""
         if self._mode not in ("kinesthetic", "velocity"):
             raise ModeError(f"a hand target needs mode 'kinesthetic' or 'velocity' (now {self._mode!r})")
         self._hand_target = None if xyz is None else as_point(xyz, "hand_target")
 
-    def apply_external_force(self, force) -> None:
+    def apply_external_force(self, force: Point) -> None:
         """A constant external force (N, world) on the TCP until changed; [0, 0, 0] removes it."""
         self._external = as_point(force, "force")
         self._pushing = bool(self._external.any())

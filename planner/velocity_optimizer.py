@@ -6,9 +6,11 @@ segment's mean speed v_r = ℓ/Δt_r. The objective R_V + θ_RV·φ_RV is a sum 
     Σ_r a_r·ψ(v_r) + θ_RV·ψ_R(v_r)/M,   a_r = θ_bin(r)/n_bin(r)  (+ θ_empty/M for an empty bin),
 
 because Φ_V is a per-bin mean of ψ (:mod:`planner.features`). Subject to v_min ≤ v_r ≤ v_max and
-Σ ℓ/v_r ≤ T_max, it separates per segment given a multiplier λ for the duration bound: a dense search over
-speed per segment and bisection on λ find the global optimum (up to the segments that are
-indifferent between two speeds at λ*, which are switched one by one until the bound holds).
+Σ ℓ/v_r ≤ T_max, it separates per segment given a multiplier λ for the duration bound: a dense
+search over speed per segment and bisection on λ find the global optimum (up to the segments
+that are indifferent between two speeds at λ*, which are switched one by one until the bound
+holds). Near both ends a segment's speed is then clipped to what a start/stop at
+``max_acceleration`` allows (:func:`ramp_caps`).
 The timed trajectory follows a clamped cubic spline s(t) through the segment boundaries
 (t_r, s_r) with zero end slopes: smooth, at rest at both ends, and honouring every t_r.
 """
@@ -38,6 +40,7 @@ class VelocityLimits:
     v_min: float = 0.03
     v_max: float = 0.5  # a carried object at half a metre per second is brisk for a person nearby
     max_duration: float = 30.0
+    max_acceleration: float = 0.5  # m/s² when starting and stopping: gentle for a carried object
     robot_speed: float = 0.15  # ẋ_robot: a slow, safe default carrying speed
     robot_weight: float = 0.5  # θ_RV: smaller than a unit learned weight so one demonstration overrides it
 
@@ -81,16 +84,19 @@ def _best_speeds(theta_v: np.ndarray, near: np.ndarray, seg_len: float, limits: 
     m = near.size
     coef = np.zeros((m, theta_v.shape[1]))
     for row, mask in ((0, near), (1, ~near)):
-        if mask.any():
+        if mask.any():  # Φ_V of a bin is a mean over its segments
             coef[mask] += theta_v[row] / mask.sum()
         else:  # empty bin: its count is the mean over all segments (imputation)
             coef += theta_v[row] / m
     v = np.linspace(limits.v_min, limits.v_max, _SPEED_GRID)
     robot = limits.robot_weight * np.exp(-(((v - limits.robot_speed) / params.speed_width) ** 2)) / m
     gain = coef @ speed_rbf(v, params).T + robot  # (M, speeds)
+    # the objective picks each segment's cruise speed; near the ends the ramp limit clips it
+    # (capping inside the argmax instead would let a negative weight just below the cap pick a crawl)
+    caps = ramp_caps(m, seg_len, limits)
 
     def pick(lam: float) -> np.ndarray:
-        return v[np.argmax(gain - lam * seg_len / v, axis=1)]
+        return np.minimum(v[np.argmax(gain - lam * seg_len / v, axis=1)], caps)
 
     speeds = pick(0.0)
     if np.sum(seg_len / speeds) <= limits.max_duration:
@@ -111,6 +117,20 @@ def _best_speeds(theta_v: np.ndarray, near: np.ndarray, seg_len: float, limits: 
             break
         speeds[r] = fast[r]
     return speeds
+
+
+def ramp_caps(m: int, seg_len: float, limits: VelocityLimits) -> np.ndarray:
+    """Upper bounds on the M segment speeds so the object can start and stop at ≤ max_acceleration.
+
+    From rest at constant acceleration A the arc position s is reached at t = √(2s/A), so segment
+    r (from s_{r−1} to s_r, counted from the nearer end) can average at most ℓ/(√(2s_r/A) − √(2s_{r−1}/A)).
+    Never below v_min, so the speed bounds stay feasible on very short paths.
+    """
+    ends = seg_len * np.arange(m + 1)
+    t = np.sqrt(2 * ends / limits.max_acceleration)
+    from_start = seg_len / np.diff(t)
+    caps = np.minimum(from_start, from_start[::-1])
+    return np.maximum(caps, limits.v_min)
 
 
 def _timed(path: np.ndarray, s: np.ndarray, bounds: np.ndarray, timestamps: np.ndarray, n: int) -> Trajectory:

@@ -22,6 +22,7 @@ from planner import (
 from planner.demonstrators import PRESETS, mean_demonstration
 from planner.features import path_size
 from planner.path_model import sample_path
+from planner.velocity_optimizer import ramp_caps
 
 SCENARIOS = [load_scenario(f"scenario-{i}") for i in (1, 2, 3)]
 
@@ -39,7 +40,10 @@ def test_untrained_plan_is_timed_smooth_at_rest_and_collision_free(ctx):
     assert dense[:, 2].min() >= ctx.table_height
     lim = VelocityLimits()
     assert np.all((p.segment_speeds >= lim.v_min) & (p.segment_speeds <= lim.v_max))
-    assert np.all(p.segment_speeds == pytest.approx(lim.robot_speed, abs=0.01))  # the robot's own default
+    caps = ramp_caps(16, tr.length / 16, lim)
+    assert p.segment_speeds == pytest.approx(np.minimum(lim.robot_speed, caps), abs=0.01)  # the robot's own default
+    accel = np.linalg.norm(np.gradient(tr.v, tr.t, axis=0), axis=1)
+    assert accel.max() < 1.5 * lim.max_acceleration  # gentle start and stop
     assert set(p.timings) == {"path", "velocity"}
     doc = json.loads(json.dumps(p.to_dict()))
     assert {"trajectory", "waypoints", "timings"} <= set(doc) and len(doc["trajectory"]["t"]) == 80
@@ -66,13 +70,15 @@ def test_velocity_optimiser_follows_the_weights_and_the_duration_bound():
     fast_far = np.zeros((2, 9))
     fast_far[1, 5] = 2.0  # reward 0.30 m/s far from the obstacle
     sol = optimize_velocity(ctx, path, fast_far)
-    assert np.allclose(sol.speeds[~sol.near], 0.30, atol=0.01)
+    cruise = ~sol.near & (ramp_caps(16, sol.trajectory.length / 16, VelocityLimits()) > 0.3)
+    assert cruise.sum() >= 6 and np.allclose(sol.speeds[cruise], 0.30, atol=0.01)
     crawl = np.zeros((2, 9))
     crawl[:, 0] = 5.0  # reward 0.05 m/s everywhere: ≈ 18 s, too slow for a 10 s bound
     assert optimize_velocity(ctx, path, crawl).trajectory.duration > 15
     slow = optimize_velocity(ctx, path, crawl, VelocityLimits(max_duration=10.0))
     assert 9.0 <= slow.trajectory.duration <= 10.0  # at the bound, to one segment
-    assert np.all(np.diff(np.linalg.norm(np.diff(slow.trajectory.x, axis=0), axis=1)) > -0.01)
+    path_length = np.linalg.norm(np.diff(path, axis=0), axis=1).sum()
+    assert slow.trajectory.length == pytest.approx(path_length, rel=0.01)  # the timing never backtracks
 
 
 def test_far_side_demonstration_flips_a_close_side_plan():

@@ -36,8 +36,8 @@ GRIPPER_DOWN.setflags(write=False)
 # Nominal TCP mass (kg) and rotational inertia (kg m²) that turn a damping ratio into D = 2ζ√(K m).
 NOMINAL_MASS_KG = 3.0
 NOMINAL_INERTIA = 0.05
-# Upper bounds: the real Panda's Cartesian impedance allows ~3000 N/m and 300 Nm/rad; above
-# ~5000 N/m the 1 ms explicit torque loop on the light wrist starts to ring.
+# Upper bounds: the real Panda's Cartesian impedance allows ~3000 N/m and 300 Nm/rad; 5000 N/m
+# is the stiffest this 1 ms torque loop was checked to track stably (tests, bench).
 MAX_STIFFNESS = 5000.0
 MAX_ROTATIONAL_STIFFNESS = 300.0
 # Lower bounds: below ~100 N/m a plan's tracking error reaches centimetres and the gripper sags
@@ -52,9 +52,10 @@ FRICTION_SMOOTHING_RAD_S = 0.01
 class ImpedanceGains:
     """Stiffness (N/m, Nm/rad) and damping ratio of the TCP spring, and the null-space posture gain (Nm/rad).
 
-    Defaults: K = 2000 N/m tracks the study's carrying motions within millimetres (measured 2.8 mm
-    max on a 0.47 m / 2 s move) while a 10 N disturbance still visibly yields 5 mm; K_r = 150 Nm/rad
-    keeps the gripper within ~0.5° of down under the hand's own dynamics.
+    Defaults: K = 2000 N/m, the stiffness a Franka Cartesian impedance commonly runs at, tracks
+    scenario 1's default plan within 0.2 mm (with the feed-forward terms) while a 10 N push still
+    visibly yields 5 mm, as a compliant arm near people should; K_r = 150 Nm/rad keeps the gripper
+    within 0.1° of vertical during that plan.
 
     Example:
         >>> ImpedanceGains(stiffness=1500.0).translational_damping   # 2·1·√(1500·3)

@@ -52,8 +52,7 @@ FRICTION_SMOOTHING_RAD_S = 0.01
 class ImpedanceGains:
     """Stiffness (N/m, Nm/rad) and damping ratio of the TCP spring, and the null-space posture gain (Nm/rad).
 
-    Defaults: K = 2000 N/m, the stiffness a Franka Cartesian impedance commonly runs at, tracks
-    scenario 1's default plan within 0.2 mm (with the feed-forward terms) while a 10 N push still
+    Defaults: K = 2000 N/m (the issue's measured prototype value) tracks scenario 1's default plan within 0.2 mm (with the feed-forward terms) while a 10 N push still
     visibly yields 5 mm, as a compliant arm near people should; K_r = 150 Nm/rad keeps the gripper
     within 0.1° of vertical during that plan.
 

@@ -7,6 +7,7 @@ has no UI import and calls :mod:`planner` (learn, plan) and :mod:`robot` (execut
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
 import threading
 import time
@@ -62,9 +63,15 @@ class TeachingSession:
         faster than real time); the browser app passes one that animates its scene.
         """
         participant = check_participant_id(participant)
+        if not isinstance(db_path, (str, os.PathLike)):
+            raise InvalidSessionInputError("db_path", f"expected a file path, got {type(db_path).__name__}")
         if mode is not None and mode not in ("study", "free"):
             raise InvalidSessionInputError("mode", f"must be 'study' or 'free', got {mode!r}")
-        store = Store.open(db_path)
+        if executor is not None and not callable(executor):
+            raise InvalidSessionInputError("executor", "must be a function executor(context, trajectory)")
+        if feature_set is not None and feature_set not in planner.FEATURE_SETS:
+            raise InvalidSessionInputError("feature_set", f"must be one of {', '.join(planner.FEATURE_SETS)}, got {feature_set!r}")
+        store = Store.open(os.fspath(db_path))
         session = cls(store, participant, executor)
         existing = load_participant(store, participant)
         if existing is None:

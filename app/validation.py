@@ -58,7 +58,11 @@ def check_trajectory_id(value: Any, known: Callable[[int], bool]) -> int:
 
 
 def check_tlx(answers: Any) -> dict[str, float]:
-    """All six NASA-TLX scales, each a number from 0 to 100, nothing else."""
+    """All six NASA-TLX scales, each a number from 0 to 100, nothing else.
+
+    Any value in the range is kept (not only the paper form's 5-point marks): the GUI's sliders
+    step by 5, but a lab may collect the continuous scale.
+    """
     if not isinstance(answers, Mapping):
         raise InvalidSessionInputError("tlx", f"expected an object with {', '.join(TLX_SCALES)}, got {type(answers).__name__}")
     unknown = sorted(set(answers) - set(TLX_SCALES))

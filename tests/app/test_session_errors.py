@@ -116,6 +116,12 @@ def test_bad_participant_ids_modes_and_scenarios_are_named(tmp_path):
             TeachingSession.open(db, bad)
     with pytest.raises(InvalidSessionInputError, match="^mode:"):
         TeachingSession.open(db, "P1", mode="party")
+    with pytest.raises(InvalidSessionInputError, match="^db_path: expected a file path"):
+        TeachingSession.open(42, "P1")
+    with pytest.raises(InvalidSessionInputError, match="^executor:"):
+        TeachingSession.open(db, "P1", executor="the arm")
+    with pytest.raises(InvalidSessionInputError, match="^feature_set: must be one of"):
+        TeachingSession.open(db, "P1", feature_set="fancy")
     TeachingSession.open(db, "P1").close()
     with pytest.raises(InvalidSessionInputError, match="already runs the study protocol"):
         TeachingSession.open(db, "P1", mode="free")

@@ -271,6 +271,10 @@ class HeadlessClient:
     def _select(self, label: str, value: str) -> None:
         conn = self._conn()
         element = conn.wait_for(lambda m: _first(m, label), f"the {label!r} control")
+        if element.value != value and element.disabled:
+            state = self.state()
+            raise ActionRefusedError(f"choosing {value!r} in {label!r}", f"the control is disabled at step {state.get('step')!r} "
+                                     f"(allowed now: {', '.join(state.get('allowed', [])) or 'nothing'})")
         options = tuple(element.props.get("options", ()))
         if options and value not in options:
             raise ActionRefusedError(f"choosing {value!r} in {label!r}", f"the options now are {', '.join(options)}")

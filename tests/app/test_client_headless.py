@@ -37,6 +37,8 @@ def test_out_of_order_actions_are_refused_naming_the_step_and_the_session_goes_o
         with pytest.raises(ActionRefusedError, match="e1-scenario-1-path") as info:
             client.plan()
         assert "allowed now: demonstrate" in str(info.value)
+        with pytest.raises(ActionRefusedError, match="disabled at step 'e1-scenario-1-path'"):
+            client.set_scenario("scenario-2")  # the protocol fixes the scene here
         short = {"t": [0.0, 0.5, 1.0], "x": [[0.45, 0.5, 0.1], [0.45, 0.45, 0.12], [0.45, 0.4, 0.14]]}
         with pytest.raises(ActionRefusedError, match="Demonstration rejected"):
             client.demonstrate(short, "path")
@@ -79,3 +81,11 @@ def test_pilot_runs_concurrent_participants_and_reports_what_was_stored(url, cap
     assert len({p["preset"] for p in report["participants"]}) == 2  # different preferences
     assert [p["stored"]["demonstrations"] for p in report["participants"]] == [1, 1]
     assert report["timings"]["demonstrate"]["n"] == 2
+
+
+def test_free_play_sign_in_and_scenario_choice(url):
+    with HeadlessClient(url, "hc-free", timeout=30, free_play=True) as client:
+        assert client.state()["mode"] == "free"
+        state = client.set_scenario("scenario-2")
+        assert state["scenario"] == "scenario-2" and state["context"] == load_scenario("scenario-2").to_dict()
+        assert client.set_scenario("scenario-2")["revision"] == state["revision"]  # choosing it again changes nothing

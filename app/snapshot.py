@@ -118,6 +118,9 @@ def state_dict(store: Store, p: Participant, prog: Progress) -> dict[str, Any]:
         counts = {"ground_truth": prog.ground_truth, "ground_truth_needed": GROUND_TRUTH_PER_SCENARIO}
     if p.step.kind == "rate":
         counts = {"shown": prog.shown, "to_show": len(PRESENTED)}
+    if p.step.kind == "review":
+        corrections = sum(1 for d in demos if d["step"] == p.step.id and d["purpose"] == "correction")
+        counts = {"plans": prog.shown, "corrections": corrections}
     allowed = allowed_actions(p.step, prog)
     return {
         "participant": p.participant,

@@ -93,7 +93,9 @@ def test_demonstrations_failing_validation_store_nothing_but_are_logged(review):
                              (s.participant,))[0]["n"]
     assert rejected == 6  # the experimenter sees every rejection in events.csv
     demo_id = s.add_demonstration(good, "path")  # still usable: the correction is accepted and learned
-    assert s.state()["demonstrations"][-1]["id"] == demo_id and s.state()["history"][-1]["demonstration_id"] == demo_id
+    st = s.state()
+    assert st["demonstrations"][-1]["id"] == demo_id and st["history"][-1]["demonstration_id"] == demo_id
+    assert st["progress"] == {"plans": 1, "corrections": 1} and st["allowed"] == ["plan"]
 
 
 def test_incomplete_or_invalid_tlx_is_refused(tmp_path):

@@ -93,7 +93,7 @@ class TeachingSession:
         """What a UI draws: ``participant``, ``step``, ``scenario``, ``plan``, ``weights``, ``history``,
         ``instructions``, ``allowed`` (actions now), ``statements`` (to rate now), ``demonstrations``,
         ``revision`` (increases with every change), and more; JSON-able."""
-        with self._lock:
+        with self._lock, self._store.snapshot():  # one consistent read while other windows write
             p = self._participant()
             return state_dict(self._store, p, progress(self._store, p))
 

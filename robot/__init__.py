@@ -8,7 +8,8 @@ Public API (a contract the app uses; never imports ``app``):
 - ``robot.scene``: ``build_scene(context) -> Scene`` (compiled MjModel + ids), ``apply_context``.
 - ``PandaSim(context, gains=None)``: ``reset(position=None)``, ``set_mode("hold" | "kinesthetic" |
   "velocity" | "execute", trajectory=None)``, ``set_hand_target(xyz | None)``, ``step(seconds)``,
-  ``start_execution(trajectory)``, ``execution_finished``, ``execution_result()``,
+  ``check_trajectory(trajectory)`` (raises if it cannot run), ``start_execution(trajectory)``,
+  ``execution_finished``, ``execution_result()``,
   ``start_recording()`` / ``stop_recording() -> Trajectory``, ``set_context(context)``,
   ``set_gains(ImpedanceGains)``, ``apply_external_force(f)``; read-outs ``time``, ``mode``,
   ``tcp_position``, ``tcp_velocity``, ``joint_positions``, ``viewer_configuration()`` (8 values),

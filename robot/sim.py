@@ -42,6 +42,7 @@ from robot.model import FINGER_OPENING_M, TIMESTEP_S
 from robot.modes import FREE_DAMPING, MODES, LineGuide, Mode, hand_force
 from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
+from robot.rollback import StateGuard
 from robot.scene import apply_context, build_scene, set_obstacle_solid
 from robot.tracking import ExecutionResult, ExecutionTracker
 from robot.workspace import check_plan
@@ -49,7 +50,6 @@ from robot.workspace import check_plan
 Point = Sequence[float] | np.ndarray  # x, y, z (m or N)
 SETTLE_S = 0.5  # s held at the goal after a plan before the final error is measured
 MAX_STEP_S = 60.0  # a single step() call; longer means a unit mistake
-_INSTABILITY = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
 
 
 class PandaSim:
@@ -131,7 +131,7 @@ class PandaSim:
         self._time_debt = 0.0
         self._ref = self._tracker = None
         mujoco.mj_forward(self.model, d)
-        self._last_good = self._save_state()
+        self._guard = StateGuard(self.model, d)
 
     def set_gains(self, gains: ImpedanceGains) -> None:
         """New impedance gains (validated by :class:`ImpedanceGains`: absurd values raise there)."""
@@ -178,13 +178,20 @@ class PandaSim:
         self._pushing = bool(self._external.any())
 
     # ---- execution ---------------------------------------------------------------------------
-    def start_execution(self, trajectory: Trajectory, settle_s: float = SETTLE_S) -> None:
-        """Check the plan, place the arm at its first point and track it from the next step on."""
+    def check_trajectory(self, trajectory: Trajectory) -> tuple[TrajectoryReference, np.ndarray]:
+        """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` if the plan cannot run; nothing moves.
+
+        Returns the 1 kHz reference and the start joints (what :meth:`start_execution` uses).
+        """
         if not isinstance(trajectory, Trajectory):
             raise InvalidRobotInputError("trajectory", f"expected a planner.Trajectory, got {type(trajectory).__name__}")
-        as_number(settle_s, "settle_s", 0.0, 10.0)
         ref = TrajectoryReference(trajectory, TIMESTEP_S)
-        q_start = check_plan(self.scene, self.ik, ref, self.context.table_height)  # raises before any change
+        return ref, check_plan(self.scene, self.ik, ref, self.context.table_height)
+
+    def start_execution(self, trajectory: Trajectory, settle_s: float = SETTLE_S) -> None:
+        """Check the plan, place the arm at its first point and track it from the next step on."""
+        as_number(settle_s, "settle_s", 0.0, 10.0)
+        ref, q_start = self.check_trajectory(trajectory)  # raises before any change
         self._place(q_start)
         self._mode = "execute"
         set_obstacle_solid(self.scene, True)
@@ -242,18 +249,16 @@ class PandaSim:
         # carry the sub-tick remainder: 30 Hz frames of 33.3 ms must not run the clock 1 % slow
         n = int(math.floor((seconds + self._time_debt) / TIMESTEP_S + 1e-6))
         self._time_debt = max(0.0, seconds + self._time_debt - n * TIMESTEP_S)
-        warnings = self._instability_warnings()
+        warnings = self._guard.warnings()
         wall0, cpu0 = _time.perf_counter(), _time.process_time()
         for _ in range(n):
             self._tick()
         self._wall_s += _time.perf_counter() - wall0
         self._cpu_s += _time.process_time() - cpu0
-        finite = np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))
-        # MuJoCo resets the data itself on a non-finite state and only counts a warning
-        if not finite or self._instability_warnings() != warnings:
-            self._restore_state(self._last_good)
+        if self._guard.diverged(warnings):  # MuJoCo itself resets the data and only counts a warning
+            self._roll_back()
             raise SimulationError("the physics diverged (non-finite state); rolled back and switched to 'hold'")
-        self._last_good = self._save_state()
+        self._guard.save()
 
     def _tick(self) -> None:
         m, d, s = self.model, self.data, self.scene
@@ -302,20 +307,8 @@ class PandaSim:
             if accounting:
                 self._executed.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
 
-    def _instability_warnings(self) -> int:
-        w = self.data.warning
-        return sum(int(w[k].number) for k in _INSTABILITY)
-
-    def _save_state(self) -> np.ndarray:
-        spec = mujoco.mjtState.mjSTATE_INTEGRATION
-        state = np.empty(mujoco.mj_stateSize(self.model, spec))
-        mujoco.mj_getState(self.model, self.data, state, spec)
-        return state
-
-    def _restore_state(self, state: np.ndarray) -> None:
-        mujoco.mj_setState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
-        self.data.qfrc_applied[:] = 0.0
-        mujoco.mj_forward(self.model, self.data)
+    def _roll_back(self) -> None:
+        self._guard.restore()
         self._external = np.zeros(3)
         self._pushing = self._applied = False
         self._ref = self._tracker = None

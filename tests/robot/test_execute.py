@@ -91,6 +91,8 @@ def test_bad_plans_are_refused_and_leave_the_simulator_as_it_was(scenario1, make
     sim.step(0.2)
     before, t = sim.tcp_position, sim.time
     with pytest.raises(error, match=text):
+        sim.check_trajectory(make(scenario1))  # what the app can ask before offering "execute"
+    with pytest.raises(error, match=text):
         sim.start_execution(make(scenario1))
     assert sim.mode == "hold" and sim.time == t
     assert np.allclose(sim.tcp_position, before)

@@ -90,7 +90,7 @@ def ground_truth_mean(store: Store, participant: str, scenario: str) -> Trajecto
     return Trajectory.from_dict(json.loads(rows[0]["trajectory_json"]))
 
 
-def store_training(conn: sqlite3.Connection, p: Participant, means: dict[str, Context | Trajectory],
+def store_training(conn: sqlite3.Connection, p: Participant, means: dict[str, Trajectory],
                    contexts: dict[str, Context], train_on: str, weights: Weights, now: float) -> dict[str, Any]:
     """Store the ground-truth means (the training one marked learned) and the trained weights;
     the participant changes that install those weights."""

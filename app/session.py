@@ -18,7 +18,8 @@ import planner
 from app import evaluation, records
 from app.exceptions import (ConcurrentUpdateError, DemonstrationRejectedError, ExecutionFailedError,
                             InvalidSessionInputError, LearningFailedError, PlanningFailedError, ProtocolError)
-from app.protocol import DEMO_KINDS, GROUND_TRUTH_PER_SCENARIO, PRESENTED, SCENARIOS, allowed_actions, demo_kinds, next_step
+from app.protocol import (DEMO_KINDS, GROUND_TRUTH_PER_SCENARIO, PRESENTED, SCENARIOS, Progress, allowed_actions,
+                          demo_kinds, next_step)
 from app.snapshot import Participant, demonstration_document, load_participant, plan_document, progress, state_dict
 from app.store import Store, insert
 from app.validation import as_context, check_participant_id, check_rating, check_tlx, check_trajectory_id
@@ -289,7 +290,7 @@ class TeachingSession:
             raise InvalidSessionInputError("participant", f"{self.participant!r} has no session in {self._store.path!r}")
         return p
 
-    def _require(self, p: Participant, action: str):
+    def _require(self, p: Participant, action: str) -> Progress:
         prog = progress(self._store, p)
         allowed = allowed_actions(p.step, prog)
         if action not in allowed:

@@ -131,11 +131,11 @@ def test_two_participants_in_two_threads_never_see_each_other(tmp_path):
 
 def test_two_windows_on_one_participant_detect_each_other(tmp_path):
     db = str(tmp_path / "study.db")
-    slow_started = threading.Event()
+    slow_started, other_done = threading.Event(), threading.Event()
 
-    def slow_arm(context, trajectory):
+    def slow_arm(context, trajectory):  # the first window's arm is still moving when the second one acts
         slow_started.set()
-        time.sleep(0.5)
+        other_done.wait(10)
         return ideal_arm(context, trajectory)
 
     first = TeachingSession.open(db, "E", executor=slow_arm)
@@ -145,8 +145,9 @@ def test_two_windows_on_one_participant_detect_each_other(tmp_path):
     outcome: list[BaseException] = []
     t = threading.Thread(target=lambda: _capture(first.execute, outcome))
     t.start()
-    slow_started.wait(5)
-    second.execute()  # the other window executes while the first is still busy
+    assert slow_started.wait(10)
+    second.execute()
+    other_done.set()
     t.join(10)
     assert len(outcome) == 1 and isinstance(outcome[0], ConcurrentUpdateError)
     assert len(first._store.rows("SELECT id FROM executions WHERE participant = 'E'")) == 1

@@ -87,7 +87,8 @@ def _study_steps() -> tuple[Step, ...]:
     for name in SCENARIOS:
         steps.append(Step(f"e2-{name}-ground-truth", "ground-truth", "experiment-2", name,
                           f"Demonstrate {GROUND_TRUTH_PER_SCENARIO} times: pass on the side of the "
-                          "obstacle closer to the robot, stay far from the obstacle, keep high above the table."))
+                          "obstacle closer to the robot, stay far from the obstacle, keep high above the table. "
+                          "How to show these, and how to trade them off, is up to you."))
     for name in SCENARIOS:
         steps.append(Step(f"e2-{name}-rate", "rate", "experiment-2", name,
                           "The robot shows three trajectories one after another. Execute each and "

@@ -9,6 +9,7 @@ start→goal, positive on the side far from the robot, q = d − r = clearance f
 - ``obstacle_side``     φ_s = 2 / (1 + e^{γS}) − 1 ∈ [−1, 1]   (paper: +1 close side, −1 far side)
 - ``height_rbf``        e^{−((h − c_j)/w_h)²} for centres c_j  (extended set: "about 25 cm high")
 - ``clearance_rbf``     e^{−((q − c_j)/w_q)²} for centres c_j  (extended set: "about 8 cm away")
+- ``passing_side``      φ_s, averaged near the closest approach  (extended set: the side where it passes)
 
 Normalisation (the paper sums over N samples): Φ_P is the arc-length-weighted MEAN of φ_P along
 the path, ∫φ dl / ∫dl, with trapezoid weights on the polyline. Every count then lies in [0, 1]
@@ -35,7 +36,7 @@ from planner.exceptions import InvalidWeightsError
 from planner.trajectory import Trajectory
 
 FEATURE_SETS = ("rbf", "paper")
-SCALAR_FEATURES = ("height", "obstacle_distance", "obstacle_side")
+SCALAR_FEATURES = ("height", "obstacle_distance", "obstacle_side", "passing_side")
 DEFAULT_FEATURE_SET = "rbf"  # the paper's monotone sigmoid cannot say "about 25 cm" (see module doc)
 
 
@@ -58,6 +59,8 @@ class FeatureParams:
     height_width: float = 0.025
     clearance_centers: tuple[float, ...] = tuple(np.round(np.arange(0.0, 0.301, 0.025), 3))
     clearance_width: float = 0.025
+    pass_scale: float = 0.015  # κ in m: passing_side weighs samples within ≈ 1.5 cm of the closest approach
+    pass_side_shape: float = 100.0  # 1/m: saturated 3 cm off the plane, so it says which side, not how far
     speed_centers: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.45, 9), 3))
     speed_width: float = 0.05
     near_distance: float = 0.225  # d_c in m from the obstacle centre
@@ -77,7 +80,11 @@ def path_layout(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tup
     if feature_set == "paper":
         return base
     if feature_set == "rbf":
-        return base + (("height_rbf", len(params.height_centers)), ("clearance_rbf", len(params.clearance_centers)))
+        return base + (
+            ("height_rbf", len(params.height_centers)),
+            ("clearance_rbf", len(params.clearance_centers)),
+            ("passing_side", 1),
+        )
     raise InvalidWeightsError("feature_set", f"unknown {feature_set!r} (known: {', '.join(FEATURE_SETS)})")
 
 
@@ -102,9 +109,22 @@ def distance_terms(ops: Any, d: Any, radius: Any, feature_set: str, params: Feat
     return out
 
 
-def side_term(ops: Any, lateral: Any, params: FeatureParams = DEFAULT_PARAMS) -> Any:
-    """The obstacle-side feature of the signed lateral distance S (m, + far side)."""
-    return 2.0 / (1.0 + ops.exp(params.side_shape * lateral)) - 1.0
+def side_term(ops: Any, lateral: Any, params: FeatureParams = DEFAULT_PARAMS, shape: float | None = None) -> Any:
+    """The obstacle-side feature 2/(1 + e^{γS}) − 1 of the signed lateral distance S (m, + far side)."""
+    return 2.0 / (1.0 + ops.exp((params.side_shape if shape is None else shape) * lateral)) - 1.0
+
+
+def pass_weights(ops: Any, scene: Scene, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS) -> Any:
+    """Arc-length weights × e^{−q/κ} (q = clearance): they concentrate where the path passes the obstacle.
+
+    ``passing_side`` is φ_s averaged with these weights. The paper's side feature is averaged along
+    the whole path, so where start and goal already lie on one side a far-side pass moves it
+    little and later corrections can wash it out; this one sees the pass itself, in [−1, 1]
+    however close it is (the normalisation cancels the scale of e^{−q/κ}, which cannot underflow
+    on table-top distances).
+    """
+    _, d, _ = sample_geometry(ops, scene, points)
+    return arc_weights(ops, points) * ops.exp(-(d - scene.radius) / params.pass_scale)
 
 
 def term_groups(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tuple[list[int], list[int], int]:
@@ -131,7 +151,12 @@ def sample_features(
     h, d, lateral = sample_geometry(ops, scene, points)
     hs = height_terms(ops, h, feature_set, params)
     ds = distance_terms(ops, d, scene.radius, feature_set, params)
-    return [hs[0], ds[0], side_term(ops, lateral, params)] + hs[1:] + ds[1:]
+    side = side_term(ops, lateral, params)
+    out = [hs[0], ds[0], side] + hs[1:] + ds[1:]
+    if feature_set != "rbf":
+        return out
+    # passing_side: a steep φ_s (saturated once clear of the plane) counted with pass_weights
+    return out + [side_term(ops, lateral, params, params.pass_side_shape)]
 
 
 def arc_weights(ops: Any, points: tuple[Any, Any, Any]) -> Any:
@@ -144,10 +169,14 @@ def arc_weights(ops: Any, points: tuple[Any, Any, Any]) -> Any:
 def path_counts(
     ops: Any, scene: Scene, feature_set: str, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
 ) -> list[Any]:
-    """Φ_P: arc-length-weighted means of :func:`sample_features` (one entry per feature)."""
+    """Φ_P: arc-length-weighted means of :func:`sample_features` (``passing_side``: :func:`pass_weights`)."""
     w = arc_weights(ops, points)
     total = ops.sum(w)
-    return [ops.sum(w * phi) / total for phi in sample_features(ops, scene, feature_set, points, params)]
+    phis = sample_features(ops, scene, feature_set, points, params)
+    if feature_set != "rbf":
+        return [ops.sum(w * phi) / total for phi in phis]
+    wp = pass_weights(ops, scene, points, params)
+    return [ops.sum(w * phi) / total for phi in phis[:-1]] + [ops.sum(wp * phis[-1]) / ops.sum(wp)]
 
 
 def path_features(

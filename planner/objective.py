@@ -33,8 +33,9 @@ from planner.features import (
     distance_terms,
     height_terms,
     path_size,
-    sample_features,
     sample_geometry,
+    pass_weights,
+    path_counts,
     side_term,
     term_groups,
 )
@@ -63,11 +64,8 @@ SCREEN_SAMPLES = 40  # samples per candidate when ranking the global grid
 SCREEN_MARGIN = 0.01  # m of extra clearance demanded while screening with fewer samples
 
 
-def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], reward: Any) -> Any:
-    """J from the spline samples and the per-sample human reward r_k = θ_HP·φ_P(x_k).
-
-    θ_HP·Φ_P = Σ_k w_k r_k / Σ_k w_k (arc-length weights), so the human part needs only r_k.
-    """
+def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], human: Any) -> Any:
+    """J from the spline samples and the human reward R_P = θ_HP·Φ_P (computed by the caller)."""
     w = arc_weights(ops, points)
     length = ops.sum(w)
     c = scene.center
@@ -76,23 +74,24 @@ def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], reward: Any
     chomp = ops.where(q < 0, -q + 0.5 * eps, ops.where(q < eps, (q - eps) ** 2 / (2 * eps), 0.0 * q))
     obstacle = ops.sum(w * chomp) / (scene.span * eps)
     robot = -ROBOT.length_weight * (length / scene.span - 1.0) - ROBOT.obstacle_weight * obstacle
-    return ops.sum(w * reward) / length + robot
+    return human + robot
 
 
 def exact_reward(ops: Any, scene: Scene, feature_set: str, theta: Any, points: tuple[Any, Any, Any]) -> Any:
-    """r_k = Σ_i θ_i φ_i(x_k), evaluated feature by feature."""
+    """R_P = Σ_i θ_i Φ_i, with every count evaluated exactly."""
     reward = 0.0
-    for i, phi in enumerate(sample_features(ops, scene, feature_set, points, DEFAULT_PARAMS)):
+    for i, phi in enumerate(path_counts(ops, scene, feature_set, points, DEFAULT_PARAMS)):
         reward = reward + theta[i] * phi
     return reward
 
 
 def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, Any]], np.ndarray]:
-    """r_k through 1-D lookup tables (numpy): fast screening of many candidates.
+    """R_P through 1-D lookup tables (numpy): fast screening of many candidates.
 
-    Every path feature depends on the height, the obstacle distance or the side distance alone,
-    so r(x) = g_h(h) + g_d(d) + θ_s φ_s(S); g_h and g_d are tabulated at 0.5 mm (relative error
-    ≈ 1e-4 for 25 mm RBFs). The local stage then maximises the exact J.
+    Every arc-length-averaged feature depends on the height, the obstacle distance or the side
+    distance alone, so per sample r(x) = g_h(h) + g_d(d) + θ_s φ_s(S); g_h and g_d are tabulated
+    at 0.5 mm (relative error ≈ 1e-4 for 25 mm RBFs). ``passing_side`` is added exactly. The
+    local stage then maximises the exact J.
     """
     height_idx, distance_idx, side_idx = term_groups(weights.feature_set)
     theta = weights.path
@@ -103,7 +102,15 @@ def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, An
 
     def reward(points: tuple[Any, Any, Any]) -> np.ndarray:
         h, d, lateral = sample_geometry(NumpyOps, scene, points)
-        return np.interp(h, h_grid, g_h) + np.interp(d, d_grid, g_d) + theta[side_idx] * side_term(NumpyOps, lateral)
+        side = side_term(NumpyOps, lateral)
+        r = np.interp(h, h_grid, g_h) + np.interp(d, d_grid, g_d) + theta[side_idx] * side
+        w = arc_weights(NumpyOps, points)
+        out = np.sum(w * r, axis=-1) / np.sum(w, axis=-1)
+        if weights.feature_set == "rbf":
+            wp = pass_weights(NumpyOps, scene, points)
+            steep = side_term(NumpyOps, lateral, shape=DEFAULT_PARAMS.pass_side_shape)
+            out = out + theta[-1] * np.sum(wp * steep, axis=-1) / np.sum(wp, axis=-1)
+        return out
 
     return reward
 

@@ -68,3 +68,16 @@ def test_paper_features_keep_the_side_but_lose_height_where_the_default_holds_it
         worst[feature_set] = max(errs)
     print("worst closest-approach height error:", worst)
     assert worst["rbf"] <= 0.06 < worst["paper"]
+
+
+@pytest.mark.parametrize("name", ["far-low-near", "fast-near"])
+def test_repeated_corrections_keep_the_side_everywhere(name):
+    # corrections in rotating scenes must not wash the side out (they did with the paper's
+    # whole-path side feature alone: scenario 3's far side needs a long detour)
+    person = PRESETS[name]
+    rng = np.random.default_rng(10)
+    w = Weights()
+    for i in range(5):
+        ctx = SCENARIOS[i % 3]
+        w = learn(ctx, person.demonstrate(ctx, rng), w)
+        assert all(metrics.obstacle_side(c, plan(c, w).trajectory) == person.side for c in SCENARIOS), i

@@ -32,11 +32,11 @@ def test_rbf_features_peak_at_their_centres():
     phi = path_features(CTX, _point(dx=0.0, dy=0.2, z=0.25), "rbf")[0]
     layout = dict(path_layout("rbf"))
     heights = phi[3 : 3 + layout["height_rbf"]]
-    clear = phi[3 + layout["height_rbf"] :]
+    clear = phi[3 + layout["height_rbf"] : -1]
     assert P.height_centers[int(np.argmax(heights))] == pytest.approx(0.25)
     q = math.hypot(0.2, 0.13) - 0.12
     assert clear.max() == pytest.approx(max(math.exp(-(((q - c) / P.clearance_width) ** 2)) for c in P.clearance_centers))
-    assert path_size("rbf") == 3 + len(P.height_centers) + len(P.clearance_centers)
+    assert path_size("rbf") == 3 + len(P.height_centers) + len(P.clearance_centers) + 1
 
 
 def test_counts_are_arc_length_means_independent_of_sampling():
@@ -86,10 +86,21 @@ def test_weights_round_trip_and_inference():
         ({"path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0}, "velocity": {"near": [0] * 9, "far": [float("nan")] * 9}}, "velocity.far"),
         ({"path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0}, "velocity": {"near": [0] * 9, "far": [0] * 9}, "x": 1}, "x"),
         ({"feature_set": "fancy", "path": {}, "velocity": {}}, "feature_set"),
-        ({"feature_set": "rbf", "path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0, "height_rbf": [0] * 3, "clearance_rbf": [0] * 13}, "velocity": {"near": [0] * 9, "far": [0] * 9}}, "path.height_rbf"),
+        ({"feature_set": "rbf", "path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0, "height_rbf": [0] * 3, "clearance_rbf": [0] * 13, "passing_side": 0}, "velocity": {"near": [0] * 9, "far": [0] * 9}}, "path.height_rbf"),
     ],
 )
 def test_bad_weights_name_the_field(doc, field):
     with pytest.raises(InvalidWeightsError) as info:
         Weights.from_dict(doc)
     assert info.value.field == field
+
+
+def test_passing_side_counts_the_side_where_the_path_passes():
+    from planner.demonstrators import PRESETS, mean_demonstration
+
+    ctx = load_scenario("scenario-1")  # start and goal lie on the close side of the obstacle's plane
+    rng = np.random.default_rng(0)
+    close, far = (mean_demonstration(PRESETS[k].ground_truth(ctx, 2, rng)) for k in ("close-low", "far-low-near"))
+    a, b = (feature_counts(ctx, tr)["path"] for tr in (close, far))
+    assert a["passing_side"] > 0.95 and b["passing_side"] < -0.95  # decisive at the pass
+    assert abs(b["obstacle_side"] - a["obstacle_side"]) < 0.6 * abs(b["passing_side"] - a["passing_side"])

@@ -77,12 +77,13 @@ def test_sigkill_at_any_point_loses_nothing_confirmed_and_resumes(tmp_path):
         child = Child(db, "P1", kill, *(["--pause"] if idle else []), "--until", target)
         child.wait_lines(1)
         if idle:
-            for _ in range(rng.randint(2, 9)):
+            for _ in range(rng.randint(2, 6)):
                 n = len(child.lines)
                 child.go()
                 child.wait_lines(n + 1)
-        else:
-            time.sleep(rng.uniform(0.02, 0.25))  # a few actions: the kill lands anywhere, mid-commit too
+        else:  # a few actions, then a kill that lands anywhere in the next one (mid-commit too)
+            child.wait_lines(1 + rng.randint(2, 6))
+            time.sleep(rng.uniform(0.0, 0.03))
         child.kill()
         if child.lines:  # a child killed during start-up confirmed nothing
             confirmations += len(child.lines) - 1

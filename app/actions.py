@@ -99,11 +99,14 @@ class Actions:
         self.panel.busy(True)
         demo_id = self.session.add_demonstration(doc, kind)
         self.state = self.session.state()
+        stored = next((d for d in self.state.get("demonstrations", []) if d.get("id") == demo_id), {})
         planned = "plan" in self.state.get("allowed", ())
         if planned:
             self.session.plan()
         self._show_profiles(doc)
         then = " The new plan is shown." if planned else ""
+        if not stored.get("learned", True):  # practice and ground truth are stored, not learned from
+            return f"Stored demonstration {demo_id} ({stored.get('purpose', kind).replace('_', ' ')}).{then}"
         return f"Learned from demonstration {demo_id} ({kind}).{then}"
 
     def plan(self) -> str:
@@ -192,5 +195,6 @@ class Actions:
         self.submit(self._store_context, context)
 
     def _store_context(self, context: Context) -> str:
+        self.arm.check_reachable(context)  # refuse a scene the arm cannot work in, before it is stored
         self.session.set_scenario(context)
         return "Scene changed."

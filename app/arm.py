@@ -18,6 +18,7 @@ from planner import Context, Trajectory
 # margin, so the arm can still reach every start and goal but a wild drag cannot fling it.
 WORKSPACE_LOW = np.array([0.1, -0.8, 0.0])
 WORKSPACE_HIGH = np.array([0.9, 0.8, 0.8])
+REST_SPEED = 1e-4  # m/s: a holding arm slower than this is at rest and is no longer stepped
 
 
 def clamp_to_workspace(xyz: np.ndarray, table_height: float) -> np.ndarray:
@@ -56,6 +57,7 @@ class Arm:
         self._sim = PandaSim(context)  # starts in "hold" at the context's start
         self._speed = 1.0
         self._mode = "hold"
+        self._resting = False
 
     @property
     def mode(self) -> str:
@@ -64,6 +66,12 @@ class Arm:
     @property
     def context(self) -> Context:
         return self._context
+
+    def check_reachable(self, context: Context) -> None:
+        """Raise ``robot.UnreachableTargetError`` (naming start or goal) if the arm cannot reach them."""
+        with self._lock:
+            for what in ("start", "goal"):
+                self._sim.ik.require_reachable(getattr(context, what), what=f"the {what} of the edited scene")
 
     def set_context(self, context: Context) -> None:
         """Rebuild the scene for an edited or new context and put the arm back at its start."""
@@ -138,6 +146,7 @@ class Arm:
             self._sim.set_mode("execute", trajectory=plan)
             self._mode = "execute"
             self._speed = float(speed)
+            self._resting = False
 
     @property
     def execution_finished(self) -> bool:
@@ -153,10 +162,15 @@ class Arm:
             return self._sim.execution_result()
 
     def advance(self, dt: float) -> ArmSnapshot:
-        """Step the simulation by ``dt`` wall seconds; a finished execution returns to hold."""
+        """Step the simulation by ``dt`` wall seconds; a finished execution returns to hold.
+
+        An arm holding still is not stepped (nothing would move): idle tabs cost no physics.
+        """
         with self._lock:
             scale = self._speed if self._mode == "execute" else 1.0
-            self._sim.step(dt * scale)
+            if not self._resting:
+                self._sim.step(dt * scale)
+                self._resting = self._mode == "hold" and float(np.linalg.norm(self._sim.tcp_velocity)) < REST_SPEED
             executing = self._mode == "execute" and not self._sim.execution_finished
             if self._mode == "execute" and not executing:
                 self._set_mode("hold")
@@ -171,3 +185,4 @@ class Arm:
         self._sim.set_mode(mode)
         self._mode = mode
         self._speed = 1.0
+        self._resting = False

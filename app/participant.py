@@ -124,6 +124,9 @@ class Participant(Actions):
     def _sign_in(self, text: str, free_play: bool) -> str:
         from app.session import TeachingSession
 
+        if self.session is not None:  # a double click on "Sign in"
+            return ""
+
         try:
             session = TeachingSession.open(
                 self.db_path, text, mode="free" if free_play else None, executor=self.execute_on_arm
@@ -218,6 +221,8 @@ class Participant(Actions):
     # ---- the arm loop and the drag handle -------------------------------------------------
 
     def _tick(self, dt: float) -> None:
+        if self.closed.is_set():
+            return
         snap = self.arm.advance(dt)
         if self.view.show(snap.q, snap.tcp, move_handle=not self._dragging):
             self.last_push = time.perf_counter()

@@ -78,9 +78,10 @@ class TraceView:
         v = speeds(traj)
         colors = speed_colors(v)
         seg_colors = np.stack([colors[:-1], colors[1:]], axis=1)
-        self.scene.add_line_segments("/traces/plan", segments(traj.x), seg_colors, thickness=0.008)
+        self.scene.add_line_segments("/traces/plan", segments(traj.x), seg_colors, thickness=0.012)
+        # Small light dots on the coloured line: they count time without hiding the speed colour.
         self.scene.add_point_cloud(
-            "/traces/plan_markers", time_markers(traj), (20, 20, 20), point_size=0.014, point_shape="circle"
+            "/traces/plan_markers", time_markers(traj), (245, 245, 245), point_size=0.009, point_shape="circle"
         )
 
     def hide_plan(self) -> None:

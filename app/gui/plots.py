@@ -34,10 +34,11 @@ def profile(traj: Trajectory, table_height: float, n: int = PROFILE_SAMPLES) -> 
 
 
 def flatten_weights(weights: dict[str, Any]) -> dict[str, float]:
-    """``{"path": {"height": h, ...}, "velocity": {"near": [...], ...}}`` → ``{"path.height": h, ...}``.
+    """The path weights as one number each: ``{"height": h, ..., "‖height_rbf‖": n}``.
 
-    Only the path part (a handful of scalars) goes into the history plot; velocity RBF weights
-    are plotted per speed bin instead.
+    Scalars stay as they are; an RBF weight vector becomes its Euclidean norm, so the history
+    plot keeps a handful of readable lines whatever the feature set. Velocity weights are
+    plotted per speed bin instead.
     """
     path = weights.get("path", {}) if isinstance(weights, dict) else {}
     out: dict[str, float] = {}
@@ -45,8 +46,11 @@ def flatten_weights(weights: dict[str, Any]) -> dict[str, float]:
         if isinstance(value, (int, float)):
             out[key] = float(value)
         elif isinstance(value, Sequence):
-            out.update({f"{key}[{i}]": float(v) for i, v in enumerate(value)})
+            out[f"‖{key}‖"] = float(np.linalg.norm(np.asarray(value, dtype=float)))
     return out
+
+
+_PLAIN_X = {"x": uplot.Scale(time=False)}  # x is an index or a fraction, not a timestamp
 
 
 def _series(names: Sequence[str], x_label: str) -> tuple[uplot.Series, ...]:
@@ -70,10 +74,10 @@ class LearningPlots:
     def __post_init__(self) -> None:
         with self.gui.add_folder("Learning"):
             zero = (np.zeros(1), np.zeros(1))
-            self.history = self.gui.add_uplot(zero, _series(["-"], "update"), title="Path weights per update", aspect=1.6)
-            self.velocity = self.gui.add_uplot(zero, _series(["-"], "speed bin"), title="Velocity weights", aspect=1.6)
-            self.height = self.gui.add_uplot(zero, _series(["-"], "progress"), title="Height above table (m)", aspect=1.6)
-            self.speed = self.gui.add_uplot(zero, _series(["-"], "progress"), title="Speed (m/s)", aspect=1.6)
+            self.history = self.gui.add_uplot(zero, _series(["-"], "update"), title="Path weights per update", aspect=1.6, scales=_PLAIN_X)
+            self.velocity = self.gui.add_uplot(zero, _series(["-"], "speed bin"), title="Velocity weights (latest)", aspect=1.6, scales=_PLAIN_X)
+            self.height = self.gui.add_uplot(zero, _series(["-"], "progress"), title="Height above table (m): plan vs demonstration", aspect=1.6, scales=_PLAIN_X)
+            self.speed = self.gui.add_uplot(zero, _series(["-"], "progress"), title="Speed (m/s): plan vs demonstration", aspect=1.6, scales=_PLAIN_X)
 
     def show_weights(self, history: Sequence[dict[str, Any]]) -> None:
         """Plot each path weight over the updates so far, and the latest velocity weights per bin."""

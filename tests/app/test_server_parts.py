@@ -70,7 +70,7 @@ def test_profiles_and_weight_history_line_up():
     traj = Trajectory(t=t, x=np.stack([t, 0 * t, 0.2 + 0 * t], axis=1))
     height, speed = profile(traj, table_height=0.0, n=5)
     assert np.allclose(height, 0.2) and np.allclose(speed, 1.0)
-    assert flatten_weights({"path": {"height": 1, "rbf": [2, 3]}, "velocity": {}}) == {"height": 1.0, "rbf[0]": 2.0, "rbf[1]": 3.0}
+    assert flatten_weights({"path": {"height": 1, "rbf": [3, 4]}, "velocity": {}}) == {"height": 1.0, "‖rbf‖": 5.0}
 
 
 def test_camera_sees_start_goal_and_obstacle_from_across_the_table():

@@ -16,6 +16,7 @@ import viser
 
 from app.participant import Participant
 from app.scene import camera_pose
+from app.store import Store
 from planner import load_scenario
 
 DEFAULT_HOST = "127.0.0.1"
@@ -53,6 +54,7 @@ class TeachingServer:
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
+        Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
         self.scenario = scenario
         self.participants: dict[int, Participant] = {}
         self._lock = threading.Lock()

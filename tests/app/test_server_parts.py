@@ -109,3 +109,20 @@ def test_live_loop_is_paced_and_survives_a_failing_tick():
     gaps = np.diff(stamps)
     assert failed.is_set() and len(stamps) > 5  # it kept ticking after the exception
     assert gaps.min() >= MIN_PERIOD_S * 0.9
+
+
+def test_serve_defaults_to_the_users_data_folder_and_refuses_bad_arguments(monkeypatch, tmp_path, capsys):
+    from app.cli import main
+    from app.server import default_db_path
+
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))
+    assert default_db_path() == tmp_path / "prefteach" / "study.sqlite"
+    for argv, field in ((["--port", "70000"], "--port"), (["--scenario", "scenario-9"], "scenario")):
+        with pytest.raises(SystemExit) as stop:
+            main(["serve", "--db", str(tmp_path / "s.sqlite"), *argv])
+        assert stop.value.code == 2 and field in capsys.readouterr().err
+    not_a_db = tmp_path / "notes.txt"
+    not_a_db.write_text("hello, not SQLite\n" * 100)
+    with pytest.raises(SystemExit) as stop:
+        main(["serve", "--port", "0", "--db", str(not_a_db)])
+    assert stop.value.code == 2 and "notes.txt" in capsys.readouterr().err

@@ -24,9 +24,11 @@ EXECUTION_GRACE_S = 30.0  # a real-time execution may lag its plan by this much 
 
 def expected_errors() -> tuple[type[BaseException], ...]:
     """Errors that are the user's or the protocol's, shown in Status, not logged as bugs."""
-    from app.errors import _expected
+    from app.exceptions import AppError
+    from planner import PlannerError
+    from robot import RobotError
 
-    return _expected() + (ValueError,)
+    return (AppError, PlannerError, RobotError, ValueError)
 
 
 class Actions:
@@ -65,6 +67,7 @@ class Actions:
         finally:
             self.arm.hold()
         self.pending = doc
+        self._show_profiles(doc)  # the demonstrated height and speed profile, next to the current plan
         return (f"Demonstration recorded ({len(doc['t'])} samples, {doc['t'][-1]:.1f} s). "
                 "Press Learn from this demonstration, or Discard demonstration.")
 

@@ -173,8 +173,11 @@ class Participant(Actions):
     def _show_context(self, context: Context) -> None:
         self.context = context
         self.task.show(context)
-        self.arm.set_context(context)
         self.editor.place(context)
+        try:
+            self.arm.set_context(context)
+        except expected_errors() as exc:  # a stored scene this arm cannot start in: say so, keep the page
+            self.notify(f"The arm cannot be placed at this scene's start: {exc}", error=True)
 
     def _refresh_pages(self, state: dict[str, Any], allowed: set[str], plan_id: Any) -> None:
         statements = state.get("statements") or []

@@ -27,7 +27,7 @@ import numpy as np
 
 from planner._scene import side_normal
 from planner.context import Context
-from planner.exceptions import InvalidInputError
+from planner.exceptions import InvalidInputError, OptimizationError
 from planner.path_model import N_SAMPLES, sample_path
 from planner.trajectory import Trajectory
 
@@ -45,10 +45,11 @@ MARGIN = 0.03  # m kept from every threshold so a dummy is unambiguous
 DEFAULT_LATERAL = 0.15  # m beyond the obstacle surface, sideways, when no reference is given
 DEFAULT_HEIGHT = 0.35  # m above the table, when no reference is given
 DEFAULT_SPEED = 0.15  # m/s mean speed when no duration is given: the robot's calm carrying pace
-# gripper-down workspace of the Panda (robot-base frame, robot's IK probed here): nearer the base
-# than 0.30 m the wrist cannot point down low; beyond 0.74 m it fails at some heights
+# gripper-down workspace of the Panda (robot-base frame, probed with the robot's IK): nearer the base
+# than 0.30 m the wrist cannot point down low; the wrist, 0.21 m above the TCP when the gripper points
+# down, reaches at most ≈ 0.80 m from the shoulder (0.76 m keeps a margin for warm-start IK)
 MIN_RADIAL, MAX_RADIAL = 0.30, 0.74
-SHOULDER, REACH = np.array([0.0, 0.0, 0.333]), 0.8
+SHOULDER, WRIST_ABOVE_TCP, REACH = np.array([0.0, 0.0, 0.333]), 0.21, 0.76
 
 
 @dataclass(frozen=True)
@@ -80,7 +81,11 @@ def passing(context: Context, x: np.ndarray) -> Passing:
 
 def preferences_met(context: Context, trajectory: Trajectory) -> dict[str, bool]:
     """Which of the three predefined preferences ``trajectory`` meets (thresholds above)."""
-    p = passing(context, trajectory.x)
+    return _met(context, trajectory.x)
+
+
+def _met(context: Context, x: np.ndarray) -> dict[str, bool]:
+    p = passing(context, x)
     return {
         "close_side": p.lateral < 0.0,
         "far_from_obstacle": p.clearance >= FAR_CLEARANCE,
@@ -114,7 +119,7 @@ def dummy_trajectory(
     else:  # near_obstacle: just high enough, grazing the obstacle's close flank
         height = HIGH_HEIGHT + 0.01  # the bag's top is at 0.24 m: any higher and it cannot graze it
         lateral = -_lateral_for(MARGIN, r + NEAR_CLEARANCE, height - cz)
-    return _timed(_reachable_path(context, lateral, height), duration)
+    return _timed(_feasible_path(context, kind, lateral, height), duration)
 
 
 def _kept_values(context: Context, reference: Trajectory | None) -> tuple[float, float]:
@@ -136,22 +141,29 @@ def _lateral_for(current: float, distance: float, dz: float) -> float:
     return float(max(current, need))
 
 
-def _reachable_path(context: Context, lateral: float, height: float) -> np.ndarray:
-    """The model through the obstacle-frame passing point, its sideways offset shrunk until every
-    sample is in the gripper-down workspace (close-side passes near the base and far-side passes
-    at the edge of reach are otherwise out of it)."""
+def _feasible_path(context: Context, kind: str, lateral: float, height: float) -> np.ndarray:
+    """The model through the obstacle-frame passing point, pulled into the gripper-down workspace.
+
+    Close-side passes near the base and high far-side passes at the edge of reach are out of it:
+    the sideways offset shrinks and, for a high pass, the height comes down (never below "high")
+    until every sample is reachable and the dummy still meets exactly its two preferences.
+    """
     _, l = obstacle_frame(context)
-    above = np.array([*context.obstacle_center[:2], context.table_height + height])
-    for scale in np.linspace(1.0, 0.0, 41):
-        x = sample_path(context, above + scale * lateral * l, N_SAMPLES)
-        if _in_workspace(x - context.robot_base, context.table_height - context.robot_base[2]):
-            return x
-    return sample_path(context, above, N_SAMPLES)
+    want = {p: p != DUMMY_KINDS[kind] for p in PREFERENCES}
+    lowest = min(height, max(HIGH_HEIGHT + MARGIN, height - 0.25)) if kind != "low" else height
+    for h in np.linspace(height, lowest, 6):
+        above = np.array([*context.obstacle_center[:2], context.table_height + h])
+        for scale in np.linspace(1.0, 0.0, 41):
+            x = sample_path(context, above + scale * lateral * l, N_SAMPLES)
+            if _in_workspace(x - context.robot_base, context.table_height - context.robot_base[2]) and _met(context, x) == want:
+                return x
+    raise OptimizationError(f"no reachable {kind!r} dummy in this scene: the arm cannot pass there gripper-down")
 
 
 def _in_workspace(x: np.ndarray, table: float) -> bool:
     radial = np.hypot(x[:, 0], x[:, 1])
-    return bool(np.all((radial >= MIN_RADIAL) & (radial <= MAX_RADIAL)) and np.all(np.linalg.norm(x - SHOULDER, axis=1) <= REACH)
+    wrist = x + [0.0, 0.0, WRIST_ABOVE_TCP]
+    return bool(np.all((radial >= MIN_RADIAL) & (radial <= MAX_RADIAL)) and np.all(np.linalg.norm(wrist - SHOULDER, axis=1) <= REACH)
                 and np.all(x[:, 2] >= table + 0.02))
 
 

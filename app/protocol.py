@@ -55,6 +55,7 @@ class Progress:
 
     has_plan: bool = False
     executed: bool = False
+    unexecutable: bool = False  # the arm refused the current plan: it cannot be watched, only corrected
     rated: frozenset[str] = field(default_factory=frozenset)
     statements: tuple[str, ...] = ()
     ground_truth: int = 0
@@ -139,7 +140,7 @@ def allowed_actions(step: Step, progress: Progress) -> list[str]:
         if not progress.has_plan:
             allowed = {"plan"}
         elif not progress.executed:
-            allowed = {"execute"}
+            allowed = {"execute", "demonstrate"} if progress.unexecutable else {"execute"}
         elif not progress.ratings_complete:
             allowed = {"execute", "rate"}
         else:

@@ -70,9 +70,11 @@ def load_participant(store: Store, participant: str) -> Participant | None:
 def progress(store: Store, p: Participant) -> Progress:
     """What has happened in the current step: plan shown, executed, rated, demonstrations given."""
     says = step_statements(p.step)
-    executed, rated = False, frozenset()
+    executed, unexecutable, rated = False, False, frozenset()
     if p.plan_id is not None:
         executed = bool(store.rows("SELECT 1 FROM executions WHERE plan_id = ? AND participant = ?", (p.plan_id, p.participant)))
+        unexecutable = bool(store.rows("SELECT 1 FROM events WHERE participant = ? AND kind = 'execution_failed' AND "
+                                       "json_extract(detail_json, '$.plan_id') = ?", (p.participant, p.plan_id)))
         rows = store.rows("SELECT statement FROM likert WHERE plan_id = ? AND participant = ?", (p.plan_id, p.participant))
         rated = frozenset(r["statement"] for r in rows)
     gt = store.rows(
@@ -80,7 +82,8 @@ def progress(store: Store, p: Participant) -> Progress:
         (p.participant, p.step.id),
     )[0]["n"]
     shown = store.rows("SELECT COUNT(*) AS n FROM plans WHERE participant = ? AND step = ?", (p.participant, p.step.id))[0]["n"]
-    return Progress(has_plan=p.plan_id is not None, executed=executed, rated=rated, statements=says, ground_truth=gt, shown=shown)
+    return Progress(has_plan=p.plan_id is not None, executed=executed, unexecutable=unexecutable, rated=rated,
+                    statements=says, ground_truth=gt, shown=shown)
 
 
 def plan_document(store: Store, participant: str, plan_id: int) -> dict[str, Any] | None:

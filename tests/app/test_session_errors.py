@@ -10,6 +10,7 @@ from app.exceptions import (AppError, DemonstrationRejectedError, ExecutionFaile
 from app.protocol import E1_STATEMENTS
 from app.session import TeachingSession
 from app.store import TABLES
+from robot.exceptions import RobotError
 import planner
 from planner import load_scenario
 from tests.app.session_driver import FREE, TLX, ideal_arm, run_until
@@ -188,3 +189,18 @@ def test_a_learning_failure_keeps_the_demonstration_and_the_weights(tmp_path, mo
     monkeypatch.undo()
     s.add_demonstration(demo, "path")  # the participant simply demonstrates again
     assert s.state()["step"] == "e1-scenario-1-velocity"
+
+
+def test_a_plan_the_arm_refuses_can_be_corrected_in_the_study(tmp_path):
+    def refusing_arm(context, trajectory):
+        raise RobotError("the plan's point is out of the Panda's gripper-down reach")
+
+    s = TeachingSession.open(str(tmp_path / "s.db"), "P12", executor=refusing_arm)
+    run_until(s, "e1-scenario-1-review", np.random.default_rng(6))
+    s.plan()
+    assert s.state()["allowed"] == ["execute"]
+    with pytest.raises(ExecutionFailedError):
+        s.execute()
+    assert s.state()["allowed"] == ["demonstrate", "execute"]  # not stuck: a correction plans anew
+    s.add_demonstration(FREE.demonstrate(load_scenario("scenario-1"), np.random.default_rng(1)).to_dict(), "path")
+    assert s.state()["allowed"] == ["plan"] and s.state()["progress"]["corrections"] == 1

@@ -199,5 +199,7 @@ class Actions:
 
     def _store_context(self, context: Context) -> str:
         self.arm.check_reachable(context)  # refuse a scene the arm cannot work in, before it is stored
-        self.session.set_scenario(context)
-        return "Scene changed."
+        state = self.session.set_scenario(context)
+        if "plan" in state.get("allowed", ()):
+            self.session.plan()  # the live preview becomes the stored plan of the new scene
+        return "Scene changed; the plan follows it."

@@ -84,7 +84,7 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
         plans: list[float] = []
         conn.add_listener(lambda msg, t: plans.append(t) if getattr(msg, "name", "") == "/traces/plan"
                           and isinstance(msg, _messages.LineSegmentsMessage) else None)
-        client.plan()
+        first = client.plan()
         conn.set_value(conn.read(lambda m: m.find(L.EDIT_SCENE)), True)
         gizmo = conn.wait_for(lambda m: m.effective_node("/edit/obstacle"), "the obstacle gizmo")
         ctx = load_scenario("scenario-1")
@@ -100,7 +100,10 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
                       "the edited scene in the session", 30)
         previews = len(plans) - before
         assert previews / (time.perf_counter() - started) >= 5  # live: most drag updates got a plan (bench: rate)
-        assert client.state()["plan"] is None  # the stored plan belonged to the old scene
+        plan = client.conn.wait_for(lambda m: ((m.state or {}).get("plan") or {}).get("id") not in (None, first["id"])
+                                    and (m.state or {})["plan"], "a stored plan of the new scene", 30)
+        x = np.asarray(plan["trajectory"]["x"])
+        assert np.linalg.norm(x - position, axis=1).min() > ctx.obstacle_radius  # clears the moved obstacle
     finally:
         client.close()
 

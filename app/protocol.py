@@ -168,6 +168,12 @@ def demo_kinds(step: Step) -> tuple[str, ...]:
     )
 
 
+def demo_purpose(step: Step) -> str:
+    """What a demonstration in this step is for; practice and ground truth are stored, not learned."""
+    return {"familiarisation": "practice", "path": "training", "velocity": "training", "review": "correction",
+            "ground-truth": "ground_truth"}.get(step.kind, "free")
+
+
 def statements(step: Step) -> tuple[str, ...]:
     """Likert statements asked about each trajectory in this step."""
     if step.kind == "review":

@@ -19,17 +19,15 @@ from app import evaluation, records
 from app.exceptions import (ConcurrentUpdateError, DemonstrationRejectedError, ExecutionFailedError,
                             InvalidSessionInputError, LearningFailedError, PlanningFailedError, ProtocolError)
 from app.protocol import (DEMO_KINDS, GROUND_TRUTH_PER_SCENARIO, PRESENTED, SCENARIOS, Progress, allowed_actions,
-                          demo_kinds, next_step)
+                          demo_kinds, demo_purpose, next_step)
 from app.snapshot import Participant, demonstration_document, load_participant, plan_document, progress, state_dict
 from app.store import Store, insert
 from app.validation import as_context, check_participant_id, check_rating, check_tlx, check_trajectory_id
 from planner import Context, PlannerError, Trajectory, Weights
+from robot.exceptions import RobotError
 
 Executor = Callable[[Context, Trajectory], Any]  # returns an object with .to_dict() or a dict
 
-# what a demonstration is for, by step kind; practice and ground truth are stored, not learned
-_PURPOSE = {"familiarisation": "practice", "path": "training", "velocity": "training", "review": "correction",
-            "ground-truth": "ground_truth", "free": "free"}
 
 
 class TeachingSession:
@@ -52,7 +50,8 @@ class TeachingSession:
         self._store = store
         self.participant = participant
         self._executor = executor
-        self._lock = threading.RLock()
+        self._lock = threading.RLock()  # serialises reads and writes of this session object
+        self._arm_lock = threading.Lock()  # one arm run at a time, without blocking state()
 
     # ----------------------------------------------------------------- opening
     @classmethod
@@ -135,7 +134,7 @@ class TeachingSession:
                 raise ProtocolError(p.step.id, f"this step takes {' or '.join(demo_kinds(p.step))} demonstrations, not {kind!r}",
                                     allowed_actions(p.step, prog))
             traj = self._validated(p, trajectory, kind)
-            purpose = _PURPOSE[p.step.kind]
+            purpose = demo_purpose(p.step)
             learned: Weights | None = None
             failure: PlannerError | None = None
             if purpose not in ("practice", "ground_truth"):
@@ -199,18 +198,23 @@ class TeachingSession:
             return self._commit(p, work, ("plan", {"source": c.source, "position": c.position}))
 
     def execute(self) -> dict[str, Any]:
-        """Run the current plan on the simulated arm; its metrics (as ``robot`` reports them)."""
-        with self._lock:
-            p = self._participant()
-            self._require(p, "execute")
-            doc = plan_document(self._store, self.participant, p.plan_id)
-            traj = Trajectory.from_dict(doc["trajectory"])
+        """Run the current plan on the simulated arm; its metrics (as ``robot`` reports them).
+
+        The arm runs outside the session lock (a real-time run takes seconds): ``state()`` stays
+        answerable meanwhile, and one run at a time per session is enforced by its own lock.
+        """
+        with self._arm_lock:
+            with self._lock:
+                p = self._participant()
+                self._require(p, "execute")
+                traj = Trajectory.from_dict(plan_document(self._store, self.participant, p.plan_id)["trajectory"])
             try:
                 result = self._run(p.context, traj)
             except Exception as exc:  # robot errors are expected; name them for the participant
-                if not _is_expected(exc):
+                if not isinstance(exc, (RobotError, PlannerError)):
                     raise
-                self._log(p, "execution_failed", {"plan_id": p.plan_id, "error": str(exc)})
+                with self._lock:
+                    self._log(p, "execution_failed", {"plan_id": p.plan_id, "error": str(exc)})
                 raise ExecutionFailedError(f"the arm could not execute plan {p.plan_id}: {exc}") from exc
             metrics = result.to_dict() if hasattr(result, "to_dict") else dict(result)
             now = time.time()
@@ -221,7 +225,8 @@ class TeachingSession:
                 return {"id": eid, "plan_id": p.plan_id, **metrics}, {}
 
             summary = {k: v for k, v in metrics.items() if isinstance(v, (int, float, str, bool))}
-            return self._commit(p, work, ("execute", {"plan_id": p.plan_id, **summary}))
+            with self._lock:
+                return self._commit(p, work, ("execute", {"plan_id": p.plan_id, **summary}))
 
     def rate(self, trajectory_id: int, statement: str, value: int) -> None:
         """Store a 7-point Likert answer (1 = strongly disagree … 7 = strongly agree) about a plan."""
@@ -345,11 +350,3 @@ class TeachingSession:
 
 
 _LAST_GT = f"e2-{SCENARIOS[-1]}-ground-truth"
-
-
-def _is_expected(exc: Exception) -> bool:
-    try:
-        from robot.exceptions import RobotError
-    except ImportError:  # pragma: no cover - robot always ships with the app
-        return isinstance(exc, PlannerError)
-    return isinstance(exc, (RobotError, PlannerError))

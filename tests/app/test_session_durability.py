@@ -177,3 +177,25 @@ def _assert_isolated(db: str, participants: tuple[str, ...]) -> None:
         wlinks = s._store.rows("SELECT weights_id FROM plans WHERE participant = ?", (p,))
         assert {r["weights_id"] for r in wlinks} <= own["weights"]
         s.close()
+
+
+def test_state_answers_while_the_arm_is_running(tmp_path):
+    running, release = threading.Event(), threading.Event()
+
+    def real_time_arm(context, trajectory):  # as the browser's arm: seconds of real-time playback
+        running.set()
+        release.wait(10)
+        return ideal_arm(context, trajectory)
+
+    s = TeachingSession.open(str(tmp_path / "study.db"), "G", executor=real_time_arm)
+    run_until(s, "e1-scenario-1-review", np.random.default_rng(8))
+    s.plan()
+    t = threading.Thread(target=s.execute)
+    t.start()
+    assert running.wait(10)
+    t0 = time.perf_counter()
+    assert s.state()["executed"] is False  # answered at once, not after the run
+    assert time.perf_counter() - t0 < 2.0
+    release.set()
+    t.join(10)
+    assert s.state()["executed"] is True

@@ -52,18 +52,20 @@ def learn(
     weights: Weights | Mapping[str, Any] | None = None,
     part: str = "both",
     alpha: float = ALPHA,
+    n_waypoints: int = 1,
 ) -> Weights:
     """One full learning step: validate the demonstration, plan with ``weights``, compare, update.
 
     ``part`` selects which weights the demonstration teaches: ``"path"`` (positions only),
     ``"velocity"`` (speeds where they were observed) or ``"both"``. The step is applied once, not
-    iterated to exact feature matching (that over-fits the training scene).
+    iterated to exact feature matching (that over-fits the training scene). ``n_waypoints`` is
+    the path model the robot plans with (see :func:`planner.plan`).
     """
     _check_part(part)
     _check_alpha(alpha)
     context, weights = as_inputs(context, weights)
     human = validate_demonstration(context, demonstration)
-    robot = plan(context, weights).trajectory
+    robot = plan(context, weights, n_waypoints=n_waypoints).trajectory
     h = feature_counts(context, human, weights.feature_set)
     r = feature_counts(context, robot, weights.feature_set)
     return coactive_update(weights, h, r, alpha, part)

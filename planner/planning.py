@@ -10,8 +10,9 @@ from typing import Any
 import numpy as np
 
 from planner.context import Context
-from planner.exceptions import InvalidContextError, InvalidWeightsError
+from planner.exceptions import InvalidContextError, InvalidInputError, InvalidWeightsError
 from planner.path_model import sample_path
+from planner.multi_waypoint import MAX_WAYPOINTS, optimize_path_multi, sample_path_multi
 from planner.path_optimizer import DEFAULT_REGION, SearchRegion, optimize_path
 from planner.trajectory import Trajectory
 from planner.velocity_optimizer import LIMITS, VelocityLimits, optimize_velocity
@@ -25,7 +26,7 @@ class Plan:
     """A planned trajectory ξ_R = f(p*, t*) with what produced it.
 
     ``trajectory``: N = 80 samples (t in s, x in m, v in m/s), at rest at both ends.
-    ``waypoints``: 3×3 [start, p_m*, goal]. ``segment_times``: the M + 1 optimised timestamps t*.
+    ``waypoints``: (m+2)×3 [start, p_m*, goal] (m = 1 in the paper's model). ``segment_times``: the M + 1 optimised timestamps t*.
     ``timings``: wall-clock seconds of the two stages, ``{"path": …, "velocity": …}``.
 
     Example:
@@ -76,22 +77,32 @@ def plan(
     weights: Weights | dict | None = None,
     region: SearchRegion = DEFAULT_REGION,
     limits: VelocityLimits = LIMITS,
+    n_waypoints: int = 1,
 ) -> Plan:
     """Optimise the path (global + exact-gradient local) and then its timing for ``weights``.
 
     ``context`` may be a :class:`Context` or its JSON dict; ``weights`` a :class:`Weights`, its
     JSON dict, or None for the untrained learner.
-    Raises :class:`planner.OptimizationError` if no collision-free path exists.
+    ``n_waypoints`` > 1 selects the richer spline model (:mod:`planner.multi_waypoint`); the
+    paper's model has one. Raises :class:`planner.OptimizationError` if no collision-free path
+    exists.
     """
     context, weights = as_inputs(context, weights)
     t0 = time.perf_counter()
-    sol = optimize_path(context, weights, region)
+    if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, int) or not 1 <= n_waypoints <= MAX_WAYPOINTS:
+        raise InvalidInputError("n_waypoints", f"must be an integer from 1 (the paper's model) to {MAX_WAYPOINTS}, got {n_waypoints!r}")
+    if n_waypoints == 1:
+        sol = optimize_path(context, weights, region)
+    else:
+        sol = optimize_path_multi(context, weights, n_waypoints, region)
     t1 = time.perf_counter()
-    timed = optimize_velocity(context, sample_path(context, sol.waypoint, _DENSE), weights.velocity, limits)
+    middle = np.reshape(sol.waypoint, (-1, 3))
+    dense = sample_path(context, middle[0], _DENSE) if len(middle) == 1 else sample_path_multi(context, middle, _DENSE)
+    timed = optimize_velocity(context, dense, weights.velocity, limits)
     t2 = time.perf_counter()
     return Plan(
         trajectory=timed.trajectory,
-        waypoints=np.stack([context.start, sol.waypoint, context.goal]),
+        waypoints=np.vstack([context.start, middle, context.goal]),
         segment_times=timed.timestamps,
         segment_speeds=timed.speeds,
         path_value=sol.value,

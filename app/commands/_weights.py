@@ -13,6 +13,7 @@ def add_weights_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--feature-set", choices=FEATURE_SETS, default=None, help="feature set of the untrained weights (default: rbf); ignored with --weights"
     )
+    parser.add_argument("--waypoints", type=int, default=1, help="middle waypoints of the path model (the paper's: 1)")
 
 
 def load_weights(args: argparse.Namespace) -> Weights:

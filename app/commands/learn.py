@@ -26,7 +26,7 @@ def run(args: argparse.Namespace) -> int:
 
     context = load_context(args.context)
     before = load_weights(args)
-    after = learn(context, read_json(args.demo, "demonstration"), before, part=args.part)
+    after = learn(context, read_json(args.demo, "demonstration"), before, part=args.part, n_waypoints=args.waypoints)
     summary = f"updated the {args.part} weights ({after.feature_set} features): |Δθ| = {weight_change(before, after):.3f}"
     write_output(after.to_dict(), as_json=args.json, out=args.out, summary=summary if args.out else None)
     return 0

@@ -22,7 +22,7 @@ def run(args: argparse.Namespace) -> int:
     from planner import metrics, plan
 
     context = load_context(args.context)
-    result = plan(context, load_weights(args))
+    result = plan(context, load_weights(args), n_waypoints=args.waypoints)
     doc = result.to_dict()
     doc["metrics"] = metrics.summary(context, result.trajectory)
     close = doc["metrics"]["closest_approach"]

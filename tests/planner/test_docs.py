@@ -16,6 +16,7 @@ MODULES = [
     "planner.preprocess",
     "planner.learning",
     "planner.demonstrators",
+    "planner.multi_waypoint",
 ]
 
 

@@ -86,6 +86,9 @@ def _participants(store: Store, participant: str | None) -> list[dict[str, Any]]
         r.pop("context", None)
         r.pop("weights", None)  # the weights table holds their whole history
         r["finished"] = int(r["step"] == "done")
+        # the counterbalancing index: this participant's rank among study participants
+        r["study_index"] = store.rows("SELECT COUNT(*) AS n FROM participants WHERE mode = 'study' AND number < ?",
+                                      (r["number"],))[0]["n"] if r["mode"] == "study" else None
     return rows
 
 

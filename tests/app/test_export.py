@@ -60,6 +60,7 @@ def test_one_row_per_observation_matching_the_database(study, exported):
         assert len(exported[table]) == n, table
     assert [r["participant"] for r in exported["participants"]] == ["A", "B"]
     assert {r["participant"]: r["step"] for r in exported["participants"]} == {"A": "e2-scenario-1-rate", "B": "free-play"}
+    assert [(r["study_index"], r["training_scenario"]) for r in exported["participants"]] == [("0", "scenario-1"), ("", "")]
 
 
 def test_values_round_trip_as_typed_cells(exported):

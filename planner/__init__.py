@@ -3,7 +3,8 @@
 Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights``, ``plan`` /
 ``Plan``, ``learn``, ``coactive_update``, ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``optimize_path``, ``optimize_velocity``,
-``validate_demonstration``; modules ``planner.demonstrators`` and ``planner.metrics``.
+``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints); modules
+``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation).
 No UI and no simulator imports here.
 """
 
@@ -19,6 +20,7 @@ from planner.exceptions import (
 )
 from planner.features import FEATURE_SETS, FeatureParams, feature_counts, path_features, velocity_features
 from planner.learning import coactive_update, learn
+from planner.multi_waypoint import optimize_path_multi
 from planner.objective import path_objective
 from planner.path_optimizer import SearchRegion, optimize_path
 from planner.planning import Plan, plan
@@ -41,6 +43,7 @@ __all__ = [
     "velocity_features",
     "optimize_path",
     "optimize_velocity",
+    "optimize_path_multi",
     "validate_demonstration",
     "FeatureParams",
     "FEATURE_SETS",

@@ -26,15 +26,14 @@ from viser import _messages
 
 from app import ui_labels as L
 from app.client.connection import ViserConnection
-from app.client.mirror import GuiElement, Mirror
+from app.client.answers import await_answer
+from app.client.mirror import GuiElement, Mirror, button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
 from app.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
 from planner.trajectory import Trajectory
 
 # A browser sends gizmo updates at most every 50 ms; sending denser samples would test a load no
 # participant produces, so the client sends samples at least 50 ms apart (as the browser does).
 BROWSER_DRAG_RATE_HZ = 20.0
-# A refusal is a new, final status that stays put this long while the expected effect is absent.
-REFUSAL_SETTLE_S = 0.6
 # actions end with their status, after the app refreshed the buttons: a button still disabled a
 # moment later is disabled at this step (the wait only absorbs a slow refresh under load)
 ENABLE_WAIT_S = 1.5
@@ -98,7 +97,7 @@ class HeadlessClient:
     def sign_in(self) -> dict[str, Any]:
         """Type the participant ID, press "Sign in", wait until the state names this participant."""
         conn = self._conn()
-        field = conn.wait_for(lambda m: _first(m, L.PARTICIPANT_ID), "the sign-in page")
+        field = conn.wait_for(lambda m: first_shown(m, L.PARTICIPANT_ID), "the sign-in page")
         conn.set_value(field, self.participant)
         if self.free_play:
             conn.set_value(conn.read(lambda m: m.find(L.FREE_PLAY, "Checkbox")), True)
@@ -137,11 +136,11 @@ class HeadlessClient:
         traj = trajectory if isinstance(trajectory, Trajectory) else Trajectory.from_dict(trajectory)
         conn = self._conn()
         self._select(L.DEMO_KIND, kind)
-        self._press_and_wait("start demonstration", L.START_DEMO, lambda m: _enabled(m, L.STOP_DEMO))
+        self._press_and_wait("start demonstration", L.START_DEMO, lambda m: button_enabled(m, L.STOP_DEMO))
         handle = conn.wait_for(lambda m: m.effective_node(L.HANDLE_NODE), f"the gizmo {L.HANDLE_NODE}")
         sent = self._drag(traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner)
         self._settle(traj.x[-1])
-        self._press_and_wait("stop demonstration", L.STOP_DEMO, lambda m: _enabled(m, L.LEARN))
+        self._press_and_wait("stop demonstration", L.STOP_DEMO, lambda m: button_enabled(m, L.LEARN))
         return {"kind": kind, "samples_sent": sent, "duration_s": traj.duration / self.speed, "status": self.status()}
 
     def _settle(self, target: np.ndarray) -> None:
@@ -160,12 +159,12 @@ class HeadlessClient:
         conn = self._conn()
         for label, value in ((L.SPEED_NEAR, near), (L.SPEED_FAR, far)):
             conn.set_value(conn.read(lambda m, label=label: m.find(label, "Slider")), float(value))
-        self._press_and_wait("use slider speeds", L.USE_SLIDER_SPEEDS, lambda m: _enabled(m, L.LEARN))
+        self._press_and_wait("use slider speeds", L.USE_SLIDER_SPEEDS, lambda m: button_enabled(m, L.LEARN))
         return {"near": near, "far": far, "status": self.status()}
 
     def discard(self) -> str:
         """Drop the pending demonstration."""
-        self._press_and_wait("discard demonstration", L.DISCARD_DEMO, lambda m: not _enabled(m, L.LEARN))
+        self._press_and_wait("discard demonstration", L.DISCARD_DEMO, lambda m: not button_enabled(m, L.LEARN))
         return self.status()
 
     def learn(self, part: str = "both") -> dict[str, Any]:
@@ -191,8 +190,8 @@ class HeadlessClient:
     def set_execution_speed(self, speed: float) -> None:
         """Choose "Execution speed" (the app offers 1×, 2×, 4×); waits until the label shows it."""
         conn = self._conn()
-        is_speed = _prefix_matcher(L.EXECUTION_SPEED)
-        group = conn.wait_for(lambda m: _first(m, is_speed, "ButtonGroup"), f"the {L.EXECUTION_SPEED!r} choice")
+        is_speed = prefix_matcher(L.EXECUTION_SPEED)
+        group = conn.wait_for(lambda m: first_shown(m, is_speed, "ButtonGroup"), f"the {L.EXECUTION_SPEED!r} choice")
         option = next((o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None)
         if option is None:
             raise ActionRefusedError(f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}")
@@ -206,15 +205,15 @@ class HeadlessClient:
         if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 7:
             raise ScriptError("rate.value", f"must be an integer 1..7, got {value!r}")
         conn = self._conn()
-        conn.wait_for(_likert_items, f"a Likert page (to rate {statement!r})")
-        group = conn.read(lambda m: _first(m, _likert_matcher(statement), "ButtonGroup"))
+        conn.wait_for(likert_items, f"a Likert page (to rate {statement!r})")
+        group = conn.read(lambda m: first_shown(m, likert_matcher(statement), "ButtonGroup"))
         if group is None:
-            asked = [L.likert_statement(g.label) for g in conn.read(_likert_items)]
+            asked = [L.likert_statement(g.label) for g in conn.read(likert_items)]
             raise ActionRefusedError(f"rating {statement!r}", f"the open page asks about {asked}")
         conn.set_value(group, str(value))
         chosen = L.likert_label(statement, str(value))
         conn.wait_for(lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}")
-        page_done = conn.read(lambda m: all(L.likert_statement(g.label) != g.label for g in _likert_items(m)))
+        page_done = conn.read(lambda m: all(L.likert_statement(g.label) != g.label for g in likert_items(m)))
         if page_done:
             self._submit_page("Likert page", L.LIKERT_NEXT)
         return {"statement": statement, "value": value, "page_submitted": page_done}
@@ -225,7 +224,7 @@ class HeadlessClient:
 
     def pending_statements(self) -> list[str]:
         """Statements on the open Likert page that are not answered yet."""
-        items = self._conn().read(_likert_items)
+        items = self._conn().read(likert_items)
         return [g.label for g in items if L.likert_statement(g.label) == g.label]
 
     def submit_tlx(self, values: dict[str, int]) -> dict[str, Any]:
@@ -238,7 +237,7 @@ class HeadlessClient:
             value = values[key]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 100:
                 raise ScriptError(f"tlx.{key}", f"must be a number 0..100, got {value!r}")
-            slider = conn.wait_for(lambda m, label=label: _first(m, label, "Slider"), f"the TLX slider {label!r}")
+            slider = conn.wait_for(lambda m, label=label: first_shown(m, label, "Slider"), f"the TLX slider {label!r}")
             conn.set_value(slider, float(value))
         self._submit_page("NASA-TLX page", L.TLX_SUBMIT)
         return self.state()
@@ -270,7 +269,7 @@ class HeadlessClient:
 
     def _select(self, label: str, value: str) -> None:
         conn = self._conn()
-        element = conn.wait_for(lambda m: _first(m, label), f"the {label!r} control")
+        element = conn.wait_for(lambda m: first_shown(m, label), f"the {label!r} control")
         if element.value != value and element.disabled:
             state = self.state()
             raise ActionRefusedError(f"choosing {value!r} in {label!r}", f"the control is disabled at step {state.get('step')!r} "
@@ -304,7 +303,7 @@ class HeadlessClient:
 
     def _press_and_wait(self, action: str, label: str, done: Callable[[Mirror], bool], timeout: float | None = None) -> None:
         conn = self._conn()
-        button = conn.wait_for(lambda m: _first(m, label, "Button"), f"the {label!r} button")
+        button = conn.wait_for(lambda m: first_shown(m, label, "Button"), f"the {label!r} button")
         marks = self._marks()
         self._press(action, button)
         self._await(action, done, marks, timeout)
@@ -324,77 +323,7 @@ class HeadlessClient:
         return self._conn().read(Mirror.marks)
 
     def _await(self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int, int], timeout: float | None = None) -> None:
-        """Wait for the answer to an action that started at ``marks`` (see :meth:`Mirror.marks`).
-
-        The app ends every action by writing its outcome into "Status" (after the session state),
-        so an action is done once its effect is visible AND a new status arrived; a new status or
-        page note that reads as a refusal, or one that settles without the effect, is a refusal.
-        """
-        conn = self._conn()
-        limit = self.timeout if timeout is None else timeout
-        deadline = time.monotonic() + limit
-
-        def outcome(m: Mirror) -> str | None:
-            news = m.news_since(marks)
-            if news and _reads_as_refusal(news[-1]) and not m.busy():
-                return "refused"
-            if done(m) and m.status.seq > marks[0]:
-                return "done"
-            return "news" if news and not m.busy() else None
-
-        while True:
-            remaining = deadline - time.monotonic()
-            if remaining <= 0:
-                raise ClientTimeoutError(action, limit, self.status())
-            result = conn.wait_for(outcome, action, remaining)
-            news = conn.read(lambda m: m.news_since(marks))
-            if result == "done":
-                return
-            if result == "refused":
-                raise ActionRefusedError(action, news[-1].strip("* "))
-            seen = self._marks()
-            time.sleep(REFUSAL_SETTLE_S)  # a refusal stays; a success follows with its effect at once
-            if conn.read(outcome) == "done":
-                return
-            if self._marks() == seen and conn.read(lambda m: not m.busy()) and not conn.read(done):
-                raise ActionRefusedError(action, news[-1].strip("* "))
-
-
-def _reads_as_refusal(text: str) -> bool:
-    """The app's outcome texts for refusals (app.participant): "<Action> refused: why", "... failed
-    unexpectedly ...", "Demonstration rejected: why", a sign-in page's bold "**why**"."""
-    return " refused: " in text or "failed unexpectedly" in text or text.startswith("Demonstration rejected") or text.startswith("**")
-
-
-def _first(m: Mirror, label: str | Callable[[str], bool], kind: str | None = None) -> GuiElement | None:
-    found = m.candidates(label, kind)
-    return found[0] if found else None
-
-
-def _enabled(m: Mirror, label: str) -> bool:
-    element = _first(m, label, "Button")
-    return element is not None and not element.disabled
-
-
-def _likert_matcher(statement: str) -> Callable[[str], bool]:
-    def matches(label: str) -> bool:
-        return L.likert_statement(label) == statement
-    matches.__doc__ = statement
-    return matches
-
-
-def _prefix_matcher(label: str) -> Callable[[str], bool]:
-    """Labels that are ``label`` or ``label`` followed by ": <current choice>"."""
-    def matches(text: str) -> bool:
-        return text == label or text.startswith(f"{label}:")
-    matches.__doc__ = label
-    return matches
-
-
-def _likert_items(m: Mirror) -> list[GuiElement]:
-    """The Likert button groups of the open page (options exactly "1".."7")."""
-    return [e for e in m.gui.values() if e.kind == "ButtonGroup" and tuple(e.props.get("options", ())) == L.LIKERT_OPTIONS
-            and m.in_top_modal(e) and m._shown(e)]
+        await_answer(self._conn(), action, done, marks, self.timeout if timeout is None else timeout)
 
 
 def _paced(times: np.ndarray, period: float) -> list[int]:

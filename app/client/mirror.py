@@ -24,6 +24,7 @@ import numpy as np
 from viser import _messages
 
 from app.exceptions import ElementNotFoundError
+from app import ui_labels as L
 from app.ui_labels import SESSION_STATE, STATUS
 
 _IDENTITY_WXYZ = (1.0, 0.0, 0.0, 0.0)
@@ -205,14 +206,14 @@ class Mirror:
         if top_modal is not None:
             in_modal = [e for e in found if self._root(e) == top_modal]
             found = in_modal or [e for e in found if self._root(e) not in self.modals]
-        found = [e for e in found if self._shown(e)]
+        found = [e for e in found if self.shown(e)]
         return sorted(found, key=lambda e: -e.seq)
 
     def find(self, label: str | Callable[[str], bool], kind: str | None = None) -> GuiElement:
         """The element a participant would use for ``label``; raises if none is shown."""
         found = self.candidates(label, kind)
         if not found:
-            shown = sorted({e.label for e in self.gui.values() if e.label and self._shown(e)})
+            shown = sorted({e.label for e in self.gui.values() if e.label and self.shown(e)})
             raise ElementNotFoundError(label if isinstance(label, str) else getattr(label, "__doc__", "?"), kind, shown)
         return found[0]
 
@@ -262,12 +263,13 @@ class Mirror:
 
     def busy(self) -> bool:
         """The app is working: a progress bar is shown, or the status ends with an ellipsis."""
-        if any(e.kind == "ProgressBar" and self._shown(e) for e in self.gui.values()):
+        if any(e.kind == "ProgressBar" and self.shown(e) for e in self.gui.values()):
             return True
         latest = (self.status.latest or "").rstrip()
         return latest.endswith("...") or latest.endswith("…")
 
-    def _shown(self, element: GuiElement) -> bool:
+    def shown(self, element: GuiElement) -> bool:
+        """Visible itself and along its whole container chain."""
         seen = set()
         while True:
             if not element.visible:
@@ -277,6 +279,40 @@ class Mirror:
                 return True
             seen.add(parent.uuid)
             element = parent
+
+
+def first_shown(m: Mirror, label: str | Callable[[str], bool], kind: str | None = None) -> GuiElement | None:
+    """The element a participant would use for ``label`` now, or None (a predicate for waits)."""
+    found = m.candidates(label, kind)
+    return found[0] if found else None
+
+
+def button_enabled(m: Mirror, label: str) -> bool:
+    """A button labelled ``label`` is shown and can be pressed."""
+    element = first_shown(m, label, "Button")
+    return element is not None and not element.disabled
+
+
+def likert_matcher(statement: str) -> Callable[[str], bool]:
+    """Labels of the Likert item for ``statement``, answered or not (see ``ui_labels.likert_label``)."""
+    def matches(label: str) -> bool:
+        return L.likert_statement(label) == statement
+    matches.__doc__ = statement
+    return matches
+
+
+def prefix_matcher(label: str) -> Callable[[str], bool]:
+    """Labels that are ``label`` or ``label`` followed by ": <current choice>"."""
+    def matches(text: str) -> bool:
+        return text == label or text.startswith(f"{label}:")
+    matches.__doc__ = label
+    return matches
+
+
+def likert_items(m: Mirror) -> list[GuiElement]:
+    """The Likert button groups of the open page (options exactly "1".."7")."""
+    return [e for e in m.gui.values() if e.kind == "ButtonGroup" and tuple(e.props.get("options", ())) == L.LIKERT_OPTIONS
+            and m.in_top_modal(e) and m.shown(e)]
 
 
 def _rotation(wxyz: tuple[float, float, float, float]) -> np.ndarray:

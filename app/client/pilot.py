@@ -40,6 +40,7 @@ E2_PERSON = Demonstrator(side="close", height_m=0.30, clearance_m=0.15, speed_ne
 SATISFIED_ERROR = 0.12  # a person is satisfied once the plan is this close to what they showed
 MAX_CORRECTIONS = 2  # ... or after this many corrections in one scenario (people give up)
 MAX_ACTIONS = 200  # a full study takes ~60 actions; more means the protocol is stuck
+MAX_REDOS = 2  # a rejected demonstration is redone at half, then a quarter of the speed
 MAX_RECONNECTS = 3  # a server that keeps dying fails the participant instead of looping
 
 
@@ -127,17 +128,20 @@ class StudyDriver:
             raise ClientError(f"no action fits step {state.get('step')!r} (allowed: {sorted(allowed)})")
 
     def _demonstrate(self, person: Demonstrator, context: Context, part: str) -> None:
-        """Demonstrate and learn; a rejected demonstration is redone once, at half the speed (as a person would)."""
+        """Demonstrate and learn; a rejected demonstration is redone slower (as a person would), at most twice."""
         speed = self.client.speed
         try:
-            self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
-        except ActionRefusedError:
-            self.run.retries += 1
-            self.client.speed = speed / 2
-            try:
-                self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
-            finally:
-                self.client.speed = speed
+            for attempt in range(MAX_REDOS + 1):
+                try:
+                    self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
+                    break
+                except ActionRefusedError:
+                    if attempt == MAX_REDOS:
+                        raise
+                    self.run.retries += 1
+                    self.client.speed /= 2  # the arm lagged behind the hand: go slower
+        finally:
+            self.client.speed = speed
         self._timed("learn", self.client.learn, part)
         self.run.demos.append(part)
 

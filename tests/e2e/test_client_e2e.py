@@ -60,8 +60,7 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
         for thread in threads:
             thread.join()
     for pid, run in runs.items():
-        assert run.error is None, f"{pid}: {run.error}"
-        assert run.final_step == "done"
+        assert run.error is None and run.final_step == "done", f"{pid}: {run.to_dict()}"
 
     tables = _export(db, tmp_path / "export")
     assert {(r["participant"], r["step"], r["finished"]) for r in tables["participants"]} == {("e2e-A", "done", "1"), ("e2e-B", "done", "1")}

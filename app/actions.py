@@ -48,6 +48,8 @@ class Actions:
         self.arm.reset()  # every demonstration starts with the gripper at the start marker
         self.arm.begin_drag("velocity" if kind == "velocity" else "kinesthetic")
         self.traces.show_trace("demo", np.zeros((0, 3)))
+        line = np.stack([self.context.start, self.context.goal]) if kind == "velocity" else np.zeros((0, 3))
+        self.traces.show_trace("guide", line)  # a velocity demonstration moves along this line only
         self.arm.start_recording()
         where = "along the straight line" if kind == "velocity" else "from start to goal"
         return f"Recording a {kind} demonstration: drag the arrows at the gripper {where}, then press Stop demonstration."
@@ -66,6 +68,7 @@ class Actions:
             return message
         finally:
             self.arm.hold()
+            self.traces.show_trace("guide", np.zeros((0, 3)))
         self.pending = doc
         self._show_profiles(doc)  # the demonstrated height and speed profile, next to the current plan
         return (f"Demonstration recorded ({len(doc['t'])} samples, {doc['t'][-1]:.1f} s). "
@@ -80,7 +83,8 @@ class Actions:
         self.arm.cancel_recording()
         self.arm.hold()
         self.pending = None
-        self.traces.show_trace("demo", np.zeros((0, 3)))
+        for which in ("demo", "guide"):
+            self.traces.show_trace(which, np.zeros((0, 3)))
         return "Demonstration discarded."
 
     def use_slider_speeds(self) -> str:

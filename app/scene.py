@@ -38,8 +38,8 @@ def camera_pose(context: Context) -> tuple[np.ndarray, np.ndarray]:
     """
     points = np.stack([context.start, context.goal, context.obstacle_center])
     look_at = points.mean(axis=0) * np.array([0.7, 1.0, 0.5])  # pull toward the base: arm in view
-    look_at = look_at + np.array([0.0, 0.2, 0.0])  # the control panel covers the right of the page
-    position = look_at + np.array([1.45, -0.5, 0.85])
+    look_at = look_at + np.array([0.0, 0.35, 0.0])  # the control panel covers the right of the page
+    position = look_at + np.array([1.25, -0.45, 0.75])
     return position, look_at
 
 
@@ -78,4 +78,5 @@ class TaskScene:
             # A post down to the table shows the marker's height at a glance.
             foot = np.array([point[0], point[1], h])
             s.add_line_segments(f"/task/{name}_post", np.stack([foot, point])[None], color, thickness=0.004)
-            s.add_label(f"/task/{name}_label", name, position=point + np.array([0.0, 0.0, 0.04]))
+            # Labelled at the post's foot: clear of the drag handle, which sits on the start marker.
+            s.add_label(f"/task/{name}_label", name, position=foot)

@@ -22,6 +22,8 @@ SLOW = np.array([40.0, 90.0, 230.0])
 FAST = np.array([230.0, 40.0, 40.0])
 DEMO_COLOR = (255, 150, 0)
 EXECUTED_COLOR = (150, 60, 200)
+GUIDE_COLOR = (120, 120, 120)  # the straight start→goal line a velocity demonstration moves along
+_COLORS = {"demo": DEMO_COLOR, "executed": EXECUTED_COLOR, "guide": GUIDE_COLOR}
 
 
 def trajectory_of(doc: Any) -> Trajectory:
@@ -90,8 +92,8 @@ class TraceView:
             self.scene.add_frame(name, show_axes=False)  # replacing by an empty frame removes it
 
     def show_trace(self, which: str, points: np.ndarray) -> None:
-        """Draw ``which`` ("demo" or "executed") as a thin polyline; fewer than 2 points clears it."""
-        color = DEMO_COLOR if which == "demo" else EXECUTED_COLOR
+        """Draw ``which`` ("demo", "executed" or "guide") as a thin polyline; fewer than 2 points clears it."""
+        color = _COLORS[which]
         name = f"/traces/{which}"
         if len(points) < 2:
             self.scene.add_frame(name, show_axes=False)

@@ -17,8 +17,22 @@ from app.gui.assets import help_text, tlx_scales
 TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper form)
 
 
+class _Page:
+    """A modal page with a message line: ``refuse(why)`` keeps it open and says why; ``close()``."""
+
+    modal: viser.GuiModalHandle
+    message: viser.GuiMarkdownHandle
+
+    def refuse(self, why: str) -> None:
+        """Keep the page open and say, in bold on the page, why its answer was not accepted."""
+        self.message.content = f"**{why}**"
+
+    def close(self) -> None:
+        self.modal.close()
+
+
 @dataclass
-class SignInPage:
+class SignInPage(_Page):
     """The welcome modal with the "Participant ID" field and the "Sign in" button.
 
     Example:
@@ -43,16 +57,9 @@ class SignInPage:
     async def _clicked(self, _event: viser.GuiEvent) -> None:
         self.on_sign_in(self.participant.value, bool(self.free_play.value))
 
-    def refuse(self, why: str) -> None:
-        """Keep the page open and say why the ID was not accepted."""
-        self.message.content = f"**{why}**"
-
-    def close(self) -> None:
-        self.modal.close()
-
 
 @dataclass
-class LikertPage:
+class LikertPage(_Page):
     """One 7-point item per statement (a button group whose label shows the choice), then "Next".
 
     ``answers`` maps each statement to its chosen value (1–7) once clicked.
@@ -96,15 +103,9 @@ class LikertPage:
             return
         self.on_next(dict(self.answers))
 
-    def refuse(self, why: str) -> None:
-        self.message.content = f"**{why}**"
-
-    def close(self) -> None:
-        self.modal.close()
-
 
 @dataclass
-class TlxPage:
+class TlxPage(_Page):
     """NASA-TLX: six 0–100 sliders (step 5) with their end labels and questions, then "Submit".
 
     Example:
@@ -138,8 +139,3 @@ class TlxPage:
     async def _submit(self, _event: viser.GuiEvent) -> None:
         self.on_submit(self.values())
 
-    def refuse(self, why: str) -> None:
-        self.message.content = f"**{why}**"
-
-    def close(self) -> None:
-        self.modal.close()

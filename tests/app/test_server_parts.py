@@ -80,7 +80,9 @@ def test_camera_sees_start_goal_and_obstacle_from_across_the_table():
     view = (look_at - position) / np.linalg.norm(look_at - position)
     for p in (ctx.start, ctx.goal, ctx.obstacle_center):
         d = (p - position) / np.linalg.norm(p - position)
-        assert np.degrees(np.arccos(d @ view)) < 35  # within a normal field of view
+        assert np.degrees(np.arccos(d @ view)) < 45  # inside the browser's horizontal field of view
+    # aimed right of the task's middle: the control panel covers the right of the page
+    assert look_at[1] > np.mean([ctx.start[1], ctx.goal[1], ctx.obstacle_center[1]])
 
 
 def test_likert_labels_round_trip():

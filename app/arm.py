@@ -9,10 +9,14 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from planner import Context, Trajectory
+
+if TYPE_CHECKING:
+    from robot import ExecutionResult
 
 # Hand targets are clamped to this box (robot-base frame, m): the planner's waypoint box with a
 # margin, so the arm can still reach every start and goal but a wild drag cannot fling it.
@@ -153,7 +157,7 @@ class Arm:
         """True once a plan played by :meth:`play` (and its settle time) is over."""
         return self._mode != "execute"
 
-    def finish_execution(self):  # -> robot ExecutionResult
+    def finish_execution(self) -> "ExecutionResult":
         """Run what is left of the current execution at full speed, then its result (metrics)."""
         with self._lock:
             while not self._sim.execution_finished:

@@ -8,12 +8,16 @@ from __future__ import annotations
 
 import threading
 from functools import cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 import viser
 from viser.extras import ViserUrdf
 
 from app import ui_labels as L
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 HANDLE_SCALE = 0.15  # gizmo arrows 15 cm long: easy to grab, small next to the arm
 CARRIED_SIZE = (0.05, 0.05, 0.07)  # a small box held in the gripper (m)
@@ -23,7 +27,7 @@ _PUSH_TOLERANCE = 1e-4  # rad: smaller joint changes are not worth a pose push
 
 
 @cache
-def shared_urdf():  # -> yourdfpy.URDF
+def shared_urdf() -> "yourdfpy.URDF":
     """The Panda with visual meshes, loaded once per process."""
     from robot.model import load_panda_urdf
 

@@ -74,7 +74,7 @@ class TeachPanel:
     def refresh(self, state: dict[str, Any], *, recording: bool, pending: bool) -> None:
         """Enable exactly the controls the session allows now (``state["allowed"]``)."""
         allowed = set(state.get("allowed", ()))
-        self.instructions.content = f"**Step: {state.get('step', '?')}**\n\n{state.get('instructions', '')}"
+        self.instructions.content = f"**Step: {state.get('step', '?')}**{_count(state)}\n\n{state.get('instructions', '')}"
         kinds = tuple(state.get("demo_kinds") or DEMO_KINDS)
         if tuple(self.kind.options) != kinds:
             self.kind.options = kinds
@@ -87,3 +87,13 @@ class TeachPanel:
         self.learn.disabled = not (demonstrate and pending)
         self.plan.disabled = "plan" not in allowed or recording
         self.execute.disabled = "execute" not in allowed or recording
+
+
+def _count(state: dict[str, Any]) -> str:
+    """What the step counts, for its heading: e.g. " — demonstrations 2 of 4" (ground truth)."""
+    progress = state.get("progress") or {}
+    if "ground_truth_needed" in progress:
+        return f" — demonstrations {progress.get('ground_truth', 0)} of {progress['ground_truth_needed']}"
+    if "to_show" in progress:
+        return f" — trajectories shown {progress.get('shown', 0)} of {progress['to_show']}"
+    return ""

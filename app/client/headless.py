@@ -253,6 +253,7 @@ class HeadlessClient:
         conn = self._conn()
         points = np.asarray(points, dtype=float)
         times = np.linspace(0.0, times, len(points)) if np.isscalar(times) else np.asarray(times, dtype=float)
+        times, points = _continuous(times, points, 1.0 / self.drag_rate_hz)
         rotation, origin = conn.read(lambda m: m.world_pose(L.HANDLE_NODE.rsplit("/", 1)[0]))
         wxyz = conn.read(lambda m: m.effective_node(L.HANDLE_NODE).wxyz)
         keep = _paced(times, 1.0 / self.drag_rate_hz)
@@ -326,10 +327,19 @@ class HeadlessClient:
         await_answer(self._conn(), action, done, marks, self.timeout if timeout is None else timeout)
 
 
+def _continuous(times: np.ndarray, points: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
+    """A hand moves between samples: fill gaps longer than ``period`` linearly, keeping every given sample."""
+    steps = np.maximum(1, np.ceil(np.diff(times) / period).astype(int))
+    if steps.max() == 1:
+        return times, points
+    t = np.concatenate([np.linspace(times[k], times[k + 1], n, endpoint=False) for k, n in enumerate(steps)] + [times[-1:]])
+    return t, np.stack([np.interp(t, times, points[:, i]) for i in range(3)], axis=-1)
+
+
 def _paced(times: np.ndarray, period: float) -> list[int]:
     """Indices to send: samples at least ``period`` apart (browser throttling), always the first and the last."""
     keep = [0]
     for k in range(1, len(times)):
-        if times[k] - times[keep[-1]] >= period or k == len(times) - 1:
+        if times[k] - times[keep[-1]] >= period - 1e-9 or k == len(times) - 1:  # 1e-9: float-even spacing counts
             keep.append(k)
     return keep

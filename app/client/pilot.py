@@ -128,20 +128,7 @@ class StudyDriver:
             raise ClientError(f"no action fits step {state.get('step')!r} (allowed: {sorted(allowed)})")
 
     def _demonstrate(self, person: Demonstrator, context: Context, part: str) -> None:
-        """Demonstrate and learn; a rejected demonstration is redone slower (as a person would), at most twice."""
-        speed = self.client.speed
-        try:
-            for attempt in range(MAX_REDOS + 1):
-                try:
-                    self._timed("demonstrate", self.client.demonstrate, person.demonstrate(context, self.rng), part)
-                    break
-                except ActionRefusedError:
-                    if attempt == MAX_REDOS:
-                        raise
-                    self.run.retries += 1
-                    self.client.speed /= 2  # the arm lagged behind the hand: go slower
-        finally:
-            self.client.speed = speed
+        self._record(lambda: person.demonstrate(context, self.rng), part)
         self._timed("learn", self.client.learn, part)
         self.run.demos.append(part)
 
@@ -150,10 +137,30 @@ class StudyDriver:
         near, far = (float(np.clip(v, lo, hi)) for v in (self.person.speed_near, self.person.speed_far))
         if self.slider_velocity:
             self._timed("speeds", self.client.set_speeds, near, far)
-        else:  # dragged along the straight line at the person's speeds
-            self._timed("demonstrate", self.client.demonstrate, slider_demonstration(context, near, far), "velocity")
+        else:  # dragged along the straight line at the person's speeds; the sliders if the drag keeps failing
+            try:
+                self._record(lambda: slider_demonstration(context, near, far), "velocity")
+            except ActionRefusedError:
+                self.run.retries += 1
+                self._timed("speeds", self.client.set_speeds, near, far)
         self._timed("learn", self.client.learn, "velocity")
         self.run.demos.append("velocity")
+
+    def _record(self, make: Any, kind: str) -> None:
+        """Record one demonstration; a rejected one is redone slower (as a person would), at most twice."""
+        speed = self.client.speed
+        try:
+            for attempt in range(MAX_REDOS + 1):
+                try:
+                    self._timed("demonstrate", self.client.demonstrate, make(), kind)
+                    return
+                except ActionRefusedError:
+                    if attempt == MAX_REDOS:
+                        raise
+                    self.run.retries += 1
+                    self.client.speed /= 2  # the arm lagged behind the hand: go slower
+        finally:
+            self.client.speed = speed
 
     def _rate(self, state: dict[str, Any], context: Context) -> None:
         error = self._error(state, context)

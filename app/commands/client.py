@@ -11,7 +11,25 @@ from app.errors import read_json, write_output
 HELP = "Drive a running prefteach server as one participant, following a JSON script of steps."
 
 
+EPILOG = """A script is a JSON list of steps, one key each. Experiment 1's first scenario, for example:
+  [{"continue": true},
+   {"demonstrate": "path", "trajectory": {"t": [0, 1, 2, 3, 4, 5],
+     "x": [[0.45, 0.5, 0.1], [0.42, 0.35, 0.2], [0.36, 0.05, 0.27], [0.38, -0.25, 0.3], [0.43, -0.48, 0.32], [0.45, -0.56, 0.32]]}},
+   {"learn": "path"},
+   {"speeds": {"near": 0.05, "far": 0.25}}, {"learn": "velocity"},
+   {"execute": {"speed": 4}},
+   {"rate": {"statement": "The robot accomplished the task well", "value": 6}},
+   {"rate": {"statement": "The robot understood my path preferences", "value": 5}},
+   {"rate": {"statement": "The robot understood my motion preferences", "value": 4}},
+   {"continue": true}]
+Other kinds: scenario, plan, execute, tlx {mental, physical, temporal, performance, effort,
+frustration: 0-100}, discard, state. The script is checked before connecting; the first failing
+step ends the run with exit code 2 and names the step."""
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.epilog = EPILOG
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.add_argument("--url", required=True, help="server address, http://host:port or ws://host:port")
     parser.add_argument("--participant", required=True, help="participant ID to sign in with")
     parser.add_argument("--script", required=True, help="JSON list of steps, e.g. [{\"plan\": true}]")

@@ -248,6 +248,8 @@ class Participant(Actions):
         self.live.wake()
         if event.phase == "end":
             self._dragging = False
+            if not self.arm.recording and self.arm.mode == "kinesthetic":
+                self.arm.hold()  # a feel-the-arm drag outside a demonstration: stiff again where released
 
 
 def _title(action: Callable) -> str:

@@ -119,3 +119,12 @@ def test_each_tab_has_its_own_arm_and_scene(server):
         assert owner_a != owner_b and "" not in (owner_a, owner_b)  # per-client nodes, not shared
         a.continue_()
         assert a.state()["step"] == "e1-scenario-1-path" and b.state()["step"] == "familiarisation"
+        arms = {p.session.participant: p.arm for p in server.participants.values() if p.session is not None}
+        start = load_scenario("scenario-1").start
+        a._drag(np.array([start + [0.0, -0.01 * k, 0.01 * k] for k in range(10)]), 0.5, owner_a)  # feel the arm
+        deadline = time.time() + 10
+        while arms["T-one"].mode != "hold" and time.time() < deadline:
+            time.sleep(0.05)
+        moved = np.linalg.norm(arms["T-one"].advance(0.0).tcp - start)
+        assert arms["T-one"].mode == "hold" and moved > 0.03  # followed the hand, stiff again on release
+        assert np.linalg.norm(arms["T-two"].advance(0.0).tcp - start) < 0.005  # the other tab's arm did not move

@@ -57,6 +57,11 @@ def test_a_participant_teaches_executes_and_rates_through_the_page(server):
         assert "tracking error RMS" in client.status()
         statements = client.pending_statements()
         assert len(statements) == 3
+        conn = client.conn
+        conn.set_value(conn.read(lambda m: m.find(L.LIKERT_NEXT, "Button")), True)  # "Next" with nothing answered
+        conn.wait_for(lambda m: any("answer every statement" in text for _, text in m.notes), "the page's refusal", 30)
+        assert conn.read(lambda m: len(m.modals)) == 1  # the page stays open
+        assert _rows(server, "SELECT COUNT(*) FROM likert WHERE participant = ?", "T-flow") == [(0,)]
         client.rate_all({s: 6 for s in statements})
         assert "advance" in client.state()["allowed"]
     demos = _rows(server, "SELECT kind FROM demonstrations WHERE participant = ? ORDER BY id", "T-flow")

@@ -104,7 +104,14 @@ class Actions:
         kind = "velocity" if self.pending_kind == "sliders" else str(self.panel.kind.value)
         self.pending = None  # taken before learning: a double click cannot learn one demonstration twice
         self.panel.busy(True)
-        demo_id = self.session.add_demonstration(doc, kind)
+        try:
+            demo_id = self.session.add_demonstration(doc, kind)
+        except expected_errors() as exc:
+            from app.exceptions import LearningFailedError
+
+            if not isinstance(exc, LearningFailedError):  # refused, nothing stored: keep it for another try
+                self.pending = doc
+            raise
         self.state = self.session.state()
         stored = next((d for d in self.state.get("demonstrations", []) if d.get("id") == demo_id), {})
         planned = "plan" in self.state.get("allowed", ())

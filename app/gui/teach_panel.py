@@ -78,6 +78,8 @@ class TeachPanel:
         kinds = tuple(state.get("demo_kinds") or DEMO_KINDS)
         if tuple(self.kind.options) != kinds:
             self.kind.options = kinds
+        if self.kind.value not in kinds:
+            self.kind.value = kinds[0]  # e.g. the velocity step offers "velocity" only
         demonstrate = "demonstrate" in allowed
         self.continue_.disabled = "advance" not in allowed or recording
         self.start.disabled = not demonstrate or recording

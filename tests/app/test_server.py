@@ -133,3 +133,16 @@ def test_each_tab_has_its_own_arm_and_scene(server):
         moved = np.linalg.norm(arms["T-one"].advance(0.0).tcp - start)
         assert arms["T-one"].mode == "hold" and moved > 0.03  # followed the hand, stiff again on release
         assert np.linalg.norm(arms["T-two"].advance(0.0).tcp - start) < 0.005  # the other tab's arm did not move
+
+
+def test_a_refused_learn_keeps_the_demonstration_for_another_try(server):
+    with HeadlessClient(_url(server), "T-kind", timeout=60, speed=4.0) as client:
+        client.continue_()
+        client.demonstrate(_demo(), "path")
+        conn = client.conn
+        conn.set_value(conn.read(lambda m: m.find(L.DEMO_KIND)), "both")  # this step takes path demonstrations only
+        conn.set_value(conn.read(lambda m: m.find(L.LEARN, "Button")), True)
+        conn.wait_for(lambda m: "Learn refused" in (m.status.latest or ""), "the refusal", 30)
+        assert "path" in client.status() and client.state()["demonstrations"] == []
+        state = client.learn("path")  # the same recording, learned once the part is right
+        assert state["step"] == "e1-scenario-1-velocity" and len(state["demonstrations"]) == 1

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import threading
-import time
 import traceback
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -55,7 +54,6 @@ class Participant(Actions):
         self.pending_kind = "path"
         self.state: dict[str, Any] = {}
         self.closed = threading.Event()
-        self.last_push = 0.0  # perf_counter of the last pose push (the benchmark reads it)
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-actions-{client.client_id}")
         self._likert: LikertPage | None = None
         self._likert_for: Any = None
@@ -227,8 +225,7 @@ class Participant(Actions):
         if self.closed.is_set():
             return
         snap = self.arm.advance(dt)
-        if self.view.show(snap.q, snap.tcp, move_handle=not self._dragging):
-            self.last_push = time.perf_counter()
+        self.view.show(snap.q, snap.tcp, move_handle=not self._dragging)
         self._ticks += 1
         if snap.executing:
             self.executed_trace.append(snap.tcp)

@@ -68,7 +68,3 @@ class ArmView:
         if move_handle:
             self.handle.position = tuple(tcp)
         return True
-
-    def place_handle(self, tcp: np.ndarray) -> None:
-        """Put the drag handle back on the gripper (after a drag ends)."""
-        self.handle.position = tuple(tcp)

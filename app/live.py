@@ -50,11 +50,6 @@ class LiveLoop:
         if self._thread.is_alive() and threading.current_thread() is not self._thread:
             self._thread.join(timeout)
 
-    @property
-    def running(self) -> bool:
-        """True while the thread is alive."""
-        return self._thread.is_alive()
-
     def _run(self) -> None:
         last = time.perf_counter()
         while not self._stop.is_set():

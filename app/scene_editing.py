@@ -48,7 +48,6 @@ class SceneEditor:
         self._latest: Context | None = None
         self._wake = threading.Condition()
         self._gizmos: dict[str, viser.TransformControlsHandle] = {}
-        self.previews = 0  # plans drawn so far (the benchmark reads it)
         self._thread = threading.Thread(target=self._run, name="prefteach-preview", daemon=True)
         self._stopped = False
         self._thread.start()
@@ -106,6 +105,5 @@ class SceneEditor:
                 context, self._latest = self._latest, None
             try:
                 self._preview(context)
-                self.previews += 1
             except Exception:  # noqa: BLE001 - an unplannable preview scene is skipped, not fatal
                 traceback.print_exc()

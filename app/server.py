@@ -51,6 +51,8 @@ class TeachingServer:
         scenario: str = DEFAULT_SCENARIO,
         verbose: bool = False,
     ) -> None:
+        if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
+            raise ValueError(f"port: must be an integer between 0 and 65535, got {port!r}")
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)

@@ -24,7 +24,7 @@ def run(args: argparse.Namespace) -> int:
     from app.server import TeachingServer, default_db_path
     from planner import load_scenario
 
-    if not 0 <= args.port <= 65535:
+    if not 0 <= args.port <= 65535:  # checked here too, so the message names the option
         raise CommandError(f"--port: must be between 0 and 65535, got {args.port}")
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
     db = args.db or str(default_db_path())

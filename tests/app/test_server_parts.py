@@ -128,3 +128,10 @@ def test_serve_defaults_to_the_users_data_folder_and_refuses_bad_arguments(monke
     with pytest.raises(SystemExit) as stop:
         main(["serve", "--port", "0", "--db", str(not_a_db)])
     assert stop.value.code == 2 and "notes.txt" in capsys.readouterr().err
+
+
+def test_the_server_names_a_bad_port_before_opening_anything(tmp_path):
+    from app.server import TeachingServer
+
+    with pytest.raises(ValueError, match="port"):
+        TeachingServer(tmp_path / "s.sqlite", port=-5)

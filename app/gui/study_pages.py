@@ -126,7 +126,7 @@ class TlxPage(_Page):
                 self.gui.add_markdown(f"**{label}** — {w['question']}")
                 self.sliders[key] = self.gui.add_slider(
                     label, min=0, max=100, step=TLX_STEP, initial_value=50,
-                    marks=((0, w["low"]), (100, w["high"])), hint=w["question"],
+                    marks=((0, w["low"]), (100, w["high"])),
                 )
             self.message = self.gui.add_markdown("")
             button = self.gui.add_button(L.TLX_SUBMIT)

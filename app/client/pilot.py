@@ -13,7 +13,7 @@ acceptance level) maps to a middling 5, a perfect match to 7.
 
 Example:
     >>> report = run_pilot("http://127.0.0.1:8080", 2, seed=1)   # doctest: +SKIP
-    >>> report["errors"]
+    >>> report["errors"]                                         # doctest: +SKIP
     []
 """
 
@@ -46,7 +46,12 @@ MAX_RECONNECTS = 3  # a server that keeps dying fails the participant instead of
 
 @dataclass
 class ParticipantRun:
-    """What one simulated participant did: timings per action (s), outcome, what was stored."""
+    """What one simulated participant did: timings per action (s), outcome, what was stored.
+
+    Example:
+        >>> ParticipantRun("P01", "close-low").to_dict()["ok"]
+        True
+    """
 
     participant: str
     preset: str
@@ -70,7 +75,12 @@ class ParticipantRun:
 
 
 class StudyDriver:
-    """Drives one signed-in client through the protocol, one action per :meth:`step`."""
+    """Drives one signed-in client through the protocol, one action per :meth:`step`.
+
+    Example:
+        >>> run = ParticipantRun("P01", "slow-near")                                   # doctest: +SKIP
+        >>> StudyDriver(client, PRESETS["slow-near"], np.random.default_rng(0), run).run_to("e1-tlx")  # doctest: +SKIP
+    """
 
     def __init__(self, client: HeadlessClient, person: Demonstrator, rng: np.random.Generator, run: ParticipantRun,
                  slider_velocity: bool = False, max_corrections: int = MAX_CORRECTIONS,

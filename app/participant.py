@@ -172,6 +172,8 @@ class Participant(Actions):
         self.context = context
         self.task.show(context)
         self.editor.place(context)
+        for which in ("demo", "executed", "guide"):  # traces of the old scene mean nothing in the new one
+            self.traces.show_trace(which, np.zeros((0, 3)))
         try:
             self.arm.set_context(context)
         except expected_errors() as exc:  # a stored scene this arm cannot start in: say so, keep the page

@@ -17,6 +17,7 @@ import viser
 from planner import Context
 
 GIZMO_SCALE = 0.1
+EDITED_SUFFIX = "-edited"  # an edited scenario is stored as e.g. "scenario-1-edited"
 _FIELDS = {"start": "start", "goal": "goal", "obstacle": "obstacle_center"}
 
 
@@ -26,7 +27,9 @@ def moved(context: Context, which: str, position: np.ndarray) -> Context:
     Raises :class:`planner.InvalidContextError` when the result is impossible (e.g. the start
     inside the obstacle): the caller keeps the last valid scene.
     """
-    return context.replace(**{_FIELDS[which]: np.asarray(position, dtype=float)})
+    name = context.name or "scene"
+    edited = name if name.endswith(EDITED_SUFFIX) else name + EDITED_SUFFIX  # the data must not claim a study scenario
+    return context.replace(**{_FIELDS[which]: np.asarray(position, dtype=float)}, name=edited)
 
 
 class SceneEditor:

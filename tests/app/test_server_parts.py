@@ -135,3 +135,16 @@ def test_the_server_names_a_bad_port_before_opening_anything(tmp_path):
 
     with pytest.raises(ValueError, match="port"):
         TeachingServer(tmp_path / "s.sqlite", port=-5)
+
+
+def test_a_moved_scene_is_renamed_and_an_impossible_one_refused():
+    from app.scene_editing import moved
+    from planner import InvalidContextError
+
+    ctx = load_scenario("scenario-1")
+    once = moved(ctx, "obstacle", ctx.obstacle_center + [0.0, 0.05, 0.0])
+    twice = moved(once, "goal", ctx.goal + [0.0, 0.0, 0.05])
+    assert once.name == twice.name == "scenario-1-edited"  # exported data never claims the study scene
+    assert np.allclose(twice.obstacle_center, ctx.obstacle_center + [0.0, 0.05, 0.0])
+    with pytest.raises(InvalidContextError, match="start"):
+        moved(ctx, "start", ctx.obstacle_center)  # into the obstacle

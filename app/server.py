@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import threading
 import traceback
+import warnings
 from pathlib import Path
 
 import viser
@@ -18,6 +19,9 @@ from app.participant import Participant
 from app.scene import camera_pose
 from app.store import Store
 from planner import load_scenario
+
+# A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.
+warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080

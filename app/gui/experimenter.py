@@ -8,6 +8,7 @@ from typing import Any
 import viser
 
 from app import ui_labels as L
+from app.gui.assets import help_text
 
 
 @dataclass
@@ -24,6 +25,7 @@ class ExperimenterPanel:
     def __post_init__(self) -> None:
         with self.gui.add_folder("Experimenter", expand_by_default=False):
             self.summary = self.gui.add_markdown("")
+            self.gui.add_markdown(help_text("experimenter"))
             self.export = self.gui.add_button(L.EXPORT, hint="Download this participant's tidy CSV tables as a zip file (all participants: prefteach export)")
 
     def refresh(self, state: dict[str, Any]) -> None:

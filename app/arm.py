@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from planner import Context, Trajectory
+from robot import PandaSim
+from robot.exceptions import SimulationError
 
 if TYPE_CHECKING:
     from robot import ExecutionResult
@@ -54,8 +56,6 @@ class Arm:
     """
 
     def __init__(self, context: Context) -> None:
-        from robot import PandaSim  # local: MuJoCo loads only when a participant connects
-
         self._lock = threading.Lock()
         self._context = context
         self._sim = PandaSim(context)  # starts in "hold" at the context's start
@@ -173,7 +173,10 @@ class Arm:
         with self._lock:
             scale = self._speed if self._mode == "execute" else 1.0
             if not self._resting:
-                self._sim.step(dt * scale)
+                try:
+                    self._sim.step(dt * scale)
+                except SimulationError:  # diverged and rolled back: stiff again where it was, keep going
+                    self._set_mode("hold")
                 self._resting = self._mode == "hold" and float(np.linalg.norm(self._sim.tcp_velocity)) < REST_SPEED
             executing = self._mode == "execute" and not self._sim.execution_finished
             if self._mode == "execute" and not executing:

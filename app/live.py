@@ -52,6 +52,7 @@ class LiveLoop:
 
     def _run(self) -> None:
         last = time.perf_counter()
+        last_error = ""
         while not self._stop.is_set():
             self._wake.wait(max(0.0, last + PERIOD_S - time.perf_counter()))
             self._wake.clear()
@@ -64,6 +65,9 @@ class LiveLoop:
             dt, last = min(now - last, MAX_STEP_S), now
             try:
                 self._tick(dt)
-            except Exception:  # noqa: BLE001 - keep the arm alive; the traceback goes to the log
-                traceback.print_exc()
+                last_error = ""
+            except Exception as exc:  # noqa: BLE001 - keep the arm alive; the traceback goes to the log
+                if repr(exc) != last_error:  # once per run of the same failure, not 30 times a second
+                    traceback.print_exc()
+                last_error = repr(exc)
             self.ticks += 1

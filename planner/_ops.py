@@ -17,7 +17,9 @@ import numpy as np
 class NumpyOps:
     """Elementwise maths over numpy arrays; the sample axis is the last one."""
 
+    abs = staticmethod(np.abs)
     exp = staticmethod(np.exp)
+    log = staticmethod(np.log)
     sqrt = staticmethod(np.sqrt)
     tanh = staticmethod(np.tanh)
     minimum = staticmethod(np.minimum)
@@ -42,7 +44,9 @@ class NumpyOps:
 class CasadiOps:
     """The same interface over casadi SX columns (N×1)."""
 
+    abs = staticmethod(ca.fabs)
     exp = staticmethod(ca.exp)
+    log = staticmethod(ca.log)
     sqrt = staticmethod(ca.sqrt)
     tanh = staticmethod(ca.tanh)
     minimum = staticmethod(ca.fmin)

@@ -4,7 +4,9 @@ A :class:`Demonstrator` carries the object along a cubic spline through five han
 points — start, a lift point, a pass point beside the obstacle, a lowering point, goal — so it
 lifts early to a cruising height and holds it, unlike the planner's three-point model. The pass
 point sits on the chosen side, ``height_m`` above the table and ``clearance_m`` from the obstacle
-surface. Speed follows a human-like profile over arc length: ``speed_near`` within 10 cm of the
+surface (TCP). Where the gripper itself (planner.tool.TOOL) would come within ``TOOL_GAP`` of the
+obstacle, the curve is pushed away from it, as the bag pushes a dragged hand: no demonstrator
+shows a path the gripper cannot take, and its "close" means as close as the hand allows. Speed follows a human-like profile over arc length: ``speed_near`` within 10 cm of the
 obstacle surface, ``speed_far`` elsewhere (smooth blend), with constant-acceleration ramps at
 both ends and a short rest before and after. Samples arrive at an irregular 20–100 Hz with
 Gaussian position noise, and each demonstration jitters the via points by ``variation_m``.
@@ -28,11 +30,13 @@ from planner._scene import side_normal
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.preprocess import resample_arclength
+from planner.tool import TOOL
 from planner.trajectory import Trajectory
 
 NEAR_ZONE = 0.10  # m from the obstacle surface where a person counts as "near" it
 ACCELERATION = 0.4  # m/s² of the start and stop ramps
 REST_S = 0.3  # s held still before moving and after arriving
+TOOL_GAP = 0.02  # m a person keeps the hand (planner.tool.TOOL) off the obstacle: never touching it
 
 
 @dataclass(frozen=True)
@@ -76,8 +80,7 @@ class Demonstrator:
         dz = height - c[2]
         lateral = np.sqrt(max(reach**2 - dz**2, 0.0))  # 0: high enough to pass over the top
         sign = 1.0 if self.side == "far" else -1.0
-        normal = np.append(side_normal(context), 0.0)
-        passing = np.array([c[0], c[1], height]) + sign * lateral * normal
+        passing = np.array([c[0], c[1], height]) + sign * lateral * np.append(side_normal(context), 0.0)
         lift = start + 0.3 * (passing - start)
         lift[2] = start[2] + 0.75 * (height - start[2])
         lower = passing + 0.7 * (goal - passing)
@@ -86,10 +89,7 @@ class Demonstrator:
 
     def demonstrate(self, context: Context, rng: np.random.Generator) -> Trajectory:
         """One noisy, irregularly timestamped demonstration in ``context``."""
-        via = self.via_points(context, rng)
-        chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(via, axis=0), axis=1))])
-        curve = CubicSpline(chord, via, bc_type="clamped")
-        dense = curve(np.linspace(0.0, chord[-1], 1500))
+        dense = _deflect(context, _curve(self.via_points(context, rng)))
         s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
         clearance = np.linalg.norm(dense - context.obstacle_center, axis=1) - context.obstacle_radius
         blend = 1.0 / (1.0 + np.exp((clearance - NEAR_ZONE) / 0.015))
@@ -113,6 +113,34 @@ class Demonstrator:
         """``n`` independent demonstrations (the paper's ground truth is their mean)."""
         rng = np.random.default_rng() if rng is None else rng
         return [self.demonstrate(context, rng) for _ in range(n)]
+
+
+def _curve(via: np.ndarray, n: int = 1500) -> np.ndarray:
+    """The demonstrated curve: a clamped cubic spline through the via points over chord length (n×3)."""
+    chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(via, axis=0), axis=1))])
+    return CubicSpline(chord, via, bc_type="clamped")(np.linspace(0.0, chord[-1], n))
+
+
+def _deflect(context: Context, curve: np.ndarray) -> np.ndarray:
+    """The curve (n×3) pushed away from the obstacle centre (never downward) until the tool keeps TOOL_GAP.
+
+    Each point moves the least distance (2 mm steps) that clears the tool; the pushes are then
+    widened (running max) and smoothed (running mean of a narrower window), which keeps every push
+    at least as large as needed while removing the kinks where the pushed stretch begins and ends.
+    """
+    away = curve - context.obstacle_center
+    away[:, 2] = np.maximum(away[:, 2], 0.0)
+    away /= np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9)
+    steps = np.arange(0.0, 0.3, 0.002)
+    moved = curve[:, None, :] + steps[None, :, None] * away[:, None, :]
+    gap = TOOL.clearance(moved.reshape(-1, 3), context.obstacle_center, context.obstacle_radius).reshape(moved.shape[:2])
+    push = steps[np.argmax(gap >= TOOL_GAP, axis=1)]
+    if not push.any():
+        return curve
+    padded = np.pad(push, 60, mode="edge")
+    widened = np.max(np.lib.stride_tricks.sliding_window_view(padded, 121), axis=1)
+    smooth = np.convolve(np.pad(widened, 40, mode="edge"), np.ones(81) / 81, mode="valid")
+    return curve + smooth[:, None] * away
 
 
 def mean_demonstration(trajectories: list[Trajectory], n: int = 80) -> Trajectory:

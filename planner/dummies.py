@@ -29,6 +29,7 @@ from planner._scene import side_normal
 from planner.context import Context
 from planner.exceptions import InvalidInputError, OptimizationError
 from planner.path_model import N_SAMPLES, sample_path
+from planner.tool import TOOL
 from planner.trajectory import Trajectory
 
 PREFERENCES = ("close_side", "far_from_obstacle", "high")
@@ -40,7 +41,13 @@ DUMMY_KINDS = {"low": "high", "far_side": "close_side", "near_obstacle": "far_fr
 FAR_CLEARANCE = 0.05
 HIGH_HEIGHT = 0.25  # m above the table where the path passes: above the 0.24 m bag of the scenarios
 LOW_HEIGHT = 0.06  # m: a low dummy skims the table; its spline dips ≈ 2 cm lower, still clear of it
-NEAR_CLEARANCE = 0.02  # m: a near dummy passes this close to the obstacle surface
+# m: a near dummy passes over the bag's top, its held object (planner.tool.TOOL, 2 cm below the TCP)
+# at least this far above it and NEAR_LATERAL to the close side: TCP ≈ 3 cm from the surface. Lower,
+# on a flank, the 21 cm-wide hand would hit the bag before the TCP came that close.
+NEAR_TOOL_GAP = 0.005
+NEAR_LATERAL = 0.03
+NEAR_RISE = 0.03  # m the near pass may rise until the spline's approach also keeps the tool clear
+TOOL_GAP = 0.005  # m every dummy keeps the whole tool off the obstacle and the table
 MARGIN = 0.03  # m kept from every threshold so a dummy is unambiguous
 DEFAULT_LATERAL = 0.15  # m beyond the obstacle surface, sideways, when no reference is given
 DEFAULT_HEIGHT = 0.35  # m above the table, when no reference is given
@@ -116,9 +123,9 @@ def dummy_trajectory(
         lateral = -_lateral_for(max(abs(lateral), 0.0), r + FAR_CLEARANCE + MARGIN, height - cz)
     elif kind == "far_side":
         lateral = abs(lateral)
-    else:  # near_obstacle: just high enough, grazing the obstacle's close flank
-        height = HIGH_HEIGHT + 0.01  # the bag's top is at 0.24 m: any higher and it cannot graze it
-        lateral = -_lateral_for(MARGIN, r + NEAR_CLEARANCE, height - cz)
+    else:  # near_obstacle: just over the top (still "high": the bag's top is at 0.24 m), close side
+        height = max(HIGH_HEIGHT + 0.01, cz + r + TOOL.depth + NEAR_TOOL_GAP)
+        lateral = -NEAR_LATERAL
     return _timed(_feasible_path(context, kind, lateral, height), duration)
 
 
@@ -144,18 +151,25 @@ def _lateral_for(current: float, distance: float, dz: float) -> float:
 def _feasible_path(context: Context, kind: str, lateral: float, height: float) -> np.ndarray:
     """The model through the obstacle-frame passing point, pulled into the gripper-down workspace.
 
-    Close-side passes near the base and high far-side passes at the edge of reach are out of it:
-    the sideways offset shrinks and, for a high pass, the height comes down (never below "high")
-    until every sample is reachable and the dummy still meets exactly its two preferences.
+    Close-side passes near the base and high far-side passes at the edge of reach are out of it,
+    and a wide pass may still bring the hand against the bag: the sideways offset changes (the
+    least change first) and, for a high pass, the height comes down (never below "high"; a near
+    pass rises instead, up to NEAR_RISE) until
+    every sample is reachable, the whole tool keeps TOOL_GAP from the obstacle and the table, and
+    the dummy still meets exactly its two preferences.
     """
     _, l = obstacle_frame(context)
     want = {p: p != DUMMY_KINDS[kind] for p in PREFERENCES}
-    lowest = min(height, max(HIGH_HEIGHT + MARGIN, height - 0.25)) if kind != "low" else height
-    for h in np.linspace(height, lowest, 6):
+    last = min(height, max(HIGH_HEIGHT + MARGIN, height - 0.25)) if kind != "low" else height
+    if kind == "near_obstacle":
+        last = height + NEAR_RISE  # a near pass rises until its approach clears the tool, never sinks
+    steps = np.linspace(0.025, 1.0, 40)
+    scales = np.concatenate([[1.0], np.ravel(np.column_stack([1.0 - steps, 1.0 + steps]))])
+    for h in np.linspace(height, last, 7):
         above = np.array([*context.obstacle_center[:2], context.table_height + h])
-        for scale in np.linspace(1.0, 0.0, 41):
+        for scale in scales:
             x = sample_path(context, above + scale * lateral * l, N_SAMPLES)
-            if _in_workspace(x - context.robot_base, context.table_height - context.robot_base[2]) and _met(context, x) == want:
+            if _in_workspace(x - context.robot_base, context.table_height - context.robot_base[2]) and _tool_clear(context, x) and _met(context, x) == want:
                 return x
     raise OptimizationError(f"no reachable {kind!r} dummy in this scene: the arm cannot pass there gripper-down")
 
@@ -165,6 +179,12 @@ def _in_workspace(x: np.ndarray, table: float) -> bool:
     wrist = x + [0.0, 0.0, WRIST_ABOVE_TCP]
     return bool(np.all((radial >= MIN_RADIAL) & (radial <= MAX_RADIAL)) and np.all(np.linalg.norm(wrist - SHOULDER, axis=1) <= REACH)
                 and np.all(x[:, 2] >= table + 0.02))
+
+
+def _tool_clear(context: Context, x: np.ndarray) -> bool:
+    """Whether the whole tool at the TCP samples ``x`` keeps TOOL_GAP from the obstacle and the table."""
+    gap = TOOL.clearance(x, context.obstacle_center, context.obstacle_radius).min()
+    return bool(gap >= TOOL_GAP and x[:, 2].min() - TOOL.depth >= context.table_height + TOOL_GAP)
 
 
 def _timed(x: np.ndarray, duration: float | None) -> Trajectory:

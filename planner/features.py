@@ -11,6 +11,13 @@ start→goal, positive on the side far from the robot, q = d − r = clearance f
 - ``clearance_rbf``     e^{−((q − c_j)/w_q)²} for centres c_j  (extended set: "about 8 cm away")
 - ``passing_side``      φ_s, averaged near the closest approach  (extended set: the side where it passes)
 
+Distances are measured from the TCP, not from the gripper envelope (:mod:`planner.tool`): the TCP
+is where the carried object is and what a demonstration records, so it is what a person places
+relative to the obstacle; keeping the hand off it is the robot's job, a hard constraint (like the
+table) in :mod:`planner.objective`. One distance per sample also keeps every feature smooth and
+tabulable in 1-D for screening, where a min over boxes would add kinks and depend on the heading.
+A demonstrator cannot push the hand through the obstacle, so "close" means as close as it allows.
+
 Normalisation (the paper sums over N samples): Φ_P is the arc-length-weighted MEAN of φ_P along
 the path, ∫φ dl / ∫dl, with trapezoid weights on the polyline. Every count then lies in [0, 1]
 (side: [−1, 1]) whatever the sampling, so one learning rate α ≈ 1 serves every feature.

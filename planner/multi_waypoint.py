@@ -34,7 +34,7 @@ from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import path_size
 from planner.metrics import arclength_points
-from planner.objective import constraint_values, exact_reward, path_value
+from planner.objective import FEASIBILITY_TOL, constraint_values, exact_reward, path_value
 from planner.path_model import N_SAMPLES, _h00, _h01, _h10, _h11, sample_path
 from planner.path_optimizer import DEFAULT_REGION, PathSolution, SearchRegion, optimize_path
 from planner.trajectory import Trajectory
@@ -96,7 +96,7 @@ def evaluate_multi(context: Context, weights: Weights, waypoints: np.ndarray) ->
     points = (x[:, 0], x[:, 1], x[:, 2])
     value = path_value(NumpyOps, scene, points, exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points))
     g_obs, g_table = constraint_values(NumpyOps, scene, points)
-    return float(value), bool(g_obs.min() >= 0 and g_table.min() >= 0)
+    return float(value), bool(g_obs.min() >= -FEASIBILITY_TOL and g_table.min() >= -FEASIBILITY_TOL)
 
 
 @lru_cache(maxsize=None)

@@ -8,8 +8,12 @@ Robot path objectives Φ_RP (weights θ_RP hand-tuned, see ``ROBOT``):
   clearance q = ‖x − c‖ − r: c = −q + ε/2 inside, (q − ε)²/(2ε) within ε of the surface, else 0.
   It is finite everywhere, so J is finite anywhere in the search region.
 
-Feasibility is a hard constraint, not a cost: every one of the N samples keeps ``margin`` from the
-obstacle surface and stays above the table (:func:`constraint_values`).
+Feasibility is a hard constraint, not a cost: at every one of the N samples, every box of the
+carried tool (:data:`planner.tool.TOOL`: hand, fingers, wrist, held object) keeps ``margin`` from
+the obstacle surface and the tool's lowest point stays ``table_margin`` above the table
+(:func:`constraint_values`). A TCP-only constraint let the hand, 4–16 cm above the TCP, dig into
+the sphere's bulge. The CHOMP cost and the human features still measure from the TCP (the carried
+object's point, where a demonstration is recorded; see :mod:`planner.features`).
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ from planner.features import (
     term_groups,
 )
 from planner.path_model import N_SAMPLES, spline_points
+from planner.tool import TOOL
 from planner.weights import Weights
 
 
@@ -55,13 +60,16 @@ class RobotPathObjective:
     length_weight: float = 1.0  # same order as α = 1 times a normalised count (issue note)
     obstacle_weight: float = 2.0  # makes grazing the obstacle cost about as much as a 10 % detour
     chomp_epsilon: float = 0.05  # CHOMP starts to push 5 cm from the surface
-    margin: float = 0.01  # hard clearance from the surface (m): covers the gaps between samples
-    table_margin: float = 0.003  # m above the table at the samples, for the same reason
+    margin: float = 0.01  # hard tool clearance from the surface (m): covers the gaps between samples
+    table_margin: float = 0.003  # m from the tool's lowest point to the table at the samples, likewise
 
 
 ROBOT = RobotPathObjective()
 SCREEN_SAMPLES = 40  # samples per candidate when ranking the global grid
 SCREEN_MARGIN = 0.01  # m of extra clearance demanded while screening with fewer samples
+# m: SLSQP ends ON an active constraint, to ≈ 1e-9 either side; a micrometre is nothing next to
+# the 1 cm margin, and without it a converged local solve on the tool constraint is thrown away
+FEASIBILITY_TOL = 1e-6
 
 
 def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], human: Any) -> Any:
@@ -115,24 +123,26 @@ def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, An
     return reward
 
 
+
+
 def clearance_margin(ops: Any, scene: Scene) -> Any:
-    """The hard clearance margin: ROBOT.margin, or half the start's/goal's clearance if smaller
-    (a context may put them closer than the margin; the path must still be able to leave)."""
-    c = scene.center
-    q_start = safe_norm(ops, *(a - b for a, b in zip(scene.start, c))) - scene.radius
-    q_goal = safe_norm(ops, *(a - b for a, b in zip(scene.goal, c))) - scene.radius
-    return ops.minimum(ops.minimum(0.5 * q_start, 0.5 * q_goal), ROBOT.margin)
+    """The hard clearance margin: ROBOT.margin, or half the tool's clearance at the start or goal if
+    smaller (a context may put the tool closer than the margin; the path must still be able to leave)."""
+    margin = ROBOT.margin
+    for end in (scene.start, scene.goal):
+        margin = ops.minimum(margin, 0.5 * TOOL.smooth_clearance(ops, end, scene.center, scene.radius))
+    return margin
 
 
 def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any]:
-    """(clearance − margin, height above the table floor) per sample; feasible when both are ≥ 0.
+    """(the tool's smooth clearance − margin, the TCP's height above its floor) per sample;
+    feasible when both are ≥ 0.
 
-    The floor sits ROBOT.table_margin above the table (less if the start or goal is lower):
-    the spline may dip slightly between samples.
+    The TCP's floor keeps the tool's lowest point ROBOT.table_margin above the table (less if the
+    start or goal is lower): the spline may dip slightly between samples.
     """
-    c = scene.center
-    q = safe_norm(ops, points[0] - c[0], points[1] - c[1], points[2] - c[2]) - scene.radius
-    lift = ops.minimum(ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), ROBOT.table_margin)
+    lift = ops.minimum(ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), TOOL.depth + ROBOT.table_margin)
+    q = TOOL.smooth_clearance(ops, points, scene.center, scene.radius)
     return q - clearance_margin(ops, scene), points[2] - (scene.table + lift)
 
 
@@ -143,7 +153,7 @@ def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarra
     points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, N_SAMPLES))
     reward = exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points)
     g_obs, g_table = constraint_values(NumpyOps, scene, points)
-    feasible = (g_obs.min(axis=-1) >= 0) & (g_table.min(axis=-1) >= 0)
+    feasible = (g_obs.min(axis=-1) >= -FEASIBILITY_TOL) & (g_table.min(axis=-1) >= -FEASIBILITY_TOL)
     return path_value(NumpyOps, scene, points, reward), feasible
 
 
@@ -151,15 +161,22 @@ def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray)
     """Approximate J and feasibility for ranking a grid: :func:`table_reward`, SCREEN_SAMPLES samples.
 
     Half the samples halves the cost; the coarser sampling could miss a graze between samples,
-    so screening demands SCREEN_MARGIN more clearance. The local stage re-checks exactly.
+    so screening demands SCREEN_MARGIN more clearance. Candidates inside that extra band are
+    checked (and valued) exactly instead of dropped: a preference for passing close puts the
+    optimum on the tool constraint, and its basin's grid points are the ones in the band.
     """
     scene = numeric_scene(context)
     w = np.asarray(waypoints, dtype=float)
     points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, SCREEN_SAMPLES))
     g_obs, g_table = constraint_values(NumpyOps, scene, points)
     extra = min(SCREEN_MARGIN, float(clearance_margin(NumpyOps, scene)))
-    feasible = (g_obs.min(axis=-1) >= extra) & (g_table.min(axis=-1) >= 0)
-    return path_value(NumpyOps, scene, points, table_reward(scene, weights)(points)), feasible
+    closest, above = g_obs.min(axis=-1), g_table.min(axis=-1) >= 0
+    feasible = (closest >= extra) & above
+    values = path_value(NumpyOps, scene, points, table_reward(scene, weights)(points))
+    band = np.flatnonzero((closest >= 0) & (closest < extra) & above)
+    if band.size:
+        values[band], feasible[band] = evaluate_candidates(context, weights, w[band])
+    return values, feasible
 
 
 def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:

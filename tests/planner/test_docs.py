@@ -17,6 +17,8 @@ MODULES = [
     "planner.learning",
     "planner.demonstrators",
     "planner.multi_waypoint",
+    "planner.tool",
+    "planner.dummies",
 ]
 
 

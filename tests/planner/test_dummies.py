@@ -7,7 +7,8 @@ import pytest
 
 from planner import InvalidInputError, load_scenario, scenario_names
 from planner.demonstrators import Demonstrator, mean_demonstration
-from planner.dummies import DUMMY_KINDS, PREFERENCES, dummy_trajectory, passing, preferences_met
+from planner.dummies import DUMMY_KINDS, PREFERENCES, TOOL_GAP, dummy_trajectory, passing, preferences_met
+from planner.tool import TOOL
 
 # a participant following experiment 2's instructions: close side, far from the bag, high
 PREDEFINED = Demonstrator(side="close", height_m=0.30, clearance_m=0.15)
@@ -26,7 +27,8 @@ def test_each_dummy_meets_two_of_three_preferences(name, with_reference):
         met = preferences_met(ctx, traj)
         assert met == {p: p != broken for p in PREFERENCES}, (kind, met)
         assert passing(ctx, traj.x).clearance > 0.01  # never into the obstacle
-        assert traj.x[:, 2].min() > ctx.table_height + 0.02  # never into the table
+        assert TOOL.clearance(traj.x, ctx.obstacle_center, ctx.obstacle_radius).min() >= TOOL_GAP - 1e-9  # nor the hand
+        assert traj.x[:, 2].min() - TOOL.depth > ctx.table_height  # never into the table, not even the held object
         assert np.allclose(traj.x[[0, -1]], [ctx.start, ctx.goal]) and np.allclose(traj.v[[0, -1]], 0)
 
 

@@ -20,13 +20,10 @@ CONTRACT_KEYS = {
 }
 
 
-# scenario-2's default plan passes 4 cm from the obstacle with the TCP 2 cm above the table: the
-# planner keeps only the TCP point clear, and the hand above it (robot.model.GRIPPER_ENVELOPE)
-# grazes the sphere's bulge. Strict: this starts failing (as it should) once the planner fixes it.
-_HAND_GRAZES = pytest.mark.xfail(strict=True, reason="planner ignores the gripper's extent above the TCP")
-
-
-@pytest.mark.parametrize("name", [n if n != "scenario-2" else pytest.param(n, marks=_HAND_GRAZES) for n in scenario_names()])
+# The planner keeps its tool envelope (planner.tool.TOOL: hand, fingers, wrist, held object) off
+# the obstacle and the table, not just the TCP point: scenario-2's plan once passed 4 cm from the
+# sphere with the TCP 2 cm above the table, and the hand dug 4 cm into the sphere's bulge.
+@pytest.mark.parametrize("name", scenario_names())
 def test_default_plans_track_within_millimetres_without_obstacle_contact(name):
     ctx = load_scenario(name)
     traj = plan(ctx, Weights()).trajectory
@@ -36,7 +33,8 @@ def test_default_plans_track_within_millimetres_without_obstacle_contact(name):
     assert result.final_error_m <= 0.002
     assert result.joint_limit_violations == 0
     assert result.max_torque_ratio <= 1.0
-    assert [c for c in result.contacts if c.kind == "obstacle"] == []
+    assert [c for c in result.contacts if c.kind in ("obstacle", "table")] == []
+    assert result.to_dict()["min_gripper_clearance_m"] > 0
     assert result.executed.t[-1] == pytest.approx(traj.duration + 0.5, abs=0.02)
     assert np.linalg.norm(result.executed.x[-1] - ctx.goal) < 2e-3
 

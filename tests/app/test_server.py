@@ -76,7 +76,8 @@ def test_bad_input_is_refused_plainly_and_the_session_stays_usable(server):
         client.continue_()
         # a two-point demonstration
         two = {"t": [0.0, 0.1], "x": [ctx.start.tolist(), (ctx.start + [0.0, 0.0, 0.01]).tolist()]}
-        with pytest.raises(ActionRefusedError, match="Demonstration rejected: x: .*does not move"):
+        # too short or not moving, depending on how many samples the arm took: rejected either way
+        with pytest.raises(ActionRefusedError, match="Demonstration rejected: "):
             client.demonstrate(two, "path")
         # a drag far outside the workspace and under the table
         wild = {"t": [0.0, 0.3, 0.6], "x": [ctx.start.tolist(), [3.0, 3.0, -1.0], [-2.0, -3.0, 2.0]]}

@@ -3,7 +3,8 @@
 Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights``, ``plan`` /
 ``Plan``, ``learn``, ``coactive_update``, ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``optimize_path``, ``optimize_velocity``,
-``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints); modules
+``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` /
+``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear); modules
 ``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation).
 No UI and no simulator imports here.
 """
@@ -25,6 +26,7 @@ from planner.objective import path_objective
 from planner.path_optimizer import SearchRegion, optimize_path
 from planner.planning import Plan, plan
 from planner.preprocess import validate_demonstration
+from planner.tool import TOOL, ToolEnvelope, ToolPart
 from planner.trajectory import Trajectory
 from planner.velocity_optimizer import VelocityLimits, optimize_velocity
 from planner.weights import Weights
@@ -49,6 +51,9 @@ __all__ = [
     "FEATURE_SETS",
     "SearchRegion",
     "VelocityLimits",
+    "ToolEnvelope",
+    "ToolPart",
+    "TOOL",
     "demonstrators",
     "metrics",
     "load_scenario",

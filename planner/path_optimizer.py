@@ -19,6 +19,7 @@ from planner._scene import scene_vector
 from planner.context import Context
 from planner.exceptions import OptimizationError
 from planner.objective import casadi_functions, evaluate_candidates, screen_candidates
+from planner.tool import TOOL
 from planner.weights import Weights
 
 
@@ -87,6 +88,7 @@ def optimize_path(
     context: Context, weights: Weights, region: SearchRegion = DEFAULT_REGION, spacing: float = GRID_SPACING
 ) -> PathSolution:
     """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists."""
+    _check_ends_clear(context)
     pts, inside = region.lattice(context.table_height, context.robot_base, spacing)
     grid = pts[inside]
     values, feasible = screen_candidates(context, weights, grid)
@@ -109,6 +111,19 @@ def optimize_path(
         k = int(np.argmax(np.where(ok, exact, -np.inf)))
         best_w, best_v = grid[k], float(exact[k])
     return PathSolution(best_w, best_v, float(values[seeds[0]]), len(seeds))
+
+
+def _check_ends_clear(context: Context) -> None:
+    """Refuse a scene whose start or goal already puts the gripper into the obstacle: no path from
+    there is collision-free (the TCP-only check of :class:`Context` cannot see the hand)."""
+    for name, end in (("start", context.start), ("goal", context.goal)):
+        q = float(TOOL.clearance(end[None, :], context.obstacle_center, context.obstacle_radius)[0])
+        if q <= 0:
+            raise OptimizationError(
+                f"{name}: the gripper there overlaps the obstacle by {100 * -q:.1f} cm (the hand spans "
+                f"±{100 * max(p.half_y for p in TOOL.parts):.0f} cm beside the TCP and up to "
+                f"{100 * max(p.z_high for p in TOOL.parts):.0f} cm above it); move the {name} or the obstacle apart"
+            )
 
 
 def _local_maxima(field: np.ndarray) -> np.ndarray:

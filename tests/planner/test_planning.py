@@ -22,6 +22,7 @@ from planner import (
 from planner.demonstrators import PRESETS, mean_demonstration
 from planner.features import path_size
 from planner.path_model import sample_path
+from planner.tool import TOOL
 from planner.velocity_optimizer import ramp_caps
 
 SCENARIOS = [load_scenario(f"scenario-{i}") for i in (1, 2, 3)]
@@ -131,10 +132,13 @@ def test_random_scenes_and_weights_always_give_a_feasible_plan():
             )
         except ValueError:
             continue  # start or goal inside the obstacle
+        ends = TOOL.clearance(np.stack([ctx.start, ctx.goal]), ctx.obstacle_center, ctx.obstacle_radius)
+        if ends.min() <= 0:
+            continue  # the gripper at the start or goal is already in the obstacle (refused: see test_tool)
         w = Weights(path=rng.normal(0, 2, path_size("rbf")), velocity=rng.normal(0, 1, (2, 9)))
         p = plan(ctx, w)
         dense = sample_path(ctx, p.waypoints[1], 3000)
-        assert np.min(np.linalg.norm(dense - ctx.obstacle_center, axis=1)) > ctx.obstacle_radius
+        assert TOOL.clearance(dense, ctx.obstacle_center, ctx.obstacle_radius).min() > 0  # the whole gripper
         assert dense[:, 2].min() >= ctx.table_height
         assert np.all(np.isfinite(p.trajectory.x)) and np.allclose(p.trajectory.v[[0, -1]], 0)
         checked += 1
@@ -142,11 +146,13 @@ def test_random_scenes_and_weights_always_give_a_feasible_plan():
 
 def test_a_start_that_grazes_the_obstacle_can_still_leave():
     base = SCENARIOS[1].to_dict()
-    c = np.array(base["obstacle"]["center"])
-    start = c + np.array([-1.0, 0.0, 0.0]) * (base["obstacle"]["radius"] + 0.003)
+    c, r = np.array(base["obstacle"]["center"]), base["obstacle"]["radius"]
+    offsets = r + np.linspace(0.0, 0.1, 1001)  # TCP distances from the centre, towards the robot
+    gaps = TOOL.clearance(c - offsets[:, None] * [1.0, 0.0, 0.0], c, r)
+    start = c - offsets[np.argmax(gaps >= 0.003)] * np.array([1.0, 0.0, 0.0])  # the gripper 3 mm from the bag
     ctx = Context.from_dict({**base, "start": start.tolist()})
     dense = sample_path(ctx, plan(ctx).waypoints[1], 3000)
-    assert np.min(np.linalg.norm(dense - c, axis=1)) > ctx.obstacle_radius
+    assert TOOL.clearance(dense, c, r).min() > 0
 
 
 def test_plan_and_learn_name_bad_arguments():

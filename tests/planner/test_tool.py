@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from planner import Weights, load_scenario, optimize_path_multi, plan, scenario_names
+from planner import OptimizationError, Weights, load_scenario, optimize_path_multi, plan, scenario_names
 from planner._ops import NumpyOps
 from planner.demonstrators import PRESETS
 from planner.objective import ROBOT
@@ -83,3 +83,11 @@ def test_no_demonstrator_shows_a_path_the_gripper_cannot_take(name):
         demo = PRESETS[name].demonstrate(ctx, rng)
         assert TOOL.clearance(demo.x, ctx.obstacle_center, ctx.obstacle_radius).min() > 0.005, ctx.name
         assert demo.x[:, 2].min() - TOOL.depth > ctx.table_height
+
+
+def test_a_start_where_the_hand_already_overlaps_the_obstacle_is_refused_by_name():
+    ctx = load_scenario("scenario-1")
+    c, r = ctx.obstacle_center, ctx.obstacle_radius
+    overlap = ctx.replace(start=c - [r + 0.02, 0.0, 0.0])  # TCP 2 cm off the surface, the hand 3.4 cm deep
+    with pytest.raises(OptimizationError, match="^start: the gripper there overlaps the obstacle by 0.8 cm"):
+        plan(overlap)

@@ -41,7 +41,7 @@ def _demo() -> Trajectory:
 
 
 def test_a_participant_teaches_executes_and_rates_through_the_page(server):
-    with HeadlessClient(_url(server), "T-flow", timeout=60, speed=4.0) as client:
+    with HeadlessClient(_url(server), "T-flow", timeout=60, speed=2.0) as client:
         assert client.state()["step"] == "familiarisation"
         client.continue_()
         sent = client.demonstrate(_demo(), "path")
@@ -72,7 +72,7 @@ def test_a_participant_teaches_executes_and_rates_through_the_page(server):
 
 def test_bad_input_is_refused_plainly_and_the_session_stays_usable(server):
     ctx = load_scenario("scenario-1")
-    with HeadlessClient(_url(server), "T-bad", timeout=60, speed=4.0) as client:
+    with HeadlessClient(_url(server), "T-bad", timeout=60, speed=2.0) as client:
         client.continue_()
         # a two-point demonstration
         two = {"t": [0.0, 0.1], "x": [ctx.start.tolist(), (ctx.start + [0.0, 0.0, 0.01]).tolist()]}
@@ -137,7 +137,7 @@ def test_each_tab_has_its_own_arm_and_scene(server):
 
 
 def test_a_refused_learn_keeps_the_demonstration_for_another_try(server):
-    with HeadlessClient(_url(server), "T-kind", timeout=60, speed=4.0) as client:
+    with HeadlessClient(_url(server), "T-kind", timeout=60, speed=2.0) as client:
         client.continue_()
         client.demonstrate(_demo(), "path")
         conn = client.conn

@@ -46,7 +46,7 @@ def test_a_reload_resumes_at_the_stored_step_and_the_tlx_page_submits(server):
 
 def test_a_velocity_demonstration_drags_along_the_line_only(server):
     ctx = load_scenario("scenario-1")
-    with HeadlessClient(_url(server), "T-vel", timeout=60, speed=3.0) as client:
+    with HeadlessClient(_url(server), "T-vel", timeout=60, speed=2.0) as client:
         client.continue_()
         client.demonstrate({"t": [0.0, 3.0], "x": [ctx.start.tolist(), ctx.goal.tolist()]}, "path")  # sloppy but valid
         client.learn("path")

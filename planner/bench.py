@@ -7,7 +7,8 @@
   ≤ 0.5 % (negative: the optimiser beat the grid, which it usually does between grid points).
 - ``acceptance``: learn in scenario 1 from the mean of four demonstrations of each synthetic
   demonstrator, plan in all three scenarios; worst distance error, closest-approach height and
-  clearance errors, side kept, near/far speed ratios — for both feature sets.
+  clearance errors, side kept, near/far speed ratios, and the least clearance of the whole
+  carried tool (planner.tool.TOOL, not just the TCP) from the obstacle — for both feature sets.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from planner.learning import learn
 from planner.objective import casadi_functions, evaluate_candidates
 from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.planning import plan
+from planner.tool import TOOL
 from planner.weights import Weights
 
 TARGET_MS = 50.0
@@ -110,6 +112,7 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
                 "dq": got["clearance"] - want["clearance"],
                 "side_kept": metrics.obstacle_side(ctx, tr) == person.side,
                 "speed_ratio": metrics.speed_ratio(ctx, tr),
+                "tool_clearance": float(TOOL.clearance(tr.x, ctx.obstacle_center, ctx.obstacle_radius).min()),
             }
         )
     result = {
@@ -118,6 +121,7 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
         "worst_clearance_error": max(abs(r["dq"]) for r in rows),
         "side_kept": all(r["side_kept"] for r in rows),
         "speed_ratios": [r["speed_ratio"] for r in rows],
+        "min_tool_clearance_m": min(r["tool_clearance"] for r in rows),
     }
     result["ok"] = (
         result["side_kept"] and result["worst_error"] <= 0.12 and result["worst_height_error"] <= 0.06 and result["worst_clearance_error"] <= 0.05

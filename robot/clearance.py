@@ -5,7 +5,8 @@ an axis-aligned box in the world frame, offset from the TCP. The distance from t
 (c, r) to a box with centre b and half extents h is ‖max(|c − b| − h, 0)‖ − r (negative: overlap).
 The boxes bound the collision meshes, so the figure errs on the safe side, by up to ~2.5 cm at
 the hand's rounded corners (measured against MuJoCo's mesh distances in the tests).
-Pure numpy: a planner can mirror it to keep the hand, not only the TCP, off the obstacle.
+The planner plans against its own envelope, ``planner.tool.TOOL`` (these parts plus the held
+object); ``tests/robot/test_tool_envelope.py`` checks that it contains these boxes and the meshes.
 
 Example:
     >>> clearance = gripper_clearance(plan.trajectory.x, ctx.obstacle_center, ctx.obstacle_radius)

@@ -91,3 +91,18 @@ def test_a_start_where_the_hand_already_overlaps_the_obstacle_is_refused_by_name
     overlap = ctx.replace(start=c - [r + 0.02, 0.0, 0.0])  # TCP 2 cm off the surface, the hand 3.4 cm deep
     with pytest.raises(OptimizationError, match="^start: the gripper there overlaps the obstacle by 0.8 cm"):
         plan(overlap)
+
+
+def test_the_constraint_jacobian_is_exact_where_the_hand_is_nearest():
+    from planner._scene import scene_vector
+    from planner.features import path_size
+    from planner.objective import casadi_functions
+
+    ctx = load_scenario("scenario-2")
+    _, g = casadi_functions("rbf")
+    scene, theta = scene_vector(ctx), np.zeros(path_size("rbf"))
+    p = ctx.obstacle_center + [-0.05, -0.2, -0.02]  # a low pass beside the sphere: the hand overlaps it
+    values, jac = (np.asarray(a) for a in g(p, scene, theta))
+    assert values[:80].min() < 0  # the tool rows are violated: their gradient must lead SLSQP out
+    fd = np.column_stack([(np.asarray(g(p + e, scene, theta)[0]) - np.asarray(g(p - e, scene, theta)[0])).ravel() / 2e-6 for e in np.eye(3) * 1e-6])
+    assert np.allclose(jac, fd, atol=1e-5)

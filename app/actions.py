@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from app import ui_labels as L
 from app.speed_sliders import slider_demonstration
 from app.traces import trajectory_of
 from planner import Context, Trajectory
@@ -63,7 +64,7 @@ class Actions:
             self._validate(doc)
         except expected_errors() as exc:
             self.pending = None
-            message = f"Demonstration rejected: {exc}. Press Start demonstration to try again."
+            message = L.demonstration_rejected(exc)
             self.notify(message, error=True)
             return message
         finally:

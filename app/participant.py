@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 import viser
 
+from app import ui_labels as L
 from app.actions import Actions, expected_errors
 from app.arm import Arm
 from app.arm_view import ArmView
@@ -84,11 +85,11 @@ class Participant(Actions):
         try:
             message = action(*args)
         except expected_errors() as exc:
-            message = f"{_title(action)} refused: {exc}"
+            message = L.refused(_title(action), exc)
             self.notify(message, error=True)
         except Exception as exc:  # noqa: BLE001 - a bug must not take the participant's page down
             traceback.print_exc()
-            message = f"{_title(action)} failed unexpectedly ({type(exc).__name__}: {exc}); your data so far is safe."
+            message = L.failed_unexpectedly(_title(action), exc)
             self.notify(message, error=True)
         if self.session is None or self.closed.is_set():
             return

@@ -32,6 +32,12 @@ PLAN = "Plan"
 EXECUTE = "Execute"
 EXECUTION_SPEED = "Execution speed"  # button group "1×" | "2×" | "4×"; once chosen its label reads "Execution speed: 4×"
 
+
+def execution_speed_label(choice: str) -> str:
+    """Label of the "Execution speed" button group once ``choice`` (e.g. "4×") is chosen."""
+    return f"{EXECUTION_SPEED}: {choice}"
+
+
 # questionnaires
 LIKERT_NEXT = "Next"  # a Likert item is a button group labelled with the statement, options "1".."7"
 TLX_SUBMIT = "Submit"
@@ -63,3 +69,42 @@ def likert_statement(label: str) -> str:
 EDIT_SCENE = "Edit scene"  # checkbox: shows gizmos on start, goal and obstacle
 EXPORT = "Export this participant's data"  # experimenter panel: downloads their CSV tables as a zip
 FREE_PLAY = "Free play (no study protocol)"  # sign-in checkbox: opens a free-play session instead of the study
+
+
+# Refusals: how the app words an outcome it did not accept (in "Status" or on a modal page's
+# message line). The server writes them only through these helpers; the client recognises them
+# with :func:`is_refusal`, so the two cannot drift apart.
+_REFUSED = " refused: "
+_FAILED = " failed unexpectedly ("
+_REJECTED = "Demonstration rejected: "
+_PAGE = "**"
+
+
+def refused(action: str, why: object) -> str:
+    """An expected refusal of ``action`` (a title, e.g. "Learn"): "Learn refused: why"."""
+    return f"{action}{_REFUSED}{why}"
+
+
+def failed_unexpectedly(action: str, exc: BaseException) -> str:
+    """A bug while doing ``action``: named, with the promise that stored data is untouched."""
+    return f"{action}{_FAILED}{type(exc).__name__}: {exc}); your data so far is safe."
+
+
+def demonstration_rejected(why: object) -> str:
+    """A recorded demonstration that cannot be learned from (nothing stored)."""
+    return f"{_REJECTED}{why}. Press {START_DEMO} to try again."
+
+
+def page_refusal(why: object) -> str:
+    """A modal page's message line when its answer is not accepted: the reason in bold."""
+    return f"{_PAGE}{why}{_PAGE}"
+
+
+def is_refusal(text: str) -> bool:
+    """Whether a Status text or page message is one of the refusals above."""
+    return _REFUSED in text or _FAILED in text or text.startswith(_REJECTED) or text.startswith(_PAGE)
+
+
+def refusal_reason(text: str) -> str:
+    """The refusal's text without a page message's bold markers."""
+    return text.strip("* ")

@@ -17,6 +17,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
+from app import ui_labels as L
 from app.client.connection import ViserConnection
 from app.client.mirror import Mirror
 from app.exceptions import ActionRefusedError, ClientTimeoutError
@@ -32,7 +33,7 @@ def await_answer(conn: ViserConnection, action: str, done: Callable[[Mirror], bo
 
     def outcome(m: Mirror) -> str | None:
         news = m.news_since(marks)
-        if news and reads_as_refusal(news[-1]) and not m.busy():
+        if news and L.is_refusal(news[-1]) and not m.busy():
             return "refused"
         if done(m) and m.status.seq > marks[0]:
             return "done"
@@ -47,16 +48,10 @@ def await_answer(conn: ViserConnection, action: str, done: Callable[[Mirror], bo
         if result == "done":
             return
         if result == "refused":
-            raise ActionRefusedError(action, news[-1].strip("* "))
+            raise ActionRefusedError(action, L.refusal_reason(news[-1]))
         seen = conn.read(Mirror.marks)
         time.sleep(REFUSAL_SETTLE_S)  # a refusal stays; a success follows with its effect at once
         if conn.read(outcome) == "done":
             return
         if conn.read(Mirror.marks) == seen and conn.read(lambda m: not m.busy()) and not conn.read(done):
-            raise ActionRefusedError(action, news[-1].strip("* "))
-
-
-def reads_as_refusal(text: str) -> bool:
-    """The app's outcome texts for refusals (app.participant): "<Action> refused: why", "... failed
-    unexpectedly ...", "Demonstration rejected: why", a sign-in page's bold "**why**"."""
-    return " refused: " in text or "failed unexpectedly" in text or text.startswith("Demonstration rejected") or text.startswith("**")
+            raise ActionRefusedError(action, L.refusal_reason(news[-1]))

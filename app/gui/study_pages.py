@@ -25,7 +25,7 @@ class _Page:
 
     def refuse(self, why: str) -> None:
         """Keep the page open and say, in bold on the page, why its answer was not accepted."""
-        self.message.content = f"**{why}**"
+        self.message.content = L.page_refusal(why)
 
     def close(self) -> None:
         self.modal.close()
@@ -99,7 +99,7 @@ class LikertPage(_Page):
 
     async def _next(self, _event: viser.GuiEvent) -> None:
         if self.missing:
-            self.message.content = f"**Please answer every statement first** ({len(self.missing)} left)."
+            self.refuse(f"Please answer every statement first ({len(self.missing)} left).")
             return
         self.on_next(dict(self.answers))
 

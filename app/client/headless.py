@@ -195,9 +195,9 @@ class HeadlessClient:
         option = next((o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None)
         if option is None:
             raise ActionRefusedError(f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}")
-        if not group.label.endswith(option):
+        if group.label != L.execution_speed_label(option):
             conn.set_value(group, option)
-            conn.wait_for(lambda m: m.gui[group.uuid].label.endswith(option), f"the execution speed {option}")
+            conn.wait_for(lambda m: m.gui[group.uuid].label == L.execution_speed_label(option), f"the execution speed {option}")
 
     # -- questionnaires ----------------------------------------------------------------------
     def rate(self, statement: str, value: int) -> dict[str, Any]:

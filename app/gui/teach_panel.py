@@ -48,7 +48,7 @@ class TeachPanel:
         with g.add_folder("Robot"):
             self.learn = g.add_button(L.LEARN, color="green")
             self.plan = g.add_button(L.PLAN)
-            self.execution_speed = g.add_button_group("Execution speed", EXECUTION_SPEEDS)
+            self.execution_speed = g.add_button_group(L.EXECUTION_SPEED, EXECUTION_SPEEDS)
             self.execute = g.add_button(L.EXECUTE, color="orange")
             self.tracking = g.add_markdown("")
         with g.add_folder("Help", expand_by_default=False):
@@ -60,7 +60,7 @@ class TeachPanel:
 
     async def _speed_chosen(self, event: viser.GuiEvent) -> None:
         self.speed_factor = float(str(event.target.value).rstrip("×"))
-        self.execution_speed.label = f"Execution speed: {event.target.value}"
+        self.execution_speed.label = L.execution_speed_label(str(event.target.value))
 
     def set_status(self, text: str) -> None:
         self.status.value = text

@@ -89,3 +89,14 @@ def test_free_play_sign_in_and_scenario_choice(url):
         state = client.set_scenario("scenario-2")
         assert state["scenario"] == "scenario-2" and state["context"] == load_scenario("scenario-2").to_dict()
         assert client.set_scenario("scenario-2")["revision"] == state["revision"]  # choosing it again changes nothing
+
+
+def test_execution_speed_choice_shows_in_its_label_and_an_unoffered_one_is_refused(url):
+    from app import ui_labels as L
+
+    with HeadlessClient(url, "hc-speed", timeout=30, free_play=True) as client:
+        client.set_execution_speed(4)
+        labels = client.conn.read(lambda m: [e.label for e in m.gui.values() if e.kind == "ButtonGroup"])
+        assert L.execution_speed_label("4×") in labels
+        with pytest.raises(ActionRefusedError, match="the app offers 1×, 2×, 4×"):
+            client.set_execution_speed(3)

@@ -15,15 +15,30 @@ import viser
 from viser.extras import ViserUrdf
 
 from app import ui_labels as L
+from app.exceptions import AppError
+from planner import TOOL, ToolPart
 
 if TYPE_CHECKING:
     import yourdfpy
 
 HANDLE_SCALE = 0.15  # gizmo arrows 15 cm long: easy to grab, small next to the arm
-CARRIED_SIZE = (0.05, 0.05, 0.07)  # a small box held in the gripper (m)
 CARRIED_COLOR = (250, 200, 40)
 _URDF_LOCK = threading.Lock()
 _PUSH_TOLERANCE = 1e-4  # rad: smaller joint changes are not worth a pose push
+
+
+def carried_object() -> ToolPart:
+    """The held object exactly as the planner keeps it off the obstacle and the table
+    (``planner.TOOL``'s "object" part): what the participant sees is what is planned for."""
+    for part in TOOL.parts:
+        if part.name == "object":
+            return part
+    raise AppError("planner.TOOL has no 'object' part: name the held object's box 'object' in planner/tool.py")
+
+
+def carried_center(tcp: np.ndarray) -> np.ndarray:
+    """World position (m) of the held object's box centre for a TCP at ``tcp`` (gripper down)."""
+    return np.asarray(tcp, dtype=float) + np.array([0.0, 0.0, carried_object().offset])
 
 
 @cache
@@ -48,10 +63,9 @@ class ArmView:
         scene.add_frame("/panda", show_axes=False, position=tuple(base))
         with _URDF_LOCK:
             self._urdf = ViserUrdf(client, shared_urdf(), root_node_name="/panda")
-        # The carried object hangs below the TCP (gripper down): its top sits between the fingers.
-        self.carried = scene.add_box(
-            "/carried", color=CARRIED_COLOR, dimensions=CARRIED_SIZE, position=(0.0, 0.0, -1.0)
-        )
+        # The carried object is the planner's own box (gripper down: world-aligned at the TCP).
+        size = tuple(2.0 * h for h in carried_object().half)
+        self.carried = scene.add_box(L.CARRIED_NODE, color=CARRIED_COLOR, dimensions=size, position=(0.0, 0.0, -1.0))
         self.handle = scene.add_transform_controls(
             L.HANDLE_NODE, scale=HANDLE_SCALE, disable_rotations=True, depth_test=False,
         )
@@ -64,7 +78,7 @@ class ArmView:
         with _URDF_LOCK:
             self._urdf.update_cfg(q)
         self._last_q = q.copy()
-        self.carried.position = tuple(tcp - np.array([0.0, 0.0, CARRIED_SIZE[2] / 2 - 0.01]))
+        self.carried.position = tuple(carried_center(tcp))
         if move_handle:
             self.handle.position = tuple(tcp)
         return True

@@ -22,6 +22,7 @@ START_DEMO = "Start demonstration"
 STOP_DEMO = "Stop demonstration"
 DISCARD_DEMO = "Discard demonstration"
 HANDLE_NODE = "/demo/handle"  # transform gizmo at the end effector that the user drags
+CARRIED_NODE = "/carried"  # box of the held object at the TCP (the planner's own dimensions)
 SPEED_NEAR = "Speed near obstacle (m/s)"
 SPEED_FAR = "Speed far from obstacle (m/s)"
 USE_SLIDER_SPEEDS = "Use slider speeds"

@@ -100,3 +100,22 @@ def test_execution_speed_choice_shows_in_its_label_and_an_unoffered_one_is_refus
         assert L.execution_speed_label("4×") in labels
         with pytest.raises(ActionRefusedError, match="the app offers 1×, 2×, 4×"):
             client.set_execution_speed(3)
+
+
+def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(url):
+    from app import ui_labels as L
+    from planner import TOOL
+
+    part = next(p for p in TOOL.parts if p.name == "object")
+    with HeadlessClient(url, "hc-carried", timeout=30, free_play=True) as client:
+        node = client.conn.read(lambda m: m.effective_node(L.CARRIED_NODE))
+        assert tuple(node.props["dimensions"]) == pytest.approx(tuple(2 * h for h in part.half))
+
+        def posed(m):  # the first arm tick places both (a loaded machine may not have run it yet)
+            box, hand = m.world_pose(L.CARRIED_NODE)[1], m.world_pose(L.HANDLE_NODE)[1]
+            return hand[0] > 0.1 and np.linalg.norm(box[:2] - hand[:2]) < 1e-6
+
+        client.conn.wait_for(posed, "the carried object under the hand", 30)
+        tcp = client.conn.read(lambda m: m.world_pose(L.HANDLE_NODE)[1])
+        bottom = client.conn.read(lambda m: m.world_pose(L.CARRIED_NODE)[1])[2] - part.half[2]
+        assert bottom == pytest.approx(tcp[2] - TOOL.depth, abs=1e-3)  # the tool's lowest point, as planned

@@ -141,3 +141,13 @@ class StudyConfigError(AppError, ValueError):
     def __init__(self, field: str, problem: str) -> None:
         self.field = field
         super().__init__(f"{field}: {problem}")
+
+
+class StaticAssetsNotFoundError(AppError):
+    """The app's web assets (help text, questionnaire wording) are in none of the places it looks."""
+
+    def __init__(self, searched: list[str]) -> None:
+        super().__init__(
+            f"static assets not found (looked in {', '.join(searched)}): reinstall prefteach "
+            "('pip install .' ships the repository's static/ folder as app/static), or run from a checkout that has static/"
+        )

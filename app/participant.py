@@ -30,8 +30,8 @@ from app.gui.scene_panel import ScenePanel
 from app.gui.study_pages import LikertPage, SignInPage, TlxPage
 from app.gui.teach_panel import TeachPanel
 from app.live import LiveLoop
-from app.scene import TaskScene
-from app.scene_editing import SceneEditor
+from app.scene import TaskScene, aim_camera
+from app.scene_editing import EDITED_SUFFIX, SceneEditor
 from app.traces import TraceView, trajectory_of
 from planner import Context, load_scenario
 
@@ -63,6 +63,7 @@ class Participant(Actions):
         self._dragging = False
         self._ticks = 0
         self.executed_trace: list[np.ndarray] = []
+        self._aimed_at = _scenario_of(self.context)  # the server's initial camera frames this one
 
         self.task = TaskScene(client.scene)
         self.task.show(self.context)
@@ -172,6 +173,9 @@ class Participant(Actions):
     def _show_context(self, context: Context) -> None:
         self.context = context
         self.task.show(context)
+        if _scenario_of(context) != self._aimed_at:  # a new task; an edit of this one keeps the view
+            self._aimed_at = _scenario_of(context)
+            aim_camera(self.client, context)
         self.editor.place(context)
         for which in ("demo", "executed", "guide"):  # traces of the old scene mean nothing in the new one
             self.traces.show_trace(which, np.zeros((0, 3)))
@@ -250,6 +254,11 @@ class Participant(Actions):
             self._dragging = False
             if not self.arm.recording and self.arm.mode == "kinesthetic":
                 self.arm.hold()  # a feel-the-arm drag outside a demonstration: stiff again where released
+
+
+def _scenario_of(context: Context) -> str:
+    """The study scenario a context is, or was edited from."""
+    return (context.name or "").removesuffix(EDITED_SUFFIX)
 
 
 def _title(action: Callable) -> str:

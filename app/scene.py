@@ -43,6 +43,14 @@ def camera_pose(context: Context) -> tuple[np.ndarray, np.ndarray]:
     return position, look_at
 
 
+def aim_camera(client: viser.ClientHandle, context: Context) -> None:
+    """Aim this client's camera at ``context``'s task (see :func:`camera_pose`)."""
+    position, look_at = camera_pose(context)
+    with client.atomic():  # one batch: the browser never draws the new spot looking at the old task
+        client.camera.position = tuple(position)
+        client.camera.look_at = tuple(look_at)  # after position, which drags look_at along
+
+
 @dataclass
 class TaskScene:
     """Scene nodes of one task context under ``/task`` in one client's scene.

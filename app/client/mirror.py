@@ -96,6 +96,7 @@ class Mirror:
         self.state: dict[str, Any] | None = None  # parsed "Session state"
         self.state_seq = 0
         self.replay_done = False
+        self.camera: dict[str, np.ndarray] = {}  # "position", "look_at": where the server last aimed it
         self.created = 0  # GUI elements created so far (the next one gets seq created + 1)
 
     # -- applying messages -------------------------------------------------------------------
@@ -189,6 +190,10 @@ class Mirror:
 
     def _remove_notification(self, message: _messages.RemoveNotificationMessage) -> None:
         self.notifications.pop(message.uuid, None)
+
+    def _set_camera(self, message: Any) -> None:
+        key = "position" if isinstance(message, _messages.SetCameraPositionMessage) else "look_at"
+        self.camera[key] = np.array(getattr(message, key), dtype=float)
 
     def _replay_done(self, message: _messages.ReplayDoneMessage) -> None:
         self.replay_done = True
@@ -328,6 +333,8 @@ def _rotation(wxyz: tuple[float, float, float, float]) -> np.ndarray:
 
 _HANDLERS = {
     _messages.GuiUpdateMessage: Mirror._update_gui,
+    _messages.SetCameraPositionMessage: Mirror._set_camera,
+    _messages.SetCameraLookAtMessage: Mirror._set_camera,
     _messages.GuiRemoveMessage: Mirror._remove_gui,
     _messages.ResetGuiMessage: Mirror._reset_gui,
     _messages.GuiModalMessage: Mirror._open_modal,

@@ -119,3 +119,20 @@ def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(url):
         tcp = client.conn.read(lambda m: m.world_pose(L.HANDLE_NODE)[1])
         bottom = client.conn.read(lambda m: m.world_pose(L.CARRIED_NODE)[1])[2] - part.half[2]
         assert bottom == pytest.approx(tcp[2] - TOOL.depth, abs=1e-3)  # the tool's lowest point, as planned
+
+
+def test_a_scenario_change_aims_that_tabs_camera_at_the_new_task_only(url):
+    from app.scene import camera_pose
+
+    def aimed_at(name):
+        position, look_at = camera_pose(load_scenario(name))
+        return lambda m: all(k in m.camera for k in ("position", "look_at")) and np.allclose(
+            m.camera["position"], position, atol=1e-6) and np.allclose(m.camera["look_at"], look_at, atol=1e-6)
+
+    with HeadlessClient(url, "hc-cam", timeout=30, free_play=True) as client, \
+            HeadlessClient(url, "hc-cam-other", timeout=30, free_play=True) as other:
+        client.set_scenario("scenario-2")
+        client.conn.wait_for(aimed_at("scenario-2"), "the camera on scenario-2", 30)
+        client.set_scenario("scenario-3")
+        client.conn.wait_for(aimed_at("scenario-3"), "the camera on scenario-3", 30)
+        assert not other.conn.read(aimed_at("scenario-3"))  # another tab keeps its own view

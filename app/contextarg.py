@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+import argparse
 import os
 
 from app.errors import read_json
 from planner import Context, load_scenario
+
+
+def add_context_argument(parser: argparse.ArgumentParser) -> None:
+    """The required ``--context`` option that :func:`load_context` reads."""
+    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
 
 
 def load_context(value: str) -> Context:

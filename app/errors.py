@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import json
 import os
@@ -61,6 +62,12 @@ def read_json(path: str, what: str) -> object:
         raise CommandError(f"{what} file {path!r} is not valid JSON: {exc}") from None
     except OSError as exc:
         raise CommandError(f"cannot read {what} file {path!r}: {exc.strerror}") from None
+
+
+def add_output_arguments(parser: argparse.ArgumentParser, what: str = "the result", out_note: str = "") -> None:
+    """``--json`` and ``--out``, the two options :func:`write_output` serves."""
+    parser.add_argument("--json", action="store_true", help=f"print {what} as JSON alone on stdout")
+    parser.add_argument("--out", help=f"also write {what} JSON to this file{out_note}")
 
 
 def write_output(doc: object, *, as_json: bool, out: str | None, summary: str | None = None) -> None:

@@ -5,17 +5,16 @@ from __future__ import annotations
 import argparse
 import sys
 
-from app.contextarg import load_context
-from app.errors import read_json, write_output
+from app.contextarg import add_context_argument, load_context
+from app.errors import add_output_arguments, read_json, write_output
 
 HELP = "Execute a plan on the simulated impedance-controlled Panda (default: plan with default weights first)."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    add_context_argument(parser)
     parser.add_argument("--plan", help="plan JSON: a `prefteach plan` output or a bare trajectory {t, x, v?}")
-    parser.add_argument("--json", action="store_true", help="print the result as JSON alone on stdout")
-    parser.add_argument("--out", help="also write the JSON result to this file")
+    add_output_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -4,19 +4,18 @@ from __future__ import annotations
 
 import argparse
 
-from app.contextarg import load_context
-from app.errors import read_json, write_output
+from app.contextarg import add_context_argument, load_context
+from app.errors import add_output_arguments, read_json, write_output
 
 HELP = "Print the feature counts (and metrics) of a trajectory or plan in a context."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    add_context_argument(parser)
     parser.add_argument("--traj", required=True, help="trajectory JSON {t, x, v?} or a `prefteach plan` output")
     parser.add_argument("--feature-set", choices=("rbf", "paper"), default="rbf", help="which features to count")
     parser.add_argument("--demo", action="store_true", help="treat it as a raw demonstration: validate, filter, resample first")
-    parser.add_argument("--json", action="store_true", help="print the result as JSON alone on stdout")
-    parser.add_argument("--out", help="also write the JSON result to this file")
+    add_output_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:

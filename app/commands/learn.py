@@ -5,19 +5,18 @@ from __future__ import annotations
 import argparse
 
 from app.commands._weights import add_weights_arguments, load_weights
-from app.contextarg import load_context
-from app.errors import read_json, write_output
+from app.contextarg import add_context_argument, load_context
+from app.errors import add_output_arguments, read_json, write_output
 
 HELP = "Update the weights from one demonstration (plan with the current weights, compare, update)."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    add_context_argument(parser)
     parser.add_argument("--demo", required=True, help="demonstration JSON {t, x}: timestamped positions at any rate")
     add_weights_arguments(parser)
     parser.add_argument("--part", choices=("path", "velocity", "both"), default="both", help="which weights the demonstration teaches")
-    parser.add_argument("--json", action="store_true", help="print the new weights as JSON alone on stdout")
-    parser.add_argument("--out", help="also write the new weights JSON to this file (feed it back with --weights)")
+    add_output_arguments(parser, "the new weights", " (feed it back with --weights)")
 
 
 def run(args: argparse.Namespace) -> int:

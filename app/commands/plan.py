@@ -5,17 +5,16 @@ from __future__ import annotations
 import argparse
 
 from app.commands._weights import add_weights_arguments, load_weights
-from app.contextarg import load_context
-from app.errors import write_output
+from app.contextarg import add_context_argument, load_context
+from app.errors import add_output_arguments, write_output
 
 HELP = "Plan a trajectory (path, then velocity) for a context and weights."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--context", required=True, help="context JSON file or scenario name (scenario-1 ...)")
+    add_context_argument(parser)
     add_weights_arguments(parser)
-    parser.add_argument("--json", action="store_true", help="print the plan as JSON alone on stdout")
-    parser.add_argument("--out", help="also write the plan JSON to this file")
+    add_output_arguments(parser, "the plan")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -4,7 +4,8 @@ Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights`
 ``Plan``, ``learn``, ``coactive_update``, ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``optimize_path``, ``optimize_velocity``,
 ``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` /
-``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear); modules
+``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear), ``ReachModel`` /
+``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan sample stays there); modules
 ``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation).
 No UI and no simulator imports here.
 """
@@ -26,6 +27,7 @@ from planner.objective import path_objective
 from planner.path_optimizer import SearchRegion, optimize_path
 from planner.planning import Plan, plan
 from planner.preprocess import validate_demonstration
+from planner.reach import GRIPPER_DOWN_REACH, ReachModel
 from planner.tool import TOOL, ToolEnvelope, ToolPart
 from planner.trajectory import Trajectory
 from planner.velocity_optimizer import VelocityLimits, optimize_velocity
@@ -54,6 +56,8 @@ __all__ = [
     "ToolEnvelope",
     "ToolPart",
     "TOOL",
+    "ReachModel",
+    "GRIPPER_DOWN_REACH",
     "demonstrators",
     "metrics",
     "load_scenario",

@@ -13,12 +13,12 @@ import numpy as np
 
 from planner.context import Context
 
-SCENE_SIZE = 14  # start 3, goal 3, centre 3, radius, table, side normal 2, start–goal distance
+SCENE_SIZE = 17  # start 3, goal 3, centre 3, radius, table, side normal 2, start–goal distance, base 3
 
 
 @dataclass(frozen=True)
 class Scene:
-    """start, goal, obstacle centre (3 values each), radius, table height, side normal (2), span."""
+    """start, goal, obstacle centre (3 values each), radius, table height, side normal (2), span, base (3)."""
 
     start: tuple[Any, Any, Any]
     goal: tuple[Any, Any, Any]
@@ -27,12 +27,13 @@ class Scene:
     table: Any
     normal: tuple[Any, Any]
     span: Any  # ‖goal − start‖, the paper's D(p_g)
+    base: tuple[Any, Any, Any] = (0.0, 0.0, 0.0)  # robot base: the reach model is relative to it
 
     @classmethod
     def from_vector(cls, v: Any) -> "Scene":
-        """Unpack a length-14 vector (numpy array or casadi SX) in :func:`scene_vector` order."""
+        """Unpack a length-17 vector (numpy array or casadi SX) in :func:`scene_vector` order."""
         e = [v[i] for i in range(SCENE_SIZE)]
-        return cls(tuple(e[0:3]), tuple(e[3:6]), tuple(e[6:9]), e[9], e[10], (e[11], e[12]), e[13])
+        return cls(tuple(e[0:3]), tuple(e[3:6]), tuple(e[6:9]), e[9], e[10], (e[11], e[12]), e[13], tuple(e[14:17]))
 
 
 def side_normal(context: Context) -> np.ndarray:
@@ -53,7 +54,7 @@ def side_normal(context: Context) -> np.ndarray:
 
 
 def scene_vector(context: Context) -> np.ndarray:
-    """The 14 numbers of :class:`Scene` for a context."""
+    """The 17 numbers of :class:`Scene` for a context."""
     return np.concatenate(
         [
             context.start,
@@ -62,6 +63,7 @@ def scene_vector(context: Context) -> np.ndarray:
             [context.obstacle_radius, context.table_height],
             side_normal(context),
             [context.start_goal_distance],
+            context.robot_base,
         ]
     )
 

@@ -34,7 +34,7 @@ from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import path_size
 from planner.metrics import arclength_points
-from planner.objective import FEASIBILITY_TOL, constraint_values, exact_reward, path_value
+from planner.objective import FEASIBILITY_TOL, constraint_values, exact_reward, feasible_samples, path_value
 from planner.path_model import N_SAMPLES, _h00, _h01, _h10, _h11, sample_path
 from planner.path_optimizer import DEFAULT_REGION, PathSolution, SearchRegion, optimize_path
 from planner.trajectory import Trajectory
@@ -90,13 +90,12 @@ def sample_path_multi(context: Context, waypoints: np.ndarray, n: int = N_SAMPLE
 
 
 def evaluate_multi(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[float, bool]:
-    """Exact J and feasibility (collision, table) of one set of m middle waypoints."""
+    """Exact J and feasibility (collision, table, reach) of one set of m middle waypoints."""
     scene = numeric_scene(context)
     x = sample_path_multi(context, waypoints)
     points = (x[:, 0], x[:, 1], x[:, 2])
     value = path_value(NumpyOps, scene, points, exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points))
-    g_obs, g_table = constraint_values(NumpyOps, scene, points)
-    return float(value), bool(g_obs.min() >= -FEASIBILITY_TOL and g_table.min() >= -FEASIBILITY_TOL)
+    return float(value), bool(feasible_samples(NumpyOps, scene, points, FEASIBILITY_TOL))
 
 
 @lru_cache(maxsize=None)

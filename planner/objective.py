@@ -10,7 +10,9 @@ Robot path objectives Φ_RP (weights θ_RP hand-tuned, see ``ROBOT``):
 
 Feasibility is a hard constraint, not a cost: at every one of the N samples, every box of the
 carried tool (:data:`planner.tool.TOOL`: hand, fingers, wrist, held object) keeps ``margin`` from
-the obstacle surface and the tool's lowest point stays ``table_margin`` above the table
+the obstacle surface, the tool's lowest point stays ``table_margin`` above the table, and the TCP
+stays where the arm reaches gripper-down (:data:`planner.reach.GRIPPER_DOWN_REACH`; the waypoint's
+search region alone let path samples, and even waypoints, go where the arm cannot)
 (:func:`constraint_values`). A TCP-only constraint let the hand, 4–16 cm above the TCP, dig into
 the sphere's bulge. The CHOMP cost and the human features still measure from the TCP (the carried
 object's point, where a demonstration is recorded; see :mod:`planner.features`).
@@ -44,6 +46,7 @@ from planner.features import (
     term_groups,
 )
 from planner.path_model import N_SAMPLES, spline_points
+from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
 from planner.weights import Weights
 
@@ -134,16 +137,37 @@ def clearance_margin(ops: Any, scene: Scene) -> Any:
     return margin
 
 
-def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any]:
-    """(the tool's smooth clearance − margin, the TCP's height above its floor) per sample;
-    feasible when both are ≥ 0.
+def reach_slack(ops: Any, scene: Scene) -> Any:
+    """How far (m, ≥ 0) the path may leave the gripper-down reach model: 0, or as far as the start
+    or goal already lies outside it (a context may start there; the path must still be able to leave)."""
+    slack = 0.0
+    for end in (scene.start, scene.goal):
+        slack = ops.maximum(slack, -GRIPPER_DOWN_REACH.smooth_margin(ops, _relative(end, scene.base)))
+    return slack
+
+
+def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+    """(the tool's smooth clearance − margin, the TCP's height above its floor, the gripper-down
+    reach margin) per sample; feasible when all three are ≥ 0.
 
     The TCP's floor keeps the tool's lowest point ROBOT.table_margin above the table (less if the
-    start or goal is lower): the spline may dip slightly between samples.
+    start or goal is lower): the spline may dip slightly between samples. The reach margin is
+    :data:`planner.reach.GRIPPER_DOWN_REACH`'s (its bounds keep 1 cm inside the arm's, which covers
+    the spline between samples), so every sample is a pose the arm takes gripper-down.
     """
     lift = ops.minimum(ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), TOOL.depth + ROBOT.table_margin)
     q = TOOL.smooth_clearance(ops, points, scene.center, scene.radius)
-    return q - clearance_margin(ops, scene), points[2] - (scene.table + lift)
+    reach = GRIPPER_DOWN_REACH.smooth_margin(ops, _relative(points, scene.base)) + reach_slack(ops, scene)
+    return q - clearance_margin(ops, scene), points[2] - (scene.table + lift), reach
+
+
+def feasible_samples(ops: Any, scene: Scene, points: tuple[Any, Any, Any], tol: float = 0.0) -> Any:
+    """Whether every sample of each candidate meets all constraints (numpy: bool per candidate)."""
+    return np.all([g.min(axis=-1) >= -tol for g in constraint_values(ops, scene, points)], axis=0)
+
+
+def _relative(points: tuple[Any, Any, Any], base: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+    return points[0] - base[0], points[1] - base[1], points[2] - base[2]
 
 
 def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -152,8 +176,7 @@ def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarra
     w = np.asarray(waypoints, dtype=float)
     points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, N_SAMPLES))
     reward = exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points)
-    g_obs, g_table = constraint_values(NumpyOps, scene, points)
-    feasible = (g_obs.min(axis=-1) >= -FEASIBILITY_TOL) & (g_table.min(axis=-1) >= -FEASIBILITY_TOL)
+    feasible = feasible_samples(NumpyOps, scene, points, FEASIBILITY_TOL)
     return path_value(NumpyOps, scene, points, reward), feasible
 
 
@@ -168,9 +191,9 @@ def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray)
     scene = numeric_scene(context)
     w = np.asarray(waypoints, dtype=float)
     points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, SCREEN_SAMPLES))
-    g_obs, g_table = constraint_values(NumpyOps, scene, points)
+    g_obs, g_table, g_reach = constraint_values(NumpyOps, scene, points)
     extra = min(SCREEN_MARGIN, float(clearance_margin(NumpyOps, scene)))
-    closest, above = g_obs.min(axis=-1), g_table.min(axis=-1) >= 0
+    closest, above = g_obs.min(axis=-1), (g_table.min(axis=-1) >= 0) & (g_reach.min(axis=-1) >= 0)
     feasible = (closest >= extra) & above
     values = path_value(NumpyOps, scene, points, table_reward(scene, weights)(points))
     band = np.flatnonzero((closest >= 0) & (closest < extra) & above)

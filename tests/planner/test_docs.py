@@ -18,6 +18,7 @@ MODULES = [
     "planner.demonstrators",
     "planner.multi_waypoint",
     "planner.tool",
+    "planner.reach",
     "planner.dummies",
 ]
 

@@ -1,0 +1,49 @@
+"""The gripper-down reach model's maths and its place among the path constraints (planner-only;
+tests/robot/test_reach.py ties it to the robot's IK)."""
+
+import numpy as np
+import pytest
+
+from planner import Context, Weights, load_scenario, plan
+from planner._ops import NumpyOps
+from planner.path_model import sample_path
+from planner.reach import GRIPPER_DOWN_REACH, ReachModel
+
+
+def test_the_margin_is_the_nearest_of_the_three_bounds():
+    m = ReachModel()
+    # wrist 0.24 m above a TCP straight ahead at shoulder height − 0.24: r = ρ = 0.5
+    x = np.array([[0.5, 0.0, 0.333 - 0.24], [0.85, 0.0, 0.093], [0.0, 0.05, 0.5]])
+    assert m.margin(x) == pytest.approx([0.5 - 0.31, 0.79 - 0.85, 0.05 - 0.12], abs=1e-9)
+    # a shifted base shifts the model with it
+    assert m.margin(x + [0.1, -0.2, 0.05], [0.1, -0.2, 0.05]) == pytest.approx(m.margin(x), abs=1e-12)
+
+
+def test_the_smooth_margin_never_claims_more_reach_than_the_exact_one():
+    rng = np.random.default_rng(4)
+    x = rng.uniform([-0.2, -0.9, 0.0], [0.9, 0.9, 0.8], (4000, 3))
+    exact = GRIPPER_DOWN_REACH.margin(x)
+    smooth = GRIPPER_DOWN_REACH.smooth_margin(NumpyOps, (x[:, 0], x[:, 1], x[:, 2]))
+    assert np.all(smooth <= exact + 1e-12)
+    assert np.all(exact - smooth <= np.log(3) / GRIPPER_DOWN_REACH.softness + 1e-12)
+
+
+@pytest.mark.parametrize("path", [[-3.0, 10.0, 0.0], [-6.0, 0.0, -6.0], [6.0, -4.0, 6.0]])
+def test_strong_weights_keep_every_sample_where_the_arm_reaches(path):
+    # strong height/side weights pull the path to the edges of the box; without the constraint the
+    # last four left the reach by 2–40 cm
+    for name in ("scenario-1", "scenario-3"):
+        ctx = load_scenario(name)
+        p = plan(ctx, Weights("paper", path=np.array(path)))
+        dense = sample_path(ctx, p.waypoints[1], 2000)
+        assert GRIPPER_DOWN_REACH.margin(dense).min() >= -0.001, name  # < 1 mm between the samples
+
+
+def test_a_start_outside_the_model_may_still_leave_it():
+    # 0.83 m from the shoulder stretched (0.04 m outside): the path may go no farther out than that
+    ctx = Context.from_dict({"start": [0.78, 0.3, 0.1], "goal": [0.45, -0.4, 0.2], "obstacle": {"center": [0.5, 0.0, 0.1], "radius": 0.08},
+                             "table_height": 0.0, "robot_base": [0.0, 0.0, 0.0]})
+    start_margin = float(GRIPPER_DOWN_REACH.margin(ctx.start[None, :])[0])
+    assert start_margin < -0.02
+    p = plan(ctx, Weights())
+    assert GRIPPER_DOWN_REACH.margin(p.trajectory.x).min() >= start_margin - 0.003

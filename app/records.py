@@ -7,13 +7,41 @@ from __future__ import annotations
 
 import json
 import sqlite3
+import time
+from collections.abc import Callable
 from typing import Any
 
 import planner
+from app.exceptions import ConcurrentUpdateError
 from app.protocol import SCENARIOS, Step, steps_for, training_scenario
 from app.snapshot import Participant
 from app.store import Store, insert
 from planner import Context, Trajectory, Weights
+
+# A session action's writes: given the open connection, its result and the participant columns it changes.
+Work = Callable[[sqlite3.Connection], tuple[Any, dict[str, Any]]]
+
+
+def commit_changes(store: Store, p: Participant, work: Work | dict[str, Any], event: tuple[str, dict[str, Any]]) -> Any:
+    """One transaction: check nobody changed the participant since ``p`` was read (its
+    ``revision``), do ``work``, apply its participant changes, bump ``revision``, log ``event``.
+
+    ``work`` may be a plain dict of participant changes. Returns what ``work`` returned. Raises
+    :class:`ConcurrentUpdateError` (nothing written) when another window changed the participant.
+    """
+    now = time.time()
+    with store.transaction() as conn:
+        rev = conn.execute("SELECT revision FROM participants WHERE participant = ?", (p.participant,)).fetchone()[0]
+        if rev != p.revision:
+            raise ConcurrentUpdateError(f"participant {p.participant!r} changed in another window; reload and retry")
+        result, changes = work(conn) if callable(work) else (None, dict(work))
+        changes = {k: json.dumps(v) if isinstance(v, dict) else v for k, v in changes.items()}
+        sets = ", ".join(f"{k} = ?" for k in changes)
+        conn.execute(f"UPDATE participants SET {sets + ', ' if sets else ''}revision = revision + 1, updated_at = ? "
+                     "WHERE participant = ?", (*changes.values(), now, p.participant))
+        step = p.step.id if "step" not in changes else changes["step"]
+        log_event(conn, p.participant, step, p.scenario, event[0], event[1], now)
+    return result
 
 
 def log_event(conn: sqlite3.Connection, participant: str, step: Step | str, scenario: str | None, kind: str,

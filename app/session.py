@@ -16,7 +16,7 @@ from typing import Any
 
 import planner
 from app import evaluation, records
-from app.exceptions import (ConcurrentUpdateError, DemonstrationRejectedError, ExecutionFailedError,
+from app.exceptions import (DemonstrationRejectedError, ExecutionFailedError,
                             InvalidSessionInputError, LearningFailedError, PlanningFailedError, ProtocolError)
 from app.protocol import (DEMO_KINDS, GROUND_TRUTH_PER_SCENARIO, PRESENTED, SCENARIOS, Progress, allowed_actions,
                           demo_kinds, demo_purpose, next_step)
@@ -38,7 +38,7 @@ class TeachingSession:
     the same step with the same weights. A call that raises an :class:`app.exceptions.AppError`
     has written nothing the participant would have to redo, and the session stays usable. Safe to
     call from several threads (calls are serialised); two objects on one participant detect each
-    other's changes (:class:`ConcurrentUpdateError`).
+    other's changes (:class:`app.exceptions.ConcurrentUpdateError`).
 
     Example:
         >>> s = TeachingSession.open(":memory:", "P01", mode="free")
@@ -311,23 +311,8 @@ class TeachingSession:
             self._log(p, "demonstration_rejected", {"kind": kind, "field": exc.field, "problem": exc.problem})
             raise DemonstrationRejectedError(exc.field, exc.problem) from None
 
-    def _commit(self, p: Participant, work: Callable[[sqlite3.Connection], tuple[Any, dict[str, Any]]] | dict,
-                event: tuple[str, dict[str, Any]]) -> Any:
-        """One transaction: check nobody changed the participant since ``p`` was read, do ``work``,
-        apply its participant changes, bump ``revision``, log ``event``."""
-        now = time.time()
-        with self._store.transaction() as conn:
-            rev = conn.execute("SELECT revision FROM participants WHERE participant = ?", (self.participant,)).fetchone()[0]
-            if rev != p.revision:
-                raise ConcurrentUpdateError(f"participant {self.participant!r} changed in another window; reload and retry")
-            result, changes = work(conn) if callable(work) else (None, dict(work))
-            changes = {k: json.dumps(v) if isinstance(v, dict) else v for k, v in changes.items()}
-            sets = ", ".join(f"{k} = ?" for k in changes)
-            conn.execute(f"UPDATE participants SET {sets + ', ' if sets else ''}revision = revision + 1, updated_at = ? "
-                         "WHERE participant = ?", (*changes.values(), now, self.participant))
-            step = p.step.id if "step" not in changes else changes["step"]
-            records.log_event(conn, self.participant, step, p.scenario, event[0], event[1], now)
-        return result
+    def _commit(self, p: Participant, work: records.Work | dict, event: tuple[str, dict[str, Any]]) -> Any:
+        return records.commit_changes(self._store, p, work, event)
 
     def _log(self, p: Participant, kind: str, detail: dict[str, Any]) -> None:
         """An event that changes no state (rejections, failures): no revision bump."""

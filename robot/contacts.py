@@ -2,19 +2,21 @@
 
 An *episode* is a run of steps with at least one penetrating contact of one kind, gaps shorter than
 :data:`EPISODE_GAP_S` included (a grazing hand bounces in and out of contact every few ms); it is
-reported once, at the time it began, with its deepest penetration. A strong "stay close to the
-obstacle" preference can plan a brief graze: the episode list is what tells the user.
+reported once, at the time it began, with its deepest penetration and the arm's links that touched
+(e.g. ``panda_link5``, the forearm: the planner keeps the gripper clear, not the whole arm). A
+strong "stay close to the obstacle" preference can plan a brief graze: the episode list is what
+tells the user.
 
 Example:
     >>> monitor = ContactMonitor(scene)
     >>> monitor.update(data, t=0.5)        # every physics step
     >>> [e.to_dict() for e in monitor.events]
-    [{'with': 'obstacle', 't': 0.5, 'depth_m': 0.0021}]
+    [{'with': 'obstacle', 't': 0.5, 'depth_m': 0.0021, 'links': ['panda_hand']}]
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 
@@ -26,20 +28,22 @@ EPISODE_GAP_S = 0.05
 
 @dataclass
 class ContactEvent:
-    """One contact episode: with what, when it started (s), deepest penetration (m)."""
+    """One contact episode: with what, when it started (s), deepest penetration (m), the arm's links."""
 
     kind: str
     t: float
     depth_m: float
     last_t: float = 0.0  # when it was last in contact (s)
+    links: set[str] = field(default_factory=set)  # robot bodies that touched, e.g. {"panda_link5"}
 
     def to_dict(self) -> dict[str, object]:
-        """The JSON shape ``{"with", "t", "depth_m"}`` of the execute contract."""
-        return {"with": self.kind, "t": round(self.t, 4), "depth_m": round(self.depth_m, 6)}
+        """The JSON shape ``{"with", "t", "depth_m", "links"}`` of the execute contract (links sorted)."""
+        return {"with": self.kind, "t": round(self.t, 4), "depth_m": round(self.depth_m, 6), "links": sorted(self.links)}
 
 
-def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float, list[float]]]:
-    """(kind, depth m, world position) of every penetrating robot contact in ``data`` right now."""
+def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float, list[float], list[str]]]:
+    """(kind, depth m, world position, robot link names) of every penetrating robot contact right now."""
+    model = scene.model
     out = []
     for c in data.contact[: data.ncon]:
         if c.dist > 0.0:
@@ -51,7 +55,8 @@ def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float
             kind = b if a == "robot" else a
         else:
             continue
-        out.append((kind, float(-c.dist), [float(v) for v in c.pos]))
+        links = [model.body(int(model.geom_bodyid[g])).name for g, k in ((int(c.geom1), a), (int(c.geom2), b)) if k == "robot"]
+        out.append((kind, float(-c.dist), [float(v) for v in c.pos], links))
     return out
 
 
@@ -67,7 +72,7 @@ class ContactMonitor:
         """Account for this step's contacts (cheap when there are none)."""
         if data.ncon == 0:
             return
-        for kind, depth, _ in current_contacts(self.scene, data):
+        for kind, depth, _, links in current_contacts(self.scene, data):
             event = self._open.get(kind)
             if event is None or t - event.last_t > EPISODE_GAP_S:
                 event = ContactEvent(kind, t, depth, t)
@@ -76,3 +81,4 @@ class ContactMonitor:
             else:
                 event.depth_m = max(event.depth_m, depth)
                 event.last_t = t
+            event.links.update(links)

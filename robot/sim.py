@@ -342,5 +342,5 @@ class PandaSim:
         return np.append(self.joint_positions, self.data.qpos[self.scene.finger_qpos])
 
     def contacts(self) -> list[dict[str, object]]:
-        """Penetrating contacts right now: ``[{"with": "obstacle"|"table"|"self", "depth_m", "position"}]``."""
-        return [{"with": k, "depth_m": depth, "position": pos} for k, depth, pos in current_contacts(self.scene, self.data)]
+        """Penetrating contacts right now: ``[{"with": "obstacle"|"table"|"self", "depth_m", "position", "links"}]``."""
+        return [{"with": k, "depth_m": d, "position": pos, "links": links} for k, d, pos, links in current_contacts(self.scene, self.data)]

@@ -58,6 +58,7 @@ def test_a_plan_through_the_obstacle_reports_the_contact(scenario1):
     doc = execute_plan(bump, traj, settle_s=0.0).to_dict()
     hits = [e for e in doc["contacts"] if e["with"] == "obstacle"]
     assert len(hits) >= 1 and hits[0]["depth_m"] > 0 and 0.5 < hits[0]["t"] < 2.5
+    assert "panda_hand" in hits[0]["links"]  # the report names the link that hit: the hand, in front
     assert doc["max_error_m"] > 0.01  # pushed off its path by the obstacle
     assert doc["min_gripper_clearance_m"] < 0
 

@@ -37,7 +37,7 @@ def test_rms_and_max_cover_the_plan_but_not_the_settle_time():
     result = tr.result(now=1.5, wall_s=0.1, contacts=[ContactEvent("table", 0.3, 0.002)], executed=_tracker().ref.trajectory)
     doc = result.to_dict()
     assert doc["realtime_factor"] == pytest.approx(15.0)
-    assert doc["contacts"] == [{"with": "table", "t": 0.3, "depth_m": 0.002}]
+    assert doc["contacts"] == [{"with": "table", "t": 0.3, "depth_m": 0.002, "links": []}]
     assert math.isfinite(doc["final_error_m"])
 
 

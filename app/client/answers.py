@@ -8,7 +8,7 @@ else past the time limit is a :class:`ClientTimeoutError`.
 
 Example:
     >>> marks = conn.read(Mirror.marks)                                    # doctest: +SKIP
-    >>> conn.set_value(conn.read(lambda m: m.find("Plan")), True)           # doctest: +SKIP
+    >>> conn.set_value(conn.read(lambda m: m.find(L.PLAN)), True)           # doctest: +SKIP
     >>> await_answer(conn, "plan", lambda m: m.state["plan"], marks, 60.0)  # doctest: +SKIP
 """
 

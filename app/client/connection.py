@@ -8,7 +8,7 @@ the model shows what they wait for.
 
 Example:
     >>> with ViserConnection("http://127.0.0.1:8080") as conn:   # doctest: +SKIP
-    ...     conn.press("Plan")
+    ...     conn.set_value(conn.read(lambda m: m.find(ui_labels.PLAN, "Button")), True)
 """
 
 from __future__ import annotations

@@ -27,7 +27,8 @@ from viser import _messages
 from app import ui_labels as L
 from app.client.connection import ViserConnection
 from app.client.answers import await_answer
-from app.client.mirror import GuiElement, Mirror, button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
+from app.client.lookups import button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
+from app.client.mirror import GuiElement, Mirror
 from app.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
 from planner.trajectory import Trajectory
 

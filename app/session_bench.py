@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import statistics
 import tempfile
-import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -19,6 +18,7 @@ import numpy as np
 
 from app.protocol import TLX_SCALES
 from app.session import TeachingSession
+from app.side_by_side import side_by_side
 from planner import Context, Trajectory
 from planner.demonstrators import Demonstrator
 
@@ -76,13 +76,7 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
             state_ms.append((time.perf_counter() - t) * 1000)
         shared: dict[str, list[float]] = {}
         sessions = [TeachingSession.open(db, f"p{i}", executor=_ideal_arm) for i in range(n_threads)]
-        threads = [threading.Thread(target=_walk, args=(s, i + 1, shared)) for i, s in enumerate(sessions)]
-        t0 = time.perf_counter()
-        for th in threads:
-            th.start()
-        for th in threads:
-            th.join()
-        together_s = time.perf_counter() - t0
+        together_s = side_by_side(n_threads, lambda i: _walk(sessions[i], i + 1, shared), "session")
         for s in [solo, *sessions]:
             s.close()
     return {

@@ -28,6 +28,7 @@ from viser import _messages
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
 from app.exceptions import ActionRefusedError, AppError
+from app.side_by_side import side_by_side
 
 ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved
 LATENCY_GOAL_MS = 100.0  # the issue's median target with 8 participants on 2 cores
@@ -88,18 +89,12 @@ def run_load(url: str, participants: int = 8, *, demos: int = 2, drag_s: float =
     """Run the load against a running server; returns latency statistics and record counts."""
     outs: list[dict[str, Any]] = [{} for _ in range(participants)]
     tag = f"{prefix}-{int(time.time())}"
-    threads = [threading.Thread(target=_participant, args=(url, f"{tag}-{i + 1}", demos, drag_s, timeout, outs[i]))
-               for i in range(participants)]
-    t0 = time.perf_counter()
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
+    elapsed = side_by_side(participants, lambda i: _participant(url, f"{tag}-{i + 1}", demos, drag_s, timeout, outs[i]), "load")
     latencies = np.concatenate([np.asarray(o["probe"].latencies) for o in outs]) * 1000.0
     sent = sum(len(o["probe"].sent) for o in outs)
     return {
         "participants": participants,
-        "elapsed_s": round(time.perf_counter() - t0, 2),
+        "elapsed_s": round(elapsed, 2),
         "gizmo_updates_sent": sent,
         "latency_ms": {"median": _r(np.median(latencies)), "p90": _r(np.percentile(latencies, 90)), "max": _r(latencies.max()),
                        "n": int(latencies.size), "goal_median": LATENCY_GOAL_MS} if latencies.size else {"n": 0},

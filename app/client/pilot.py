@@ -19,7 +19,6 @@ Example:
 
 from __future__ import annotations
 
-import threading
 import time
 from collections import defaultdict
 from dataclasses import dataclass, field
@@ -30,6 +29,7 @@ import numpy as np
 from app import ui_labels as L
 from app.client.headless import HeadlessClient
 from app.exceptions import ActionRefusedError, AppError, ClientError, ConnectionLostError
+from app.side_by_side import side_by_side
 from app.speed_sliders import SPEED_RANGE, slider_demonstration
 from app.traces import trajectory_of
 from planner import Context, metrics
@@ -238,12 +238,7 @@ def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0,
         runs[i] = simulate_participant(url, f"{prefix}-{seed}-{i + 1}", presets[i % len(presets)], seed * 1000 + i,
                                        speed=speed, timeout=timeout, last_step=last_step, execution_speed=execution_speed)
 
-    t0 = time.perf_counter()
-    threads = [threading.Thread(target=one, args=(i,), name=f"pilot-{i + 1}") for i in range(participants)]
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
+    elapsed = side_by_side(participants, one, "pilot")
     done = [r for r in runs if r is not None]
     timings: dict[str, list[float]] = defaultdict(list)
     for r in done:
@@ -253,7 +248,7 @@ def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0,
         "participants": [r.to_dict() for r in done],
         "errors": [{"participant": r.participant, "error": r.error} for r in done if r.error],
         "completed": sum(r.error is None for r in done),
-        "elapsed_s": round(time.perf_counter() - t0, 2),
+        "elapsed_s": round(elapsed, 2),
         "timings": {name: _stats(values) for name, values in sorted(timings.items())},
         "seed": seed,
     }

@@ -148,3 +148,11 @@ def test_a_moved_scene_is_renamed_and_an_impossible_one_refused():
     assert np.allclose(twice.obstacle_center, ctx.obstacle_center + [0.0, 0.05, 0.0])
     with pytest.raises(InvalidContextError, match="start"):
         moved(ctx, "start", ctx.obstacle_center)  # into the obstacle
+
+
+def test_side_by_side_runs_every_job_at_once_and_waits_for_all():
+    from app.side_by_side import side_by_side
+
+    barrier, done = threading.Barrier(4, timeout=10), []
+    elapsed = side_by_side(4, lambda i: (barrier.wait(), done.append(i)), "t")  # passes only if all 4 run together
+    assert sorted(done) == [0, 1, 2, 3] and elapsed >= 0

@@ -6,10 +6,13 @@ import contextlib
 import json
 import sqlite3
 import threading
+import time
 from collections.abc import Iterator, Mapping
 from typing import Any
 
 from app.exceptions import StoreError
+
+BUSY_TIMEOUT_S = 30.0  # how long a connection waits for another process's write lock
 
 # Migration i (0-based) moves the file from user_version i to i + 1. Append, never edit.
 MIGRATIONS: tuple[str, ...] = (
@@ -115,10 +118,10 @@ class Store:
         """Open (creating if needed) and migrate the database at ``path``."""
         try:
             # isolation_level=None: no implicit transactions, ours are explicit
-            conn = sqlite3.connect(path, timeout=30.0, isolation_level=None, check_same_thread=False)
+            conn = sqlite3.connect(path, timeout=BUSY_TIMEOUT_S, isolation_level=None, check_same_thread=False)
             conn.row_factory = sqlite3.Row
-            conn.execute("PRAGMA busy_timeout = 30000")
-            conn.execute("PRAGMA journal_mode = WAL")
+            conn.execute(f"PRAGMA busy_timeout = {int(BUSY_TIMEOUT_S * 1000)}")
+            _enable_wal(conn)
             conn.execute("PRAGMA synchronous = FULL")
             conn.execute("PRAGMA foreign_keys = ON")
         except sqlite3.DatabaseError as exc:
@@ -203,6 +206,24 @@ class Store:
     def _check_open(self) -> None:
         if self._closed:
             raise StoreError(f"the connection to {self.path!r} was closed; open the session again")
+
+
+def _enable_wal(conn: sqlite3.Connection) -> None:
+    """Switch the file to WAL, waiting out another process's lock as busy_timeout would.
+
+    SQLite answers this pragma SQLITE_BUSY at once, without the busy handler, while another
+    connection holds a lock on the file (e.g. a second process switching the same new file), so
+    two processes opening a fresh database together raced; the wait here is explicit.
+    """
+    deadline = time.monotonic() + BUSY_TIMEOUT_S
+    while True:
+        try:
+            conn.execute("PRAGMA journal_mode = WAL")
+            return
+        except sqlite3.OperationalError as exc:
+            if getattr(exc, "sqlite_errorcode", None) != sqlite3.SQLITE_BUSY or time.monotonic() > deadline:
+                raise
+            time.sleep(0.01)
 
 
 def insert(conn: sqlite3.Connection, table: str, row: Mapping[str, Any]) -> int:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sqlite3
+import threading
 
 import pytest
 
@@ -80,3 +81,20 @@ def test_a_closed_store_says_so(tmp_path):
     with pytest.raises(StoreError, match="was closed"):
         with store.transaction():
             pass
+
+
+def test_open_waits_for_another_process_holding_the_new_file(tmp_path):
+    # SQLite refuses the WAL switch at once (no busy handler) while another connection holds a
+    # lock: two processes opening a fresh study database together used to fail "database is locked"
+    path = str(tmp_path / "study.db")
+    other = sqlite3.connect(path, isolation_level=None, check_same_thread=False)
+    other.execute("CREATE TABLE scratch (i INTEGER)")
+    other.execute("BEGIN IMMEDIATE")
+    other.execute("INSERT INTO scratch VALUES (1)")
+    release = threading.Timer(0.3, lambda: other.execute("COMMIT"))
+    release.start()
+    store = Store.open(path)
+    release.join()
+    assert store.rows("PRAGMA journal_mode")[0]["journal_mode"] == "wal" and store.version == SCHEMA_VERSION
+    store.close()
+    other.close()

@@ -5,7 +5,8 @@ Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights`
 ``path_features``, ``velocity_features``, ``optimize_path``, ``optimize_velocity``,
 ``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` /
 ``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear), ``ReachModel`` /
-``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan sample stays there); modules
+``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan sample stays there),
+``ArmEnvelope`` / ``ARM`` (forearm and wrist boxes the plans also keep clear); modules
 ``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation).
 No UI and no simulator imports here.
 """
@@ -27,6 +28,7 @@ from planner.objective import path_objective
 from planner.path_optimizer import SearchRegion, optimize_path
 from planner.planning import Plan, plan
 from planner.preprocess import validate_demonstration
+from planner.arm import ARM, ArmEnvelope
 from planner.reach import GRIPPER_DOWN_REACH, ReachModel
 from planner.tool import TOOL, ToolEnvelope, ToolPart
 from planner.trajectory import Trajectory
@@ -58,6 +60,8 @@ __all__ = [
     "TOOL",
     "ReachModel",
     "GRIPPER_DOWN_REACH",
+    "ArmEnvelope",
+    "ARM",
     "demonstrators",
     "metrics",
     "load_scenario",

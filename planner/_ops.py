@@ -72,3 +72,11 @@ def safe_norm(ops: Any, *components: Any) -> Any:
     for c in components:
         total = total + c * c
     return ops.sqrt(total)
+
+
+def soft_min(ops: Any, values: list[Any], k: float) -> Any:
+    """v₀ − (1/k) log Σ e^{−k (v_i − v₀)}: never above min_i v_i, at most log(n)/k below it (smooth)."""
+    total = 0.0
+    for v in values:
+        total = total + ops.exp(-k * (v - values[0]))
+    return values[0] - ops.log(total) / k

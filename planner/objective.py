@@ -9,8 +9,9 @@ Robot path objectives Φ_RP (weights θ_RP hand-tuned, see ``ROBOT``):
   It is finite everywhere, so J is finite anywhere in the search region.
 
 Feasibility is a hard constraint, not a cost: at every one of the N samples, every box of the
-carried tool (:data:`planner.tool.TOOL`: hand, fingers, wrist, held object) keeps ``margin`` from
-the obstacle surface, the tool's lowest point stays ``table_margin`` above the table, and the TCP
+carried tool (:data:`planner.tool.TOOL`: hand, fingers, wrist, held object) and the arm's forearm
+and wrist housing (:data:`planner.arm.ARM`: a far-side pass low beside the bag put the forearm on
+it) keep ``margin`` from the obstacle surface, the tool's lowest point stays ``table_margin`` above the table, and the TCP
 stays where the arm reaches gripper-down (:data:`planner.reach.GRIPPER_DOWN_REACH`; the waypoint's
 search region alone let path samples, and even waypoints, go where the arm cannot)
 (:func:`constraint_values`). A TCP-only constraint let the hand, 4–16 cm above the TCP, dig into
@@ -28,7 +29,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from planner._ops import CasadiOps, NumpyOps, safe_norm
+from planner._ops import CasadiOps, NumpyOps, safe_norm, soft_min
+from planner.arm import ARM
 from planner._scene import SCENE_SIZE, Scene, numeric_scene
 from planner._validate import as_array
 from planner.context import Context
@@ -128,12 +130,23 @@ def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, An
 
 
 
+def body_clearance(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> Any:
+    """Smooth clearance (m) from the obstacle surface of the tool's boxes and the arm's forearm and
+    wrist boxes (:data:`planner.arm.ARM`), per TCP sample: one soft minimum over all of them."""
+    tool = TOOL.part_distances(ops, points, scene.center)
+    arm = ARM.distances(ops, _relative(points, scene.base), _relative(scene.center, scene.base))
+    return soft_min(ops, [d - scene.radius for d in tool + arm], TOOL.softness)
+
+
 def clearance_margin(ops: Any, scene: Scene) -> Any:
-    """The hard clearance margin: ROBOT.margin, or half the tool's clearance at the start or goal if
-    smaller (a context may put the tool closer than the margin; the path must still be able to leave)."""
+    """The hard clearance margin: ROBOT.margin, or half the clearance at the start or goal if smaller
+    (a context may put the tool closer than the margin; the path must still be able to leave). A
+    negative end clearance (only the conservative forearm box can overlap there: the tool is refused
+    by name) gives 1.5× it, so the path may leave but goes no deeper."""
     margin = ROBOT.margin
     for end in (scene.start, scene.goal):
-        margin = ops.minimum(margin, 0.5 * TOOL.smooth_clearance(ops, end, scene.center, scene.radius))
+        q = body_clearance(ops, scene, end)
+        margin = ops.minimum(margin, q - 0.5 * ops.abs(q))
     return margin
 
 
@@ -156,7 +169,7 @@ def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> t
     the spline between samples), so every sample is a pose the arm takes gripper-down.
     """
     lift = ops.minimum(ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), TOOL.depth + ROBOT.table_margin)
-    q = TOOL.smooth_clearance(ops, points, scene.center, scene.radius)
+    q = body_clearance(ops, scene, points)
     reach = GRIPPER_DOWN_REACH.smooth_margin(ops, _relative(points, scene.base)) + reach_slack(ops, scene)
     return q - clearance_margin(ops, scene), points[2] - (scene.table + lift), reach
 

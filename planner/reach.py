@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from planner._ops import NumpyOps, safe_norm
+from planner._ops import NumpyOps, safe_norm, soft_min
 
 
 @dataclass(frozen=True)
@@ -62,11 +62,7 @@ class ReachModel:
 
     def smooth_margin(self, ops: Any, points: tuple[Any, Any, Any]) -> Any:
         """The soft-minimum margin g (m) per sample, for base-relative TCP components (either backend)."""
-        q = self.terms(ops, points)
-        total = 0.0
-        for qi in q:
-            total = total + ops.exp(-self.softness * (qi - q[0]))
-        return q[0] - ops.log(total) / self.softness
+        return soft_min(ops, self.terms(ops, points), self.softness)
 
     def margin(self, x: np.ndarray, robot_base: Any = (0.0, 0.0, 0.0)) -> np.ndarray:
         """Exact margin (m, the least of the three bounds) per world TCP point of an N×3 array."""

@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from planner._ops import NumpyOps, safe_norm
+from planner._ops import NumpyOps, safe_norm, soft_min
 
 
 @dataclass(frozen=True)
@@ -91,11 +91,7 @@ class ToolEnvelope:
 
     def smooth_clearance(self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any], radius: Any) -> Any:
         """The soft minimum q̃ (m) over the parts' clearances from the sphere, per sample (module doc)."""
-        q = [d - radius for d in self.part_distances(ops, points, center)]
-        total = 0.0
-        for qi in q:
-            total = total + ops.exp(-self.softness * (qi - q[0]))
-        return q[0] - ops.log(total) / self.softness
+        return soft_min(ops, [d - radius for d in self.part_distances(ops, points, center)], self.softness)
 
     def clearance(self, x: np.ndarray, center: np.ndarray, radius: float) -> np.ndarray:
         """Per TCP point of an N×3 array: the smallest distance (m) from the sphere's surface to the tool."""

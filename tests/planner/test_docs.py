@@ -19,6 +19,7 @@ MODULES = [
     "planner.multi_waypoint",
     "planner.tool",
     "planner.reach",
+    "planner.arm",
     "planner.dummies",
 ]
 

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
+
+import mujoco
 import numpy as np
 
 from planner import Trajectory
@@ -15,3 +18,14 @@ def min_jerk(start, goal, duration: float, lift: float = 0.0, samples: int = 60)
     x = np.asarray(start) + np.outer(blend, np.asarray(goal) - np.asarray(start))
     x[:, 2] += lift * np.sin(np.pi * blend) ** 2
     return Trajectory(t=t, x=x)
+
+
+def geom_vertices(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> np.ndarray:
+    """World coordinates of a collision geom's mesh vertices, or of its corners if it is a box."""
+    if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
+        mesh = model.geom_dataid[g]
+        local = model.mesh_vert[model.mesh_vertadr[mesh] : model.mesh_vertadr[mesh] + model.mesh_vertnum[mesh]]
+    else:
+        assert model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
+        local = np.array(list(itertools.product(*[(-s, s) for s in model.geom_size[g]])))
+    return local @ data.geom_xmat[g].reshape(3, 3).T + data.geom_xpos[g]

@@ -10,7 +10,7 @@ safety margin plus the raw boundary's scatter (planner.reach's module docstring)
 import numpy as np
 import pytest
 
-from planner import PlannerError, Weights, learn, load_scenario, plan
+from planner import Weights, learn, load_scenario, plan
 from planner.demonstrators import PRESETS, mean_demonstration
 from planner.features import path_size
 from planner.reach import GRIPPER_DOWN_REACH
@@ -69,11 +69,12 @@ def test_plans_for_random_strong_weights_are_accepted_by_the_arm():
         sim.check_trajectory(p.trajectory)  # raises WorkspaceError / UnreachableTargetError if refused
 
 
+@pytest.mark.parametrize("feature_set", ["rbf", "paper"])
 @pytest.mark.parametrize("name", sorted(PRESETS))
-def test_learned_plans_execute_without_refusal_or_contact(name):
+def test_learned_plans_execute_without_refusal_or_contact(name, feature_set):
     rng = np.random.default_rng(0)
     truth = mean_demonstration(PRESETS[name].ground_truth(SCENARIOS[0], 4, rng))
-    w = learn(SCENARIOS[0], truth, Weights())
+    w = learn(SCENARIOS[0], truth, Weights(feature_set))
     for ctx in SCENARIOS:
         result = execute_plan(ctx, plan(ctx, w).trajectory)
         assert result.contacts == [], (ctx.name, [c.to_dict() for c in result.contacts])

@@ -16,6 +16,7 @@ from planner import load_scenario
 from planner.tool import TOOL
 from robot import PandaSim
 from robot.model import GRIPPER_ENVELOPE
+from tests.robot.helpers import geom_vertices
 
 _GRIPPER_BODIES = ("panda_link7", "panda_hand", "panda_leftfinger", "panda_rightfinger")
 # TCP positions across the study's workspace, both sides of the base, low and high, fingers open
@@ -24,17 +25,6 @@ _POSES = ([0.45, 0.50, 0.10], [0.62, -0.22, 0.05], [0.35, 0.0, 0.40], [0.70, 0.3
 
 def _gripper_geoms(model: mujoco.MjModel) -> list[int]:
     return [g for g in range(model.ngeom) if model.body(int(model.geom_bodyid[g])).name in _GRIPPER_BODIES and model.geom_contype[g]]
-
-
-def _vertices(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> np.ndarray:
-    """World coordinates of a collision geom's mesh vertices, or of its corners if it is a box."""
-    if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
-        mesh = model.geom_dataid[g]
-        local = model.mesh_vert[model.mesh_vertadr[mesh] : model.mesh_vertadr[mesh] + model.mesh_vertnum[mesh]]
-    else:
-        assert model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
-        local = np.array(list(itertools.product(*[(-s, s) for s in model.geom_size[g]])))
-    return local @ data.geom_xmat[g].reshape(3, 3).T + data.geom_xpos[g]
 
 
 def _in_part(offsets: np.ndarray, part) -> np.ndarray:
@@ -56,7 +46,7 @@ def test_every_collision_vertex_of_the_gripper_lies_inside_the_planner_envelope(
     assert len(geoms) >= 4  # wrist and hand meshes plus the finger boxes
     for pose in _POSES:
         sim.reset(np.array(pose))
-        offsets = np.vstack([_vertices(m, d, g) for g in geoms]) - sim.tcp_position
+        offsets = np.vstack([geom_vertices(m, d, g) for g in geoms]) - sim.tcp_position
         outside = offsets[~_inside_tool(offsets)]
         assert outside.size == 0, f"at {pose}: {len(outside)} vertices outside, e.g. {outside[:3].round(4).tolist()}"
 

@@ -27,8 +27,10 @@ import numpy as np
 
 from planner._scene import side_normal
 from planner.context import Context
+from planner.arm import ARM
 from planner.exceptions import InvalidInputError, OptimizationError
 from planner.path_model import N_SAMPLES, sample_path
+from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
 from planner.trajectory import Trajectory
 
@@ -52,11 +54,7 @@ MARGIN = 0.03  # m kept from every threshold so a dummy is unambiguous
 DEFAULT_LATERAL = 0.15  # m beyond the obstacle surface, sideways, when no reference is given
 DEFAULT_HEIGHT = 0.35  # m above the table, when no reference is given
 DEFAULT_SPEED = 0.15  # m/s mean speed when no duration is given: the robot's calm carrying pace
-# gripper-down workspace of the Panda (robot-base frame, probed with the robot's IK): nearer the base
-# than 0.30 m the wrist cannot point down low; the wrist, 0.21 m above the TCP when the gripper points
-# down, reaches at most ≈ 0.80 m from the shoulder (0.76 m keeps a margin for warm-start IK)
-MIN_RADIAL, MAX_RADIAL = 0.30, 0.74
-SHOULDER, WRIST_ABOVE_TCP, REACH = np.array([0.0, 0.0, 0.333]), 0.21, 0.76
+MIN_LIFT = 0.02  # m: a dummy's TCP stays this far above the table (the search region's floor)
 
 
 @dataclass(frozen=True)
@@ -169,21 +167,21 @@ def _feasible_path(context: Context, kind: str, lateral: float, height: float) -
         above = np.array([*context.obstacle_center[:2], context.table_height + h])
         for scale in scales:
             x = sample_path(context, above + scale * lateral * l, N_SAMPLES)
-            if _in_workspace(x - context.robot_base, context.table_height - context.robot_base[2]) and _tool_clear(context, x) and _met(context, x) == want:
+            if _in_workspace(context, x) and _tool_clear(context, x) and _met(context, x) == want:
                 return x
     raise OptimizationError(f"no reachable {kind!r} dummy in this scene: the arm cannot pass there gripper-down")
 
 
-def _in_workspace(x: np.ndarray, table: float) -> bool:
-    radial = np.hypot(x[:, 0], x[:, 1])
-    wrist = x + [0.0, 0.0, WRIST_ABOVE_TCP]
-    return bool(np.all((radial >= MIN_RADIAL) & (radial <= MAX_RADIAL)) and np.all(np.linalg.norm(wrist - SHOULDER, axis=1) <= REACH)
-                and np.all(x[:, 2] >= table + 0.02))
+def _in_workspace(context: Context, x: np.ndarray) -> bool:
+    """Every sample where the arm reaches gripper-down (the planner's own reach model) and lifted."""
+    return bool(GRIPPER_DOWN_REACH.contains(x, context.robot_base).all() and np.all(x[:, 2] >= context.table_height + MIN_LIFT))
 
 
 def _tool_clear(context: Context, x: np.ndarray) -> bool:
-    """Whether the whole tool at the TCP samples ``x`` keeps TOOL_GAP from the obstacle and the table."""
-    gap = TOOL.clearance(x, context.obstacle_center, context.obstacle_radius).min()
+    """Whether the whole tool and the forearm at the TCP samples ``x`` keep TOOL_GAP from the obstacle
+    and the tool from the table."""
+    c, r = context.obstacle_center, context.obstacle_radius
+    gap = min(TOOL.clearance(x, c, r).min(), ARM.clearance(x, c, r, context.robot_base).min())
     return bool(gap >= TOOL_GAP and x[:, 2].min() - TOOL.depth >= context.table_height + TOOL_GAP)
 
 

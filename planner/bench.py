@@ -7,8 +7,10 @@
   ≤ 0.5 % (negative: the optimiser beat the grid, which it usually does between grid points).
 - ``acceptance``: learn in scenario 1 from the mean of four demonstrations of each synthetic
   demonstrator, plan in all three scenarios; worst distance error, closest-approach height and
-  clearance errors, side kept, near/far speed ratios, and the least clearance of the whole
-  carried tool (planner.tool.TOOL, not just the TCP) from the obstacle — for both feature sets.
+  clearance errors, side kept, near/far speed ratios, the least clearance of the whole carried tool
+  (planner.tool.TOOL, not just the TCP) and of the forearm boxes (planner.arm.ARM) from the
+  obstacle, and the least gripper-down reach margin (planner.reach; < 0 would be refused by the
+  arm, beyond its 1 cm margin) — for both feature sets.
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ from planner.learning import learn
 from planner.objective import casadi_functions, evaluate_candidates
 from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.planning import plan
+from planner.arm import ARM
+from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
 from planner.weights import Weights
 
@@ -113,6 +117,8 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
                 "side_kept": metrics.obstacle_side(ctx, tr) == person.side,
                 "speed_ratio": metrics.speed_ratio(ctx, tr),
                 "tool_clearance": float(TOOL.clearance(tr.x, ctx.obstacle_center, ctx.obstacle_radius).min()),
+                "arm_clearance": float(ARM.clearance(tr.x, ctx.obstacle_center, ctx.obstacle_radius, ctx.robot_base).min()),
+                "reach_margin": float(GRIPPER_DOWN_REACH.margin(tr.x, ctx.robot_base).min()),
             }
         )
     result = {
@@ -122,6 +128,8 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
         "side_kept": all(r["side_kept"] for r in rows),
         "speed_ratios": [r["speed_ratio"] for r in rows],
         "min_tool_clearance_m": min(r["tool_clearance"] for r in rows),
+        "min_arm_clearance_m": min(r["arm_clearance"] for r in rows),
+        "min_reach_margin_m": min(r["reach_margin"] for r in rows),
     }
     result["ok"] = (
         result["side_kept"] and result["worst_error"] <= 0.12 and result["worst_height_error"] <= 0.06 and result["worst_clearance_error"] <= 0.05

@@ -7,6 +7,8 @@ The boxes bound the collision meshes, so the figure errs on the safe side, by up
 the hand's rounded corners (measured against MuJoCo's mesh distances in the tests).
 The planner plans against its own envelope, ``planner.tool.TOOL`` (these parts plus the held
 object); ``tests/robot/test_tool_envelope.py`` checks that it contains these boxes and the meshes.
+The forearm and wrist housing (panda_link5/6) are planned against ``planner.arm.ARM``, checked by
+``tests/robot/test_arm_envelope.py``; a contact of any link is named in the execution report.
 
 Example:
     >>> clearance = gripper_clearance(plan.trajectory.x, ctx.obstacle_center, ctx.obstacle_radius)

@@ -160,8 +160,8 @@ def reach_slack(ops: Any, scene: Scene) -> Any:
 
 
 def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
-    """(the tool's smooth clearance − margin, the TCP's height above its floor, the gripper-down
-    reach margin) per sample; feasible when all three are ≥ 0.
+    """(the tool and forearm boxes' smooth clearance − margin, the TCP's height above its floor,
+    the gripper-down reach margin) per sample; feasible when all three are ≥ 0.
 
     The TCP's floor keeps the tool's lowest point ROBOT.table_margin above the table (less if the
     start or goal is lower): the spline may dip slightly between samples. The reach margin is

@@ -13,10 +13,17 @@ from planner.reach import GRIPPER_DOWN_REACH, ReachModel
 def test_the_margin_is_the_nearest_of_the_three_bounds():
     m = ReachModel()
     # wrist 0.24 m above a TCP straight ahead at shoulder height − 0.24: r = ρ = 0.5
-    x = np.array([[0.5, 0.0, 0.333 - 0.24], [0.85, 0.0, 0.093], [0.0, 0.05, 0.5]])
-    assert m.margin(x) == pytest.approx([0.5 - 0.31, 0.79 - 0.85, 0.05 - 0.12], abs=1e-9)
+    x = np.array([[0.5, 0.0, 0.333 - 0.24], [0.85, 0.0, 0.093], [0.0, 0.05, 0.5], [0.3, 0.0, 0.8]])
+    assert m.margin(x) == pytest.approx([0.5 - 0.31, 0.79 - 0.85, 0.05 - 0.12, 0.74 - 0.8], abs=1e-9)
     # a shifted base shifts the model with it
     assert m.margin(x + [0.1, -0.2, 0.05], [0.1, -0.2, 0.05]) == pytest.approx(m.margin(x), abs=1e-12)
+
+
+def test_bearings_past_joint_sevens_limit_are_excluded():
+    # at 0.5 m from the base, 0.2 m up: reachable to 117°, not from there to just past 180° (wrap)
+    deg = np.array([60.0, 110.0, 118.0, 150.0, 179.0, 185.0, -170.0, -120.0])
+    x = np.stack([0.5 * np.cos(np.radians(deg)), 0.5 * np.sin(np.radians(deg)), np.full(deg.shape, 0.2)], axis=-1)
+    assert GRIPPER_DOWN_REACH.contains(x).tolist() == [True, True, False, False, False, False, True, True]
 
 
 def test_the_smooth_margin_never_claims_more_reach_than_the_exact_one():
@@ -25,7 +32,7 @@ def test_the_smooth_margin_never_claims_more_reach_than_the_exact_one():
     exact = GRIPPER_DOWN_REACH.margin(x)
     smooth = GRIPPER_DOWN_REACH.smooth_margin(NumpyOps, (x[:, 0], x[:, 1], x[:, 2]))
     assert np.all(smooth <= exact + 1e-12)
-    assert np.all(exact - smooth <= np.log(3) / GRIPPER_DOWN_REACH.softness + 1e-12)
+    assert np.all(exact - smooth <= np.log(5) / GRIPPER_DOWN_REACH.softness + 1e-12)
 
 
 @pytest.mark.parametrize("path", [[-3.0, 10.0, 0.0], [-6.0, 0.0, -6.0], [6.0, -4.0, 6.0]])

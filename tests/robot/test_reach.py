@@ -44,6 +44,16 @@ def test_the_model_is_inside_what_the_ik_reaches_and_tight_around_it():
             assert not result.reached, (p, m)
 
 
+def test_beside_and_behind_the_base_the_model_only_admits_what_the_ik_reaches():
+    # plans overshooting the waypoint's box end up here; the bearing bound (joint 7's limit) matters
+    scene = build_scene(SCENARIOS[0])
+    ik = PandaIK(scene)
+    points = np.random.default_rng(8).uniform([-0.85, -0.85, 0.0], [0.2, 0.85, 0.75], (400, 3))
+    inside = points[GRIPPER_DOWN_REACH.contains(points)]
+    assert len(inside) > 100
+    assert all(ik.solve(p).reached for p in inside)
+
+
 def test_the_near_low_point_the_arm_refused_is_outside_the_model():
     # a close, low demonstrator's plan once passed here; the robot's IK cannot put the gripper down there
     point = np.array([[0.289, 0.044, 0.093]])

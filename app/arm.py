@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from planner import Context, Trajectory
+from planner import GRIPPER_DOWN_REACH, Context, Trajectory
 from robot import PandaSim
 from robot.exceptions import SimulationError
 
@@ -24,13 +24,37 @@ if TYPE_CHECKING:
 # margin, so the arm can still reach every start and goal but a wild drag cannot fling it.
 WORKSPACE_LOW = np.array([0.1, -0.8, 0.0])
 WORKSPACE_HIGH = np.array([0.9, 0.8, 0.8])
+_ANCHOR = np.array([0.5, 0.0, 0.15])  # default reachable point in front of the base (table-relative z)
+_BISECTIONS = 20  # 1 m / 2^20 ≈ 1 µm: the pulled-back target sits on the reach boundary
 REST_SPEED = 1e-4  # m/s: a holding arm slower than this is at rest and is no longer stepped
 
 
-def clamp_to_workspace(xyz: np.ndarray, table_height: float) -> np.ndarray:
-    """``xyz`` clipped into the workspace box, never below the table top."""
+def clamp_to_workspace(xyz: np.ndarray, table_height: float, robot_base: np.ndarray | None = None,
+                       anchor: np.ndarray | None = None) -> np.ndarray:
+    """``xyz`` clipped into the workspace box, never below the table top, then pulled back along
+    the line to ``anchor`` (a reachable point: the task's start) until the arm reaches it
+    gripper-down by the planner's own model, :data:`planner.GRIPPER_DOWN_REACH`.
+
+    A target beyond reach (a box corner such as (0.1, −0.8, 0.8) is 0.93 m from the shoulder)
+    stretches the arm into its singular, fully extended pose, from which it was seen to collapse
+    onto the table edge after a few seconds; a reachable target only stretches the virtual spring.
+    """
+    base = np.zeros(3) if robot_base is None else np.asarray(robot_base, dtype=float)
     low = WORKSPACE_LOW + np.array([0.0, 0.0, table_height + 0.01])
-    return np.clip(np.asarray(xyz, dtype=float), low, WORKSPACE_HIGH + np.array([0.0, 0.0, table_height]))
+    high = WORKSPACE_HIGH + np.array([0.0, 0.0, table_height])
+    target = np.clip(np.asarray(xyz, dtype=float), low, high)
+    home = base + _ANCHOR + np.array([0.0, 0.0, table_height]) if anchor is None else np.asarray(anchor, dtype=float)
+    if _reachable(target, base) or not _reachable(home, base):
+        return target
+    near, far = 0.0, 1.0  # fractions of the way from home to target: reachable, not reachable
+    for _ in range(_BISECTIONS):
+        mid = 0.5 * (near + far)
+        near, far = (mid, far) if _reachable(home + mid * (target - home), base) else (near, mid)
+    return np.clip(home + near * (target - home), low, high)
+
+
+def _reachable(point: np.ndarray, base: np.ndarray) -> bool:
+    return bool(GRIPPER_DOWN_REACH.contains(point[None], base)[0])
 
 
 @dataclass(frozen=True)
@@ -105,7 +129,8 @@ class Arm:
 
     def set_hand_target(self, xyz: np.ndarray) -> np.ndarray:
         """Pull the TCP toward ``xyz`` (clamped into the workspace); returns the target used."""
-        target = clamp_to_workspace(xyz, self._context.table_height)
+        ctx = self._context
+        target = clamp_to_workspace(xyz, ctx.table_height, ctx.robot_base, anchor=ctx.start)
         with self._lock:
             if self._mode in ("kinesthetic", "velocity"):
                 self._sim.set_hand_target(target)

@@ -19,7 +19,9 @@ def test_a_wild_drag_is_clamped_and_the_arm_stays_valid(arm):
     arm.reset()
     arm.begin_drag("kinesthetic")
     target = arm.set_hand_target(np.array([9.0, 9.0, -3.0]))
-    assert target[0] == WORKSPACE_HIGH[0] and target[2] > 0.0
+    # clamped to the edge of what the arm reaches gripper-down (the box corner x = 0.9 is beyond it)
+    assert np.all(target <= WORKSPACE_HIGH) and target[2] > 0.0
+    assert abs(planner.GRIPPER_DOWN_REACH.margin(target[None])[0]) < 1e-3
     for _ in range(30):
         snap = arm.advance(1 / 30)
     assert np.all(np.isfinite(snap.q)) and snap.tcp[2] > 0.0 and snap.q.shape == (8,)

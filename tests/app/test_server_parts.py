@@ -156,3 +156,18 @@ def test_side_by_side_runs_every_job_at_once_and_waits_for_all():
     barrier, done = threading.Barrier(4, timeout=10), []
     elapsed = side_by_side(4, lambda i: (barrier.wait(), done.append(i)), "t")  # passes only if all 4 run together
     assert sorted(done) == [0, 1, 2, 3] and elapsed >= 0
+
+
+def test_drag_targets_are_pulled_into_the_arms_gripper_down_reach_and_reachable_ones_kept():
+    from app.arm import WORKSPACE_HIGH, WORKSPACE_LOW
+    from planner import GRIPPER_DOWN_REACH, scenario_names
+
+    wild = np.random.default_rng(0).uniform([-3.0, -3.0, -1.0], [3.0, 3.0, 2.0], size=(300, 3))
+    out = np.array([clamp_to_workspace(p, table_height=0.0) for p in wild])
+    # beyond reach the arm stretches into its singular pose and can collapse (seen: onto the table edge)
+    assert GRIPPER_DOWN_REACH.contains(out).all()
+    assert np.all(out >= WORKSPACE_LOW + [0, 0, 0.01] - 1e-12) and np.all(out <= WORKSPACE_HIGH + 1e-12)
+    for name in scenario_names():  # what a participant must reach is never moved
+        ctx = load_scenario(name)
+        for point in (ctx.start, ctx.goal):
+            assert np.allclose(clamp_to_workspace(point, ctx.table_height, ctx.robot_base), point)

@@ -42,7 +42,7 @@ class TeachingServer:
 
     Example:
         >>> server = TeachingServer("study.sqlite", port=0)   # doctest: +SKIP
-        >>> print(f"http://127.0.0.1:{server.port}")          # doctest: +SKIP
+        >>> print(server.url)                                 # doctest: +SKIP
         >>> server.stop()                                     # doctest: +SKIP
     """
 
@@ -64,6 +64,7 @@ class TeachingServer:
         self.scenario = scenario
         self.participants: dict[int, Participant] = {}
         self._lock = threading.Lock()
+        self.host = host
         self.viser = viser.ViserServer(host=host, port=port, label="prefteach", verbose=verbose)
         self.viser.gui.configure_theme(control_width="large", show_share_button=False)
         position, look_at = camera_pose(load_scenario(scenario))
@@ -75,6 +76,11 @@ class TeachingServer:
     @property
     def port(self) -> int:
         return self.viser.get_port()
+
+    @property
+    def url(self) -> str:
+        """Where a browser on this machine opens the app (a wildcard host is reached locally)."""
+        return f"http://{'127.0.0.1' if self.host in ('0.0.0.0', '::', '') else self.host}:{self.port}"
 
     def _connected(self, client: viser.ClientHandle) -> None:
         try:

@@ -10,16 +10,13 @@ import pytest
 from app.cli import main
 from app.client.headless import HeadlessClient
 from app.exceptions import ActionRefusedError
-from app.server import TeachingServer
 from planner import load_scenario
 from planner.demonstrators import PRESETS
 
 
 @pytest.fixture(scope="module")
-def url(tmp_path_factory):
-    server = TeachingServer(tmp_path_factory.mktemp("db") / "study.sqlite", host="127.0.0.1", port=0)
-    yield f"http://127.0.0.1:{server.port}"
-    server.stop()
+def url(server):
+    return server.url
 
 
 def _demo(rng_seed: int = 0) -> dict:

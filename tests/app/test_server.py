@@ -19,18 +19,6 @@ from app.server import TeachingServer
 from planner import Trajectory, demonstrators, load_scenario
 
 
-@pytest.fixture(scope="module")
-def server(tmp_path_factory):
-    db = tmp_path_factory.mktemp("serve") / "study.sqlite"
-    srv = TeachingServer(db, port=0)
-    yield srv
-    srv.stop()
-
-
-def _url(server: TeachingServer) -> str:
-    return f"http://127.0.0.1:{server.port}"
-
-
 def _rows(server: TeachingServer, sql: str, *args) -> list[tuple]:
     with sqlite3.connect(server.db_path) as conn:
         return conn.execute(sql, args).fetchall()
@@ -41,7 +29,7 @@ def _demo() -> Trajectory:
 
 
 def test_a_participant_teaches_executes_and_rates_through_the_page(server):
-    with HeadlessClient(_url(server), "T-flow", timeout=60, speed=2.0) as client:
+    with HeadlessClient(server.url, "T-flow", timeout=60, speed=2.0) as client:
         assert client.state()["step"] == "familiarisation"
         client.continue_()
         sent = client.demonstrate(_demo(), "path")
@@ -72,7 +60,7 @@ def test_a_participant_teaches_executes_and_rates_through_the_page(server):
 
 def test_bad_input_is_refused_plainly_and_the_session_stays_usable(server):
     ctx = load_scenario("scenario-1")
-    with HeadlessClient(_url(server), "T-bad", timeout=60, speed=2.0) as client:
+    with HeadlessClient(server.url, "T-bad", timeout=60, speed=2.0) as client:
         client.continue_()
         # a two-point demonstration
         two = {"t": [0.0, 0.1], "x": [ctx.start.tolist(), (ctx.start + [0.0, 0.0, 0.01]).tolist()]}
@@ -97,7 +85,7 @@ def test_bad_input_is_refused_plainly_and_the_session_stays_usable(server):
 
 
 def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
-    url = _url(server)
+    url = server.url
     with HeadlessClient(url, "T-close", timeout=60) as client:
         client.continue_()
         conn = client.conn
@@ -118,7 +106,7 @@ def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
 
 
 def test_each_tab_has_its_own_arm_and_scene(server):
-    url = _url(server)
+    url = server.url
     with HeadlessClient(url, "T-one", timeout=60) as a, HeadlessClient(url, "T-two", timeout=60) as b:
         owner_a = a.conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner)
         owner_b = b.conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner)
@@ -137,7 +125,7 @@ def test_each_tab_has_its_own_arm_and_scene(server):
 
 
 def test_a_refused_learn_keeps_the_demonstration_for_another_try(server):
-    with HeadlessClient(_url(server), "T-kind", timeout=60, speed=2.0) as client:
+    with HeadlessClient(server.url, "T-kind", timeout=60, speed=2.0) as client:
         client.continue_()
         client.demonstrate(_demo(), "path")
         conn = client.conn

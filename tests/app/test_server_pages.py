@@ -7,34 +7,21 @@ import sqlite3
 import time
 
 import numpy as np
-import pytest
 from viser import _messages
 
 from app import ui_labels as L
 from app.client.connection import ViserConnection
 from app.client.headless import HeadlessClient
-from app.server import TeachingServer
 from app.session import TeachingSession
 from planner import load_scenario
 from tests.app.session_driver import TLX, ideal_arm, run_until
-
-
-@pytest.fixture(scope="module")
-def server(tmp_path_factory):
-    srv = TeachingServer(tmp_path_factory.mktemp("pages") / "study.sqlite", port=0)
-    yield srv
-    srv.stop()
-
-
-def _url(server: TeachingServer) -> str:
-    return f"http://127.0.0.1:{server.port}"
 
 
 def test_a_reload_resumes_at_the_stored_step_and_the_tlx_page_submits(server):
     session = TeachingSession.open(server.db_path, "T-tlx", executor=ideal_arm)
     run_until(session, "e1-tlx", np.random.default_rng(3))  # a participant who closed the tab before the TLX
     session.close()
-    with HeadlessClient(_url(server), "T-tlx", timeout=60) as client:
+    with HeadlessClient(server.url, "T-tlx", timeout=60) as client:
         assert client.state()["step"] == "e1-tlx"
         state = client.submit_tlx({k: int(v) for k, v in TLX.items()})
         assert state["step"] != "e1-tlx"
@@ -46,7 +33,7 @@ def test_a_reload_resumes_at_the_stored_step_and_the_tlx_page_submits(server):
 
 def test_a_velocity_demonstration_drags_along_the_line_only(server):
     ctx = load_scenario("scenario-1")
-    with HeadlessClient(_url(server), "T-vel", timeout=60, speed=2.0) as client:
+    with HeadlessClient(server.url, "T-vel", timeout=60, speed=2.0) as client:
         client.continue_()
         client.demonstrate({"t": [0.0, 3.0], "x": [ctx.start.tolist(), ctx.goal.tolist()]}, "path")  # sloppy but valid
         client.learn("path")
@@ -78,7 +65,7 @@ def _sign_in_free(url: str, pid: str) -> HeadlessClient:
 
 
 def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
-    client = _sign_in_free(_url(server), "T-edit")
+    client = _sign_in_free(server.url, "T-edit")
     try:
         conn = client.conn
         plans: list[float] = []
@@ -109,7 +96,7 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
 
 
 def test_the_experimenter_exports_this_participants_tables(server):
-    client = _sign_in_free(_url(server), "T-export")
+    client = _sign_in_free(server.url, "T-export")
     try:
         files: list = []
         client.conn.add_listener(lambda msg, t: files.append(msg) if isinstance(msg, _messages.FileTransferStartDownload) else None)

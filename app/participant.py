@@ -144,7 +144,7 @@ class Participant(Actions):
         self.editor = SceneEditor(self.client.scene, self.preview_context, self.commit_context)
         self._wire()
         self.refresh()
-        return f"Signed in as {session.participant}."
+        return L.signed_in(session.participant)
 
     def refresh(self) -> None:
         """Read the session state and redraw what depends on it."""

@@ -81,6 +81,11 @@ _REJECTED = "Demonstration rejected: "
 _PAGE = "**"
 
 
+def signed_in(participant: str) -> str:
+    """The Status after a sign-in: the client waits for exactly this before its first action."""
+    return f"Signed in as {participant}."
+
+
 def refused(action: str, why: object) -> str:
     """An expected refusal of ``action`` (a title, e.g. "Learn"): "Learn refused: why"."""
     return f"{action}{_REFUSED}{why}"

@@ -102,7 +102,12 @@ class HeadlessClient:
         conn.set_value(field, self.participant)
         if self.free_play:
             conn.set_value(conn.read(lambda m: m.find(L.FREE_PLAY, "Checkbox")), True)
-        self._press_and_wait("sign-in", L.SIGN_IN, lambda m: (m.state or {}).get("participant") == self.participant)
+        # the sign-in's own Status must have arrived, or it would read as the answer to the next action
+        signed_in = L.signed_in(self.participant)
+        self._press_and_wait(
+            "sign-in", L.SIGN_IN,
+            lambda m: (m.state or {}).get("participant") == self.participant and m.status.latest == signed_in,
+        )
         conn.wait_for(lambda m: not m.busy() and m.effective_node(L.HANDLE_NODE) is not None, "the teaching scene")
         return self.state()
 

@@ -18,6 +18,7 @@ import viser
 from app.participant import Participant
 from app.scene import camera_pose
 from app.store import Store
+import planner
 from planner import load_scenario
 
 # A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.
@@ -72,6 +73,17 @@ class TeachingServer:
         self.viser.initial_camera.look_at = tuple(look_at)
         self.viser.on_client_connect(self._connected)
         self.viser.on_client_disconnect(self._disconnected)
+        # a process's first plan builds the planner's CasADi functions (0.1–0.4 s): now, not at the first Learn
+        self.warmed_up = threading.Event()
+        threading.Thread(target=self._warm_up, name="planner-warm-up", daemon=True).start()
+
+    def _warm_up(self) -> None:
+        try:
+            planner.plan(load_scenario(self.scenario))
+        except Exception:  # noqa: BLE001 - a failed warm-up only costs the first plan its build time
+            traceback.print_exc()
+        finally:
+            self.warmed_up.set()
 
     @property
     def port(self) -> int:

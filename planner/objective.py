@@ -77,6 +77,19 @@ SCREEN_MARGIN = 0.01  # m of extra clearance demanded while screening with fewer
 FEASIBILITY_TOL = 1e-6
 
 
+def chomp_cost(ops: Any, d: Any, eps: float) -> Any:
+    """CHOMP's obstacle cost c(d) (Zucker et al. 2013) for signed clearance ``d`` and influence ``eps`` (m).
+
+    c = eps/2 − d inside (d < 0), (d − eps)²/(2 eps) within eps of the surface, 0 beyond.
+    """
+    return ops.where(d < 0, -d + 0.5 * eps, ops.where(d < eps, (d - eps) ** 2 / (2 * eps), 0.0 * d))
+
+
+def chomp_slope(d: np.ndarray, eps: float) -> np.ndarray:
+    """dc/dd of :func:`chomp_cost` (numpy), for callers that write their own gradients."""
+    return np.where(d < 0, -1.0, np.where(d < eps, (d - eps) / eps, 0.0))
+
+
 def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], human: Any) -> Any:
     """J from the spline samples and the human reward R_P = θ_HP·Φ_P (computed by the caller)."""
     w = arc_weights(ops, points)
@@ -84,8 +97,7 @@ def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], human: Any)
     c = scene.center
     q = safe_norm(ops, points[0] - c[0], points[1] - c[1], points[2] - c[2]) - scene.radius
     eps = ROBOT.chomp_epsilon
-    chomp = ops.where(q < 0, -q + 0.5 * eps, ops.where(q < eps, (q - eps) ** 2 / (2 * eps), 0.0 * q))
-    obstacle = ops.sum(w * chomp) / (scene.span * eps)
+    obstacle = ops.sum(w * chomp_cost(ops, q, eps)) / (scene.span * eps)
     robot = -ROBOT.length_weight * (length / scene.span - 1.0) - ROBOT.obstacle_weight * obstacle
     return human + robot
 

@@ -15,9 +15,11 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 
+from planner._ops import NumpyOps
 from planner.baselines.phi_features import FeatureSet
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
+from planner.objective import chomp_cost, chomp_slope
 from planner.trajectory import Trajectory
 
 
@@ -54,12 +56,8 @@ def _basis(n_free: int, n_samples: int) -> np.ndarray:
 
 
 def _chomp(d: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
-    """CHOMP obstacle cost c(d) and dc/dd for signed clearance ``d`` (m)."""
-    inside = d < 0
-    near = (d >= 0) & (d <= eps)
-    c = np.where(inside, eps / 2 - d, np.where(near, (d - eps) ** 2 / (2 * eps), 0.0))
-    dc = np.where(inside, -1.0, np.where(near, (d - eps) / eps, 0.0))
-    return c, dc
+    """CHOMP obstacle cost c(d) and dc/dd for signed clearance ``d`` (m): the planner's own."""
+    return chomp_cost(NumpyOps, d, eps), chomp_slope(d, eps)
 
 
 @dataclass

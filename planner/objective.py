@@ -205,13 +205,15 @@ def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarra
     return path_value(NumpyOps, scene, points, reward), feasible
 
 
-def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Approximate J and feasibility for ranking a grid: :func:`table_reward`, SCREEN_SAMPLES samples.
+def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Approximate J, feasibility and worst constraint margin (m, < 0 violated) for ranking a grid:
+    :func:`table_reward`, SCREEN_SAMPLES samples.
 
     Half the samples halves the cost; the coarser sampling could miss a graze between samples,
     so screening demands SCREEN_MARGIN more clearance. Candidates inside that extra band are
     checked (and valued) exactly instead of dropped: a preference for passing close puts the
-    optimum on the tool constraint, and its basin's grid points are the ones in the band.
+    optimum on the tool constraint, and its basin's grid points are the ones in the band. The
+    margin lets the optimiser seed from a grid point just outside a corridor narrower than the grid.
     """
     scene = numeric_scene(context)
     w = np.asarray(waypoints, dtype=float)
@@ -219,12 +221,13 @@ def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray)
     g_obs, g_table, g_reach = constraint_values(NumpyOps, scene, points)
     extra = min(SCREEN_MARGIN, float(clearance_margin(NumpyOps, scene)))
     closest, above = g_obs.min(axis=-1), (g_table.min(axis=-1) >= 0) & (g_reach.min(axis=-1) >= 0)
+    margin = np.minimum(closest, np.minimum(g_table.min(axis=-1), g_reach.min(axis=-1)))
     feasible = (closest >= extra) & above
     values = path_value(NumpyOps, scene, points, table_reward(scene, weights)(points))
     band = np.flatnonzero((closest >= 0) & (closest < extra) & above)
     if band.size:
         values[band], feasible[band] = evaluate_candidates(context, weights, w[band])
-    return values, feasible
+    return values, feasible, margin
 
 
 def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:

@@ -71,6 +71,8 @@ DEFAULT_REGION = SearchRegion()
 GRID_SPACING = 0.09  # m: ≈ 800 candidates; the local stage closes the remaining gap
 N_SEEDS = 3  # local refinements, from the best local maxima of the screened grid (distinct basins)
 SEED_WINDOW = 0.15  # a peak screened this far below the best cannot win: local ascent gains ≤ ≈ 0.13
+NEAR_FEASIBLE = 0.5  # × spacing: a corridor's nearest grid point violates by at most half a grid step
+N_NEAR_SEEDS = 1  # one constrained solve (≈ 15 ms), only when such a point screens above every feasible peak
 LOCAL_FTOL = 1e-7  # J is O(1): far below the 0.5 % optimality budget
 
 
@@ -91,17 +93,19 @@ def optimize_path(
     _check_ends_clear(context)
     pts, inside = region.lattice(context.table_height, context.robot_base, spacing)
     grid = pts[inside]
-    values, feasible = screen_candidates(context, weights, grid)
+    values, feasible, margin = screen_candidates(context, weights, grid)
     if not feasible.any():
         raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
-    field = np.full(inside.shape, -np.inf)
-    field[inside] = np.where(feasible, values, -np.inf)
-    peaks = np.flatnonzero(_local_maxima(field)[inside])
-    seeds = peaks[np.argsort(-values[peaks])][:N_SEEDS]
+    seeds = _seeds(inside, np.where(feasible, values, -np.inf))
     seeds = seeds[values[seeds] >= values[seeds[0]] - SEED_WINDOW]
+    # A basin cut to a corridor narrower than the grid (obstacle on one side, reach on the other)
+    # may hold no feasible grid point: seed from its nearly-feasible peaks when they screen higher.
+    nearly = np.where(~feasible & (margin >= -NEAR_FEASIBLE * spacing) & (values > values[seeds[0]]), values, -np.inf)
+    if np.isfinite(nearly).any():
+        seeds = np.concatenate([seeds, _seeds(inside, nearly)[:N_NEAR_SEEDS]])
     best_w, best_v = grid[seeds[0]], -np.inf
     for i in seeds:
-        w, v = _refine(context, weights, region, grid[i])
+        w, v = _refine(context, weights, region, grid[i], box_first=bool(feasible[i]))
         if v > best_v:
             best_w, best_v = w, v
     if not np.isfinite(best_v):  # every seed failed the exact check: rank the grid exactly instead
@@ -126,6 +130,14 @@ def _check_ends_clear(context: Context) -> None:
             )
 
 
+def _seeds(inside: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Indices (into the grid) of the N_SEEDS best local maxima of ``values`` (−inf: excluded)."""
+    field = np.full(inside.shape, -np.inf)
+    field[inside] = values
+    peaks = np.flatnonzero(_local_maxima(field)[inside])
+    return peaks[np.argsort(-values[peaks])][:N_SEEDS]
+
+
 def _local_maxima(field: np.ndarray) -> np.ndarray:
     """Finite lattice points at least as high as all 26 neighbours (one per basin, ties aside)."""
     padded = np.pad(field, 1, constant_values=-np.inf)
@@ -139,11 +151,15 @@ def _local_maxima(field: np.ndarray) -> np.ndarray:
     return np.isfinite(field) & (field >= best)
 
 
-def _refine(context: Context, weights: Weights, region: SearchRegion, seed: np.ndarray) -> tuple[np.ndarray, float]:
-    """Exact-derivative local ascent from ``seed``; returns the seed itself if that stays better.
+def _refine(
+    context: Context, weights: Weights, region: SearchRegion, seed: np.ndarray, box_first: bool = True
+) -> tuple[np.ndarray, float]:
+    """Exact-derivative local ascent from ``seed``; returns the seed itself if that stays better
+    (an infeasible seed never: its value is −inf).
 
     SLSQP under the box first (cheap: the optimum rarely touches the obstacle); if its result
     leaves the feasible set, SLSQP with the per-sample collision/table and reach constraints.
+    ``box_first=False`` goes straight to the constrained solve (for a seed that is infeasible).
     """
     f, g = casadi_functions(weights.feature_set)
     scene = scene_vector(context)
@@ -159,14 +175,16 @@ def _refine(context: Context, weights: Weights, region: SearchRegion, seed: np.n
         points = np.stack([seed, np.clip(candidate, lo, hi)])
         values, feasible = evaluate_candidates(context, weights, points)
         feasible &= region.contains(points, context.table_height, context.robot_base)
-        k = int(np.argmax(np.where(feasible, values, -np.inf)))
+        values = np.where(feasible, values, -np.inf)  # an infeasible seed or result never wins
+        k = int(np.argmax(values))
         return points[k], float(values[k]), bool(feasible[1])
 
     box = list(zip(lo, hi))
-    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, options={"maxiter": 50, "ftol": LOCAL_FTOL})
-    best, value, ok = pick(res.x)
-    if ok:
-        return best, value
+    if box_first:
+        res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, options={"maxiter": 50, "ftol": LOCAL_FTOL})
+        best, value, ok = pick(res.x)
+        if ok:
+            return best, value
 
     constraints = [
         {"type": "ineq", "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(), "jac": lambda p: np.asarray(g(p, scene, theta)[1])},

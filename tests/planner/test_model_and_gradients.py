@@ -68,7 +68,8 @@ def test_table_screening_agrees_with_the_exact_objective():
     grid = DEFAULT_REGION.grid(CTX.table_height, CTX.robot_base, 0.1)
     w = Weights(path=np.random.default_rng(1).normal(0, 1, path_size("rbf")))
     exact, feasible = evaluate_candidates(CTX, w, grid)
-    screened, passed = screen_candidates(CTX, w, grid)
+    screened, passed, margin = screen_candidates(CTX, w, grid)
+    assert np.all(margin[passed] >= 0) and np.all(margin[~feasible] < SCREEN_MARGIN)  # infeasible: violated, or in the band
     assert not np.any(passed & ~feasible)  # screening never admits a colliding candidate
     assert passed.sum() >= 0.9 * feasible.sum()
     assert np.corrcoef(exact, screened)[0, 1] > 0.999 and np.median(np.abs(exact - screened)) < 0.005

@@ -18,8 +18,11 @@ from planner import (
     metrics,
     optimize_velocity,
     plan,
+    validate_demonstration,
 )
-from planner.demonstrators import PRESETS, mean_demonstration
+from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
+from planner.objective import evaluate_candidates
+from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.features import path_size
 from planner.path_model import sample_path
 from planner.tool import TOOL
@@ -57,6 +60,23 @@ def test_global_search_finds_an_attraction_outside_the_features_reach():
     attract = Weights("paper", path=[0.0, 4.0, 0.0])
     after = metrics.closest_approach(ctx, plan(ctx, attract).trajectory)["clearance"]
     assert before > 0.3 and after < 0.1
+
+
+def test_global_search_finds_an_optimum_in_a_corridor_narrower_than_its_grid():
+    # Close side of a bag 28 cm from the base: between the bag and the gripper-down reach's inner
+    # limit lies a corridor no 9 cm screening point falls in; the optimiser once settled 6 % below
+    # the 2 cm grid's best there, swinging 29 cm wide instead of passing close as taught.
+    train = Context.from_dict({"start": [0.45, 0.5, 0.1], "goal": [0.45, -0.56, 0.32], "obstacle": {"center": [0.4, -0.02, 0.12], "radius": 0.12}, "table_height": 0.0, "robot_base": [0, 0, 0]})
+    ctx = train.replace(start=np.array([0.40, 0.62, 0.28]))
+    taught = Demonstrator(side="close", height_m=0.20, clearance_m=0.04, speed_near=0.07, speed_far=0.22, noise_m=0.002)
+    demo = validate_demonstration(train, taught.demonstrate(train, np.random.default_rng([0, 7919])))
+    weights = learn(train, demo, Weights(), part="both")
+    solution = optimize_path(ctx, weights)
+    grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, 0.02)
+    exact, feasible = zip(*(evaluate_candidates(ctx, weights, chunk) for chunk in np.array_split(grid, 30)))
+    best = np.max(np.where(np.concatenate(feasible), np.concatenate(exact), -np.inf))
+    assert solution.value >= best - 0.005 * abs(best)
+    assert metrics.closest_approach(ctx, plan(ctx, weights).trajectory)["clearance"] < 0.08
 
 
 def test_no_feasible_waypoint_raises_a_clear_error():

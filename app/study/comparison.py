@@ -3,20 +3,26 @@
 One demonstration in the training scene carries three preferences — pass on the close side,
 stay close to the obstacle, slow down near it (d_c = 22.5 cm from the obstacle centre, the
 planner's ``near_distance``) — and every method learns from exactly that demonstration. Each then
-plans in nine new scenes (three goals, three starts, three obstacles moved) and we count, per
-method, the scenes that keep each preference, the collisions and the time to plan.
+plans in the nine new scenes, the control set and a random sample (:mod:`app.study.scenes`), and
+we count, per method, the scenes that keep each preference, the collisions and the time to plan.
+The whole comparison is repeated for REPEATS demonstrations by different people with the same
+three preferences. The criteria were fixed before any method ran on these scenes: side kept when
+the closest approach is on the demonstrated side; clearance kept within 5 cm of the
+demonstration's; velocity kept when the near/far speed ratio is closer to the demonstration's
+than to 1 (constant speed), not judged when the path never comes within d_c.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from planner import Context, PlannerError, Trajectory, Weights, learn, load_scenario, plan, validate_demonstration
+from app.study.scenes import SHIFT_BINS, new_scenes, phase_shift, random_scenes, same_phase_scenes, shift_bin, training_scene
+from planner import Context, PlannerError, Trajectory, Weights, learn, plan, validate_demonstration
 from planner.baselines.dmp import DMP
 from planner.baselines.phi import PhiPlanner, phi_learn, phi_plan
 from planner.baselines.phi_features import original_features, our_features
@@ -28,29 +34,18 @@ METHODS = ("ours", "dmp", "phi", "phi_ours")
 DEMONSTRATOR = Demonstrator(side="close", height_m=0.20, clearance_m=0.04, speed_near=0.07, speed_far=0.22, noise_m=0.002)
 # "Stays close" holds when the clearance is within 5 cm of the demonstrated one.
 CLEARANCE_TOLERANCE = 0.05
+REPEATS = 5  # demonstrations: DEMONSTRATOR's, then four people drawn from REPEAT_RANGES
+RANDOM_SCENES = 30  # per repeat, from scenes.random_scenes
+# Other people with the same three preferences: height, clearance and speeds drawn uniformly.
+REPEAT_RANGES = {"height_m": (0.15, 0.25), "clearance_m": (0.03, 0.06), "speed_near": (0.05, 0.09), "speed_far": (0.18, 0.26)}
 
 
-def training_scene() -> Context:
-    """Scenario 1 with the obstacle 10 cm nearer the robot, so the untrained robot passes it on
-    the FAR side: a demonstration of what the robot does anyway carries no information (coactive
-    learning learns from the difference), so this one really teaches "close side"."""
-    return load_scenario("scenario-1").replace(obstacle_center=np.array([0.40, -0.02, 0.12]), name="training")
-
-
-def new_scenes() -> list[Context]:
-    """Nine unseen scenes: three goals, three starts, three obstacles moved from the training scene."""
-    base = training_scene()
-    # moves of 15–25 cm, each keeping the obstacle between start and goal so the side matters
-    goals = ([0.62, -0.40, 0.15], [0.30, -0.55, 0.10], [0.50, -0.58, 0.40])
-    starts = ([0.30, 0.40, 0.15], [0.62, 0.35, 0.10], [0.40, 0.62, 0.28])
-    obstacles = (([0.42, 0.18, 0.12], 0.12), ([0.45, -0.25, 0.12], 0.12), ([0.52, -0.05, 0.10], 0.10))
-    scenes = [base.replace(goal=np.array(g), name=f"goal-{i + 1}") for i, g in enumerate(goals)]
-    scenes += [base.replace(start=np.array(s), name=f"start-{i + 1}") for i, s in enumerate(starts)]
-    scenes += [
-        base.replace(obstacle_center=np.array(c), obstacle_radius=r, name=f"obstacle-{i + 1}")
-        for i, (c, r) in enumerate(obstacles)
-    ]
-    return scenes
+def demonstrator(seed: int, repeat: int = 0) -> Demonstrator:
+    """Who demonstrates in ``repeat``: DEMONSTRATOR first, then people drawn from REPEAT_RANGES."""
+    if repeat == 0:
+        return DEMONSTRATOR
+    rng = np.random.default_rng([seed, 7919, repeat, 1])
+    return replace(DEMONSTRATOR, **{k: float(rng.uniform(*bounds)) for k, bounds in REPEAT_RANGES.items()})
 
 
 def scene_metrics(context: Context, traj: Trajectory, demo_clearance: float, demo_ratio: float | None) -> dict[str, Any]:
@@ -108,70 +103,130 @@ def _failed(exc: PlannerError, elapsed: float) -> dict[str, Any]:
             "plan_s": elapsed, "trajectory": None}
 
 
-def demonstration(seed: int) -> Trajectory:
-    """The comparison's one demonstration in the training scene (filtered, 80 states)."""
+def demonstration(seed: int, repeat: int = 0) -> Trajectory:
+    """The one demonstration of ``repeat`` in the training scene (filtered, 80 states)."""
     train = training_scene()
-    return validate_demonstration(train, DEMONSTRATOR.demonstrate(train, np.random.default_rng([seed, 7919])))
+    rng = np.random.default_rng([seed, 7919] if repeat == 0 else [seed, 7919, repeat])
+    return validate_demonstration(train, demonstrator(seed, repeat).demonstrate(train, rng))
 
 
-def run_method(method: str, seed: int) -> dict[str, Any]:
-    """Learn ``method`` from the demonstration, plan in the training + nine new scenes, measure."""
-    train, demo = training_scene(), demonstration(seed)
+def scene_sets(seed: int, repeat: int, n_random: int = RANDOM_SCENES) -> dict[str, list[Context]]:
+    """The scenes ``repeat`` plans in: the training scene, the nine new ones, the control set, ``n_random`` random ones."""
+    return {"training": [training_scene()], "new": new_scenes(), "same_phase": same_phase_scenes(),
+            "random": random_scenes(np.random.default_rng([seed, 31, repeat]), n_random)}
+
+
+def run_method(method: str, seed: int, repeat: int = 0, n_random: int = RANDOM_SCENES) -> dict[str, Any]:
+    """Learn ``method`` from the demonstration of ``repeat``, plan in every scene set, measure.
+
+    Trajectories are kept for the training, new and control scenes (the figures draw them), not
+    for the random sample.
+    """
+    train, demo = training_scene(), demonstration(seed, repeat)
     demo_metrics = scene_metrics(train, demo, closest_approach(train, demo)["clearance"], None)
     t0 = time.perf_counter()
     learned = _learn(method, train, demo)
     learn_s = time.perf_counter() - t0
-    per_scene = {}
-    for ctx in [train, *new_scenes()]:
-        t0 = time.perf_counter()
-        try:
-            traj = learned.plan(ctx)
-        except PlannerError as exc:  # e.g. no collision-free path: recorded, the study goes on
-            per_scene[ctx.name] = _failed(exc, time.perf_counter() - t0)
-            continue
-        elapsed = time.perf_counter() - t0
-        metrics = scene_metrics(ctx, traj, demo_metrics["clearance"], demo_metrics["speed_ratio"])
-        per_scene[ctx.name] = {**metrics, "failed": None, "plan_s": elapsed, "trajectory": traj.to_dict()}
-    training = per_scene["training"]
+    sets: dict[str, dict[str, Any]] = {}
+    for set_name, contexts in scene_sets(seed, repeat, n_random).items():
+        sets[set_name] = {}
+        for ctx in contexts:
+            row = _plan_and_measure(learned, ctx, demo_metrics)
+            if set_name == "random":
+                row["trajectory"] = None
+            sets[set_name][ctx.name] = {**row, "phase_shift": phase_shift(ctx)}
+    training = sets["training"]["training"]
     if training["trajectory"] is not None:
         training["distance_error"] = distance_error(train, Trajectory.from_dict(training["trajectory"]), demo)
     if learned.intermediate is not None:
         training["intermediate_trajectory"] = learned.intermediate(train).to_dict()
-    return {"learn_s": learn_s, "scenes": per_scene}
+    return {"learn_s": learn_s, "demo_metrics": demo_metrics, "scene_sets": sets}
 
 
-def run_comparison(seed: int, map_fn: Callable = map) -> dict[str, Any]:
-    """Every method on the same demonstration; ``map_fn`` may be a process pool's ``map``."""
-    train, demo = training_scene(), demonstration(seed)
-    demo_metrics = scene_metrics(train, demo, closest_approach(train, demo)["clearance"], None)
-    rows = list(map_fn(run_method, METHODS, [seed] * len(METHODS)))
+def _plan_and_measure(learned: Learned, ctx: Context, demo_metrics: dict[str, Any]) -> dict[str, Any]:
+    t0 = time.perf_counter()
+    try:
+        traj = learned.plan(ctx)
+    except PlannerError as exc:  # e.g. no collision-free path: recorded, the study goes on
+        return _failed(exc, time.perf_counter() - t0)
+    elapsed = time.perf_counter() - t0
+    metrics = scene_metrics(ctx, traj, demo_metrics["clearance"], demo_metrics["speed_ratio"])
+    return {**metrics, "failed": None, "plan_s": elapsed, "trajectory": traj.to_dict()}
+
+
+def run_comparison(seed: int, map_fn: Callable = map, repeats: int = REPEATS, n_random: int = RANDOM_SCENES) -> dict[str, Any]:
+    """Every method on every repeat's demonstration; ``map_fn`` may be a process pool's ``map``.
+
+    ``methods[m]`` is repeat 0 (the contract's run, drawn in the figures); ``repeats[m]`` all of them.
+    """
+    jobs = [(m, r) for r in range(repeats) for m in METHODS]
+    rows = list(map_fn(run_method, [m for m, _ in jobs], [seed] * len(jobs), [r for _, r in jobs], [n_random] * len(jobs)))
+    by_job = dict(zip(jobs, rows))
+    sets = scene_sets(seed, 0, 0)
     return {
-        "demonstration": demo.to_dict(),
-        "demo_metrics": demo_metrics,
-        "scenes": {ctx.name: ctx.to_dict() for ctx in [train, *new_scenes()]},
-        "methods": dict(zip(METHODS, rows)),
+        "demonstration": demonstration(seed).to_dict(),
+        "demo_metrics": by_job[(METHODS[0], 0)]["demo_metrics"],
+        "demonstrators": [asdict(demonstrator(seed, r)) for r in range(repeats)],
+        "scenes": {ctx.name: ctx.to_dict() for key in ("training", "new", "same_phase") for ctx in sets[key]},
+        "methods": {m: by_job[(m, 0)] for m in METHODS},
+        "repeats": {m: [by_job[(m, r)] for r in range(repeats)] for m in METHODS},
     }
 
 
+def _counts(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per-preference counts over some scenes' metrics (``velocity_kept`` None = not judged, not kept)."""
+    ratios = [m["speed_ratio"] for m in rows if m["speed_ratio"] is not None]
+    errors = [m["clearance_error"] for m in rows if m["clearance_error"] is not None]
+    return {
+        "scenes": len(rows),
+        "side_kept": sum(bool(m["side_kept"]) for m in rows),
+        "clearance_kept": sum(bool(m["clearance_kept"]) for m in rows),
+        "velocity_kept": sum(bool(m["velocity_kept"]) for m in rows),
+        "velocity_not_judged": sum(m["velocity_kept"] is None for m in rows),
+        "failed": sum(m["failed"] is not None for m in rows),
+        "collisions": sum(bool(m["collision"]) for m in rows),
+        "clearance_error_mean_m": float(np.mean(errors)) if errors else None,
+        "speed_ratio_mean": float(np.mean(ratios)) if ratios else None,
+        "plan_time_median_s": float(np.median([m["plan_s"] for m in rows])) if rows else None,
+    }
+
+
+SPREAD_KEYS = ("side_kept", "clearance_kept", "velocity_kept", "collisions", "failed")
+
+
+def _spread(per_repeat: list[dict[str, Any]]) -> dict[str, Any]:
+    """Each count's mean, min, max and values over the repeats."""
+    out: dict[str, Any] = {"repeats": len(per_repeat), "scenes": per_repeat[0]["scenes"]}
+    for key in SPREAD_KEYS:
+        values = [c[key] for c in per_repeat]
+        out[key] = {"mean": float(np.mean(values)), "min": min(values), "max": max(values), "per_repeat": values}
+    return out
+
+
+def _by_shift(rows: list[dict[str, Any]]) -> dict[str, dict[str, int]]:
+    """Velocity kept / judged per |phase shift| bin: does the slowdown follow the obstacle?"""
+    bins: dict[str, dict[str, int]] = {}
+    for lo, hi in zip(SHIFT_BINS[:-1], SHIFT_BINS[1:]):
+        inside = [m for m in rows if lo <= abs(m["phase_shift"]) < hi]
+        bins[shift_bin(lo)] = {"scenes": len(inside), "velocity_judged": sum(m["velocity_kept"] is not None for m in inside),
+                               "velocity_kept": sum(bool(m["velocity_kept"]) for m in inside)}
+    return bins
+
+
 def summarise_comparison(run: dict[str, Any]) -> dict[str, Any]:
-    """The contract's per-method counts over the nine new scenes (the training scene reported apart)."""
+    """Per method: the contract's counts over the nine new scenes (repeat 0), the training scene
+    apart, the control set, the spread over repeats, and the random scenes by phase shift."""
     out: dict[str, Any] = {}
     for method, row in run["methods"].items():
-        new = [m for name, m in row["scenes"].items() if name != "training"]
-        ratios = [m["speed_ratio"] for m in new if m["speed_ratio"] is not None]
-        errors = [m["clearance_error"] for m in new if m["clearance_error"] is not None]
+        sets = row["scene_sets"]
+        repeats = run["repeats"][method]
+        random_rows = [m for r in repeats for m in r["scene_sets"]["random"].values()]
         out[method] = {
-            "scenes": len(new),
-            "side_kept": sum(m["side_kept"] for m in new),
-            "clearance_kept": sum(m["clearance_kept"] for m in new),
-            "velocity_kept": sum(bool(m["velocity_kept"]) for m in new),
-            "velocity_not_judged": sum(m["velocity_kept"] is None for m in new),
-            "failed": sum(m["failed"] is not None for m in new),
-            "collisions": sum(m["collision"] for m in new),
-            "clearance_error_mean_m": float(np.mean(errors)) if errors else None,
-            "speed_ratio_mean": float(np.mean(ratios)) if ratios else None,
-            "plan_time_median_s": float(np.median([m["plan_s"] for m in new])),
+            **_counts(list(sets["new"].values())),
             "learn_time_s": row["learn_s"],
-            "training": {k: v for k, v in row["scenes"]["training"].items() if not k.endswith("trajectory")},
+            "training": {k: v for k, v in sets["training"]["training"].items() if not k.endswith("trajectory")},
+            "same_phase": _counts(list(sets["same_phase"].values())),
+            "repeats": _spread([_counts(list(r["scene_sets"]["new"].values())) for r in repeats]),
+            "random": {**_counts(random_rows), "by_shift": _by_shift(random_rows)},
         }
     return out

@@ -5,6 +5,8 @@
   the paper's comparison figures.
 - :func:`spider`: experiment 2's feature-count errors per path preference (smaller is better).
 - :func:`feedback_counts`: experiment 1's corrections until satisfied, per scenario.
+- :func:`kept_by_shift`: the comparison's share of random scenes that keep the velocity
+  preference, per method and obstacle phase-shift bin.
 """
 
 from __future__ import annotations
@@ -143,6 +145,30 @@ def feedback_counts(counts: Mapping[str, Sequence[int]], path: str, seed: int = 
     ax.set_xticklabels(list(counts))
     ax.set_ylabel("feedback until satisfied")
     ax.set_ylim(bottom=0)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def kept_by_shift(rates: Mapping[str, Mapping[str, tuple[int, int]]], path: str) -> None:
+    """Grouped bars: ``rates[method][bin] = (kept, judged)``; each bar is kept / judged, labelled."""
+    if not rates or not any(rates.values()):
+        raise ValueError("kept_by_shift needs at least one method with one bin")
+    methods, bins = list(rates), list(next(iter(rates.values())))
+    width = 0.8 / len(methods)
+    fig, ax = plt.subplots(figsize=(1.6 + 1.8 * len(bins), 3.6))
+    for j, method in enumerate(methods):
+        kept, judged = (np.array([rates[method][b][k] for b in bins], dtype=float) for k in (0, 1))
+        share = np.divide(kept, judged, out=np.zeros_like(kept), where=judged > 0)
+        x = np.arange(len(bins)) + (j - (len(methods) - 1) / 2) * width
+        ax.bar(x, share, width, color=STYLES.get(method, ("#555555", "."))[0], label=method)
+        for xi, si, k, n in zip(x, share, kept, judged):
+            ax.text(xi, si + 0.02, f"{int(k)}/{int(n)}", ha="center", fontsize=6)
+    ax.set_xticks(range(len(bins)))
+    ax.set_xticklabels([f"|shift| {b}" for b in bins])
+    ax.set_ylabel("share slowing near the obstacle")
+    ax.set_ylim(0, 1.15)
+    ax.legend(fontsize=8, ncol=len(methods), loc="upper center")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -8,11 +8,11 @@ from typing import Any
 
 from app.exceptions import StudyConfigError
 from app.study import figures
-from app.study.comparison import METHODS
+from app.study.report_comparison import LABELS as METHOD_LABELS
+from app.study.report_comparison import comparison_markdown, draw_comparison_figures
 from app.study.experiment2 import KINDS, PAPER_KIND, PREFERENCES
 from app.study.participants import SCENARIOS
-from planner import Context, Trajectory, load_scenario
-from planner.features import DEFAULT_PARAMS
+from planner import Trajectory, load_scenario
 
 # The paper's Table (real participants): mean [min, max] normalised distance error.
 PAPER_TABLE = {
@@ -21,8 +21,7 @@ PAPER_TABLE = {
     "dummy2": ("0.27 [0.18, 0.33]", "0.39 [0.28, 0.47]", "0.23 [0.18, 0.28]"),
 }
 TARGET_ERROR = 0.12  # the bar for the optimised trajectory, per scenario
-LABELS = {"ours": "Ours", "dmp": "DMP", "phi": "PHI_φorig", "phi_ours": "PHI_φours",
-          "optimized": "Optimized", PAPER_KIND: "Optimized, paper features only", "dummy1": "Dummy 1 (low)", "dummy2": "Dummy 2 (far side)"}
+LABELS = {**METHOD_LABELS, "optimized": "Optimized", PAPER_KIND: "Optimized, paper features only", "dummy1": "Dummy 1 (low)", "dummy2": "Dummy 2 (far side)"}
 
 
 def public_summary(result: dict[str, Any]) -> dict[str, Any]:
@@ -50,6 +49,8 @@ def targets(result: dict[str, Any]) -> dict[str, bool]:
         "ours_error_at_most_0.12_everywhere": all(row["optimized"]["mean"] <= TARGET_ERROR for row in exp2.values()),
         "only_ours_keeps_velocity": cmp["ours"]["velocity_kept"] > 0 and all(cmp[m]["velocity_kept"] == 0 for m in others),
         "ours_keeps_side_in_all_scenes": cmp["ours"]["side_kept"] == cmp["ours"]["scenes"],
+        "ours_keeps_side_and_velocity_in_every_repeat": all(
+            cmp["ours"]["repeats"][k]["min"] == cmp["ours"]["scenes"] for k in ("side_kept", "velocity_kept")),
     }
 
 
@@ -59,19 +60,8 @@ def _traj(doc: dict[str, Any]) -> Trajectory:
 
 def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
     raw = result["raw"]
-    files = {"comparison": "comparison_top_view.png", "spider": "experiment2_spider.png",
-             "feedback": "experiment1_feedback.png", "experiment2": "experiment2_top_view.png"}
-    cmp = raw["comparison"]
-    panels = []
-    for name, ctx_doc in cmp["scenes"].items():
-        rows = {m: cmp["methods"][m]["scenes"][name] for m in METHODS}
-        trajs = {m: _traj(row["trajectory"]) for m, row in rows.items() if row["trajectory"] is not None}
-        if name == "training":
-            trajs = {"demonstration": _traj(cmp["demonstration"]), **trajs}
-            if rows["phi"].get("intermediate_trajectory"):
-                trajs["phi_tau_0.45"] = _traj(rows["phi"]["intermediate_trajectory"])
-        panels.append(figures.Panel(name, Context.from_dict(ctx_doc), trajs))
-    figures.top_view(panels, os.path.join(out, files["comparison"]), near_distance=DEFAULT_PARAMS.near_distance)
+    files = {"spider": "experiment2_spider.png", "feedback": "experiment1_feedback.png", "experiment2": "experiment2_top_view.png",
+             **draw_comparison_figures(result, out)}
     spider = {s: {k: kinds[k]["feature_errors"] for k in KINDS} for s, kinds in result["experiment2"].items()}
     figures.spider(spider, os.path.join(out, files["spider"]))
     figures.feedback_counts({s: row["feedback"] for s, row in result["experiment1"].items()}, os.path.join(out, files["feedback"]))
@@ -90,23 +80,16 @@ def _fmt(row: dict[str, Any]) -> str:
     return f"{row['mean']:.3f} [{row['min']:.3f}, {row['max']:.3f}]"
 
 
-def _scene_cell(row: dict[str, Any]) -> str:
-    if row["failed"] is not None:
-        return "—"
-    velocity = "·" if row["velocity_kept"] is None else ("V" if row["velocity_kept"] else "")
-    marks = ("S" if row["side_kept"] else "") + ("C" if row["clearance_kept"] else "") + velocity
-    return (marks or "none") + (" ✗" if row["collision"] else "")
-
-
 def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     cfg, exp1, exp2, cmp = result["config"], result["experiment1"], result["experiment2"], result["comparison"]
     lines = [
         "# prefteach — the paper's studies re-run with simulated participants",
         "",
         f"Seed **{cfg['seed']}**, **{cfg['participants']}** simulated participants. Reproduce with "
-        f"`prefteach study --out DIR --participants {cfg['participants']} --seed {cfg['seed']}`: every number "
+        f"`prefteach study --out DIR --participants {cfg['participants']} --seed {cfg['seed']} --repeats {cfg['repeats']} --random-scenes {cfg['random_scenes']}`: every number "
         "below except wall-clock times is a function of the seed alone (each participant draws from "
-        f"`numpy.random.default_rng([seed, index, stream])`, the comparison's demonstration from `[seed, 7919]`), "
+        f"`numpy.random.default_rng([seed, index, stream])`, the comparison's first demonstration from `[seed, 7919]`, "
+        "repeat r's person and demonstration from `[seed, 7919, r, 1]` and `[seed, 7919, r]`, its random scenes from `[seed, 31, r]`), "
         "and the same for any `--processes` (each task seeds itself; checked with 1 and 2 workers).",
         "",
         "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
@@ -152,39 +135,7 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     for s, row in exp1.items():
         lines.append(f"| {s} | {row['feedback_mean']:.2f} | {row['feedback']} | {row['satisfied']}/{row['participants']} | "
                      f"{row['first_error_mean']:.3f} | {row['speed_kept']}/{row['speed_preferences']} |")
-    lines += ["", f"![feedback]({files['feedback']})", "",
-              "## Comparison study — one demonstration: close side, stay close, slow near the obstacle", "",
-              f"Nine new scenes (three goals, three starts, three obstacles moved); near = within "
-              f"d_c = {DEFAULT_PARAMS.near_distance * 100:.1f} cm of the obstacle centre. Velocity is kept when the "
-              "near/far speed ratio is closer to the demonstration's than to 1; 'not judged' when the path never "
-              "comes within d_c.", "",
-              "| method | training-scene error | side kept | clearance within 5 cm | mean clearance error (cm) | velocity kept (not judged) | mean near/far speed ratio | collisions | no plan | median plan time (s) | learn time (s) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for m, row in cmp.items():
-        ratio = "—" if row["speed_ratio_mean"] is None else f"{row['speed_ratio_mean']:.2f}"
-        clearance = "—" if row["clearance_error_mean_m"] is None else f"{100 * row['clearance_error_mean_m']:.1f}"
-        train_err = row["training"].get("distance_error")
-        lines.append(f"| {LABELS[m]} | {'—' if train_err is None else f'{train_err:.3f}'} | {row['side_kept']}/{row['scenes']} | "
-                     f"{row['clearance_kept']}/{row['scenes']} | {clearance} | {row['velocity_kept']}/{row['scenes']} ({row['velocity_not_judged']}) | "
-                     f"{ratio} | {row['collisions']} | {row['failed']} | {row['plan_time_median_s']:.3f} | {row['learn_time_s']:.2f} |")
-    for m, row in result["raw"]["comparison"]["methods"].items():
-        kept = [n for n, sc in row["scenes"].items() if n != "training" and sc["velocity_kept"]]
-        if m != "ours" and kept:
-            lines.append(f"\n{LABELS[m]} slows down near the obstacle in {', '.join(kept)}: there the obstacle is still "
-                         "passed at the demonstration's phase of the motion, where its time-indexed replay happens to slow down.")
-    methods = result["raw"]["comparison"]["methods"]
-    lines += ["", "Per scene — S: side kept, C: clearance within 5 cm, V: slows near (· not judged), ✗: collision, "
-              "—: no plan:", "", "| scene | " + " | ".join(LABELS[m] for m in methods) + " |", "|---|" + "---|" * len(methods)]
-    for scene in result["raw"]["comparison"]["scenes"]:
-        lines.append(f"| {scene} | " + " | ".join(_scene_cell(methods[m]["scenes"][scene]) for m in methods) + " |")
-    demo = result["raw"]["comparison"]["demo_metrics"]
-    lines += ["", f"The demonstration: {demo['side']} side, clearance {100 * demo['clearance']:.1f} cm, near/far speed "
-              f"ratio {demo['speed_ratio']:.2f}. Times are wall-clock on this machine, with {cfg['processes']} worker processes.",
-              "", f"![comparison]({files['comparison']})", "",
-              "Top views: markers at equal time intervals (close together = slow), line width ∝ 1 / normalised speed. "
-              "In the training panel, phi_tau_0.45 is PHI_φorig with the weights it had after 45 % of the demonstration "
-              "(PHI updates at every time step, so later parts of the demonstration can partly unlearn earlier ones). "
-              "Training-scene error: the normalised distance error of each method's reproduction to the demonstration.", ""]
+    lines += ["", f"![feedback]({files['feedback']})", "", *comparison_markdown(result, files)]
     return "\n".join(lines)
 
 

@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from app.study.comparison import METHODS, run_comparison, run_method, summarise_comparison
+from app.study.comparison import METHODS, RANDOM_SCENES, REPEATS, run_comparison, run_method, summarise_comparison
 from app.study.experiment1 import run_experiment1, summarise_experiment1
 from app.study.experiment2 import run_experiment2, summarise_experiment2
 from app.study.participants import SimulatedParticipant, make_participants
@@ -30,10 +30,13 @@ _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 @dataclass(frozen=True)
 class StudyConfig:
-    """``participants`` simulated people, all randomness from ``seed``, ``processes`` workers."""
+    """``participants`` simulated people, all randomness from ``seed``, ``processes`` workers,
+    ``repeats`` comparison demonstrations (the first is the contract's), ``random_scenes`` per repeat."""
 
     participants: int = DEFAULT_PARTICIPANTS
     seed: int = DEFAULT_SEED
+    repeats: int = REPEATS
+    random_scenes: int = RANDOM_SCENES
     processes: int = max(1, min(2, os.cpu_count() or 1))
 
 
@@ -43,8 +46,8 @@ def _task(job: tuple[str, Any]) -> tuple[str, Any, Any]:
         return kind, arg.id, run_experiment1(arg)
     if kind == "exp2":
         return kind, arg.id, run_experiment2(arg)
-    method, seed = arg
-    return kind, method, run_method(method, seed)
+    method, seed, repeat, n_random = arg
+    return kind, (method, repeat), run_method(method, seed, repeat, n_random)
 
 
 @contextlib.contextmanager
@@ -74,7 +77,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
     summaries in the ``prefteach study --json`` shapes, ``raw`` with every trajectory.
     """
     people: list[SimulatedParticipant] = make_participants(config.participants, config.seed)
-    jobs: list[tuple[str, Any]] = [("cmp", (m, config.seed)) for m in METHODS]  # slowest first
+    jobs: list[tuple[str, Any]] = [("cmp", (m, config.seed, r, config.random_scenes)) for r in range(config.repeats) for m in METHODS]  # slowest first
     jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
     results: dict[str, dict[str, Any]] = {"exp1": {}, "exp2": {}, "cmp": {}}
     started = time.perf_counter()
@@ -84,11 +87,13 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
         for i, (kind, key, value) in enumerate(pool.imap_unordered(_task, jobs), 1):
             results[kind][key] = value
             progress(i, len(jobs), f"{kind} {key}")
-    comparison = run_comparison(config.seed, map_fn=lambda _f, methods, _s: [results["cmp"][m] for m in methods])
+    comparison = run_comparison(config.seed, lambda _f, methods, _s, reps, _n: [results["cmp"][job] for job in zip(methods, reps)],
+                                config.repeats, config.random_scenes)
     exp1 = [results["exp1"][p.id] for p in people]
     exp2 = [results["exp2"][p.id] for p in people]
     return {
-        "config": {"participants": config.participants, "seed": config.seed, "processes": config.processes},
+        "config": {"participants": config.participants, "seed": config.seed, "processes": config.processes, "repeats": config.repeats,
+                   "random_scenes": config.random_scenes},
         "wall_time_s": time.perf_counter() - started,
         "participants": [p.to_dict() for p in people],
         "experiment1": summarise_experiment1(exp1),

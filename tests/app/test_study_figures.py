@@ -2,7 +2,7 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from app.study.figures import STYLES, Panel, feedback_counts, spider, top_view
+from app.study.figures import STYLES, Panel, feedback_counts, kept_by_shift, spider, top_view
 from planner import Trajectory, load_scenario
 
 
@@ -47,8 +47,20 @@ def test_spider_and_feedback_figures_are_not_blank(tmp_path):
     assert _non_white_fraction(tmp_path / "fb.png") > 0.01
 
 
+def test_shift_bars_grow_with_the_share_kept(tmp_path):
+    rates = {"ours": {"0.00–0.10": (9, 10), "≥ 0.20": (5, 5)}, "dmp": {"0.00–0.10": (4, 8), "≥ 0.20": (0, 6)}}
+    kept_by_shift(rates, str(tmp_path / "all.png"))
+    none = {"ours": rates["ours"], "dmp": {"0.00–0.10": (0, 8), "≥ 0.20": (0, 6)}}
+    kept_by_shift(none, str(tmp_path / "none.png"))
+    dmp = STYLES["dmp"][0]
+    assert _colour_pixels(tmp_path / "all.png", STYLES["ours"][0]) > 500
+    assert _colour_pixels(tmp_path / "all.png", dmp) > 10 * _colour_pixels(tmp_path / "none.png", dmp)  # the legend swatch alone
+
+
 def test_empty_inputs_are_refused(tmp_path):
     with pytest.raises(ValueError, match="at least one"):
         top_view([], str(tmp_path / "x.png"))
     with pytest.raises(ValueError, match="at least one"):
         feedback_counts({}, str(tmp_path / "x.png"))
+    with pytest.raises(ValueError, match="at least one"):
+        kept_by_shift({}, str(tmp_path / "x.png"))

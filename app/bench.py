@@ -8,7 +8,7 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-PARTS = {"session": "app.session_bench", "client": "app.client.bench", "server": "app.server_bench"}  # name in the JSON -> module
+PARTS = {"session": "app.session_bench", "client": "app.client.bench", "server": "app.server_bench", "study": "app.study.bench"}  # name in the JSON -> module
 
 
 def run_benchmarks(quick: bool) -> dict[str, Any]:

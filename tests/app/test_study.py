@@ -149,3 +149,21 @@ def test_a_scene_without_a_plan_is_recorded_and_the_comparison_goes_on(monkeypat
     assert "no collision-free path" in failed["failed"] and failed["trajectory"] is None
     summary = comparison.summarise_comparison(run)["ours"]
     assert summary["failed"] == 1 and summary["side_kept"] <= 8 and summary["scenes"] == 9
+
+
+def test_the_scenes_docstring_example_runs():
+    import doctest
+
+    import app.study.scenes
+
+    result = doctest.testmod(app.study.scenes)
+    assert result.attempted > 0 and result.failed == 0
+
+
+def test_the_study_bench_times_a_small_study_with_its_targets():
+    from app.study.bench import run_benchmarks
+
+    figures = run_benchmarks(quick=True)
+    assert figures["config"] == {"participants": 4, "seed": 0, "processes": figures["config"]["processes"], "repeats": 1, "random_scenes": 5}
+    assert figures["study_wall_s"] > 0 and figures["report_wall_s"] > 0
+    assert figures["targets"]["ours_beats_both_dummies_everywhere"] and figures["targets"]["ours_keeps_side_in_all_scenes"]

@@ -76,6 +76,14 @@ def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
     return files
 
 
+def _velocity_over_repeats(cmp: dict[str, Any]) -> str:
+    """One line: how many of the new scenes keep the velocity preference, summed over the repeats."""
+    cells = [f"{METHOD_LABELS[m]} {sum(row['repeats']['velocity_kept']['per_repeat'])}/{row['repeats']['scenes'] * row['repeats']['repeats']}"
+             for m, row in cmp.items()]
+    return ("Velocity kept in the nine new scenes, summed over all comparison demonstrations: " + ", ".join(cells)
+            + " (per scene and per demonstration in the comparison section).")
+
+
 def _fmt(row: dict[str, Any]) -> str:
     return f"{row['mean']:.3f} [{row['min']:.3f}, {row['max']:.3f}]"
 
@@ -104,6 +112,8 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "## Targets",
         "",
         *[f"- {'PASS' if ok else 'FAIL'} — {name.replace('_', ' ')}" for name, ok in targets(result).items()],
+        "",
+        _velocity_over_repeats(cmp),
         "",
         "## Experiment 2 — predefined preferences (close side, far from the obstacle, high)",
         "",

@@ -74,6 +74,10 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         f"the methods ran: side kept on the demonstrated side; clearance within {100 * CLEARANCE_TOLERANCE:.0f} cm of the "
         "demonstration's; velocity kept when the near/far speed ratio is closer to the demonstration's than to 1 "
         "(constant speed), 'not judged' (and not kept) when the path never comes within d_c.", "",
+        "**Training scene (a deviation from the paper).** Scenario 1 with the obstacle 10 cm nearer the robot: in "
+        "scenario 1 as shipped the untrained robot already passes on the close side, and coactive learning learns "
+        "from the difference between demonstration and plan, so a close-side demonstration there would teach "
+        "nothing about the side.", "",
         "**Which scenes test the velocity preference.** \"Slow near the obstacle\" and \"slow at mid-motion\" look the "
         "same wherever the obstacle is met at the same point of the motion as in training. Each scene's *phase shift* "
         "is how far (as a fraction of the straight start→goal line) the point nearest the obstacle moved from the "

@@ -71,7 +71,7 @@ DEFAULT_REGION = SearchRegion()
 GRID_SPACING = 0.09  # m: ≈ 800 candidates; the local stage closes the remaining gap
 N_SEEDS = 3  # local refinements, from the best local maxima of the screened grid (distinct basins)
 SEED_WINDOW = 0.15  # a peak screened this far below the best cannot win: local ascent gains ≤ ≈ 0.13
-NEAR_FEASIBLE = 0.5  # × spacing: a corridor's nearest grid point violates by at most half a grid step
+NEAR_FEASIBLE = 1.0  # × spacing: a corridor narrower than the grid leaves its nearest grid points within a step of it
 N_NEAR_SEEDS = 1  # one constrained solve (≈ 15 ms), only when such a point screens above every feasible peak
 LOCAL_FTOL = 1e-7  # J is O(1): far below the 0.5 % optimality budget
 

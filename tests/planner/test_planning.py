@@ -79,6 +79,18 @@ def test_global_search_finds_an_optimum_in_a_corridor_narrower_than_its_grid():
     assert metrics.closest_approach(ctx, plan(ctx, weights).trajectory)["clearance"] < 0.08
 
 
+def test_a_corridor_seed_may_violate_by_a_whole_grid_step():
+    # Low and close past a bag 11 cm across: the grid points nearest the corridor violate the tool
+    # constraint by 2–4 cm, more than half the 9 cm step; seeding only within half a step missed it by 13 %.
+    train = Context.from_dict({"start": [0.45, 0.5, 0.1], "goal": [0.45, -0.56, 0.32], "obstacle": {"center": [0.4, -0.02, 0.12], "radius": 0.12}, "table_height": 0.0, "robot_base": [0, 0, 0]})
+    ctx = Context.from_dict({"start": [0.357, 0.545, 0.127], "goal": [0.544, -0.261, 0.171], "obstacle": {"center": [0.4302, 0.0141, 0.1263], "radius": 0.1091}, "table_height": 0.0, "robot_base": [0, 0, 0]})
+    weights = learn(train, PRESETS["close-low"].demonstrate(train, np.random.default_rng(1)), Weights())
+    grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, 0.025)
+    exact, feasible = zip(*(evaluate_candidates(ctx, weights, chunk) for chunk in np.array_split(grid, 20)))
+    best = np.max(np.where(np.concatenate(feasible), np.concatenate(exact), -np.inf))
+    assert optimize_path(ctx, weights).value >= best - 0.005 * abs(best)
+
+
 def test_no_feasible_waypoint_raises_a_clear_error():
     inside = SearchRegion(x=(0.45, 0.55), y=(-0.07, 0.03), z_above_table=0.1, z_max=0.14)
     with pytest.raises(OptimizationError, match="no collision-free"):

@@ -157,7 +157,7 @@ def _plan_and_measure(learned: Learned, ctx: Context, demo_metrics: dict[str, An
 def run_comparison(seed: int, map_fn: Callable = map, repeats: int = REPEATS, n_random: int = RANDOM_SCENES) -> dict[str, Any]:
     """Every method on every repeat's demonstration; ``map_fn`` may be a process pool's ``map``.
 
-    ``methods[m]`` is repeat 0 (the contract's run, drawn in the figures); ``repeats[m]`` all of them.
+    ``repeats[m]`` holds every repeat's run; the first is the contract's (:func:`first_runs`).
     """
     jobs = [(m, r) for r in range(repeats) for m in METHODS]
     rows = list(map_fn(run_method, [m for m, _ in jobs], [seed] * len(jobs), [r for _, r in jobs], [n_random] * len(jobs)))
@@ -168,7 +168,6 @@ def run_comparison(seed: int, map_fn: Callable = map, repeats: int = REPEATS, n_
         "demo_metrics": by_job[(METHODS[0], 0)]["demo_metrics"],
         "demonstrators": [asdict(demonstrator(seed, r)) for r in range(repeats)],
         "scenes": {ctx.name: ctx.to_dict() for key in ("training", "new", "same_phase") for ctx in sets[key]},
-        "methods": {m: by_job[(m, 0)] for m in METHODS},
         "repeats": {m: [by_job[(m, r)] for r in range(repeats)] for m in METHODS},
     }
 
@@ -213,11 +212,16 @@ def _by_shift(rows: list[dict[str, Any]]) -> dict[str, dict[str, int]]:
     return bins
 
 
+def first_runs(run: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    """Each method's run on the first demonstration: the contract's numbers and the figures."""
+    return {method: repeats[0] for method, repeats in run["repeats"].items()}
+
+
 def summarise_comparison(run: dict[str, Any]) -> dict[str, Any]:
     """Per method: the contract's counts over the nine new scenes (repeat 0), the training scene
     apart, the control set, the spread over repeats, and the random scenes by phase shift."""
     out: dict[str, Any] = {}
-    for method, row in run["methods"].items():
+    for method, row in first_runs(run).items():
         sets = row["scene_sets"]
         repeats = run["repeats"][method]
         random_rows = [m for r in repeats for m in r["scene_sets"]["random"].values()]

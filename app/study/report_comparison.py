@@ -6,7 +6,7 @@ import os
 from typing import Any
 
 from app.study import figures
-from app.study.comparison import CLEARANCE_TOLERANCE, METHODS
+from app.study.comparison import CLEARANCE_TOLERANCE, METHODS, first_runs
 from app.study.scenes import MIN_SHIFT
 from planner import Context, Trajectory
 from planner.features import DEFAULT_PARAMS
@@ -19,11 +19,12 @@ FILES = {"comparison": "comparison_top_view.png", "same_phase": "comparison_same
 def draw_comparison_figures(result: dict[str, Any], out: str) -> dict[str, str]:
     """Top views of the training + new scenes and of the control set; the velocity-by-shift bars."""
     cmp = result["raw"]["comparison"]
+    methods = first_runs(cmp)
     for key, sets in (("comparison", ("training", "new")), ("same_phase", ("same_phase",))):
         panels = []
         for set_name in sets:
-            for name in cmp["methods"]["ours"]["scene_sets"][set_name]:
-                rows = {m: cmp["methods"][m]["scene_sets"][set_name][name] for m in METHODS}
+            for name in methods["ours"]["scene_sets"][set_name]:
+                rows = {m: methods[m]["scene_sets"][set_name][name] for m in METHODS}
                 trajs = {m: Trajectory.from_dict(r["trajectory"]) for m, r in rows.items() if r["trajectory"] is not None}
                 if name == "training":
                     trajs = {"demonstration": Trajectory.from_dict(cmp["demonstration"]), **trajs}
@@ -65,7 +66,7 @@ def _per_scene(methods: dict[str, Any], set_name: str) -> list[str]:
 def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[str]:
     """The comparison section's lines."""
     cfg, cmp, raw = result["config"], result["comparison"], result["raw"]["comparison"]
-    methods, demo = raw["methods"], raw["demo_metrics"]
+    methods, demo = first_runs(raw), raw["demo_metrics"]
     header = ("| method |{} side kept | clearance within {:.0f} cm | mean clearance error (cm) | velocity kept (not judged) | "
               "mean near/far speed ratio | collisions | no plan |")
     lines = [

@@ -144,7 +144,7 @@ def test_a_scene_without_a_plan_is_recorded_and_the_comparison_goes_on(monkeypat
 
     monkeypatch.setattr(comparison, "plan", plan_or_fail)
     row = comparison.run_method("ours", 0, n_random=2)
-    run = {"methods": {"ours": row}, "repeats": {"ours": [row]}}
+    run = {"repeats": {"ours": [row]}}
     failed = row["scene_sets"]["new"]["goal-2"]
     assert "no collision-free path" in failed["failed"] and failed["trajectory"] is None
     summary = comparison.summarise_comparison(run)["ours"]

@@ -24,7 +24,7 @@ from viser import _messages
 from websockets.sync.client import ClientConnection, connect
 
 from app.client.mirror import GuiElement, Mirror
-from app.client.protocol import SUBPROTOCOL, decode_server_frame, encode_client_message
+from app.client.wire import SUBPROTOCOL, decode_server_frame, encode_client_message
 from app.exceptions import ClientTimeoutError, ConnectionLostError, WireFormatError
 
 T = TypeVar("T")

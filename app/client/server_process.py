@@ -29,7 +29,7 @@ class ServerProcess:
         self.log: list[str] = []
 
     def start(self) -> "ServerProcess":
-        cmd = [sys.executable, "-m", "app.cli", "serve", "--port", str(self.port), "--db", self.db]
+        cmd = [sys.executable, "-m", "app.cli.main", "serve", "--port", str(self.port), "--db", self.db]
         self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, bufsize=1)
         found = threading.Event()
 

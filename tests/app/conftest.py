@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.server import TeachingServer
+from app.web.server import TeachingServer
 
 
 @pytest.fixture(scope="module")

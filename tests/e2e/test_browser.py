@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from app import ui_labels as L
-from app.arm_view import HANDLE_SCALE
-from app.server import TeachingServer
+from app.web.arm_view import HANDLE_SCALE
+from app.web.server import TeachingServer
 from planner import load_scenario
 
 pytestmark = [pytest.mark.browser, pytest.mark.e2e]

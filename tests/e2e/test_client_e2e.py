@@ -31,7 +31,7 @@ SPEED = 5.0
 
 
 def _export(db: Path, out: Path) -> dict[str, list[dict[str, str]]]:
-    done = subprocess.run([sys.executable, "-m", "app.cli", "export", "--db", str(db), "--out", str(out)],
+    done = subprocess.run([sys.executable, "-m", "app.cli.main", "export", "--db", str(db), "--out", str(out)],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     tables = {}

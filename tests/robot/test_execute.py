@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from app.cli import main
+from app.cli.main import main
 from planner import Weights, load_scenario, plan, scenario_names
 from robot import PandaSim, execute_plan
 from robot.exceptions import InvalidRobotInputError, UnreachableTargetError, WorkspaceError

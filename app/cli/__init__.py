@@ -1,0 +1,1 @@
+"""The ``prefteach`` console script: argument parsing, one module per command, JSON output."""

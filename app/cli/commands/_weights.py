@@ -1,0 +1,23 @@
+"""``--weights`` / ``--feature-set`` options shared by the planner commands."""
+
+from __future__ import annotations
+
+import argparse
+
+from app.cli.io import read_json
+from planner import FEATURE_SETS, Weights
+
+
+def add_weights_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--weights", help="weights JSON (default: the untrained learner)")
+    parser.add_argument(
+        "--feature-set", choices=FEATURE_SETS, default=None, help="feature set of the untrained weights (default: rbf); ignored with --weights"
+    )
+    parser.add_argument("--waypoints", type=int, default=1, help="middle waypoints of the path model (the paper's: 1)")
+
+
+def load_weights(args: argparse.Namespace) -> Weights:
+    """The weights named by ``--weights``, else the untrained ones of ``--feature-set``."""
+    if args.weights:
+        return Weights.from_dict(read_json(args.weights, "weights"))
+    return Weights.default(args.feature_set) if args.feature_set else Weights()

@@ -1,6 +1,0 @@
-"""One module per ``prefteach`` sub-command.
-
-Each module defines ``HELP: str``, ``add_arguments(parser)`` and ``run(args) -> int``. The CLI
-lists them in :data:`app.cli.COMMANDS`; a module is imported only when its command runs or help
-is shown, so a slow import (mujoco, viser) never delays another command.
-"""

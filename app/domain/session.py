@@ -1,0 +1,337 @@
+"""The teaching session: one participant's way through the study, persisted in SQLite.
+
+The browser app, the questionnaire pages and the headless client all drive this one object; it
+has no UI import and calls :mod:`planner` (learn, plan) and :mod:`robot` (execute).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+import threading
+import time
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import planner
+from app.domain import evaluation, records
+from app.exceptions import (DemonstrationRejectedError, ExecutionFailedError,
+                            InvalidSessionInputError, LearningFailedError, PlanningFailedError, ProtocolError)
+from app.domain.protocol import (DEMO_KINDS, GROUND_TRUTH_PER_SCENARIO, PRESENTED, SCENARIOS, Progress, allowed_actions,
+                          demo_kinds, demo_purpose, next_step)
+from app.domain.snapshot import Participant, demonstration_document, load_participant, plan_document, progress, state_dict
+from app.domain.store import Store, insert
+from app.domain.validation import as_context, check_participant_id, check_rating, check_tlx, check_trajectory_id
+from planner import Context, PlannerError, Trajectory, Weights
+from robot.exceptions import RobotError
+
+Executor = Callable[[Context, Trajectory], Any]  # returns an object with .to_dict() or a dict
+
+
+
+class TeachingSession:
+    """One participant's teaching session: protocol step, demonstrations, weights, plans, ratings.
+
+    Every accepted demonstration, weight update, plan, execution, rating and TLX answer is
+    committed to the study database before the call returns, so ``open`` after a crash resumes at
+    the same step with the same weights. A call that raises an :class:`app.exceptions.AppError`
+    has written nothing the participant would have to redo, and the session stays usable. Safe to
+    call from several threads (calls are serialised); two objects on one participant detect each
+    other's changes (:class:`app.exceptions.ConcurrentUpdateError`).
+
+    Example:
+        >>> s = TeachingSession.open(":memory:", "P01", mode="free")
+        >>> s.state()["step"], s.state()["scenario"]
+        ('free-play', 'scenario-1')
+    """
+
+    def __init__(self, store: Store, participant: str, executor: Executor | None = None) -> None:
+        self._store = store
+        self.participant = participant
+        self._executor = executor
+        self._lock = threading.RLock()  # serialises reads and writes of this session object
+        self._arm_lock = threading.Lock()  # one arm run at a time, without blocking state()
+
+    # ----------------------------------------------------------------- opening
+    @classmethod
+    def open(cls, db_path: str, participant: str, *, mode: str | None = None, executor: Executor | None = None,
+             feature_set: str | None = None) -> "TeachingSession":
+        """Create the participant's session or resume it; ``mode`` is ``"study"`` (default) or ``"free"``.
+
+        ``executor(context, trajectory)`` runs plans (default: :func:`robot.execute_plan`, headless,
+        faster than real time); the browser app passes one that animates its scene.
+        """
+        participant = check_participant_id(participant)
+        if not isinstance(db_path, (str, os.PathLike)):
+            raise InvalidSessionInputError("db_path", f"expected a file path, got {type(db_path).__name__}")
+        if mode is not None and mode not in ("study", "free"):
+            raise InvalidSessionInputError("mode", f"must be 'study' or 'free', got {mode!r}")
+        if executor is not None and not callable(executor):
+            raise InvalidSessionInputError("executor", "must be a function executor(context, trajectory)")
+        if feature_set is not None and feature_set not in planner.FEATURE_SETS:
+            raise InvalidSessionInputError("feature_set", f"must be one of {', '.join(planner.FEATURE_SETS)}, got {feature_set!r}")
+        store = Store.open(os.fspath(db_path))
+        session = cls(store, participant, executor)
+        existing = load_participant(store, participant)
+        if existing is None:
+            weights = Weights.default(feature_set) if feature_set else Weights.default()
+            with store.transaction() as conn:
+                records.create_participant(conn, participant, mode or "study", weights, time.time())
+        elif mode is not None and existing.mode != mode:
+            store.close()
+            raise InvalidSessionInputError("mode", f"participant {participant!r} already runs the {existing.mode} protocol")
+        return session
+
+    def close(self) -> None:
+        """Close the database connection."""
+        with self._lock:
+            self._store.close()
+
+    # ----------------------------------------------------------------- reading
+    def state(self) -> dict[str, Any]:
+        """What a UI draws: ``participant``, ``step``, ``scenario``, ``plan``, ``weights``, ``history``,
+        ``instructions``, ``allowed`` (actions now), ``statements`` (to rate now), ``demonstrations``,
+        ``revision`` (increases with every change), and more; JSON-able."""
+        with self._lock, self._store.snapshot():  # one consistent read while other windows write
+            p = self._participant()
+            return state_dict(self._store, p, progress(self._store, p))
+
+    def demonstration(self, demonstration_id: int) -> dict[str, Any]:
+        """One of this participant's demonstrations, with its trajectory and context."""
+        with self._lock:
+            doc = demonstration_document(self._store, self.participant, demonstration_id)
+            if doc is None:
+                raise InvalidSessionInputError("demonstration_id", f"no demonstration {demonstration_id!r} of this participant")
+            return doc
+
+    # ----------------------------------------------------------------- actions
+    def set_scenario(self, name_or_context: str | Context | Mapping[str, Any]) -> dict[str, Any]:
+        """Switch the scene (a scenario name, a :class:`Context` or its JSON); allowed in free play
+        and familiarisation, elsewhere only to the step's own scenario. Returns the new state."""
+        with self._lock:
+            p = self._participant()
+            context = as_context(name_or_context)
+            if p.step.scenario is not None and context.to_dict() == planner.load_scenario(p.step.scenario).to_dict():
+                return self.state()  # already there: nothing to do
+            self._require(p, "set_scenario")
+            self._commit(p, {"scenario": context.name, "context_json": context.to_dict(), "plan_id": None},
+                         ("set_scenario", {"scenario": context.name, "context": context.to_dict()}))
+            return self.state()
+
+    def add_demonstration(self, trajectory: Mapping[str, Any] | Trajectory, kind: str = "path") -> int:
+        """Validate, store and learn from one demonstration (``kind``: path, velocity or both); its id.
+
+        Raises :class:`DemonstrationRejectedError` (nothing stored) if it fails validation and
+        :class:`LearningFailedError` (stored, weights unchanged) if learning from it fails.
+        """
+        with self._lock:
+            p = self._participant()
+            prog = self._require(p, "demonstrate")
+            if kind not in DEMO_KINDS:
+                raise InvalidSessionInputError("kind", f"must be one of {', '.join(DEMO_KINDS)}, got {kind!r}")
+            if kind not in demo_kinds(p.step):
+                raise ProtocolError(p.step.id, f"this step takes {' or '.join(demo_kinds(p.step))} demonstrations, not {kind!r}",
+                                    allowed_actions(p.step, prog))
+            traj = self._validated(p, trajectory, kind)
+            purpose = demo_purpose(p.step)
+            learned: Weights | None = None
+            failure: PlannerError | None = None
+            if purpose not in ("practice", "ground_truth"):
+                try:
+                    learned = planner.learn(p.context, traj, p.weights, part=kind)
+                except PlannerError as exc:
+                    failure = exc
+            gt_done = purpose == "ground_truth" and prog.ground_truth + 1 >= GROUND_TRUTH_PER_SCENARIO
+            training = self._experiment2_training(p, traj) if gt_done and p.step.id == _LAST_GT else None
+            now = time.time()
+
+            def work(conn: sqlite3.Connection) -> tuple[int, dict[str, Any]]:
+                demo_id = records.insert_demonstration(conn, p, traj, kind, purpose, learned is not None, now)
+                changes: dict[str, Any] = {}
+                if learned is not None:
+                    wid = records.insert_weights(conn, p, learned, "demonstration", kind, demo_id, now)
+                    conn.execute("UPDATE demonstrations SET weights_id = ? WHERE id = ?", (wid, demo_id))
+                    changes = {"weights_json": learned.to_dict(), "plan_id": None}
+                if training is not None:
+                    changes = records.store_training(conn, p, **training, now=now)
+                if (learned is not None and p.step.kind in ("path", "velocity")) or gt_done:
+                    changes.update(records.enter_step(conn, p, next_step(p.mode, p.step.id), now))
+                return demo_id, changes
+
+            demo_id = self._commit(p, work, ("demonstration", {"kind": kind, "purpose": purpose, "learned": learned is not None}))
+            if failure is not None:
+                raise LearningFailedError(f"demonstration {demo_id} was stored but learning from it failed: {failure}")
+            return demo_id
+
+    def plan(self) -> dict[str, Any]:
+        """Plan with the current weights (experiment 2: the next of its three trajectories) and
+        show it; the JSON-able plan document with an ``id`` for :meth:`rate` and :meth:`execute`."""
+        with self._lock:
+            p = self._participant()
+            prog = self._require(p, "plan")
+            try:
+                if p.step.kind == "rate":
+                    gt = records.ground_truth_mean(self._store, self.participant, p.step.scenario)
+                    c = evaluation.compose_shown(p.study_index, p.step.scenario, prog.shown, p.context, p.weights, gt)
+                else:
+                    c = evaluation.compose_plan(p.context, p.weights, f"Plan {prog.shown + 1}")
+            except PlannerError as exc:
+                self._log(p, "plan_failed", {"error": str(exc)})
+                raise PlanningFailedError(f"no plan in this scene: {exc}") from exc
+            now = time.time()
+
+            def work(conn: sqlite3.Connection) -> tuple[dict[str, Any], dict[str, Any]]:
+                traj = Trajectory.from_dict(c.document["trajectory"])
+                wid = conn.execute("SELECT MAX(id) FROM weights WHERE participant = ?", (self.participant,)).fetchone()[0]
+                plan_id = insert(conn, "plans", {
+                    "participant": self.participant, "created_at": now, "experiment": p.step.experiment,
+                    "step": p.step.id, "scenario": p.scenario, "source": c.source, "position": c.position,
+                    "weights_id": wid, "duration_s": traj.duration, "length_m": traj.length,
+                    "distance_error": c.distance_error, "feature_errors_json": c.feature_errors,
+                    "context_json": p.context.to_dict(), "plan_json": "{}",
+                })
+                full = {"id": plan_id, "scenario": p.scenario, **c.document}
+                conn.execute("UPDATE plans SET plan_json = ? WHERE id = ?", (json.dumps(full), plan_id))
+                return full, {"plan_id": plan_id}
+
+            return self._commit(p, work, ("plan", {"source": c.source, "position": c.position}))
+
+    def execute(self) -> dict[str, Any]:
+        """Run the current plan on the simulated arm; its metrics (as ``robot`` reports them).
+
+        The arm runs outside the session lock (a real-time run takes seconds): ``state()`` stays
+        answerable meanwhile, and one run at a time per session is enforced by its own lock.
+        """
+        with self._arm_lock:
+            with self._lock:
+                p = self._participant()
+                self._require(p, "execute")
+                traj = Trajectory.from_dict(plan_document(self._store, self.participant, p.plan_id)["trajectory"])
+            try:
+                result = self._run(p.context, traj)
+            except Exception as exc:  # robot errors are expected; name them for the participant
+                if not isinstance(exc, (RobotError, PlannerError)):
+                    raise
+                with self._lock:
+                    self._log(p, "execution_failed", {"plan_id": p.plan_id, "error": str(exc)})
+                raise ExecutionFailedError(f"the arm could not execute plan {p.plan_id}: {exc}") from exc
+            metrics = result.to_dict() if hasattr(result, "to_dict") else dict(result)
+            now = time.time()
+
+            def work(conn: sqlite3.Connection) -> tuple[dict[str, Any], dict[str, Any]]:
+                eid = insert(conn, "executions", {"participant": self.participant, "created_at": now, "step": p.step.id,
+                                                  "scenario": p.scenario, "plan_id": p.plan_id, "metrics_json": metrics})
+                return {"id": eid, "plan_id": p.plan_id, **metrics}, {}
+
+            summary = {k: v for k, v in metrics.items() if isinstance(v, (int, float, str, bool))}
+            with self._lock:
+                return self._commit(p, work, ("execute", {"plan_id": p.plan_id, **summary}))
+
+    def rate(self, trajectory_id: int, statement: str, value: int) -> None:
+        """Store a 7-point Likert answer (1 = strongly disagree … 7 = strongly agree) about a plan."""
+        with self._lock:
+            p = self._participant()
+            prog = self._require(p, "rate")
+            plan_id = check_trajectory_id(trajectory_id, lambda i: plan_document(self._store, self.participant, i) is not None)
+            value = check_rating(value)
+            if statement not in prog.statements:
+                raise InvalidSessionInputError("statement", f"unknown statement {statement!r} here (rate: {'; '.join(prog.statements)})")
+            if p.mode == "study":
+                if plan_id != p.plan_id:
+                    raise ProtocolError(p.step.id, f"rate the trajectory shown now (id {p.plan_id}), not {plan_id}", ["rate"])
+                if statement in prog.rated:
+                    raise ProtocolError(p.step.id, f"{statement!r} was already rated for trajectory {plan_id}", ["rate"])
+            now = time.time()
+            last = p.step.kind == "rate" and prog.shown == len(PRESENTED) and len(prog.rated | {statement}) == len(prog.statements)
+
+            def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
+                insert(conn, "likert", {"participant": self.participant, "created_at": now, "experiment": p.step.experiment,
+                                        "step": p.step.id, "scenario": p.scenario, "plan_id": plan_id,
+                                        "statement": statement, "value": value})
+                return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if last else {}
+
+            self._commit(p, work, ("rate", {"plan_id": plan_id, "statement": statement, "value": value}))
+
+    def submit_tlx(self, answers: Mapping[str, Any]) -> None:
+        """Store a NASA-TLX questionnaire: mental, physical, temporal, performance, effort, frustration (0–100)."""
+        with self._lock:
+            p = self._participant()
+            self._require(p, "submit_tlx")
+            scales = check_tlx(answers)
+            now = time.time()
+
+            def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
+                insert(conn, "tlx", {"participant": self.participant, "created_at": now, "experiment": p.step.experiment,
+                                     "step": p.step.id, **scales})
+                return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if p.mode == "study" else {}
+
+            self._commit(p, work, ("submit_tlx", scales))
+
+    def advance(self, force: bool = False) -> dict[str, Any]:
+        """The participant's "Continue": end a step that ends by their choice; the new state.
+
+        ``force=True`` is the experimenter's skip of an unfinished familiarisation, review, rating or
+        TLX step (the paper capped corrections at 10 minutes per scenario); it is logged as such.
+        """
+        with self._lock:
+            p = self._participant()
+            if not force or p.step.kind not in ("familiarisation", "review", "rate", "tlx"):
+                self._require(p, "advance")
+            now = time.time()
+
+            def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
+                if p.step.kind == "review":
+                    records.record_feedback(conn, p, now)
+                return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now)
+
+            self._commit(p, work, ("advance", {"from": p.step.id, "forced": bool(force)}))
+            return self.state()
+
+    # ----------------------------------------------------------------- internals
+    def _participant(self) -> Participant:
+        p = load_participant(self._store, self.participant)
+        if p is None:
+            raise InvalidSessionInputError("participant", f"{self.participant!r} has no session in {self._store.path!r}")
+        return p
+
+    def _require(self, p: Participant, action: str) -> Progress:
+        prog = progress(self._store, p)
+        allowed = allowed_actions(p.step, prog)
+        if action not in allowed:
+            raise ProtocolError(p.step.id, f"cannot {action.replace('_', ' ')} now", allowed)
+        return prog
+
+    def _validated(self, p: Participant, trajectory: Mapping[str, Any] | Trajectory, kind: str) -> Trajectory:
+        """The demonstration as given (raw samples are what we store), once the planner accepts it."""
+        try:
+            planner.validate_demonstration(p.context, trajectory)
+            return trajectory if isinstance(trajectory, Trajectory) else Trajectory.from_dict(trajectory)
+        except planner.InvalidInputError as exc:
+            self._log(p, "demonstration_rejected", {"kind": kind, "field": exc.field, "problem": exc.problem})
+            raise DemonstrationRejectedError(exc.field, exc.problem) from None
+
+    def _commit(self, p: Participant, work: records.Work | dict, event: tuple[str, dict[str, Any]]) -> Any:
+        return records.commit_changes(self._store, p, work, event)
+
+    def _log(self, p: Participant, kind: str, detail: dict[str, Any]) -> None:
+        """An event that changes no state (rejections, failures): no revision bump."""
+        with self._store.transaction() as conn:
+            records.log_event(conn, self.participant, p.step, p.scenario, kind, detail, time.time())
+
+    def _experiment2_training(self, p: Participant, last: Trajectory) -> dict[str, Any]:
+        """Experiment 2's ground-truth means and trained model (computed here, stored by the caller)."""
+        demos = {name: records.ground_truth(self._store, self.participant, name) for name in SCENARIOS}
+        demos[p.scenario].append(last)
+        return evaluation.experiment2_training(demos, p.training_scenario or SCENARIOS[0], p.weights.feature_set)
+
+    def _run(self, context: Context, trajectory: Trajectory) -> Any:
+        if self._executor is None:
+            from robot import PandaSim, execute_plan  # local: the simulator loads only when a plan is executed
+
+            sim = PandaSim(context)  # one arm per session: rebuilding the MuJoCo scene per plan is wasted time
+            self._executor = lambda ctx, traj: execute_plan(ctx, traj, sim=sim)
+        return self._executor(context, trajectory)
+
+
+_LAST_GT = f"e2-{SCENARIOS[-1]}-ground-truth"

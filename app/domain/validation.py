@@ -1,0 +1,96 @@
+"""Checks of what participants enter: IDs, Likert values, NASA-TLX answers, trajectory ids.
+
+Each check returns the clean value or raises :class:`InvalidSessionInputError` naming the field.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from app.exceptions import InvalidSessionInputError, UnknownTrajectoryError
+from app.domain.protocol import LIKERT_MAX, LIKERT_MIN, TLX_SCALES
+from planner import Context, InvalidInputError, load_scenario
+
+# an ID, not a name: letters, digits and - _ . only, so it is safe in file names and CSV cells
+_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+TLX_MIN, TLX_MAX = 0.0, 100.0
+
+
+def check_participant_id(value: Any) -> str:
+    """A participant ID: 1–64 characters of letters, digits, '-', '_' or '.' (no personal data)."""
+    if not isinstance(value, str) or not _ID.match(value.strip()):
+        raise InvalidSessionInputError(
+            "participant", f"must be 1–64 letters, digits, '-', '_' or '.', starting with a letter or digit; got {value!r}"
+        )
+    return value.strip()
+
+
+def _integer(value: Any, field: str) -> int:
+    """An integer from an int or a digit string ("5" from a button group); bools and 4.5 refused."""
+    if isinstance(value, bool):
+        raise InvalidSessionInputError(field, f"expected an integer, got {value!r}")
+    if isinstance(value, str) and re.fullmatch(r"\s*-?\d+\s*", value):
+        return int(value)
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    raise InvalidSessionInputError(field, f"expected an integer, got {value!r}")
+
+
+def check_rating(value: Any) -> int:
+    """A 7-point Likert answer, 1 (strongly disagree) … 7 (strongly agree)."""
+    out = _integer(value, "value")
+    if not LIKERT_MIN <= out <= LIKERT_MAX:
+        raise InvalidSessionInputError("value", f"must be between {LIKERT_MIN} and {LIKERT_MAX}, got {out}")
+    return out
+
+
+def check_trajectory_id(value: Any, known: Callable[[int], bool]) -> int:
+    """A plan id this participant was shown (``known(id)`` asks the store whether it is theirs)."""
+    out = _integer(value, "trajectory_id")
+    if not known(out):
+        raise UnknownTrajectoryError("trajectory_id", f"no trajectory {out} was shown to this participant")
+    return out
+
+
+def check_tlx(answers: Any) -> dict[str, float]:
+    """All six NASA-TLX scales, each a number from 0 to 100, nothing else.
+
+    Any value in the range is kept (not only the paper form's 5-point marks): the GUI's sliders
+    step by 5, but a lab may collect the continuous scale.
+    """
+    if not isinstance(answers, Mapping):
+        raise InvalidSessionInputError("tlx", f"expected an object with {', '.join(TLX_SCALES)}, got {type(answers).__name__}")
+    unknown = sorted(set(answers) - set(TLX_SCALES))
+    if unknown:
+        raise InvalidSessionInputError(f"tlx.{unknown[0]}", f"unknown scale (scales: {', '.join(TLX_SCALES)})")
+    missing = [k for k in TLX_SCALES if k not in answers]
+    if missing:
+        raise InvalidSessionInputError(f"tlx.{missing[0]}", f"missing (unanswered: {', '.join(missing)})")
+    out = {}
+    for key in TLX_SCALES:
+        v = answers[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise InvalidSessionInputError(f"tlx.{key}", f"expected a number from 0 to 100, got {v!r}")
+        if not TLX_MIN <= v <= TLX_MAX:
+            raise InvalidSessionInputError(f"tlx.{key}", f"must be between 0 and 100, got {v}")
+        out[key] = float(v)
+    return out
+
+
+def as_context(value: Any) -> Context:
+    """A scene from a scenario name, a :class:`Context` or a context's JSON object."""
+    try:
+        if isinstance(value, Context):
+            return value
+        if isinstance(value, str):
+            return load_scenario(value)
+        if isinstance(value, Mapping):
+            return Context.from_dict(value)
+    except InvalidInputError as exc:
+        raise InvalidSessionInputError(exc.field, exc.problem) from None
+    raise InvalidSessionInputError("scenario", f"expected a scenario name or a context, got {type(value).__name__}")

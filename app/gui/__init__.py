@@ -1,1 +1,0 @@
-"""viser GUI panels of the teaching app: layout only; :mod:`app.participant` wires their callbacks."""

@@ -1,0 +1,141 @@
+"""Study pages shown as modals (only the server closes them): sign-in, Likert, NASA-TLX.
+
+Each page is layout plus the answers it collected; :mod:`app.web.tab` decides when to show
+it and hands the answers to the session.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import viser
+
+from app import ui_labels as L
+from app.web.gui.assets import help_text, tlx_scales
+
+TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper form)
+
+
+class _Page:
+    """A modal page with a message line: ``refuse(why)`` keeps it open and says why; ``close()``."""
+
+    modal: viser.GuiModalHandle
+    message: viser.GuiMarkdownHandle
+
+    def refuse(self, why: str) -> None:
+        """Keep the page open and say, in bold on the page, why its answer was not accepted."""
+        self.message.content = L.page_refusal(why)
+
+    def close(self) -> None:
+        self.modal.close()
+
+
+@dataclass
+class SignInPage(_Page):
+    """The welcome modal with the "Participant ID" field and the "Sign in" button.
+
+    Example:
+        >>> page = SignInPage(client.gui, on_sign_in=lambda pid, free: ...)  # doctest: +SKIP
+    """
+
+    gui: viser.GuiApi
+    on_sign_in: Callable[[str, bool], None]
+
+    def __post_init__(self) -> None:
+        self.modal = self.gui.add_modal("prefteach — teaching study")
+        with self.modal:
+            self.gui.add_markdown(help_text("welcome"))
+            self.participant = self.gui.add_text(L.PARTICIPANT_ID, "")
+            self.free_play = self.gui.add_checkbox(
+                L.FREE_PLAY, False, hint="For the experimenter and for trying things out: no study protocol"
+            )
+            self.message = self.gui.add_markdown("")
+            button = self.gui.add_button(L.SIGN_IN)
+        button.on_click(self._clicked)
+
+    async def _clicked(self, _event: viser.GuiEvent) -> None:
+        self.on_sign_in(self.participant.value, bool(self.free_play.value))
+
+
+@dataclass
+class LikertPage(_Page):
+    """One 7-point item per statement (a button group whose label shows the choice), then "Next".
+
+    ``answers`` maps each statement to its chosen value (1–7) once clicked.
+
+    Example:
+        >>> page = LikertPage(client.gui, ["The robot accomplished the task well"], on_next=print)  # doctest: +SKIP
+    """
+
+    gui: viser.GuiApi
+    statements: Sequence[str]
+    on_next: Callable[[dict[str, int]], None]
+    title: str = "Your rating"
+    answers: dict[str, int] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.modal = self.gui.add_modal(self.title)
+        with self.modal:
+            self.gui.add_markdown(help_text("likert"))
+            for statement in self.statements:
+                group = self.gui.add_button_group(L.likert_label(statement), L.LIKERT_OPTIONS)
+                group.on_click(self._chooser(statement, group))
+            self.message = self.gui.add_markdown("")
+            button = self.gui.add_button(L.LIKERT_NEXT)
+        button.on_click(self._next)
+
+    def _chooser(self, statement: str, group: viser.GuiButtonGroupHandle) -> Callable:
+        async def choose(event: viser.GuiEvent) -> None:
+            value = str(event.target.value)
+            self.answers[statement] = int(value)
+            group.label = L.likert_label(statement, value)
+        return choose
+
+    @property
+    def missing(self) -> list[str]:
+        """Statements not answered yet, in page order."""
+        return [s for s in self.statements if s not in self.answers]
+
+    async def _next(self, _event: viser.GuiEvent) -> None:
+        if self.missing:
+            self.refuse(f"Please answer every statement first ({len(self.missing)} left).")
+            return
+        self.on_next(dict(self.answers))
+
+
+@dataclass
+class TlxPage(_Page):
+    """NASA-TLX: six 0–100 sliders (step 5) with their end labels and questions, then "Submit".
+
+    Example:
+        >>> page = TlxPage(client.gui, on_submit=print)  # doctest: +SKIP
+    """
+
+    gui: viser.GuiApi
+    on_submit: Callable[[dict[str, int]], None]
+
+    def __post_init__(self) -> None:
+        self.modal = self.gui.add_modal("Workload (NASA-TLX)")
+        self.sliders: dict[str, viser.GuiSliderHandle] = {}
+        wording = tlx_scales()
+        with self.modal:
+            self.gui.add_markdown(help_text("tlx"))
+            for key, label in L.TLX_SCALES.items():
+                w = wording[key]
+                self.gui.add_markdown(f"**{label}** — {w['question']}")
+                self.sliders[key] = self.gui.add_slider(
+                    label, min=0, max=100, step=TLX_STEP, initial_value=50,
+                    marks=((0, w["low"]), (100, w["high"])),
+                )
+            self.message = self.gui.add_markdown("")
+            button = self.gui.add_button(L.TLX_SUBMIT)
+        button.on_click(self._submit)
+
+    def values(self) -> dict[str, int]:
+        """The current slider values per session key."""
+        return {key: int(s.value) for key, s in self.sliders.items()}
+
+    async def _submit(self, _event: viser.GuiEvent) -> None:
+        self.on_submit(self.values())
+

@@ -1,0 +1,101 @@
+"""The main control panel: protocol step, demonstration, learning, execution, status.
+
+Layout only: the handles are public so :mod:`app.web.tab` can wire them, and
+:meth:`TeachPanel.refresh` enables exactly what the session allows at this step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import viser
+
+from app import ui_labels as L
+from app.web.gui.assets import help_text
+from app.domain.speed_sliders import SPEED_RANGE
+
+DEMO_KINDS = ("path", "velocity", "both")
+EXECUTION_SPEEDS = ("1×", "2×", "4×")  # "real time, and faster on request"
+
+
+@dataclass
+class TeachPanel:
+    """Buttons and read-outs of one participant's teaching session.
+
+    Example:
+        >>> panel = TeachPanel(client.gui)        # doctest: +SKIP
+        >>> panel.refresh(session.state(), recording=False, pending=False)  # doctest: +SKIP
+    """
+
+    gui: viser.GuiApi
+
+    def __post_init__(self) -> None:
+        g = self.gui
+        self.instructions = g.add_markdown("")
+        self.continue_ = g.add_button(L.CONTINUE, color="green")
+        self.status = g.add_text(L.STATUS, "Ready.", disabled=True, multiline=True)
+        self.progress = g.add_progress_bar(100.0, animated=True, visible=False)
+        with g.add_folder("Demonstration"):
+            self.kind = g.add_dropdown(L.DEMO_KIND, DEMO_KINDS, initial_value="path")
+            self.start = g.add_button(L.START_DEMO, color="blue")
+            self.stop = g.add_button(L.STOP_DEMO)
+            self.discard = g.add_button(L.DISCARD_DEMO, color="gray")
+            lo, hi = SPEED_RANGE
+            self.speed_near = g.add_slider(L.SPEED_NEAR, min=lo, max=hi, step=0.01, initial_value=0.08)
+            self.speed_far = g.add_slider(L.SPEED_FAR, min=lo, max=hi, step=0.01, initial_value=0.25)
+            self.use_sliders = g.add_button(L.USE_SLIDER_SPEEDS)
+        with g.add_folder("Robot"):
+            self.learn = g.add_button(L.LEARN, color="green")
+            self.plan = g.add_button(L.PLAN)
+            self.execution_speed = g.add_button_group(L.EXECUTION_SPEED, EXECUTION_SPEEDS)
+            self.execute = g.add_button(L.EXECUTE, color="orange")
+            self.tracking = g.add_markdown("")
+        with g.add_folder("Help", expand_by_default=False):
+            g.add_markdown(help_text("teach"))
+        with g.add_folder("Session state (for the headless client)", expand_by_default=False):
+            self.session_state = g.add_text(L.SESSION_STATE, "{}", disabled=True)
+        self.speed_factor = 1.0
+        self.execution_speed.on_click(self._speed_chosen)
+
+    async def _speed_chosen(self, event: viser.GuiEvent) -> None:
+        self.speed_factor = float(str(event.target.value).rstrip("×"))
+        self.execution_speed.label = L.execution_speed_label(str(event.target.value))
+
+    def set_status(self, text: str) -> None:
+        self.status.value = text
+
+    def busy(self, on: bool) -> None:
+        """Show the progress bar (learning/planning) and block the buttons that would interfere."""
+        self.progress.visible = on
+        for button in (self.learn, self.plan, self.execute):
+            button.disabled = on or button.disabled
+
+    def refresh(self, state: dict[str, Any], *, recording: bool, pending: bool) -> None:
+        """Enable exactly the controls the session allows now (``state["allowed"]``)."""
+        allowed = set(state.get("allowed", ()))
+        self.instructions.content = f"**Step: {state.get('step', '?')}**{_count(state)}\n\n{state.get('instructions', '')}"
+        kinds = tuple(state.get("demo_kinds") or DEMO_KINDS)
+        if tuple(self.kind.options) != kinds:
+            self.kind.options = kinds
+        if self.kind.value not in kinds:
+            self.kind.value = kinds[0]  # e.g. the velocity step offers "velocity" only
+        demonstrate = "demonstrate" in allowed
+        self.continue_.disabled = "advance" not in allowed or recording
+        self.start.disabled = not demonstrate or recording
+        self.stop.disabled = not recording
+        self.discard.disabled = not (recording or pending)
+        self.use_sliders.disabled = not demonstrate or recording or "velocity" not in kinds and "both" not in kinds
+        self.learn.disabled = not (demonstrate and pending)
+        self.plan.disabled = "plan" not in allowed or recording
+        self.execute.disabled = "execute" not in allowed or recording
+
+
+def _count(state: dict[str, Any]) -> str:
+    """What the step counts, for its heading: e.g. " — demonstrations 2 of 4" (ground truth)."""
+    progress = state.get("progress") or {}
+    if "ground_truth_needed" in progress:
+        return f" — demonstrations {progress.get('ground_truth', 0)} of {progress['ground_truth_needed']}"
+    if "to_show" in progress:
+        return f" — trajectories shown {progress.get('shown', 0)} of {progress['to_show']}"
+    return ""

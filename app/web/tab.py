@@ -1,0 +1,266 @@
+"""One connected browser: its scene, GUI and simulated arm, wired to a :class:`TeachingSession`.
+
+The browser's clicks and drags become session calls; the session's state becomes the scene and
+the GUI. Nothing a reload would lose lives here: after sign-in, everything is read back from the
+session store (a pending, not yet learned demonstration is the only thing a reload drops).
+
+Actions (:mod:`app.web.actions`) run one at a time, in click order, on a per-participant worker
+thread; each ends by writing its outcome into "Status" and the session state into "Session state".
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import traceback
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import numpy as np
+import viser
+
+from app import ui_labels as L
+from app.web.actions import Actions, expected_errors
+from app.web.browser_arm import Arm
+from app.web.arm_view import ArmView
+from app.web.gui.experimenter import ExperimenterPanel
+from app.web.gui.plots import LearningPlots
+from app.web.gui.scene_panel import ScenePanel
+from app.web.gui.study_pages import LikertPage, SignInPage, TlxPage
+from app.web.gui.teach_panel import TeachPanel
+from app.web.live import LiveLoop
+from app.web.task_scene import TaskScene, aim_camera
+from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
+from app.web.traces import TraceView, trajectory_of
+from planner import Context, load_scenario
+
+TRACE_EVERY = 5  # redraw the live trace every 5th tick (6 Hz): a line resend costs more than a pose
+
+
+class Participant(Actions):
+    """Everything one browser tab sees and does. Created on connect, closed on disconnect.
+
+    Example:
+        >>> p = Participant(client, db_path="study.sqlite", scenario="scenario-1")  # doctest: +SKIP
+        >>> p.close()                                                            # doctest: +SKIP
+    """
+
+    def __init__(self, client: viser.ClientHandle, *, db_path: str, scenario: str) -> None:
+        self.client = client
+        self.db_path = db_path
+        self.session: Any = None
+        self.context: Context = load_scenario(scenario)
+        self.pending: dict[str, Any] | None = None
+        self.pending_kind = "path"
+        self.state: dict[str, Any] = {}
+        self.closed = threading.Event()
+        self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-actions-{client.client_id}")
+        self._likert: LikertPage | None = None
+        self._likert_for: Any = None
+        self._tlx: TlxPage | None = None
+        self._shown_plan: Any = None
+        self._dragging = False
+        self._ticks = 0
+        self.executed_trace: list[np.ndarray] = []
+        self._aimed_at = _scenario_of(self.context)  # the server's initial camera frames this one
+
+        self.task = TaskScene(client.scene)
+        self.task.show(self.context)
+        self.arm = Arm(self.context)
+        self.view = ArmView(client, self.context.robot_base)
+        self.traces = TraceView(client.scene)
+        self.view.handle.on_update(self._on_handle)
+        self.live = LiveLoop(self._tick, name=str(client.client_id))
+        self.live.start()
+        self.sign_in = SignInPage(client.gui, on_sign_in=lambda pid, free: self.submit(self._sign_in, pid, free))
+
+    # ---- plumbing -------------------------------------------------------------------------
+
+    def submit(self, action: Callable[..., str | None], *args: Any) -> None:
+        """Queue ``action(*args)`` on this participant's worker; its returned text goes to Status."""
+        if not self.closed.is_set():
+            self._worker.submit(self._run, action, *args)
+
+    def _run(self, action: Callable[..., str | None], *args: Any) -> None:
+        try:
+            message = action(*args)
+        except expected_errors() as exc:
+            message = L.refused(_title(action), exc)
+            self.notify(message, error=True)
+        except Exception as exc:  # noqa: BLE001 - a bug must not take the participant's page down
+            traceback.print_exc()
+            message = L.failed_unexpectedly(_title(action), exc)
+            self.notify(message, error=True)
+        if self.session is None or self.closed.is_set():
+            return
+        try:
+            self.panel.busy(False)
+            self.refresh()
+        except Exception:  # noqa: BLE001 - keep the page; the log has the traceback
+            traceback.print_exc()
+        if message:
+            self.panel.set_status(message)
+
+    def notify(self, text: str, *, error: bool = False) -> None:
+        """A notification in this tab only (red for refusals)."""
+        self.client.add_notification(
+            "Not accepted" if error else "Done", text, color="red" if error else "green", auto_close_seconds=8.0
+        )
+
+    def close(self) -> None:
+        """Stop the arm loop and the worker; a demonstration in progress is dropped, nothing stored is touched."""
+        if self.session is not None and not self.closed.is_set():
+            self._worker.submit(self.session.close)  # after any running action: never under its feet
+        self.closed.set()
+        self.live.stop()
+        self.arm.cancel_recording()
+        self._worker.shutdown(wait=False, cancel_futures=False)
+        if hasattr(self, "editor"):
+            self.editor.stop()
+
+    # ---- sign-in and refresh --------------------------------------------------------------
+
+    def _sign_in(self, text: str, free_play: bool) -> str:
+        from app.domain.session import TeachingSession
+
+        if self.session is not None:  # a double click on "Sign in"
+            return ""
+
+        try:
+            session = TeachingSession.open(
+                self.db_path, text, mode="free" if free_play else None, executor=self.execute_on_arm
+            )
+        except expected_errors() as exc:
+            self.sign_in.refuse(str(exc))
+            raise
+        self.session = session
+        self.sign_in.close()
+        gui = self.client.gui
+        self.panel = TeachPanel(gui)
+        self.scene_panel = ScenePanel(gui)
+        self.plots = LearningPlots(gui)
+        self.experimenter = ExperimenterPanel(gui)
+        self.editor = SceneEditor(self.client.scene, self.preview_context, self.commit_context)
+        self._wire()
+        self.refresh()
+        return L.signed_in(session.participant)
+
+    def refresh(self) -> None:
+        """Read the session state and redraw what depends on it."""
+        state = self.session.state()
+        self.state = state
+        self.panel.session_state.value = json.dumps(state, separators=(",", ":"), default=str)
+        allowed = set(state.get("allowed", ()))
+        self.panel.refresh(state, recording=self.arm.recording, pending=self.pending is not None)
+        self.scene_panel.refresh(allowed=allowed, scenario=state.get("scenario"))
+        self.experimenter.refresh(state)
+        context = Context.from_dict(state["context"])
+        if context.to_dict() != self.context.to_dict():
+            self._show_context(context)
+        plan = state.get("plan")
+        plan_id = plan.get("id") if plan else None
+        if plan_id != self._shown_plan:
+            self._shown_plan = plan_id
+            if plan:
+                self.traces.show_plan(trajectory_of(plan))
+            else:
+                self.traces.hide_plan()
+        history = [h["weights"] for h in state.get("history") or []] or [state["weights"]]
+        self.plots.show_weights(history)
+        self._refresh_pages(state, allowed, plan_id)
+
+    def _show_context(self, context: Context) -> None:
+        self.context = context
+        self.task.show(context)
+        if _scenario_of(context) != self._aimed_at:  # a new task; an edit of this one keeps the view
+            self._aimed_at = _scenario_of(context)
+            aim_camera(self.client, context)
+        self.editor.place(context)
+        for which in ("demo", "executed", "guide"):  # traces of the old scene mean nothing in the new one
+            self.traces.show_trace(which, np.zeros((0, 3)))
+        try:
+            self.arm.set_context(context)
+        except expected_errors() as exc:  # a stored scene this arm cannot start in: say so, keep the page
+            self.notify(f"The arm cannot be placed at this scene's start: {exc}", error=True)
+
+    def _refresh_pages(self, state: dict[str, Any], allowed: set[str], plan_id: Any) -> None:
+        statements = state.get("statements") or []
+        # Rate what was just executed (the protocol only allows it then; free play: after each run).
+        wants_rating = "rate" in allowed and plan_id is not None and bool(statements) and bool(state.get("executed"))
+        if wants_rating and self._likert_for != plan_id:
+            self._close_likert()
+            self._likert_for = plan_id
+            self._likert = LikertPage(self.client.gui, list(statements), on_next=lambda a: self.submit(self.rate_all, plan_id, a))
+        elif not wants_rating:
+            self._close_likert()
+        wants_tlx = "submit_tlx" in allowed and state.get("step_kind") == "tlx"
+        if wants_tlx and self._tlx is None:
+            self._tlx = TlxPage(self.client.gui, on_submit=lambda v: self.submit(self.submit_tlx, v))
+        elif not wants_tlx and self._tlx is not None:
+            self._tlx.close()
+            self._tlx = None
+
+    def _close_likert(self) -> None:
+        if self._likert is not None:
+            self._likert.close()
+        self._likert, self._likert_for = None, None
+
+    # ---- wiring ---------------------------------------------------------------------------
+
+    def _wire(self) -> None:
+        p, scene = self.panel, self.scene_panel
+        actions: list[tuple[Any, Callable[[], str | None]]] = [
+            (p.start, self.start_demo), (p.stop, self.stop_demo), (p.discard, self.discard_demo),
+            (p.learn, self.learn), (p.plan, self.plan), (p.execute, self.execute),
+            (p.continue_, self.advance), (p.use_sliders, self.use_slider_speeds),
+            (self.experimenter.export, self.export),
+        ]
+        for handle, action in actions:
+            handle.on_click(self._clicker(action))
+        scene.scenario.on_update(self._clicker(lambda: self.set_scenario(scene.scenario.value)))
+        scene.edit.on_update(self._clicker(lambda: self.editor.enable(scene.edit.value, self.context)))
+
+    def _clicker(self, action: Callable[[], str | None]) -> Callable:
+        async def clicked(_event: viser.GuiEvent) -> None:  # async: clicks are queued in the order they came
+            self.submit(action)
+        return clicked
+
+    # ---- the arm loop and the drag handle -------------------------------------------------
+
+    def _tick(self, dt: float) -> None:
+        if self.closed.is_set():
+            return
+        snap = self.arm.advance(dt)
+        self.view.show(snap.q, snap.tcp, move_handle=not self._dragging)
+        self._ticks += 1
+        if snap.executing:
+            self.executed_trace.append(snap.tcp)
+        if self._ticks % TRACE_EVERY == 0:
+            if self.arm.recording:
+                self.traces.show_trace("demo", self.arm.recorded_points())
+            elif snap.executing:
+                self.traces.show_trace("executed", np.array(self.executed_trace))
+
+    async def _on_handle(self, event: viser.TransformControlsEvent) -> None:
+        """Gizmo drags (≈ 20 Hz, in order on the event loop): move the hand target, wake the loop."""
+        if event.phase == "start":
+            self._dragging = True
+            if self.arm.mode == "hold":
+                self.arm.begin_drag("kinesthetic")  # outside a demonstration the arm can still be felt
+        self.arm.set_hand_target(np.asarray(event.target.position, dtype=float))
+        self.live.wake()
+        if event.phase == "end":
+            self._dragging = False
+            if not self.arm.recording and self.arm.mode == "kinesthetic":
+                self.arm.hold()  # a feel-the-arm drag outside a demonstration: stiff again where released
+
+
+def _scenario_of(context: Context) -> str:
+    """The study scenario a context is, or was edited from."""
+    return (context.name or "").removesuffix(EDITED_SUFFIX)
+
+
+def _title(action: Callable) -> str:
+    name = getattr(action, "__name__", "action").strip("_").replace("_", " ")
+    return name[:1].upper() + name[1:] if name != "<lambda>" else "Action"

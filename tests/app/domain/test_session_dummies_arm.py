@@ -1,0 +1,25 @@
+"""Experiment 2 never gets stuck: the arm accepts every dummy the session may show."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.domain.protocol import DUMMY_SOURCES
+from planner import load_scenario, scenario_names
+from planner.demonstrators import Demonstrator, mean_demonstration
+from planner.dummies import dummy_trajectory
+from robot import PandaSim
+
+
+@pytest.mark.parametrize("height, clearance", [(0.26, 0.08), (0.40, 0.15), (0.55, 0.25)])
+def test_the_arm_accepts_every_dummy_for_low_to_very_high_interpretations(height, clearance):
+    person = Demonstrator(side="close", height_m=height, clearance_m=clearance)
+    sim = PandaSim(load_scenario("scenario-1"))
+    for name in scenario_names():
+        ctx = load_scenario(name)
+        truth = mean_demonstration([person.demonstrate(ctx, np.random.default_rng(i)) for i in range(4)])
+        sim.set_context(ctx)
+        for kind in DUMMY_SOURCES.values():
+            sim.start_execution(dummy_trajectory(ctx, kind, reference=truth))  # raises if any point is unreachable
+            sim.set_mode("hold")

@@ -1,0 +1,137 @@
+"""The teaching server over viser's own protocol (the headless client), in-process on a free port.
+
+What a browser does — sign in, drag the gizmo, press buttons, answer pages — and what must hold:
+the session store has what the page confirmed, and bad input never breaks the server.
+"""
+
+from __future__ import annotations
+
+import sqlite3
+import time
+
+import numpy as np
+import pytest
+
+from app import ui_labels as L
+from app.client.headless import HeadlessClient
+from app.exceptions import ActionRefusedError
+from app.web.server import TeachingServer
+from planner import Trajectory, demonstrators, load_scenario
+
+
+def _rows(server: TeachingServer, sql: str, *args) -> list[tuple]:
+    with sqlite3.connect(server.db_path) as conn:
+        return conn.execute(sql, args).fetchall()
+
+
+def _demo() -> Trajectory:
+    return demonstrators.PRESETS["far-high"].demonstrate(load_scenario("scenario-1"), np.random.default_rng(1))
+
+
+def test_a_participant_teaches_executes_and_rates_through_the_page(server):
+    with HeadlessClient(server.url, "T-flow", timeout=60, speed=2.0) as client:
+        assert client.state()["step"] == "familiarisation"
+        client.continue_()
+        sent = client.demonstrate(_demo(), "path")
+        assert sent["status"].startswith("Demonstration recorded")
+        started = time.perf_counter()
+        state = client.learn("path")
+        assert time.perf_counter() - started < 10
+        assert state["step"] == "e1-scenario-1-velocity" and len(state["history"]) == 2
+        client.set_speeds(0.06, 0.3)
+        state = client.learn("velocity")
+        plan_id = state["plan"]["id"]  # learning planned at once: the plan is on the page
+        client.execute()
+        assert "tracking error RMS" in client.status()
+        statements = client.pending_statements()
+        assert len(statements) == 3
+        conn = client.conn
+        conn.set_value(conn.read(lambda m: m.find(L.LIKERT_NEXT, "Button")), True)  # "Next" with nothing answered
+        conn.wait_for(lambda m: any("answer every statement" in text for _, text in m.notes), "the page's refusal", 30)
+        assert conn.read(lambda m: len(m.modals)) == 1  # the page stays open
+        assert _rows(server, "SELECT COUNT(*) FROM likert WHERE participant = ?", "T-flow") == [(0,)]
+        client.rate_all({s: 6 for s in statements})
+        assert "advance" in client.state()["allowed"]
+    demos = _rows(server, "SELECT kind FROM demonstrations WHERE participant = ? ORDER BY id", "T-flow")
+    assert demos == [("path",), ("velocity",)]
+    ratings = _rows(server, "SELECT plan_id, value FROM likert WHERE participant = ?", "T-flow")
+    assert sorted(ratings) == [(plan_id, 6)] * 3
+
+
+def test_bad_input_is_refused_plainly_and_the_session_stays_usable(server):
+    ctx = load_scenario("scenario-1")
+    with HeadlessClient(server.url, "T-bad", timeout=60, speed=2.0) as client:
+        client.continue_()
+        # a two-point demonstration
+        two = {"t": [0.0, 0.1], "x": [ctx.start.tolist(), (ctx.start + [0.0, 0.0, 0.01]).tolist()]}
+        # too short or not moving, depending on how many samples the arm took: rejected either way
+        with pytest.raises(ActionRefusedError, match="Demonstration rejected: "):
+            client.demonstrate(two, "path")
+        # a drag far outside the workspace and under the table
+        wild = {"t": [0.0, 0.3, 0.6], "x": [ctx.start.tolist(), [3.0, 3.0, -1.0], [-2.0, -3.0, 2.0]]}
+        with pytest.raises(ActionRefusedError, match="Demonstration rejected"):
+            client.demonstrate(wild, "path")
+        pose = client.conn.read(lambda m: m.world_pose(L.HANDLE_NODE)[1])
+        assert np.all(np.isfinite(pose)) and pose[2] > ctx.table_height - 0.01
+        # a double click on Learn learns once; the second click is refused in Status
+        client.demonstrate(_demo(), "path")
+        learn = client.conn.read(lambda m: m.find(L.LEARN, "Button"))
+        client.conn.set_value(learn, True)
+        client.conn.set_value(learn, True)
+        client.conn.wait_for(lambda m: "refused" in (m.status.latest or ""), "the second click's refusal", 30)
+        assert "no recorded demonstration" in client.status()
+        assert client.state()["step"] == "e1-scenario-1-velocity"
+    assert _rows(server, "SELECT COUNT(*) FROM demonstrations WHERE participant = ?", "T-bad") == [(1,)]
+
+
+def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
+    url = server.url
+    with HeadlessClient(url, "T-close", timeout=60) as client:
+        client.continue_()
+        conn = client.conn
+        conn.set_value(conn.read(lambda m: m.find(L.START_DEMO, "Button")), True)
+        conn.wait_for(lambda m: not m.find(L.STOP_DEMO, "Button").disabled, "recording to start", 30)
+        client._drag(np.array([load_scenario("scenario-1").start + [0.02 * k, 0, 0.01 * k] for k in range(5)]), 0.3,
+                     conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner))
+    # the tab is gone mid-recording; the server drops its arm and nothing was stored
+    deadline = time.time() + 10
+    while len(server.participants) and time.time() < deadline:
+        time.sleep(0.1)
+    assert not server.participants
+    with HeadlessClient(url, "T-close", timeout=60) as again:  # a reload resumes at the same step
+        assert again.state()["step"] == "e1-scenario-1-path"
+        assert again.state()["demonstrations"] == []
+        with pytest.raises(ActionRefusedError):
+            again.learn("path")  # the half-made demonstration did not survive as a pending one
+
+
+def test_each_tab_has_its_own_arm_and_scene(server):
+    url = server.url
+    with HeadlessClient(url, "T-one", timeout=60) as a, HeadlessClient(url, "T-two", timeout=60) as b:
+        owner_a = a.conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner)
+        owner_b = b.conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner)
+        assert owner_a != owner_b and "" not in (owner_a, owner_b)  # per-client nodes, not shared
+        a.continue_()
+        assert a.state()["step"] == "e1-scenario-1-path" and b.state()["step"] == "familiarisation"
+        arms = {p.session.participant: p.arm for p in server.participants.values() if p.session is not None}
+        start = load_scenario("scenario-1").start
+        a._drag(np.array([start + [0.0, -0.01 * k, 0.01 * k] for k in range(10)]), 0.5, owner_a)  # feel the arm
+        deadline = time.time() + 10
+        while arms["T-one"].mode != "hold" and time.time() < deadline:
+            time.sleep(0.05)
+        moved = np.linalg.norm(arms["T-one"].advance(0.0).tcp - start)
+        assert arms["T-one"].mode == "hold" and moved > 0.03  # followed the hand, stiff again on release
+        assert np.linalg.norm(arms["T-two"].advance(0.0).tcp - start) < 0.005  # the other tab's arm did not move
+
+
+def test_a_refused_learn_keeps_the_demonstration_for_another_try(server):
+    with HeadlessClient(server.url, "T-kind", timeout=60, speed=2.0) as client:
+        client.continue_()
+        client.demonstrate(_demo(), "path")
+        conn = client.conn
+        conn.set_value(conn.read(lambda m: m.find(L.DEMO_KIND)), "both")  # this step takes path demonstrations only
+        conn.set_value(conn.read(lambda m: m.find(L.LEARN, "Button")), True)
+        conn.wait_for(lambda m: "Learn refused" in (m.status.latest or ""), "the refusal", 30)
+        assert "path" in client.status() and client.state()["demonstrations"] == []
+        state = client.learn("path")  # the same recording, learned once the part is right
+        assert state["step"] == "e1-scenario-1-velocity" and len(state["demonstrations"]) == 1

@@ -1,0 +1,46 @@
+"""The browser's arm shell: clamped drags, idle arms not stepped, a played plan measured to the end."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import planner
+from app.web.browser_arm import WORKSPACE_HIGH, Arm
+from planner import load_scenario
+
+
+@pytest.fixture(scope="module")
+def arm():
+    return Arm(load_scenario("scenario-1"))
+
+
+def test_a_wild_drag_is_clamped_and_the_arm_stays_valid(arm):
+    arm.reset()
+    arm.begin_drag("kinesthetic")
+    target = arm.set_hand_target(np.array([9.0, 9.0, -3.0]))
+    # clamped to the edge of what the arm reaches gripper-down (the box corner x = 0.9 is beyond it)
+    assert np.all(target <= WORKSPACE_HIGH) and target[2] > 0.0
+    assert abs(planner.GRIPPER_DOWN_REACH.margin(target[None])[0]) < 1e-3
+    for _ in range(30):
+        snap = arm.advance(1 / 30)
+    assert np.all(np.isfinite(snap.q)) and snap.tcp[2] > 0.0 and snap.q.shape == (8,)
+
+
+def test_an_arm_at_rest_is_not_stepped(arm):
+    arm.reset()  # hold at the start
+    times = [arm.advance(1 / 30).time for _ in range(60)]
+    assert times[-1] == times[-2]  # at rest: the simulation is no longer advanced
+    arm.begin_drag("kinesthetic")
+    assert arm.advance(1 / 30).time > times[-1]  # a new drag steps it again
+
+
+def test_a_plan_played_in_the_browser_is_measured_to_its_end(arm):
+    ctx = arm.context
+    plan = planner.plan(ctx, planner.Weights.default()).trajectory
+    arm.play(plan, speed=4.0)
+    for _ in range(5):
+        assert arm.advance(1 / 30).executing
+    result = arm.finish_execution()  # the tab closed mid-run: the rest runs headless
+    assert arm.execution_finished and arm.mode == "hold"
+    assert result.rms_error_m < 0.005 and np.allclose(result.executed.x[-1], ctx.goal, atol=0.01)

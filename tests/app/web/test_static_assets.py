@@ -1,0 +1,45 @@
+"""The web assets are found however prefteach is installed, from the one static/ folder."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from app.exceptions import StaticAssetsNotFoundError
+from app.web.gui.assets import static_dir
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+def test_a_regular_install_ships_every_asset_and_reads_its_own_copy(tmp_path):
+    src, site = tmp_path / "src", tmp_path / "site"
+    for name in ("app", "planner", "robot", "static"):
+        shutil.copytree(ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
+    for name in ("setup.py", "pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, src / name)
+    subprocess.run([sys.executable, "setup.py", "-q", "build_py", "--build-lib", str(site)], cwd=src,
+                   check=True, capture_output=True)
+    assets = sorted(p.relative_to(ROOT / "static") for p in (ROOT / "static").rglob("*") if p.is_file())
+    shipped = sorted(p.relative_to(site / "app" / "static") for p in (site / "app" / "static").rglob("*") if p.is_file())
+    assert assets and shipped == assets
+    # the installed copy, imported from elsewhere (no checkout beside it), finds its own assets
+    probe = "from app.web.gui.assets import static_dir, help_text; print(static_dir()); help_text('welcome')"
+    out = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, env={"PYTHONPATH": str(site)},
+                         check=True, capture_output=True, text=True).stdout.strip()
+    assert Path(out) == site / "app" / "static"
+
+
+def test_a_checkout_reads_the_repository_folder():
+    assert static_dir() == ROOT / "static"
+
+
+def test_missing_assets_are_an_error_naming_every_folder_and_the_fix(tmp_path):
+    empty = (tmp_path / "a", tmp_path / "b")
+    (tmp_path / "b").mkdir()  # a folder called static that is not ours does not count
+    with pytest.raises(StaticAssetsNotFoundError, match="pip install") as info:
+        static_dir(empty)
+    assert all(str(p) in str(info.value) for p in empty)

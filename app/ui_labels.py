@@ -31,7 +31,9 @@ USE_SLIDER_SPEEDS = "Use slider speeds"
 LEARN = "Learn from this demonstration"
 PLAN = "Plan"
 EXECUTE = "Execute"
-EXECUTION_SPEED = "Execution speed"  # button group "1×" | "2×" | "4×"; once chosen its label reads "Execution speed: 4×"
+EXECUTION_SPEED = (
+    "Execution speed"  # button group "1×" | "2×" | "4×"; once chosen its label reads "Execution speed: 4×"
+)
 
 
 def execution_speed_label(choice: str) -> str:

@@ -93,7 +93,9 @@ class ArmEnvelope:
     forearm: LinkBox
     wrist: LinkBox
 
-    def frames(self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]) -> list[tuple[LinkBox, tuple[Any, Any, Any]]]:
+    def frames(
+        self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]
+    ) -> list[tuple[LinkBox, tuple[Any, Any, Any]]]:
         """Each box with the obstacle centre in its frame (base-relative points and centre)."""
         (wx, wy, wz), (ex, ey, ez) = elbow_and_wrist(ops, points)
         rho = safe_norm(ops, points[0], points[1])
@@ -104,7 +106,11 @@ class ArmEnvelope:
         fx, fy, fz = fx / length, fy / length, fz / length
         nx, ny, nz = fy * 0.0 - fz * ly, fz * lx - fx * 0.0, fx * ly - fy * lx  # e₁ × lateral
         cw = (center[0] - wx, center[1] - wy, center[2] - wz)
-        in_forearm = (fx * cw[0] + fy * cw[1] + fz * cw[2], lx * cw[0] + ly * cw[1], nx * cw[0] + ny * cw[1] + nz * cw[2])
+        in_forearm = (
+            fx * cw[0] + fy * cw[1] + fz * cw[2],
+            lx * cw[0] + ly * cw[1],
+            nx * cw[0] + ny * cw[1] + nz * cw[2],
+        )
         ct = (center[0] - points[0], center[1] - points[1], center[2] - points[2])
         in_wrist = (-(ux * ct[0] + uy * ct[1]), lx * ct[0] + ly * ct[1], ct[2])
         return [(self.forearm, in_forearm), (self.wrist, in_wrist)]
@@ -113,7 +119,9 @@ class ArmEnvelope:
         """Per box, the distance (m) from the obstacle centre at each base-relative TCP sample."""
         return [box.distance(ops, rel) for box, rel in self.frames(ops, points, center)]
 
-    def clearance(self, x: np.ndarray, center: np.ndarray, radius: float, robot_base: Any = (0.0, 0.0, 0.0)) -> np.ndarray:
+    def clearance(
+        self, x: np.ndarray, center: np.ndarray, radius: float, robot_base: Any = (0.0, 0.0, 0.0)
+    ) -> np.ndarray:
         """Per world TCP point of an N×3 array: the least distance (m) from the sphere to the boxes."""
         rel = np.asarray(x, dtype=float) - np.asarray(robot_base, dtype=float)
         c = tuple(float(v) for v in np.asarray(center, dtype=float) - np.asarray(robot_base, dtype=float))

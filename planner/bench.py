@@ -52,7 +52,9 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
         weights = [Weights(feature_set), *learned.values()]
         out["plan_ms"][feature_set] = _latency(contexts, weights, repeats=2 if quick else 5)
         out["optimality"][feature_set] = _optimality(contexts, list(learned.values())[:2], 0.04 if quick else 0.02)
-        out["acceptance"][feature_set] = {name: _acceptance(contexts, learned[name], truths[name], name) for name in presets}
+        out["acceptance"][feature_set] = {
+            name: _acceptance(contexts, learned[name], truths[name], name) for name in presets
+        }
     out["summary"] = {
         "plan_median_ms": out["plan_ms"]["rbf"]["median"],
         "plan_target_ms": TARGET_MS,
@@ -99,8 +101,21 @@ def _optimality(contexts: list, weights: list[Weights], spacing: float) -> dict[
                 if feasible.any():
                     best = max(best, float(values[feasible].max()))
             opt = optimize_path(ctx, w).value
-            rows.append({"scenario": ctx.name, "optimizer": opt, "grid": best, "ratio": opt / best, "gap": (best - opt) / abs(best)})
-    return {"grid_spacing_m": spacing, "grid_points": int(len(grid)), "cases": rows, "worst_gap": max(r["gap"] for r in rows)}
+            rows.append(
+                {
+                    "scenario": ctx.name,
+                    "optimizer": opt,
+                    "grid": best,
+                    "ratio": opt / best,
+                    "gap": (best - opt) / abs(best),
+                }
+            )
+    return {
+        "grid_spacing_m": spacing,
+        "grid_points": int(len(grid)),
+        "cases": rows,
+        "worst_gap": max(r["gap"] for r in rows),
+    }
 
 
 def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> dict[str, Any]:
@@ -117,7 +132,9 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
                 "side_kept": metrics.obstacle_side(ctx, tr) == person.side,
                 "speed_ratio": metrics.speed_ratio(ctx, tr),
                 "tool_clearance": float(TOOL.clearance(tr.x, ctx.obstacle_center, ctx.obstacle_radius).min()),
-                "arm_clearance": float(ARM.clearance(tr.x, ctx.obstacle_center, ctx.obstacle_radius, ctx.robot_base).min()),
+                "arm_clearance": float(
+                    ARM.clearance(tr.x, ctx.obstacle_center, ctx.obstacle_radius, ctx.robot_base).min()
+                ),
                 "reach_margin": float(GRIPPER_DOWN_REACH.margin(tr.x, ctx.robot_base).min()),
             }
         )
@@ -132,7 +149,10 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
         "min_reach_margin_m": min(r["reach_margin"] for r in rows),
     }
     result["ok"] = (
-        result["side_kept"] and result["worst_error"] <= 0.12 and result["worst_height_error"] <= 0.06 and result["worst_clearance_error"] <= 0.05
+        result["side_kept"]
+        and result["worst_error"] <= 0.12
+        and result["worst_height_error"] <= 0.06
+        and result["worst_clearance_error"] <= 0.05
     )
     return result
 

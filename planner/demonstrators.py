@@ -69,7 +69,10 @@ class Demonstrator:
         for name in ("height_m", "clearance_m", "speed_near", "speed_far", "noise_m", "variation_m"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0) or (name.startswith("speed") and value <= 0):
-                raise InvalidInputError(name, f"must be a finite {'positive' if name.startswith('speed') else 'non-negative'} number, got {value!r}")
+                raise InvalidInputError(
+                    name,
+                    f"must be a finite {'positive' if name.startswith('speed') else 'non-negative'} number, got {value!r}",
+                )
 
     def via_points(self, context: Context, rng: np.random.Generator | None = None) -> np.ndarray:
         """The five via points (5×3) for one demonstration in ``context``."""
@@ -133,7 +136,9 @@ def _deflect(context: Context, curve: np.ndarray) -> np.ndarray:
     away /= np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9)
     steps = np.arange(0.0, 0.3, 0.002)
     moved = curve[:, None, :] + steps[None, :, None] * away[:, None, :]
-    gap = TOOL.clearance(moved.reshape(-1, 3), context.obstacle_center, context.obstacle_radius).reshape(moved.shape[:2])
+    gap = TOOL.clearance(moved.reshape(-1, 3), context.obstacle_center, context.obstacle_radius).reshape(
+        moved.shape[:2]
+    )
     push = steps[np.argmax(gap >= TOOL_GAP, axis=1)]
     if not push.any():
         return curve

@@ -174,7 +174,9 @@ def _feasible_path(context: Context, kind: str, lateral: float, height: float) -
 
 def _in_workspace(context: Context, x: np.ndarray) -> bool:
     """Every sample where the arm reaches gripper-down (the planner's own reach model) and lifted."""
-    return bool(GRIPPER_DOWN_REACH.contains(x, context.robot_base).all() and np.all(x[:, 2] >= context.table_height + MIN_LIFT))
+    return bool(
+        GRIPPER_DOWN_REACH.contains(x, context.robot_base).all() and np.all(x[:, 2] >= context.table_height + MIN_LIFT)
+    )
 
 
 def _tool_clear(context: Context, x: np.ndarray) -> bool:

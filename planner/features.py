@@ -107,7 +107,9 @@ def height_terms(ops: Any, h: Any, feature_set: str, params: FeatureParams = DEF
     return out
 
 
-def distance_terms(ops: Any, d: Any, radius: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> list[Any]:
+def distance_terms(
+    ops: Any, d: Any, radius: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS
+) -> list[Any]:
     """Features of the distance d (m) to the obstacle centre: e^{−βd²}, then clearance RBFs."""
     out = [ops.exp(-params.distance_shape * d * d)]
     if feature_set == "rbf":
@@ -191,7 +193,9 @@ def path_features(
 ) -> np.ndarray:
     """Per-sample path features of an N×3 position array: an N×P matrix (P = :func:`path_size`)."""
     x = np.asarray(x, dtype=float)
-    return np.stack(sample_features(NumpyOps, numeric_scene(context), feature_set, (x[:, 0], x[:, 1], x[:, 2]), params), axis=-1)
+    return np.stack(
+        sample_features(NumpyOps, numeric_scene(context), feature_set, (x[:, 0], x[:, 1], x[:, 2]), params), axis=-1
+    )
 
 
 def speed_rbf(speed: np.ndarray, params: FeatureParams = DEFAULT_PARAMS) -> np.ndarray:
@@ -200,9 +204,7 @@ def speed_rbf(speed: np.ndarray, params: FeatureParams = DEFAULT_PARAMS) -> np.n
     return np.exp(-(((np.asarray(speed)[..., None] - c) / params.speed_width) ** 2))
 
 
-def velocity_features(
-    speeds: np.ndarray, near: np.ndarray, params: FeatureParams = DEFAULT_PARAMS
-) -> np.ndarray:
+def velocity_features(speeds: np.ndarray, near: np.ndarray, params: FeatureParams = DEFAULT_PARAMS) -> np.ndarray:
     """Φ_V as a 2×n array (row 0 ``near``, row 1 ``far``) from segment mean speeds and bin flags."""
     psi = speed_rbf(speeds, params)
     near = np.asarray(near, dtype=bool)
@@ -211,7 +213,9 @@ def velocity_features(
     return np.stack(rows)
 
 
-def segments(context: Context, trajectory: Trajectory, params: FeatureParams = DEFAULT_PARAMS) -> tuple[np.ndarray, np.ndarray]:
+def segments(
+    context: Context, trajectory: Trajectory, params: FeatureParams = DEFAULT_PARAMS
+) -> tuple[np.ndarray, np.ndarray]:
     """(mean speed in m/s, near-bin flag) of the M equal-arc-length segments of a trajectory."""
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(trajectory.x, axis=0), axis=1))])
     bounds = np.linspace(0.0, s[-1], params.n_segments + 1)
@@ -224,7 +228,10 @@ def segments(context: Context, trajectory: Trajectory, params: FeatureParams = D
 
 
 def feature_vectors(
-    context: Context, trajectory: Trajectory, feature_set: str = DEFAULT_FEATURE_SET, params: FeatureParams = DEFAULT_PARAMS
+    context: Context,
+    trajectory: Trajectory,
+    feature_set: str = DEFAULT_FEATURE_SET,
+    params: FeatureParams = DEFAULT_PARAMS,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(Φ_P as a flat vector, Φ_V as a 2×n array) of a trajectory, normalised as described above."""
     x = trajectory.x
@@ -235,7 +242,10 @@ def feature_vectors(
 
 
 def feature_counts(
-    context: Context, trajectory: Trajectory | dict, feature_set: str = DEFAULT_FEATURE_SET, params: FeatureParams = DEFAULT_PARAMS
+    context: Context,
+    trajectory: Trajectory | dict,
+    feature_set: str = DEFAULT_FEATURE_SET,
+    params: FeatureParams = DEFAULT_PARAMS,
 ) -> dict[str, Any]:
     """Φ of a trajectory in the JSON shape of the weights (``{"path": {...}, "velocity": {...}}``).
 
@@ -249,7 +259,10 @@ def feature_counts(
     if not isinstance(trajectory, Trajectory):
         trajectory = Trajectory.from_dict(trajectory)
     flat, vel = feature_vectors(context, trajectory, feature_set, params)
-    return {"path": unflatten_path(flat, feature_set, params), "velocity": {"near": vel[0].tolist(), "far": vel[1].tolist()}}
+    return {
+        "path": unflatten_path(flat, feature_set, params),
+        "velocity": {"near": vel[0].tolist(), "far": vel[1].tolist()},
+    }
 
 
 def unflatten_path(flat: np.ndarray, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> dict[str, Any]:

@@ -94,7 +94,9 @@ def evaluate_multi(context: Context, weights: Weights, waypoints: np.ndarray) ->
     scene = numeric_scene(context)
     x = sample_path_multi(context, waypoints)
     points = (x[:, 0], x[:, 1], x[:, 2])
-    value = path_value(NumpyOps, scene, points, exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points))
+    value = path_value(
+        NumpyOps, scene, points, exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points)
+    )
     return float(value), bool(feasible_samples(NumpyOps, scene, points, FEASIBILITY_TOL))
 
 
@@ -115,14 +117,18 @@ def casadi_functions_multi(feature_set: str, m: int) -> tuple[ca.Function, ca.Fu
     )
 
 
-def optimize_path_multi(context: Context, weights: Weights, m: int, region: SearchRegion = DEFAULT_REGION) -> PathSolution:
+def optimize_path_multi(
+    context: Context, weights: Weights, m: int, region: SearchRegion = DEFAULT_REGION
+) -> PathSolution:
     """m middle waypoints from the global one-waypoint optimum, refined jointly (m×3 in ``waypoint``).
 
     If the refined set leaves the feasible set, the initial one (points on the feasible global
     one-waypoint path) is kept; should even that collide, the one-waypoint solution is returned.
     """
     if isinstance(m, bool) or not isinstance(m, int) or not 2 <= m <= MAX_WAYPOINTS:
-        raise InvalidInputError("n_waypoints", f"must be an integer from 1 (the paper's model) to {MAX_WAYPOINTS}, got {m!r}")
+        raise InvalidInputError(
+            "n_waypoints", f"must be an integer from 1 (the paper's model) to {MAX_WAYPOINTS}, got {m!r}"
+        )
     single = optimize_path(context, weights, region)
     guide = Trajectory(t=np.arange(400.0), x=sample_path(context, single.waypoint, 400))
     start = arclength_points(guide, m + 2)[1:-1]
@@ -137,10 +143,26 @@ def optimize_path_multi(context: Context, weights: Weights, m: int, region: Sear
         return -float(value), -np.asarray(grad).ravel()
 
     constraints = [
-        {"type": "ineq", "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(), "jac": lambda p: np.asarray(g(p, scene, theta)[1])},
-        {"type": "ineq", "fun": lambda p: region.reach**2 - np.sum((p.reshape(m, 3) - centre) ** 2, axis=1), "jac": lambda p: _ball_jacobian(p, centre, m)},
+        {
+            "type": "ineq",
+            "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(),
+            "jac": lambda p: np.asarray(g(p, scene, theta)[1]),
+        },
+        {
+            "type": "ineq",
+            "fun": lambda p: region.reach**2 - np.sum((p.reshape(m, 3) - centre) ** 2, axis=1),
+            "jac": lambda p: _ball_jacobian(p, centre, m),
+        },
     ]
-    res = minimize(neg, start.ravel(), jac=True, method="SLSQP", bounds=list(zip(np.tile(lo, m), np.tile(hi, m))), constraints=constraints, options={"maxiter": 100, "ftol": 1e-8})
+    res = minimize(
+        neg,
+        start.ravel(),
+        jac=True,
+        method="SLSQP",
+        bounds=list(zip(np.tile(lo, m), np.tile(hi, m))),
+        constraints=constraints,
+        options={"maxiter": 100, "ftol": 1e-8},
+    )
     best, best_v = single.waypoint, -np.inf
     for cand in (start, np.clip(res.x.reshape(m, 3), lo, hi)):
         value, ok = evaluate_multi(context, weights, cand)

@@ -140,8 +140,6 @@ def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, An
     return reward
 
 
-
-
 def body_clearance(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> Any:
     """Smooth clearance (m) from the obstacle surface of the tool's boxes and the arm's forearm and
     wrist boxes (:data:`planner.arm.ARM`), per TCP sample: one soft minimum over all of them."""
@@ -180,7 +178,9 @@ def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> t
     :data:`planner.reach.GRIPPER_DOWN_REACH`'s (its bounds keep 1 cm inside the arm's, which covers
     the spline between samples), so every sample is a pose the arm takes gripper-down.
     """
-    lift = ops.minimum(ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), TOOL.depth + ROBOT.table_margin)
+    lift = ops.minimum(
+        ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), TOOL.depth + ROBOT.table_margin
+    )
     q = body_clearance(ops, scene, points)
     reach = GRIPPER_DOWN_REACH.smooth_margin(ops, _relative(points, scene.base)) + reach_slack(ops, scene)
     return q - clearance_margin(ops, scene), points[2] - (scene.table + lift), reach
@@ -205,7 +205,9 @@ def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarra
     return path_value(NumpyOps, scene, points, reward), feasible
 
 
-def screen_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def screen_candidates(
+    context: Context, weights: Weights, waypoints: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Approximate J, feasibility and worst constraint margin (m, < 0 violated) for ranking a grid:
     :func:`table_reward`, SCREEN_SAMPLES samples.
 

@@ -35,7 +35,9 @@ def time_fraction(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any]) -> Any
     b = TAU_BAND
     hi = ops.where(r >= TAU_MAX + b, TAU_MAX + 0.0 * r, r - (r - (TAU_MAX - b)) ** 2 / (4 * b))
     hi = ops.where(r <= TAU_MAX - b, r, hi)
-    return ops.where(r <= TAU_MIN - b, TAU_MIN + 0.0 * r, ops.where(r < TAU_MIN + b, r + (TAU_MIN + b - r) ** 2 / (4 * b), hi))
+    return ops.where(
+        r <= TAU_MIN - b, TAU_MIN + 0.0 * r, ops.where(r < TAU_MIN + b, r + (TAU_MIN + b - r) ** 2 / (4 * b), hi)
+    )
 
 
 def spline_points(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any, Any]:

@@ -95,7 +95,9 @@ def optimize_path(
     grid = pts[inside]
     values, feasible, margin = screen_candidates(context, weights, grid)
     if not feasible.any():
-        raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
+        raise OptimizationError(
+            "no collision-free middle waypoint in the search region; move the obstacle or the start/goal"
+        )
     seeds = _seeds(inside, np.where(feasible, values, -np.inf))
     seeds = seeds[values[seeds] >= values[seeds[0]] - SEED_WINDOW]
     # A basin cut to a corridor narrower than the grid (obstacle on one side, reach on the other)
@@ -111,7 +113,9 @@ def optimize_path(
     if not np.isfinite(best_v):  # every seed failed the exact check: rank the grid exactly instead
         exact, ok = evaluate_candidates(context, weights, grid)
         if not ok.any():
-            raise OptimizationError("no collision-free middle waypoint in the search region; move the obstacle or the start/goal")
+            raise OptimizationError(
+                "no collision-free middle waypoint in the search region; move the obstacle or the start/goal"
+            )
         k = int(np.argmax(np.where(ok, exact, -np.inf)))
         best_w, best_v = grid[k], float(exact[k])
     return PathSolution(best_w, best_v, float(values[seeds[0]]), len(seeds))
@@ -187,9 +191,25 @@ def _refine(
             return best, value
 
     constraints = [
-        {"type": "ineq", "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(), "jac": lambda p: np.asarray(g(p, scene, theta)[1])},
-        {"type": "ineq", "fun": lambda p: np.array([region.reach**2 - np.sum((p - centre) ** 2)]), "jac": lambda p: -2 * (p - centre)[None, :]},
+        {
+            "type": "ineq",
+            "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(),
+            "jac": lambda p: np.asarray(g(p, scene, theta)[1]),
+        },
+        {
+            "type": "ineq",
+            "fun": lambda p: np.array([region.reach**2 - np.sum((p - centre) ** 2)]),
+            "jac": lambda p: -2 * (p - centre)[None, :],
+        },
     ]
-    res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, constraints=constraints, options={"maxiter": 60, "ftol": LOCAL_FTOL})
+    res = minimize(
+        neg,
+        seed,
+        jac=True,
+        method="SLSQP",
+        bounds=box,
+        constraints=constraints,
+        options={"maxiter": 60, "ftol": LOCAL_FTOL},
+    )
     best, value, _ = pick(res.x)
     return best, value

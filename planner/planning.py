@@ -90,7 +90,9 @@ def plan(
     context, weights = as_inputs(context, weights)
     t0 = time.perf_counter()
     if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, int) or not 1 <= n_waypoints <= MAX_WAYPOINTS:
-        raise InvalidInputError("n_waypoints", f"must be an integer from 1 (the paper's model) to {MAX_WAYPOINTS}, got {n_waypoints!r}")
+        raise InvalidInputError(
+            "n_waypoints", f"must be an integer from 1 (the paper's model) to {MAX_WAYPOINTS}, got {n_waypoints!r}"
+        )
     if n_waypoints == 1:
         sol = optimize_path(context, weights, region)
     else:

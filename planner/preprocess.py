@@ -30,7 +30,9 @@ VELOCITY_SMOOTHING = 0.1  # s: Ïƒ on velocities (a person's speed changes over â
 REST = 0.003  # m: samples within 3 mm of the first/last filtered position count as resting
 
 
-def validate_demonstration(context: Context, demonstration: Trajectory | Mapping[str, Any], n: int = N_SAMPLES) -> Trajectory:
+def validate_demonstration(
+    context: Context, demonstration: Trajectory | Mapping[str, Any], n: int = N_SAMPLES
+) -> Trajectory:
     """Check a demonstration against ``context`` and return its clean N-state version.
 
     Raises :class:`InvalidTrajectoryError` (``.field`` names the problem) for fewer than 5
@@ -50,7 +52,9 @@ def validate_demonstration(context: Context, demonstration: Trajectory | Mapping
             raise InvalidTrajectoryError("t", f"needs at least {MIN_SAMPLES} samples, got {len(t)}")
         demonstration = Trajectory.from_dict(demonstration)
     elif not isinstance(demonstration, Trajectory):
-        raise InvalidTrajectoryError("demonstration", f"expected a trajectory or its JSON object, got {type(demonstration).__name__}")
+        raise InvalidTrajectoryError(
+            "demonstration", f"expected a trajectory or its JSON object, got {type(demonstration).__name__}"
+        )
     traj = demonstration
     if traj.t.shape[0] < MIN_SAMPLES:
         raise InvalidTrajectoryError("t", f"needs at least {MIN_SAMPLES} samples, got {traj.t.shape[0]}")
@@ -61,7 +65,8 @@ def validate_demonstration(context: Context, demonstration: Trajectory | Mapping
         if gap > END_TOLERANCE:
             which = "first" if index == 0 else "last"
             raise InvalidTrajectoryError(
-                "x", f"its {which} sample is {gap * 100:.1f} cm from the context's {where} (allowed: {END_TOLERANCE * 100:.0f} cm)"
+                "x",
+                f"its {which} sample is {gap * 100:.1f} cm from the context's {where} (allowed: {END_TOLERANCE * 100:.0f} cm)",
             )
     return resample_arclength(traj, n)
 

@@ -89,7 +89,9 @@ class ToolEnvelope:
             out.append(safe_norm(ops, *gaps))
         return out
 
-    def smooth_clearance(self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any], radius: Any) -> Any:
+    def smooth_clearance(
+        self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any], radius: Any
+    ) -> Any:
         """The soft minimum q̃ (m) over the parts' clearances from the sphere, per sample (module doc)."""
         return soft_min(ops, [d - radius for d in self.part_distances(ops, points, center)], self.softness)
 

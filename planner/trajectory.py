@@ -36,7 +36,9 @@ class Trajectory:
         bad = np.flatnonzero(np.diff(t) <= 0)
         if bad.size:
             i = int(bad[0]) + 1
-            raise InvalidTrajectoryError("t", f"must be strictly increasing (t[{i}] = {t[i]} after t[{i-1}] = {t[i-1]})")
+            raise InvalidTrajectoryError(
+                "t", f"must be strictly increasing (t[{i}] = {t[i]} after t[{i - 1}] = {t[i - 1]})"
+            )
         arrays = {"t": t, "x": x}
         if self.v is not None:
             arrays["v"] = as_array(self.v, "v", (t.shape[0], 3), InvalidTrajectoryError)

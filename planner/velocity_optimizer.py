@@ -80,7 +80,9 @@ def optimize_velocity(
     return VelocitySolution(_timed(path, s, bounds, timestamps, n), timestamps, speeds, near)
 
 
-def _best_speeds(theta_v: np.ndarray, near: np.ndarray, seg_len: float, limits: VelocityLimits, params: FeatureParams) -> np.ndarray:
+def _best_speeds(
+    theta_v: np.ndarray, near: np.ndarray, seg_len: float, limits: VelocityLimits, params: FeatureParams
+) -> np.ndarray:
     m = near.size
     coef = np.zeros((m, theta_v.shape[1]))
     for row, mask in ((0, near), (1, ~near)):

@@ -45,7 +45,11 @@ class Weights:
             raise InvalidWeightsError("feature_set", f"unknown {self.feature_set!r} (known: {', '.join(FEATURE_SETS)})")
         n_path, n_vel = path_size(self.feature_set), DEFAULT_PARAMS.n_velocity
         path = np.zeros(n_path) if self.path is None else as_array(self.path, "path", (n_path,), InvalidWeightsError)
-        vel = np.zeros((2, n_vel)) if self.velocity is None else as_array(self.velocity, "velocity", (2, n_vel), InvalidWeightsError)
+        vel = (
+            np.zeros((2, n_vel))
+            if self.velocity is None
+            else as_array(self.velocity, "velocity", (2, n_vel), InvalidWeightsError)
+        )
         for name, arr in (("path", path), ("velocity", vel)):
             arr = np.array(arr, dtype=float)
             arr.setflags(write=False)
@@ -58,7 +62,9 @@ class Weights:
 
     def replace(self, path: np.ndarray | None = None, velocity: np.ndarray | None = None) -> "Weights":
         """A copy with the path and/or velocity part replaced."""
-        return Weights(self.feature_set, self.path if path is None else path, self.velocity if velocity is None else velocity)
+        return Weights(
+            self.feature_set, self.path if path is None else path, self.velocity if velocity is None else velocity
+        )
 
     @classmethod
     def from_dict(cls, doc: Any) -> "Weights":

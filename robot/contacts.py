@@ -38,7 +38,12 @@ class ContactEvent:
 
     def to_dict(self) -> dict[str, object]:
         """The JSON shape ``{"with", "t", "depth_m", "links"}`` of the execute contract (links sorted)."""
-        return {"with": self.kind, "t": round(self.t, 4), "depth_m": round(self.depth_m, 6), "links": sorted(self.links)}
+        return {
+            "with": self.kind,
+            "t": round(self.t, 4),
+            "depth_m": round(self.depth_m, 6),
+            "links": sorted(self.links),
+        }
 
 
 def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float, list[float], list[str]]]:
@@ -55,7 +60,11 @@ def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float
             kind = b if a == "robot" else a
         else:
             continue
-        links = [model.body(int(model.geom_bodyid[g])).name for g, k in ((int(c.geom1), a), (int(c.geom2), b)) if k == "robot"]
+        links = [
+            model.body(int(model.geom_bodyid[g])).name
+            for g, k in ((int(c.geom1), a), (int(c.geom2), b))
+            if k == "robot"
+        ]
         out.append((kind, float(-c.dist), [float(v) for v in c.pos], links))
     return out
 

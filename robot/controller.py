@@ -69,7 +69,13 @@ class ImpedanceGains:
 
     def __post_init__(self) -> None:
         as_number(self.stiffness, "gains.stiffness", MIN_STIFFNESS, MAX_STIFFNESS, InvalidGainsError)
-        as_number(self.rotational_stiffness, "gains.rotational_stiffness", MIN_ROTATIONAL_STIFFNESS, MAX_ROTATIONAL_STIFFNESS, InvalidGainsError)
+        as_number(
+            self.rotational_stiffness,
+            "gains.rotational_stiffness",
+            MIN_ROTATIONAL_STIFFNESS,
+            MAX_ROTATIONAL_STIFFNESS,
+            InvalidGainsError,
+        )
         as_number(self.damping_ratio, "gains.damping_ratio", 0.1, 2.0, InvalidGainsError)
         as_number(self.nullspace_stiffness, "gains.nullspace_stiffness", 0.0, 50.0, InvalidGainsError)
 

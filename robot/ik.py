@@ -126,4 +126,3 @@ class PandaIK:
         if not result.reached:
             raise UnreachableTargetError(what, result.position_error_m)
         return result
-

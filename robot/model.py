@@ -64,7 +64,9 @@ def _share_dir() -> Path:
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError:
-        raise ModelError("the Python package 'example-robot-data' is not installed; run `pip install example-robot-data`") from None
+        raise ModelError(
+            "the Python package 'example-robot-data' is not installed; run `pip install example-robot-data`"
+        ) from None
     share = Path(str(dist.locate_file("cmeel.prefix/share/example-robot-data")))
     if not share.is_dir():
         raise ModelError(f"example-robot-data is installed but has no share folder at {share}; reinstall it")
@@ -90,7 +92,7 @@ def panda_urdf_path() -> Path:
 def resolve_package_uri(fname: str) -> str:
     """Map ``package://example-robot-data/<rest>`` to the installed file; other names pass unchanged."""
     if fname.startswith(_PACKAGE_PREFIX):  # parameter name fixed by yourdfpy (it calls fname=...)
-        return str(_share_dir() / fname[len(_PACKAGE_PREFIX):])
+        return str(_share_dir() / fname[len(_PACKAGE_PREFIX) :])
     return fname
 
 

@@ -119,7 +119,12 @@ def _index(model: mujoco.MjModel) -> Scene:
         base_body=model.body("panda_link0").id,
         mocap={
             key: int(model.body_mocapid[model.body(f"{name}_body").id])
-            for key, name in (("table", "table"), ("obstacle", "obstacle"), ("start", "start_marker"), ("goal", "goal_marker"))
+            for key, name in (
+                ("table", "table"),
+                ("obstacle", "obstacle"),
+                ("start", "start_marker"),
+                ("goal", "goal_marker"),
+            )
         },
         arm_qpos=np.array([int(j.qposadr[0]) for j in joints]),
         arm_dof=np.array([int(j.dofadr[0]) for j in joints]),

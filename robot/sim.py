@@ -184,7 +184,9 @@ class PandaSim:
         Returns the 1 kHz reference and the start joints (what :meth:`start_execution` uses).
         """
         if not isinstance(trajectory, Trajectory):
-            raise InvalidRobotInputError("trajectory", f"expected a planner.Trajectory, got {type(trajectory).__name__}")
+            raise InvalidRobotInputError(
+                "trajectory", f"expected a planner.Trajectory, got {type(trajectory).__name__}"
+            )
         ref = TrajectoryReference(trajectory, TIMESTEP_S)
         return ref, check_plan(self.scene, self.ik, ref, self.context.table_height)
 
@@ -224,7 +226,9 @@ class PandaSim:
         ctx = self.context
         # CPU seconds tell what an idle machine reaches when other processes share the cores
         result.extras["cpu_realtime_factor"] = result.duration_s / self._cpu_s if self._cpu_s > 0 else 0.0
-        result.extras["min_gripper_clearance_m"] = float(gripper_clearance(executed.x, ctx.obstacle_center, ctx.obstacle_radius).min())
+        result.extras["min_gripper_clearance_m"] = float(
+            gripper_clearance(executed.x, ctx.obstacle_center, ctx.obstacle_radius).min()
+        )
         return result
 
     # ---- recording ---------------------------------------------------------------------------
@@ -270,7 +274,11 @@ class PandaSim:
         force = None
         if self._hand_target is not None:
             v = ctl.tcp_velocity[:3]
-            force = hand_force(self._hand_target, x, v) if mode == "kinesthetic" else self._guide.hand_force(self._hand_target, x, v)
+            force = (
+                hand_force(self._hand_target, x, v)
+                if mode == "kinesthetic"
+                else self._guide.hand_force(self._hand_target, x, v)
+            )
         accounting = False
         if mode == "execute":
             ref, tracker = self._ref, self._tracker
@@ -343,4 +351,7 @@ class PandaSim:
 
     def contacts(self) -> list[dict[str, object]]:
         """Penetrating contacts right now: ``[{"with": "obstacle"|"table"|"self", "depth_m", "position", "links"}]``."""
-        return [{"with": k, "depth_m": d, "position": pos, "links": links} for k, d, pos, links in current_contacts(self.scene, self.data)]
+        return [
+            {"with": k, "depth_m": d, "position": pos, "links": links}
+            for k, d, pos, links in current_contacts(self.scene, self.data)
+        ]

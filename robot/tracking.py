@@ -59,7 +59,14 @@ class ExecutionResult:
 class ExecutionTracker:
     """Accumulates per-tick statistics of one execution (scalars only: no allocation per tick)."""
 
-    def __init__(self, ref: TrajectoryReference, start_time: float, settle_s: float, joint_low: np.ndarray, joint_high: np.ndarray) -> None:
+    def __init__(
+        self,
+        ref: TrajectoryReference,
+        start_time: float,
+        settle_s: float,
+        joint_low: np.ndarray,
+        joint_high: np.ndarray,
+    ) -> None:
         self.ref = ref
         self.start_time = start_time
         self.settle_s = settle_s

@@ -28,7 +28,9 @@ def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height
     """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` or return the start joints (7,)."""
     traj = ref.trajectory
     if ref.duration > MAX_DURATION_S:
-        raise WorkspaceError("t", f"the plan lasts {ref.duration:.1f} s (more than {MAX_DURATION_S:.0f} s); are the times in seconds?")
+        raise WorkspaceError(
+            "t", f"the plan lasts {ref.duration:.1f} s (more than {MAX_DURATION_S:.0f} s); are the times in seconds?"
+        )
     low = int(np.argmin(traj.x[:, 2]))
     if traj.x[low, 2] < table_height - 1e-6:
         raise WorkspaceError(
@@ -38,7 +40,8 @@ def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height
     k = int(np.argmax(speed))
     if speed[k] > MAX_SPEED_M_S:
         raise WorkspaceError(
-            "t", f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s (Panda limit {MAX_SPEED_M_S} m/s); slow it down"
+            "t",
+            f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s (Panda limit {MAX_SPEED_M_S} m/s); slow it down",
         )
     accel = np.linalg.norm(ref.a, axis=1)
     k = int(np.argmax(accel))

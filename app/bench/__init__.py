@@ -8,7 +8,12 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-PARTS = {"session": "app.bench.session", "client": "app.bench.clients", "server": "app.bench.server", "study": "app.bench.simulated_study"}  # name in the JSON -> module
+PARTS = {
+    "session": "app.bench.session",
+    "client": "app.bench.clients",
+    "server": "app.bench.server",
+    "study": "app.bench.simulated_study",
+}  # name in the JSON -> module
 
 
 def run_benchmarks(quick: bool) -> dict[str, Any]:

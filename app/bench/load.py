@@ -53,7 +53,7 @@ class _LatencyProbe:
         if not isinstance(message, _POSE_MESSAGES) or not message.name.startswith(ARM_PREFIX):
             return
         with self._lock:
-            answered = [t for t in self.sent[self._next:] if t <= arrived]
+            answered = [t for t in self.sent[self._next :] if t <= arrived]
             # one pose answers every update sent before it (the server keeps the latest hand target)
             self.latencies.extend(arrived - t for t in answered)
             self._next += len(answered)
@@ -73,7 +73,9 @@ def _participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, 
                 s = 0.5 - 0.5 * np.cos(np.pi * t / drag_s)  # start and end at rest
                 lift = 0.12 * np.sin(np.pi * s)[:, None] * np.array([0.0, 0.0, 1.0])
                 try:
-                    client.demonstrate({"t": t.tolist(), "x": (start + s[:, None] * (goal - start) + lift).tolist()}, "path")
+                    client.demonstrate(
+                        {"t": t.tolist(), "x": (start + s[:, None] * (goal - start) + lift).tolist()}, "path"
+                    )
                 except ActionRefusedError:
                     out["rejected"] += 1  # the arm did not follow well enough: nothing to learn, nothing stored
                     continue
@@ -84,20 +86,36 @@ def _participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, 
         out["error"] = f"{type(exc).__name__}: {exc}"
 
 
-def run_load(url: str, participants: int = 8, *, demos: int = 2, drag_s: float = 4.0, timeout: float = 120.0,
-             prefix: str = "load") -> dict[str, Any]:
+def run_load(
+    url: str,
+    participants: int = 8,
+    *,
+    demos: int = 2,
+    drag_s: float = 4.0,
+    timeout: float = 120.0,
+    prefix: str = "load",
+) -> dict[str, Any]:
     """Run the load against a running server; returns latency statistics and record counts."""
     outs: list[dict[str, Any]] = [{} for _ in range(participants)]
     tag = f"{prefix}-{int(time.time())}"
-    elapsed = side_by_side(participants, lambda i: _participant(url, f"{tag}-{i + 1}", demos, drag_s, timeout, outs[i]), "load")
+    elapsed = side_by_side(
+        participants, lambda i: _participant(url, f"{tag}-{i + 1}", demos, drag_s, timeout, outs[i]), "load"
+    )
     latencies = np.concatenate([np.asarray(o["probe"].latencies) for o in outs]) * 1000.0
     sent = sum(len(o["probe"].sent) for o in outs)
     return {
         "participants": participants,
         "elapsed_s": round(elapsed, 2),
         "gizmo_updates_sent": sent,
-        "latency_ms": {"median": _r(np.median(latencies)), "p90": _r(np.percentile(latencies, 90)), "max": _r(latencies.max()),
-                       "n": int(latencies.size), "goal_median": LATENCY_GOAL_MS} if latencies.size else {"n": 0},
+        "latency_ms": {
+            "median": _r(np.median(latencies)),
+            "p90": _r(np.percentile(latencies, 90)),
+            "max": _r(latencies.max()),
+            "n": int(latencies.size),
+            "goal_median": LATENCY_GOAL_MS,
+        }
+        if latencies.size
+        else {"n": 0},
         "confirmed": sum(o["confirmed"] for o in outs),
         "rejected_by_server": sum(o["rejected"] for o in outs),
         "stored": sum(o["stored"] for o in outs),

@@ -84,6 +84,9 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
         "action_count": {k: len(v) for k, v in sorted(timings.items())},
         "state_ms_median": round(statistics.median(state_ms), 2),
         "protocol_s_one_participant": round(alone_s, 2),
-        "protocol_s_concurrent": {"participants": n_threads, "wall_s": round(together_s, 2),
-                                  "rate_ms_median": round(statistics.median(shared.get("rate", [0.0])), 2)},
+        "protocol_s_concurrent": {
+            "participants": n_threads,
+            "wall_s": round(together_s, 2),
+            "rate_ms_median": round(statistics.median(shared.get("rate", [0.0])), 2),
+        },
     }

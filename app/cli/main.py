@@ -28,7 +28,9 @@ COMMANDS: dict[str, str] = {
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="prefteach", description="Teach a simulated Panda how you like objects carried.")
+    parser = argparse.ArgumentParser(
+        prog="prefteach", description="Teach a simulated Panda how you like objects carried."
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, module_name in COMMANDS.items():
         try:

@@ -26,8 +26,9 @@ from app.exceptions import ActionRefusedError, ClientTimeoutError
 REFUSAL_SETTLE_S = 0.6
 
 
-def await_answer(conn: ViserConnection, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int, int],
-                 limit: float) -> None:
+def await_answer(
+    conn: ViserConnection, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int, int], limit: float
+) -> None:
     """Block until the action that started at ``marks`` (see :meth:`Mirror.marks`) is answered."""
     deadline = time.monotonic() + limit
 

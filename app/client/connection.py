@@ -66,7 +66,9 @@ class ViserConnection:
     # -- lifecycle ---------------------------------------------------------------------------
     def open(self) -> "ViserConnection":
         try:
-            self._ws = connect(self.url, subprotocols=[SUBPROTOCOL], max_size=None, compression=None, open_timeout=self.timeout)
+            self._ws = connect(
+                self.url, subprotocols=[SUBPROTOCOL], max_size=None, compression=None, open_timeout=self.timeout
+            )
         except (OSError, websockets.exceptions.WebSocketException, TimeoutError) as exc:
             raise ConnectionLostError(f"cannot connect to {self.url}: {exc}") from None
         self._reader = threading.Thread(target=self._read_loop, name=f"viser-client {self.url}", daemon=True)

@@ -49,8 +49,16 @@ class HeadlessClient:
     ``timeout`` (s) bounds each wait for the server; ``free_play`` signs in without the protocol.
     """
 
-    def __init__(self, url: str, participant: str, *, timeout: float = 60.0, speed: float = 1.0,
-                 drag_rate_hz: float = BROWSER_DRAG_RATE_HZ, free_play: bool = False) -> None:
+    def __init__(
+        self,
+        url: str,
+        participant: str,
+        *,
+        timeout: float = 60.0,
+        speed: float = 1.0,
+        drag_rate_hz: float = BROWSER_DRAG_RATE_HZ,
+        free_play: bool = False,
+    ) -> None:
         if not isinstance(participant, str) or not participant.strip():
             raise ScriptError("participant", "must be a non-empty ID")
         for name, value in (("speed", speed), ("drag_rate_hz", drag_rate_hz), ("timeout", timeout)):
@@ -105,7 +113,8 @@ class HeadlessClient:
         # the sign-in's own Status must have arrived, or it would read as the answer to the next action
         signed_in = L.signed_in(self.participant)
         self._press_and_wait(
-            "sign-in", L.SIGN_IN,
+            "sign-in",
+            L.SIGN_IN,
             lambda m: (m.state or {}).get("participant") == self.participant and m.status.latest == signed_in,
         )
         conn.wait_for(lambda m: not m.busy() and m.effective_node(L.HANDLE_NODE) is not None, "the teaching scene")
@@ -151,6 +160,7 @@ class HeadlessClient:
 
     def _settle(self, target: np.ndarray) -> None:
         """Let the compliant arm, which trails the hand, arrive before "Stop" (as a person waits)."""
+
         def arrived(m: Mirror) -> bool:
             return bool(np.linalg.norm(m.world_pose(L.HANDLE_NODE)[1] - target) <= SETTLE_TOLERANCE_M)
 
@@ -198,12 +208,18 @@ class HeadlessClient:
         conn = self._conn()
         is_speed = prefix_matcher(L.EXECUTION_SPEED)
         group = conn.wait_for(lambda m: first_shown(m, is_speed, "ButtonGroup"), f"the {L.EXECUTION_SPEED!r} choice")
-        option = next((o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None)
+        option = next(
+            (o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None
+        )
         if option is None:
-            raise ActionRefusedError(f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}")
+            raise ActionRefusedError(
+                f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}"
+            )
         if group.label != L.execution_speed_label(option):
             conn.set_value(group, option)
-            conn.wait_for(lambda m: m.gui[group.uuid].label == L.execution_speed_label(option), f"the execution speed {option}")
+            conn.wait_for(
+                lambda m: m.gui[group.uuid].label == L.execution_speed_label(option), f"the execution speed {option}"
+            )
 
     # -- questionnaires ----------------------------------------------------------------------
     def rate(self, statement: str, value: int) -> dict[str, Any]:
@@ -218,7 +234,9 @@ class HeadlessClient:
             raise ActionRefusedError(f"rating {statement!r}", f"the open page asks about {asked}")
         conn.set_value(group, str(value))
         chosen = L.likert_label(statement, str(value))
-        conn.wait_for(lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}")
+        conn.wait_for(
+            lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}"
+        )
         page_done = conn.read(lambda m: all(L.likert_statement(g.label) != g.label for g in likert_items(m)))
         if page_done:
             self._submit_page("Likert page", L.LIKERT_NEXT)
@@ -270,7 +288,11 @@ class HeadlessClient:
             if delay > 0:
                 time.sleep(delay)
             local = rotation.T @ (points[k] - origin)  # viser poses are T_parent_local
-            conn.send(_messages.TransformControlsUpdateMessage(L.HANDLE_NODE, wxyz, tuple(float(v) for v in local), owner=owner))
+            conn.send(
+                _messages.TransformControlsUpdateMessage(
+                    L.HANDLE_NODE, wxyz, tuple(float(v) for v in local), owner=owner
+                )
+            )
         conn.send(_messages.TransformControlsDragEndMessage(L.HANDLE_NODE, owner=owner))
         return len(keep)
 
@@ -279,8 +301,11 @@ class HeadlessClient:
         element = conn.wait_for(lambda m: first_shown(m, label), f"the {label!r} control")
         if element.value != value and element.disabled:
             state = self.state()
-            raise ActionRefusedError(f"choosing {value!r} in {label!r}", f"the control is disabled at step {state.get('step')!r} "
-                                     f"(allowed now: {', '.join(state.get('allowed', [])) or 'nothing'})")
+            raise ActionRefusedError(
+                f"choosing {value!r} in {label!r}",
+                f"the control is disabled at step {state.get('step')!r} "
+                f"(allowed now: {', '.join(state.get('allowed', [])) or 'nothing'})",
+            )
         options = tuple(element.props.get("options", ()))
         if options and value not in options:
             raise ActionRefusedError(f"choosing {value!r} in {label!r}", f"the options now are {', '.join(options)}")
@@ -297,7 +322,9 @@ class HeadlessClient:
     def _session_action(self, action: str, label: str, timeout: float | None = None) -> None:
         """Press a button whose effect is a session change: wait for a newer revision while idle."""
         revision = self.state().get("revision", -1)
-        self._press_and_wait(action, label, lambda m: (m.state or {}).get("revision", -1) > revision and not m.busy(), timeout)
+        self._press_and_wait(
+            action, label, lambda m: (m.state or {}).get("revision", -1) > revision and not m.busy(), timeout
+        )
 
     def _submit_page(self, page: str, button: str) -> None:
         """Press a modal page's button; done when that page closed."""
@@ -308,7 +335,9 @@ class HeadlessClient:
         self._press(page, element)
         self._await(f"submitting the {page}", lambda m: modal not in m.modals and not m.busy(), marks)
 
-    def _press_and_wait(self, action: str, label: str, done: Callable[[Mirror], bool], timeout: float | None = None) -> None:
+    def _press_and_wait(
+        self, action: str, label: str, done: Callable[[Mirror], bool], timeout: float | None = None
+    ) -> None:
         conn = self._conn()
         button = conn.wait_for(lambda m: first_shown(m, label, "Button"), f"the {label!r} button")
         marks = self._marks()
@@ -319,17 +348,26 @@ class HeadlessClient:
         conn = self._conn()
         # a control may be disabled for a moment while the app refreshes after the last answer
         try:
-            conn.wait_for(lambda m: not m.gui.get(button.uuid, button).disabled and not m.busy(), f"{button.label!r} to be enabled", ENABLE_WAIT_S)
+            conn.wait_for(
+                lambda m: not m.gui.get(button.uuid, button).disabled and not m.busy(),
+                f"{button.label!r} to be enabled",
+                ENABLE_WAIT_S,
+            )
         except ClientTimeoutError:
             state = self.state()
-            raise ActionRefusedError(action, f"{button.label!r} is disabled at step {state.get('step')!r} "
-                                     f"(allowed now: {', '.join(state.get('allowed', [])) or 'nothing'}; status: {self.status()!r})") from None
+            raise ActionRefusedError(
+                action,
+                f"{button.label!r} is disabled at step {state.get('step')!r} "
+                f"(allowed now: {', '.join(state.get('allowed', [])) or 'nothing'}; status: {self.status()!r})",
+            ) from None
         conn.set_value(button, True)
 
     def _marks(self) -> tuple[int, int, int]:
         return self._conn().read(Mirror.marks)
 
-    def _await(self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int, int], timeout: float | None = None) -> None:
+    def _await(
+        self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int, int], timeout: float | None = None
+    ) -> None:
         await_answer(self._conn(), action, done, marks, self.timeout if timeout is None else timeout)
 
 
@@ -338,7 +376,9 @@ def _continuous(times: np.ndarray, points: np.ndarray, period: float) -> tuple[n
     steps = np.maximum(1, np.ceil(np.diff(times) / period).astype(int))
     if steps.max() == 1:
         return times, points
-    t = np.concatenate([np.linspace(times[k], times[k + 1], n, endpoint=False) for k, n in enumerate(steps)] + [times[-1:]])
+    t = np.concatenate(
+        [np.linspace(times[k], times[k + 1], n, endpoint=False) for k, n in enumerate(steps)] + [times[-1:]]
+    )
     return t, np.stack([np.interp(t, times, points[:, i]) for i in range(3)], axis=-1)
 
 

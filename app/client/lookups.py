@@ -29,21 +29,31 @@ def button_enabled(m: Mirror, label: str) -> bool:
 
 def likert_matcher(statement: str) -> Callable[[str], bool]:
     """Labels of the Likert item for ``statement``, answered or not (see ``ui_labels.likert_label``)."""
+
     def matches(label: str) -> bool:
         return L.likert_statement(label) == statement
+
     matches.__doc__ = statement
     return matches
 
 
 def prefix_matcher(label: str) -> Callable[[str], bool]:
     """Labels that are ``label`` or ``label`` followed by ": <current choice>"."""
+
     def matches(text: str) -> bool:
         return text == label or text.startswith(f"{label}:")
+
     matches.__doc__ = label
     return matches
 
 
 def likert_items(m: Mirror) -> list[GuiElement]:
     """The Likert button groups of the open page (options exactly "1".."7")."""
-    return [e for e in m.gui.values() if e.kind == "ButtonGroup" and tuple(e.props.get("options", ())) == L.LIKERT_OPTIONS
-            and m.in_top_modal(e) and m.shown(e)]
+    return [
+        e
+        for e in m.gui.values()
+        if e.kind == "ButtonGroup"
+        and tuple(e.props.get("options", ())) == L.LIKERT_OPTIONS
+        and m.in_top_modal(e)
+        and m.shown(e)
+    ]

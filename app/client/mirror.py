@@ -113,7 +113,14 @@ class Mirror:
         kind = type(message).__name__.removeprefix("Gui").removesuffix("Message")
         props = dict(message.props) if isinstance(message.props, dict) else dict(vars(message.props))
         self.created += 1
-        element = GuiElement(message.uuid, kind, getattr(message, "container_uuid", ""), props, getattr(message, "value", None), self.created)
+        element = GuiElement(
+            message.uuid,
+            kind,
+            getattr(message, "container_uuid", ""),
+            props,
+            getattr(message, "value", None),
+            self.created,
+        )
         self.gui[message.uuid] = element
         self._track_text(element)
 
@@ -148,7 +155,9 @@ class Mirror:
     def _add_node(self, message: Any) -> None:
         props = message.props if isinstance(message.props, dict) else vars(message.props)
         kind = type(message).__name__.removesuffix("Message")
-        self.nodes[(message.name, message.owner)] = SceneNode(message.name, message.owner, kind, dict(props), message.virtual)
+        self.nodes[(message.name, message.owner)] = SceneNode(
+            message.name, message.owner, kind, dict(props), message.virtual
+        )
 
     def _node(self, message: Any) -> SceneNode | None:
         return self.nodes.get((message.name, message.owner))
@@ -185,7 +194,9 @@ class Mirror:
         self.modals.pop(message.uuid, None)
 
     def _show_notification(self, message: Any) -> None:
-        self.notifications[message.uuid] = dict(message.props) if isinstance(message.props, dict) else dict(vars(message.props))
+        self.notifications[message.uuid] = (
+            dict(message.props) if isinstance(message.props, dict) else dict(vars(message.props))
+        )
 
     def _remove_notification(self, message: _messages.RemoveNotificationMessage) -> None:
         self.notifications.pop(message.uuid, None)
@@ -205,7 +216,11 @@ class Mirror:
         along its whole container chain, then newest.
         """
         matches = label if callable(label) else label.__eq__
-        found = [e for e in self.gui.values() if e.label is not None and matches(e.label) and (kind is None or e.kind == kind)]
+        found = [
+            e
+            for e in self.gui.values()
+            if e.label is not None and matches(e.label) and (kind is None or e.kind == kind)
+        ]
         top_modal = next(reversed(self.modals), None)
         if top_modal is not None:
             in_modal = [e for e in found if self._root(e) == top_modal]

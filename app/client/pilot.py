@@ -68,10 +68,20 @@ class ParticipantRun:
     elapsed_s: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
-        return {"participant": self.participant, "preset": self.preset, "ok": self.error is None, "error": self.error,
-                "final_step": self.final_step, "elapsed_s": round(self.elapsed_s, 2), "corrections": self.corrections,
-                "ratings": len(self.ratings), "retries": self.retries, "resumes": self.resumes, "stored": self.stored,
-                "timings": {k: _stats(v) for k, v in self.timings.items()}}
+        return {
+            "participant": self.participant,
+            "preset": self.preset,
+            "ok": self.error is None,
+            "error": self.error,
+            "final_step": self.final_step,
+            "elapsed_s": round(self.elapsed_s, 2),
+            "corrections": self.corrections,
+            "ratings": len(self.ratings),
+            "retries": self.retries,
+            "resumes": self.resumes,
+            "stored": self.stored,
+            "timings": {k: _stats(v) for k, v in self.timings.items()},
+        }
 
 
 class StudyDriver:
@@ -82,9 +92,16 @@ class StudyDriver:
         >>> StudyDriver(client, PRESETS["slow-near"], np.random.default_rng(0), run).run_to("e1-tlx")  # doctest: +SKIP
     """
 
-    def __init__(self, client: HeadlessClient, person: Demonstrator, rng: np.random.Generator, run: ParticipantRun,
-                 slider_velocity: bool = False, max_corrections: int = MAX_CORRECTIONS,
-                 execution_speed: float | None = None) -> None:
+    def __init__(
+        self,
+        client: HeadlessClient,
+        person: Demonstrator,
+        rng: np.random.Generator,
+        run: ParticipantRun,
+        slider_velocity: bool = False,
+        max_corrections: int = MAX_CORRECTIONS,
+        execution_speed: float | None = None,
+    ) -> None:
         self.client, self.person, self.rng, self.run = client, person, rng, run
         self.slider_velocity = slider_velocity
         self.max_corrections = max_corrections
@@ -109,7 +126,9 @@ class StudyDriver:
                     raise
                 after = self.client.reconnect(within=reconnect_within)
                 self.run.resumes.append({"before": _position(state), "after": _position(after)})
-        raise ClientError(f"the protocol did not reach {last_step!r} after {MAX_ACTIONS} actions (stuck at {self.client.state().get('step')!r})")
+        raise ClientError(
+            f"the protocol did not reach {last_step!r} after {MAX_ACTIONS} actions (stuck at {self.client.state().get('step')!r})"
+        )
 
     def step(self, state: dict[str, Any]) -> None:
         """Do the one action the step asks for now."""
@@ -177,7 +196,9 @@ class StudyDriver:
         value = int(np.clip(round(7 - 20 * error), 1, 7))
         for statement in state["statements"]:
             self._timed("rate", self.client.rate, statement, value)
-            self.run.ratings.append({"step": state.get("step"), "plan_id": state["plan"].get("id"), "statement": statement, "value": value})
+            self.run.ratings.append(
+                {"step": state.get("step"), "plan_id": state["plan"].get("id"), "statement": statement, "value": value}
+            )
 
     def _review_done(self, state: dict[str, Any], context: Context) -> None:
         step = state["step"]
@@ -203,17 +224,33 @@ class StudyDriver:
         return result
 
 
-def simulate_participant(url: str, participant: str, preset: str, seed: int, *, speed: float = 1.0,
-                         timeout: float = 120.0, last_step: str = "done", max_corrections: int = MAX_CORRECTIONS,
-                         execution_speed: float | None = None) -> ParticipantRun:
+def simulate_participant(
+    url: str,
+    participant: str,
+    preset: str,
+    seed: int,
+    *,
+    speed: float = 1.0,
+    timeout: float = 120.0,
+    last_step: str = "done",
+    max_corrections: int = MAX_CORRECTIONS,
+    execution_speed: float | None = None,
+) -> ParticipantRun:
     """One participant from sign-in to ``last_step``; errors are recorded, never raised."""
     run = ParticipantRun(participant, preset)
     t0 = time.perf_counter()
     try:
         with HeadlessClient(url, participant, timeout=timeout, speed=speed) as client:
             rng = np.random.default_rng(seed)
-            driver = StudyDriver(client, PRESETS[preset], rng, run, slider_velocity=seed % 2 == 1,
-                                 max_corrections=max_corrections, execution_speed=execution_speed)
+            driver = StudyDriver(
+                client,
+                PRESETS[preset],
+                rng,
+                run,
+                slider_velocity=seed % 2 == 1,
+                max_corrections=max_corrections,
+                execution_speed=execution_speed,
+            )
             try:
                 driver.run_to(last_step)
             finally:
@@ -226,8 +263,17 @@ def simulate_participant(url: str, participant: str, preset: str, seed: int, *, 
     return run
 
 
-def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0, timeout: float = 120.0,
-              prefix: str = "pilot", last_step: str = "done", execution_speed: float | None = None) -> dict[str, Any]:
+def run_pilot(
+    url: str,
+    participants: int,
+    *,
+    seed: int = 0,
+    speed: float = 1.0,
+    timeout: float = 120.0,
+    prefix: str = "pilot",
+    last_step: str = "done",
+    execution_speed: float | None = None,
+) -> dict[str, Any]:
     """Run ``participants`` simulated participants at once (one thread each); returns the summary."""
     if participants < 1:
         raise ClientError(f"participants: must be at least 1, got {participants}")
@@ -235,8 +281,16 @@ def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0,
     runs: list[ParticipantRun | None] = [None] * participants
 
     def one(i: int) -> None:
-        runs[i] = simulate_participant(url, f"{prefix}-{seed}-{i + 1}", presets[i % len(presets)], seed * 1000 + i,
-                                       speed=speed, timeout=timeout, last_step=last_step, execution_speed=execution_speed)
+        runs[i] = simulate_participant(
+            url,
+            f"{prefix}-{seed}-{i + 1}",
+            presets[i % len(presets)],
+            seed * 1000 + i,
+            speed=speed,
+            timeout=timeout,
+            last_step=last_step,
+            execution_speed=execution_speed,
+        )
 
     elapsed = side_by_side(participants, one, "pilot")
     done = [r for r in runs if r is not None]
@@ -256,16 +310,27 @@ def run_pilot(url: str, participants: int, *, seed: int = 0, speed: float = 1.0,
 
 def _position(state: dict[str, Any]) -> dict[str, Any]:
     """Where a participant stands: protocol step, session revision, confirmed demonstrations."""
-    return {"step": state.get("step"), "revision": state.get("revision"), "demonstrations": len(state.get("demonstrations") or [])}
+    return {
+        "step": state.get("step"),
+        "revision": state.get("revision"),
+        "demonstrations": len(state.get("demonstrations") or []),
+    }
 
 
 def _stored(state: dict[str, Any]) -> dict[str, int]:
     """What the server confirmed for this participant, from its own state."""
     demos = state.get("demonstrations") or []
-    return {"demonstrations": len(demos), "weight_updates": len(state.get("history") or []),
-            "revision": int(state.get("revision") or 0)}
+    return {
+        "demonstrations": len(demos),
+        "weight_updates": len(state.get("history") or []),
+        "revision": int(state.get("revision") or 0),
+    }
 
 
 def _stats(values: list[float]) -> dict[str, float]:
     a = np.asarray(values, dtype=float)
-    return {"n": int(a.size), "median_s": round(float(np.median(a)), 3), "max_s": round(float(a.max()), 3)} if a.size else {"n": 0}
+    return (
+        {"n": int(a.size), "median_s": round(float(np.median(a)), 3), "max_s": round(float(a.max()), 3)}
+        if a.size
+        else {"n": 0}
+    )

@@ -28,7 +28,19 @@ from planner.exceptions import PlannerError
 from planner.trajectory import Trajectory
 
 PARTS = ("path", "velocity", "both")
-_KINDS = ("scenario", "demonstrate", "learn", "plan", "execute", "rate", "tlx", "continue", "speeds", "discard", "state")
+_KINDS = (
+    "scenario",
+    "demonstrate",
+    "learn",
+    "plan",
+    "execute",
+    "rate",
+    "tlx",
+    "continue",
+    "speeds",
+    "discard",
+    "state",
+)
 
 
 @dataclass(frozen=True)
@@ -55,7 +67,9 @@ def _parse_step(i: int, item: Any) -> Step:
     keys = [k for k in item if k in _KINDS]
     extra = set(item) - set(keys) - ({"trajectory"} if keys == ["demonstrate"] else set())
     if len(keys) != 1 or extra:
-        raise ScriptError(where, f"needs exactly one of {', '.join(_KINDS)} (got {', '.join(map(str, item)) or 'nothing'})")
+        raise ScriptError(
+            where, f"needs exactly one of {', '.join(_KINDS)} (got {', '.join(map(str, item)) or 'nothing'})"
+        )
     kind = keys[0]
     arg = item[kind]
     at = f"{where}.{kind}"
@@ -68,7 +82,9 @@ def _parse_step(i: int, item: Any) -> Step:
     if kind == "execute" and arg is not True:
         _need(arg, at, ("speed",))
         if isinstance(arg["speed"], bool) or not isinstance(arg["speed"], (int, float)) or not arg["speed"] > 0:
-            raise ScriptError(f"{at}.speed", f"must be a positive factor of real time (the app offers 1, 2, 4), got {arg['speed']!r}")
+            raise ScriptError(
+                f"{at}.speed", f"must be a positive factor of real time (the app offers 1, 2, 4), got {arg['speed']!r}"
+            )
     trajectory = None
     if kind == "demonstrate":
         if "trajectory" not in item:
@@ -104,7 +120,10 @@ def _need(arg: Any, at: str, keys: tuple[str, ...]) -> None:
     missing = [k for k in keys if k not in arg]
     unknown = sorted(set(arg) - set(keys))
     if missing or unknown:
-        raise ScriptError(at, f"needs exactly {', '.join(keys)} (missing: {', '.join(missing) or 'none'}; unknown: {', '.join(unknown) or 'none'})")
+        raise ScriptError(
+            at,
+            f"needs exactly {', '.join(keys)} (missing: {', '.join(missing) or 'none'}; unknown: {', '.join(unknown) or 'none'})",
+        )
 
 
 def run_step(client: HeadlessClient, step: Step) -> Any:
@@ -134,7 +153,9 @@ def run_step(client: HeadlessClient, step: Step) -> Any:
     return client.state()
 
 
-def run_script(client: HeadlessClient, steps: list[Step], on_result: Callable[[dict[str, Any]], None] | None = None) -> list[dict[str, Any]]:
+def run_script(
+    client: HeadlessClient, steps: list[Step], on_result: Callable[[dict[str, Any]], None] | None = None
+) -> list[dict[str, Any]]:
     """Run steps in order; each result goes to ``on_result`` as it happens.
 
     Stops at the first failure with :class:`ScriptStepFailedError` (results so far are in
@@ -160,8 +181,12 @@ def run_script(client: HeadlessClient, steps: list[Step], on_result: Callable[[d
 def _brief(state: dict[str, Any]) -> dict[str, Any]:
     """The part of the session state a step's reader cares about."""
     plan = state.get("plan") or {}
-    return {"step": state.get("step"), "revision": state.get("revision"), "plan_id": plan.get("id") if isinstance(plan, dict) else None,
-            "allowed": state.get("allowed")}
+    return {
+        "step": state.get("step"),
+        "revision": state.get("revision"),
+        "plan_id": plan.get("id") if isinstance(plan, dict) else None,
+        "allowed": state.get("allowed"),
+    }
 
 
 def _duration(plan: dict[str, Any]) -> float | None:

@@ -68,7 +68,11 @@ def encode_server_frame(messages: list[_messages.Message]) -> bytes:
         }
     )
     compressed = zstandard.ZstdCompressor(level=1).compress(inner)
-    parts: list[bytes | memoryview] = [len(inner).to_bytes(8, "little"), len(compressed).to_bytes(8, "little"), compressed]
+    parts: list[bytes | memoryview] = [
+        len(inner).to_bytes(8, "little"),
+        len(compressed).to_bytes(8, "little"),
+        compressed,
+    ]
     _append_aligned_buffers(parts, buffers, _HEADER + len(compressed))
     return b"".join(parts)
 
@@ -80,7 +84,9 @@ def decode_server_frame(data: bytes) -> ServerFrame:
     raw_len = int.from_bytes(data[0:8], "little")
     comp_len = int.from_bytes(data[8:16], "little")
     if _HEADER + comp_len > len(data):
-        raise WireFormatError(f"server frame truncated: header says {comp_len} compressed bytes, {len(data) - _HEADER} present")
+        raise WireFormatError(
+            f"server frame truncated: header says {comp_len} compressed bytes, {len(data) - _HEADER} present"
+        )
     try:
         inner = zstandard.ZstdDecompressor().decompress(data[_HEADER : _HEADER + comp_len], max_output_size=raw_len)
         doc = msgspec.msgpack.decode(inner)
@@ -115,7 +121,9 @@ def _binary_views(data: bytes, offset: int, lengths: Any) -> list[np.ndarray]:
     for length in lengths:
         offset += (8 - offset % 8) % 8
         if offset + length > len(data):
-            raise WireFormatError(f"server frame truncated: binary buffer of {length} bytes at {offset} overruns {len(data)}")
+            raise WireFormatError(
+                f"server frame truncated: binary buffer of {length} bytes at {offset} overruns {len(data)}"
+            )
         views.append(whole[offset : offset + length])
         offset += length
     return views

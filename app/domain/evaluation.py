@@ -67,8 +67,9 @@ def compose_plan(context: Context, weights: Weights, label: str) -> Composed:
     return Composed("optimized", {"label": label, **planner.plan(context, weights).to_dict()})
 
 
-def compose_shown(number: int, scenario: str, position: int, context: Context, weights: Weights,
-                  ground_truth: Trajectory) -> Composed:
+def compose_shown(
+    number: int, scenario: str, position: int, context: Context, weights: Weights, ground_truth: Trajectory
+) -> Composed:
     """Experiment 2's ``position``-th trajectory in the participant's counterbalanced order: the
     optimised plan or a dummy (``dummy-1`` low, ``dummy-2`` far side). The document is the same
     shape for all three (label and trajectory only) and dummies take the optimised plan's

@@ -24,7 +24,17 @@ from app.exceptions import StoreError
 from app.domain.protocol import TLX_SCALES
 from app.domain.store import Store
 
-TABLE_NAMES = ("participants", "demonstrations", "plans", "weights", "likert", "tlx", "events", "feedback", "executions")
+TABLE_NAMES = (
+    "participants",
+    "demonstrations",
+    "plans",
+    "weights",
+    "likert",
+    "tlx",
+    "events",
+    "feedback",
+    "executions",
+)
 PATH_PREFERENCES = ("height", "obstacle_distance", "obstacle_side")  # feature-count error columns
 
 
@@ -87,8 +97,13 @@ def _participants(store: Store, participant: str | None) -> list[dict[str, Any]]
         r.pop("weights", None)  # the weights table holds their whole history
         r["finished"] = int(r["step"] == "done")
         # the counterbalancing index: this participant's rank among study participants
-        r["study_index"] = store.rows("SELECT COUNT(*) AS n FROM participants WHERE mode = 'study' AND number < ?",
-                                      (r["number"],))[0]["n"] if r["mode"] == "study" else None
+        r["study_index"] = (
+            store.rows("SELECT COUNT(*) AS n FROM participants WHERE mode = 'study' AND number < ?", (r["number"],))[0][
+                "n"
+            ]
+            if r["mode"] == "study"
+            else None
+        )
     return rows
 
 
@@ -184,14 +199,42 @@ def _executions(store: Store, participant: str | None) -> list[dict[str, Any]]:
     return out
 
 
-_ROWS = {"participants": _participants, "demonstrations": _demonstrations, "plans": _plans, "weights": _weights,
-         "likert": _likert, "tlx": _tlx, "events": _events, "feedback": _feedback, "executions": _executions}
+_ROWS = {
+    "participants": _participants,
+    "demonstrations": _demonstrations,
+    "plans": _plans,
+    "weights": _weights,
+    "likert": _likert,
+    "tlx": _tlx,
+    "events": _events,
+    "feedback": _feedback,
+    "executions": _executions,
+}
 _BASE = ["participant", "id", "created_at", "created_at_utc"]
 # headers of empty tables, so an empty export still reads as typed, named columns
 _EMPTY_COLUMNS = {
-    "participants": ["participant", "created_at", "created_at_utc", "number", "mode", "training_scenario", "step", "finished"],
-    "likert": _BASE + ["experiment", "step", "scenario", "plan_id", "statement", "value", "plan_source", "plan_position",
-                         "plan_attempt"],
+    "participants": [
+        "participant",
+        "created_at",
+        "created_at_utc",
+        "number",
+        "mode",
+        "training_scenario",
+        "step",
+        "finished",
+    ],
+    "likert": _BASE
+    + [
+        "experiment",
+        "step",
+        "scenario",
+        "plan_id",
+        "statement",
+        "value",
+        "plan_source",
+        "plan_position",
+        "plan_attempt",
+    ],
     "tlx": _BASE + ["experiment", "step", *TLX_SCALES, "raw_tlx"],
     "events": _BASE + ["step", "scenario", "kind", "detail"],
 }

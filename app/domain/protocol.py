@@ -68,39 +68,89 @@ class Progress:
 
 def _study_steps() -> tuple[Step, ...]:
     steps = [
-        Step("familiarisation", "familiarisation", "familiarisation", None,
-             "Get to know the robot: drag the gripper, try a demonstration, plan and execute. "
-             "Nothing here is learned. Press Continue when you are ready."),
-        Step("e1-scenario-1-path", "path", "experiment-1", "scenario-1",
-             "Carry the object from start to goal the way you like (height, side of the obstacle, "
-             "distance to it), then stop the demonstration. Only the path is learned from it."),
-        Step("e1-scenario-1-velocity", "velocity", "experiment-1", "scenario-1",
-             "Now show your preferred speed: the arm only moves along the straight line from start "
-             "to goal. Move it as fast or slow as you like near and far from the obstacle."),
+        Step(
+            "familiarisation",
+            "familiarisation",
+            "familiarisation",
+            None,
+            "Get to know the robot: drag the gripper, try a demonstration, plan and execute. "
+            "Nothing here is learned. Press Continue when you are ready.",
+        ),
+        Step(
+            "e1-scenario-1-path",
+            "path",
+            "experiment-1",
+            "scenario-1",
+            "Carry the object from start to goal the way you like (height, side of the obstacle, "
+            "distance to it), then stop the demonstration. Only the path is learned from it.",
+        ),
+        Step(
+            "e1-scenario-1-velocity",
+            "velocity",
+            "experiment-1",
+            "scenario-1",
+            "Now show your preferred speed: the arm only moves along the straight line from start "
+            "to goal. Move it as fast or slow as you like near and far from the obstacle.",
+        ),
     ]
     for name in SCENARIOS:
-        steps.append(Step(f"e1-{name}-review", "review", "experiment-1", name,
-                          "Plan and execute the robot's trajectory, then rate it. If you are not "
-                          "satisfied, correct it with a new path demonstration (speed is trained once); "
-                          "press Continue when you are satisfied."))
-    steps.append(Step("e1-tlx", "tlx", "experiment-1", None,
-                      "Rate the workload of the first experiment on the six NASA-TLX scales."))
+        steps.append(
+            Step(
+                f"e1-{name}-review",
+                "review",
+                "experiment-1",
+                name,
+                "Plan and execute the robot's trajectory, then rate it. If you are not "
+                "satisfied, correct it with a new path demonstration (speed is trained once); "
+                "press Continue when you are satisfied.",
+            )
+        )
+    steps.append(
+        Step(
+            "e1-tlx",
+            "tlx",
+            "experiment-1",
+            None,
+            "Rate the workload of the first experiment on the six NASA-TLX scales.",
+        )
+    )
     for name in SCENARIOS:
-        steps.append(Step(f"e2-{name}-ground-truth", "ground-truth", "experiment-2", name,
-                          f"Demonstrate {GROUND_TRUTH_PER_SCENARIO} times: pass on the side of the "
-                          "obstacle closer to the robot, stay far from the obstacle, keep high above the table. "
-                          "How to show these, and how to trade them off, is up to you."))
+        steps.append(
+            Step(
+                f"e2-{name}-ground-truth",
+                "ground-truth",
+                "experiment-2",
+                name,
+                f"Demonstrate {GROUND_TRUTH_PER_SCENARIO} times: pass on the side of the "
+                "obstacle closer to the robot, stay far from the obstacle, keep high above the table. "
+                "How to show these, and how to trade them off, is up to you.",
+            )
+        )
     for name in SCENARIOS:
-        steps.append(Step(f"e2-{name}-rate", "rate", "experiment-2", name,
-                          "The robot shows three trajectories one after another. Execute each and "
-                          "rate how well it adhered to the demonstrated preferences."))
+        steps.append(
+            Step(
+                f"e2-{name}-rate",
+                "rate",
+                "experiment-2",
+                name,
+                "The robot shows three trajectories one after another. Execute each and "
+                "rate how well it adhered to the demonstrated preferences.",
+            )
+        )
     steps.append(Step("done", "done", None, None, "The study is complete. Thank you!"))
     return tuple(steps)
 
 
 STUDY_STEPS = _study_steps()
-FREE_STEPS = (Step("free-play", "free", None, None,
-                   "Free play: pick any scenario, demonstrate, learn, plan, execute and rate in any order."),)
+FREE_STEPS = (
+    Step(
+        "free-play",
+        "free",
+        None,
+        None,
+        "Free play: pick any scenario, demonstrate, learn, plan, execute and rate in any order.",
+    ),
+)
 MODES = {"study": STUDY_STEPS, "free": FREE_STEPS}
 
 
@@ -170,8 +220,13 @@ def demo_kinds(step: Step) -> tuple[str, ...]:
 
 def demo_purpose(step: Step) -> str:
     """What a demonstration in this step is for; practice and ground truth are stored, not learned."""
-    return {"familiarisation": "practice", "path": "training", "velocity": "training", "review": "correction",
-            "ground-truth": "ground_truth"}.get(step.kind, "free")
+    return {
+        "familiarisation": "practice",
+        "path": "training",
+        "velocity": "training",
+        "review": "correction",
+        "ground-truth": "ground_truth",
+    }.get(step.kind, "free")
 
 
 def statements(step: Step) -> tuple[str, ...]:

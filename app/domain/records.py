@@ -37,19 +37,38 @@ def commit_changes(store: Store, p: Participant, work: Work | dict[str, Any], ev
         result, changes = work(conn) if callable(work) else (None, dict(work))
         changes = {k: json.dumps(v) if isinstance(v, dict) else v for k, v in changes.items()}
         sets = ", ".join(f"{k} = ?" for k in changes)
-        conn.execute(f"UPDATE participants SET {sets + ', ' if sets else ''}revision = revision + 1, updated_at = ? "
-                     "WHERE participant = ?", (*changes.values(), now, p.participant))
+        conn.execute(
+            f"UPDATE participants SET {sets + ', ' if sets else ''}revision = revision + 1, updated_at = ? "
+            "WHERE participant = ?",
+            (*changes.values(), now, p.participant),
+        )
         step = p.step.id if "step" not in changes else changes["step"]
         log_event(conn, p.participant, step, p.scenario, event[0], event[1], now)
     return result
 
 
-def log_event(conn: sqlite3.Connection, participant: str, step: Step | str, scenario: str | None, kind: str,
-              detail: dict[str, Any], now: float) -> None:
+def log_event(
+    conn: sqlite3.Connection,
+    participant: str,
+    step: Step | str,
+    scenario: str | None,
+    kind: str,
+    detail: dict[str, Any],
+    now: float,
+) -> None:
     """One row of ``events``: what happened, in which step and scenario, with JSON details."""
-    insert(conn, "events", {"participant": participant, "created_at": now,
-                            "step": step.id if isinstance(step, Step) else step, "scenario": scenario,
-                            "kind": kind, "detail_json": json.dumps(detail, default=str)})
+    insert(
+        conn,
+        "events",
+        {
+            "participant": participant,
+            "created_at": now,
+            "step": step.id if isinstance(step, Step) else step,
+            "scenario": scenario,
+            "kind": kind,
+            "detail_json": json.dumps(detail, default=str),
+        },
+    )
 
 
 def create_participant(conn: sqlite3.Connection, participant: str, mode: str, weights: Weights, now: float) -> None:
@@ -64,14 +83,37 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
     first, scenario = steps_for(mode)[0], SCENARIOS[0]
     number = conn.execute("SELECT COALESCE(MAX(number) + 1, 0) FROM participants").fetchone()[0]
     study_index = conn.execute("SELECT COUNT(*) FROM participants WHERE mode = 'study'").fetchone()[0]
-    insert(conn, "participants", {
-        "participant": participant, "number": number, "created_at": now, "mode": mode,
-        "training_scenario": training_scenario(study_index) if mode == "study" else None,
-        "step": first.id, "scenario": scenario, "context_json": planner.load_scenario(scenario).to_dict(),
-        "weights_json": weights.to_dict(), "plan_id": None, "step_started_at": now, "revision": 1, "updated_at": now,
-    })
-    insert(conn, "weights", {"participant": participant, "created_at": now, "step": first.id, "scenario": scenario,
-                             "reason": "initial", "weights_json": weights.to_dict()})
+    insert(
+        conn,
+        "participants",
+        {
+            "participant": participant,
+            "number": number,
+            "created_at": now,
+            "mode": mode,
+            "training_scenario": training_scenario(study_index) if mode == "study" else None,
+            "step": first.id,
+            "scenario": scenario,
+            "context_json": planner.load_scenario(scenario).to_dict(),
+            "weights_json": weights.to_dict(),
+            "plan_id": None,
+            "step_started_at": now,
+            "revision": 1,
+            "updated_at": now,
+        },
+    )
+    insert(
+        conn,
+        "weights",
+        {
+            "participant": participant,
+            "created_at": now,
+            "step": first.id,
+            "scenario": scenario,
+            "reason": "initial",
+            "weights_json": weights.to_dict(),
+        },
+    )
     log_event(conn, participant, first, scenario, "step_started", {"step": first.id}, now)
 
 
@@ -85,47 +127,101 @@ def enter_step(conn: sqlite3.Connection, p: Participant, step: Step, now: float)
     return changes
 
 
-def insert_demonstration(conn: sqlite3.Connection, p: Participant, traj: Trajectory, kind: str, purpose: str,
-                         learned: bool, now: float, scenario: str | None = None, context: Context | None = None) -> int:
+def insert_demonstration(
+    conn: sqlite3.Connection,
+    p: Participant,
+    traj: Trajectory,
+    kind: str,
+    purpose: str,
+    learned: bool,
+    now: float,
+    scenario: str | None = None,
+    context: Context | None = None,
+) -> int:
     """Store a demonstration as given (raw samples) with its summary numbers; its id."""
-    return insert(conn, "demonstrations", {
-        "participant": p.participant, "created_at": now, "experiment": p.step.experiment, "step": p.step.id,
-        "scenario": scenario or p.scenario, "kind": kind, "purpose": purpose, "learned": int(learned),
-        "n_samples": int(traj.t.shape[0]), "duration_s": traj.duration, "length_m": traj.length,
-        "context_json": (context or p.context).to_dict(), "trajectory_json": traj.to_dict(),
-    })
+    return insert(
+        conn,
+        "demonstrations",
+        {
+            "participant": p.participant,
+            "created_at": now,
+            "experiment": p.step.experiment,
+            "step": p.step.id,
+            "scenario": scenario or p.scenario,
+            "kind": kind,
+            "purpose": purpose,
+            "learned": int(learned),
+            "n_samples": int(traj.t.shape[0]),
+            "duration_s": traj.duration,
+            "length_m": traj.length,
+            "context_json": (context or p.context).to_dict(),
+            "trajectory_json": traj.to_dict(),
+        },
+    )
 
 
-def insert_weights(conn: sqlite3.Connection, p: Participant, weights: Weights, reason: str, part: str | None,
-                   demonstration_id: int | None, now: float) -> int:
+def insert_weights(
+    conn: sqlite3.Connection,
+    p: Participant,
+    weights: Weights,
+    reason: str,
+    part: str | None,
+    demonstration_id: int | None,
+    now: float,
+) -> int:
     """Store one weight update (``reason``: initial, demonstration, experiment-2-training); its id."""
-    return insert(conn, "weights", {"participant": p.participant, "created_at": now, "step": p.step.id,
-                                    "scenario": p.scenario, "reason": reason, "part": part,
-                                    "demonstration_id": demonstration_id, "weights_json": weights.to_dict()})
+    return insert(
+        conn,
+        "weights",
+        {
+            "participant": p.participant,
+            "created_at": now,
+            "step": p.step.id,
+            "scenario": p.scenario,
+            "reason": reason,
+            "part": part,
+            "demonstration_id": demonstration_id,
+            "weights_json": weights.to_dict(),
+        },
+    )
 
 
 def ground_truth(store: Store, participant: str, scenario: str) -> list[Trajectory]:
     """The participant's experiment-2 ground-truth demonstrations in one scenario, in order."""
-    rows = store.rows("SELECT trajectory_json FROM demonstrations WHERE participant = ? AND scenario = ? "
-                      "AND purpose = 'ground_truth' AND experiment = 'experiment-2' ORDER BY id", (participant, scenario))
+    rows = store.rows(
+        "SELECT trajectory_json FROM demonstrations WHERE participant = ? AND scenario = ? "
+        "AND purpose = 'ground_truth' AND experiment = 'experiment-2' ORDER BY id",
+        (participant, scenario),
+    )
     return [Trajectory.from_dict(json.loads(r["trajectory_json"])) for r in rows]
 
 
 def ground_truth_mean(store: Store, participant: str, scenario: str) -> Trajectory:
     """The stored mean of those demonstrations (written when experiment 2's training ran)."""
-    rows = store.rows("SELECT trajectory_json FROM demonstrations WHERE participant = ? AND scenario = ? "
-                      "AND purpose = 'ground_truth_mean' ORDER BY id DESC LIMIT 1", (participant, scenario))
+    rows = store.rows(
+        "SELECT trajectory_json FROM demonstrations WHERE participant = ? AND scenario = ? "
+        "AND purpose = 'ground_truth_mean' ORDER BY id DESC LIMIT 1",
+        (participant, scenario),
+    )
     return Trajectory.from_dict(json.loads(rows[0]["trajectory_json"]))
 
 
-def store_training(conn: sqlite3.Connection, p: Participant, means: dict[str, Trajectory],
-                   contexts: dict[str, Context], train_on: str, weights: Weights, now: float) -> dict[str, Any]:
+def store_training(
+    conn: sqlite3.Connection,
+    p: Participant,
+    means: dict[str, Trajectory],
+    contexts: dict[str, Context],
+    train_on: str,
+    weights: Weights,
+    now: float,
+) -> dict[str, Any]:
     """Store the ground-truth means (the training one marked learned) and the trained weights;
     the participant changes that install those weights."""
     train_id = None
     for name, mean in means.items():
-        did = insert_demonstration(conn, p, mean, "path", "ground_truth_mean", name == train_on, now,
-                                   scenario=name, context=contexts[name])
+        did = insert_demonstration(
+            conn, p, mean, "path", "ground_truth_mean", name == train_on, now, scenario=name, context=contexts[name]
+        )
         train_id = did if name == train_on else train_id
     insert_weights(conn, p, weights, "experiment-2-training", "path", train_id, now)
     return {"weights_json": weights.to_dict(), "plan_id": None}
@@ -139,17 +235,32 @@ def record_feedback(conn: sqlite3.Connection, p: Participant, now: float) -> Non
     once. ``interaction_time_s`` runs from the scenario's first step to "satisfied";
     ``demonstration_time_s`` sums the demonstrations' own durations (time spent moving the arm).
     """
-    rows = conn.execute("SELECT kind, purpose, duration_s FROM demonstrations WHERE participant = ? AND "
-                        "experiment = 'experiment-1' AND scenario = ?", (p.participant, p.scenario)).fetchall()
+    rows = conn.execute(
+        "SELECT kind, purpose, duration_s FROM demonstrations WHERE participant = ? AND "
+        "experiment = 'experiment-1' AND scenario = ?",
+        (p.participant, p.scenario),
+    ).fetchall()
     path = [r for r in rows if r["kind"] != "velocity"]
-    started = conn.execute("SELECT MIN(created_at) FROM events WHERE participant = ? AND kind = 'step_started' AND "
-                           "step LIKE ?", (p.participant, f"e1-{p.scenario}-%")).fetchone()[0]
-    plans = conn.execute("SELECT COUNT(*) FROM plans WHERE participant = ? AND step = ?",
-                         (p.participant, p.step.id)).fetchone()[0]
-    insert(conn, "feedback", {
-        "participant": p.participant, "created_at": now, "experiment": "experiment-1", "scenario": p.scenario,
-        "feedback_count": len(path), "corrections": sum(r["purpose"] == "correction" for r in rows),
-        "velocity_demonstrations": len(rows) - len(path), "plans": plans,
-        "demonstration_time_s": float(sum(r["duration_s"] for r in rows)),
-        "interaction_time_s": now - (started if started is not None else p.step_started_at),
-    })
+    started = conn.execute(
+        "SELECT MIN(created_at) FROM events WHERE participant = ? AND kind = 'step_started' AND step LIKE ?",
+        (p.participant, f"e1-{p.scenario}-%"),
+    ).fetchone()[0]
+    plans = conn.execute(
+        "SELECT COUNT(*) FROM plans WHERE participant = ? AND step = ?", (p.participant, p.step.id)
+    ).fetchone()[0]
+    insert(
+        conn,
+        "feedback",
+        {
+            "participant": p.participant,
+            "created_at": now,
+            "experiment": "experiment-1",
+            "scenario": p.scenario,
+            "feedback_count": len(path),
+            "corrections": sum(r["purpose"] == "correction" for r in rows),
+            "velocity_demonstrations": len(rows) - len(path),
+            "plans": plans,
+            "demonstration_time_s": float(sum(r["duration_s"] for r in rows)),
+            "interaction_time_s": now - (started if started is not None else p.step_started_at),
+        },
+    )

@@ -16,18 +16,39 @@ from typing import Any
 
 import planner
 from app.domain import evaluation, records
-from app.exceptions import (DemonstrationRejectedError, ExecutionFailedError,
-                            InvalidSessionInputError, LearningFailedError, PlanningFailedError, ProtocolError)
-from app.domain.protocol import (DEMO_KINDS, GROUND_TRUTH_PER_SCENARIO, PRESENTED, SCENARIOS, Progress, allowed_actions,
-                          demo_kinds, demo_purpose, next_step)
-from app.domain.snapshot import Participant, demonstration_document, load_participant, plan_document, progress, state_dict
+from app.exceptions import (
+    DemonstrationRejectedError,
+    ExecutionFailedError,
+    InvalidSessionInputError,
+    LearningFailedError,
+    PlanningFailedError,
+    ProtocolError,
+)
+from app.domain.protocol import (
+    DEMO_KINDS,
+    GROUND_TRUTH_PER_SCENARIO,
+    PRESENTED,
+    SCENARIOS,
+    Progress,
+    allowed_actions,
+    demo_kinds,
+    demo_purpose,
+    next_step,
+)
+from app.domain.snapshot import (
+    Participant,
+    demonstration_document,
+    load_participant,
+    plan_document,
+    progress,
+    state_dict,
+)
 from app.domain.store import Store, insert
 from app.domain.validation import as_context, check_participant_id, check_rating, check_tlx, check_trajectory_id
 from planner import Context, PlannerError, Trajectory, Weights
 from robot.exceptions import RobotError
 
 Executor = Callable[[Context, Trajectory], Any]  # returns an object with .to_dict() or a dict
-
 
 
 class TeachingSession:
@@ -55,8 +76,15 @@ class TeachingSession:
 
     # ----------------------------------------------------------------- opening
     @classmethod
-    def open(cls, db_path: str, participant: str, *, mode: str | None = None, executor: Executor | None = None,
-             feature_set: str | None = None) -> "TeachingSession":
+    def open(
+        cls,
+        db_path: str,
+        participant: str,
+        *,
+        mode: str | None = None,
+        executor: Executor | None = None,
+        feature_set: str | None = None,
+    ) -> "TeachingSession":
         """Create the participant's session or resume it; ``mode`` is ``"study"`` (default) or ``"free"``.
 
         ``executor(context, trajectory)`` runs plans (default: :func:`robot.execute_plan`, headless,
@@ -70,7 +98,9 @@ class TeachingSession:
         if executor is not None and not callable(executor):
             raise InvalidSessionInputError("executor", "must be a function executor(context, trajectory)")
         if feature_set is not None and feature_set not in planner.FEATURE_SETS:
-            raise InvalidSessionInputError("feature_set", f"must be one of {', '.join(planner.FEATURE_SETS)}, got {feature_set!r}")
+            raise InvalidSessionInputError(
+                "feature_set", f"must be one of {', '.join(planner.FEATURE_SETS)}, got {feature_set!r}"
+            )
         store = Store.open(os.fspath(db_path))
         session = cls(store, participant, executor)
         existing = load_participant(store, participant)
@@ -80,7 +110,9 @@ class TeachingSession:
                 records.create_participant(conn, participant, mode or "study", weights, time.time())
         elif mode is not None and existing.mode != mode:
             store.close()
-            raise InvalidSessionInputError("mode", f"participant {participant!r} already runs the {existing.mode} protocol")
+            raise InvalidSessionInputError(
+                "mode", f"participant {participant!r} already runs the {existing.mode} protocol"
+            )
         return session
 
     def close(self) -> None:
@@ -102,7 +134,9 @@ class TeachingSession:
         with self._lock:
             doc = demonstration_document(self._store, self.participant, demonstration_id)
             if doc is None:
-                raise InvalidSessionInputError("demonstration_id", f"no demonstration {demonstration_id!r} of this participant")
+                raise InvalidSessionInputError(
+                    "demonstration_id", f"no demonstration {demonstration_id!r} of this participant"
+                )
             return doc
 
     # ----------------------------------------------------------------- actions
@@ -115,8 +149,11 @@ class TeachingSession:
             if p.step.scenario is not None and context.to_dict() == planner.load_scenario(p.step.scenario).to_dict():
                 return self.state()  # already there: nothing to do
             self._require(p, "set_scenario")
-            self._commit(p, {"scenario": context.name, "context_json": context.to_dict(), "plan_id": None},
-                         ("set_scenario", {"scenario": context.name, "context": context.to_dict()}))
+            self._commit(
+                p,
+                {"scenario": context.name, "context_json": context.to_dict(), "plan_id": None},
+                ("set_scenario", {"scenario": context.name, "context": context.to_dict()}),
+            )
             return self.state()
 
     def add_demonstration(self, trajectory: Mapping[str, Any] | Trajectory, kind: str = "path") -> int:
@@ -131,8 +168,11 @@ class TeachingSession:
             if kind not in DEMO_KINDS:
                 raise InvalidSessionInputError("kind", f"must be one of {', '.join(DEMO_KINDS)}, got {kind!r}")
             if kind not in demo_kinds(p.step):
-                raise ProtocolError(p.step.id, f"this step takes {' or '.join(demo_kinds(p.step))} demonstrations, not {kind!r}",
-                                    allowed_actions(p.step, prog))
+                raise ProtocolError(
+                    p.step.id,
+                    f"this step takes {' or '.join(demo_kinds(p.step))} demonstrations, not {kind!r}",
+                    allowed_actions(p.step, prog),
+                )
             traj = self._validated(p, trajectory, kind)
             purpose = demo_purpose(p.step)
             learned: Weights | None = None
@@ -159,7 +199,9 @@ class TeachingSession:
                     changes.update(records.enter_step(conn, p, next_step(p.mode, p.step.id), now))
                 return demo_id, changes
 
-            demo_id = self._commit(p, work, ("demonstration", {"kind": kind, "purpose": purpose, "learned": learned is not None}))
+            demo_id = self._commit(
+                p, work, ("demonstration", {"kind": kind, "purpose": purpose, "learned": learned is not None})
+            )
             if failure is not None:
                 raise LearningFailedError(f"demonstration {demo_id} was stored but learning from it failed: {failure}")
             return demo_id
@@ -183,14 +225,29 @@ class TeachingSession:
 
             def work(conn: sqlite3.Connection) -> tuple[dict[str, Any], dict[str, Any]]:
                 traj = Trajectory.from_dict(c.document["trajectory"])
-                wid = conn.execute("SELECT MAX(id) FROM weights WHERE participant = ?", (self.participant,)).fetchone()[0]
-                plan_id = insert(conn, "plans", {
-                    "participant": self.participant, "created_at": now, "experiment": p.step.experiment,
-                    "step": p.step.id, "scenario": p.scenario, "source": c.source, "position": c.position,
-                    "weights_id": wid, "duration_s": traj.duration, "length_m": traj.length,
-                    "distance_error": c.distance_error, "feature_errors_json": c.feature_errors,
-                    "context_json": p.context.to_dict(), "plan_json": "{}",
-                })
+                wid = conn.execute("SELECT MAX(id) FROM weights WHERE participant = ?", (self.participant,)).fetchone()[
+                    0
+                ]
+                plan_id = insert(
+                    conn,
+                    "plans",
+                    {
+                        "participant": self.participant,
+                        "created_at": now,
+                        "experiment": p.step.experiment,
+                        "step": p.step.id,
+                        "scenario": p.scenario,
+                        "source": c.source,
+                        "position": c.position,
+                        "weights_id": wid,
+                        "duration_s": traj.duration,
+                        "length_m": traj.length,
+                        "distance_error": c.distance_error,
+                        "feature_errors_json": c.feature_errors,
+                        "context_json": p.context.to_dict(),
+                        "plan_json": "{}",
+                    },
+                )
                 full = {"id": plan_id, "scenario": p.scenario, **c.document}
                 conn.execute("UPDATE plans SET plan_json = ? WHERE id = ?", (json.dumps(full), plan_id))
                 return full, {"plan_id": plan_id}
@@ -220,8 +277,18 @@ class TeachingSession:
             now = time.time()
 
             def work(conn: sqlite3.Connection) -> tuple[dict[str, Any], dict[str, Any]]:
-                eid = insert(conn, "executions", {"participant": self.participant, "created_at": now, "step": p.step.id,
-                                                  "scenario": p.scenario, "plan_id": p.plan_id, "metrics_json": metrics})
+                eid = insert(
+                    conn,
+                    "executions",
+                    {
+                        "participant": self.participant,
+                        "created_at": now,
+                        "step": p.step.id,
+                        "scenario": p.scenario,
+                        "plan_id": p.plan_id,
+                        "metrics_json": metrics,
+                    },
+                )
                 return {"id": eid, "plan_id": p.plan_id, **metrics}, {}
 
             summary = {k: v for k, v in metrics.items() if isinstance(v, (int, float, str, bool))}
@@ -233,22 +300,45 @@ class TeachingSession:
         with self._lock:
             p = self._participant()
             prog = self._require(p, "rate")
-            plan_id = check_trajectory_id(trajectory_id, lambda i: plan_document(self._store, self.participant, i) is not None)
+            plan_id = check_trajectory_id(
+                trajectory_id, lambda i: plan_document(self._store, self.participant, i) is not None
+            )
             value = check_rating(value)
             if statement not in prog.statements:
-                raise InvalidSessionInputError("statement", f"unknown statement {statement!r} here (rate: {'; '.join(prog.statements)})")
+                raise InvalidSessionInputError(
+                    "statement", f"unknown statement {statement!r} here (rate: {'; '.join(prog.statements)})"
+                )
             if p.mode == "study":
                 if plan_id != p.plan_id:
-                    raise ProtocolError(p.step.id, f"rate the trajectory shown now (id {p.plan_id}), not {plan_id}", ["rate"])
+                    raise ProtocolError(
+                        p.step.id, f"rate the trajectory shown now (id {p.plan_id}), not {plan_id}", ["rate"]
+                    )
                 if statement in prog.rated:
-                    raise ProtocolError(p.step.id, f"{statement!r} was already rated for trajectory {plan_id}", ["rate"])
+                    raise ProtocolError(
+                        p.step.id, f"{statement!r} was already rated for trajectory {plan_id}", ["rate"]
+                    )
             now = time.time()
-            last = p.step.kind == "rate" and prog.shown == len(PRESENTED) and len(prog.rated | {statement}) == len(prog.statements)
+            last = (
+                p.step.kind == "rate"
+                and prog.shown == len(PRESENTED)
+                and len(prog.rated | {statement}) == len(prog.statements)
+            )
 
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
-                insert(conn, "likert", {"participant": self.participant, "created_at": now, "experiment": p.step.experiment,
-                                        "step": p.step.id, "scenario": p.scenario, "plan_id": plan_id,
-                                        "statement": statement, "value": value})
+                insert(
+                    conn,
+                    "likert",
+                    {
+                        "participant": self.participant,
+                        "created_at": now,
+                        "experiment": p.step.experiment,
+                        "step": p.step.id,
+                        "scenario": p.scenario,
+                        "plan_id": plan_id,
+                        "statement": statement,
+                        "value": value,
+                    },
+                )
                 return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if last else {}
 
             self._commit(p, work, ("rate", {"plan_id": plan_id, "statement": statement, "value": value}))
@@ -262,8 +352,17 @@ class TeachingSession:
             now = time.time()
 
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
-                insert(conn, "tlx", {"participant": self.participant, "created_at": now, "experiment": p.step.experiment,
-                                     "step": p.step.id, **scales})
+                insert(
+                    conn,
+                    "tlx",
+                    {
+                        "participant": self.participant,
+                        "created_at": now,
+                        "experiment": p.step.experiment,
+                        "step": p.step.id,
+                        **scales,
+                    },
+                )
                 return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if p.mode == "study" else {}
 
             self._commit(p, work, ("submit_tlx", scales))
@@ -292,7 +391,9 @@ class TeachingSession:
     def _participant(self) -> Participant:
         p = load_participant(self._store, self.participant)
         if p is None:
-            raise InvalidSessionInputError("participant", f"{self.participant!r} has no session in {self._store.path!r}")
+            raise InvalidSessionInputError(
+                "participant", f"{self.participant!r} has no session in {self._store.path!r}"
+            )
         return p
 
     def _require(self, p: Participant, action: str) -> Progress:

@@ -10,7 +10,16 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
-from app.domain.protocol import GROUND_TRUTH_PER_SCENARIO, PRESENTED, REVIEW_TIME_LIMIT_S, Progress, Step, allowed_actions, demo_kinds, find_step
+from app.domain.protocol import (
+    GROUND_TRUTH_PER_SCENARIO,
+    PRESENTED,
+    REVIEW_TIME_LIMIT_S,
+    Progress,
+    Step,
+    allowed_actions,
+    demo_kinds,
+    find_step,
+)
 from app.domain.protocol import statements as step_statements
 from app.domain.protocol import steps_for
 from app.exceptions import StoreError
@@ -62,8 +71,11 @@ class Participant:
 
 def load_participant(store: Store, participant: str) -> Participant | None:
     """The participant's current row, or ``None`` if they never signed in."""
-    rows = store.rows("SELECT p.*, (SELECT COUNT(*) FROM participants q WHERE q.mode = 'study' AND q.number < p.number) "
-                      "AS study_index FROM participants p WHERE p.participant = ?", (participant,))
+    rows = store.rows(
+        "SELECT p.*, (SELECT COUNT(*) FROM participants q WHERE q.mode = 'study' AND q.number < p.number) "
+        "AS study_index FROM participants p WHERE p.participant = ?",
+        (participant,),
+    )
     return Participant.from_row(rows[0]) if rows else None
 
 
@@ -72,18 +84,36 @@ def progress(store: Store, p: Participant) -> Progress:
     says = step_statements(p.step)
     executed, unexecutable, rated = False, False, frozenset()
     if p.plan_id is not None:
-        executed = bool(store.rows("SELECT 1 FROM executions WHERE plan_id = ? AND participant = ?", (p.plan_id, p.participant)))
-        unexecutable = bool(store.rows("SELECT 1 FROM events WHERE participant = ? AND kind = 'execution_failed' AND "
-                                       "json_extract(detail_json, '$.plan_id') = ?", (p.participant, p.plan_id)))
-        rows = store.rows("SELECT statement FROM likert WHERE plan_id = ? AND participant = ?", (p.plan_id, p.participant))
+        executed = bool(
+            store.rows("SELECT 1 FROM executions WHERE plan_id = ? AND participant = ?", (p.plan_id, p.participant))
+        )
+        unexecutable = bool(
+            store.rows(
+                "SELECT 1 FROM events WHERE participant = ? AND kind = 'execution_failed' AND "
+                "json_extract(detail_json, '$.plan_id') = ?",
+                (p.participant, p.plan_id),
+            )
+        )
+        rows = store.rows(
+            "SELECT statement FROM likert WHERE plan_id = ? AND participant = ?", (p.plan_id, p.participant)
+        )
         rated = frozenset(r["statement"] for r in rows)
     gt = store.rows(
         "SELECT COUNT(*) AS n FROM demonstrations WHERE participant = ? AND step = ? AND purpose = 'ground_truth'",
         (p.participant, p.step.id),
     )[0]["n"]
-    shown = store.rows("SELECT COUNT(*) AS n FROM plans WHERE participant = ? AND step = ?", (p.participant, p.step.id))[0]["n"]
-    return Progress(has_plan=p.plan_id is not None, executed=executed, unexecutable=unexecutable, rated=rated,
-                    statements=says, ground_truth=gt, shown=shown)
+    shown = store.rows(
+        "SELECT COUNT(*) AS n FROM plans WHERE participant = ? AND step = ?", (p.participant, p.step.id)
+    )[0]["n"]
+    return Progress(
+        has_plan=p.plan_id is not None,
+        executed=executed,
+        unexecutable=unexecutable,
+        rated=rated,
+        statements=says,
+        ground_truth=gt,
+        shown=shown,
+    )
 
 
 def plan_document(store: Store, participant: str, plan_id: int) -> dict[str, Any] | None:
@@ -98,8 +128,11 @@ def demonstration_document(store: Store, participant: str, demonstration_id: Any
     if not rows:
         return None
     row = rows[0]
-    return {**{k: v for k, v in row.items() if not k.endswith("_json")},
-            "trajectory": json.loads(row["trajectory_json"]), "context": json.loads(row["context_json"])}
+    return {
+        **{k: v for k, v in row.items() if not k.endswith("_json")},
+        "trajectory": json.loads(row["trajectory_json"]),
+        "context": json.loads(row["context_json"]),
+    }
 
 
 def state_dict(store: Store, p: Participant, prog: Progress) -> dict[str, Any]:
@@ -112,8 +145,10 @@ def state_dict(store: Store, p: Participant, prog: Progress) -> dict[str, Any]:
         (p.participant,),
     )
     history = [
-        {**{k: r[k] for k in ("id", "created_at", "step", "scenario", "reason", "part", "demonstration_id")},
-         "weights": json.loads(r["weights_json"])}
+        {
+            **{k: r[k] for k in ("id", "created_at", "step", "scenario", "reason", "part", "demonstration_id")},
+            "weights": json.loads(r["weights_json"]),
+        }
         for r in store.rows("SELECT * FROM weights WHERE participant = ? ORDER BY id", (p.participant,))
     ]
     counts = {}

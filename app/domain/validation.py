@@ -23,7 +23,8 @@ def check_participant_id(value: Any) -> str:
     """A participant ID: 1–64 characters of letters, digits, '-', '_' or '.' (no personal data)."""
     if not isinstance(value, str) or not _ID.match(value.strip()):
         raise InvalidSessionInputError(
-            "participant", f"must be 1–64 letters, digits, '-', '_' or '.', starting with a letter or digit; got {value!r}"
+            "participant",
+            f"must be 1–64 letters, digits, '-', '_' or '.', starting with a letter or digit; got {value!r}",
         )
     return value.strip()
 
@@ -64,7 +65,9 @@ def check_tlx(answers: Any) -> dict[str, float]:
     step by 5, but a lab may collect the continuous scale.
     """
     if not isinstance(answers, Mapping):
-        raise InvalidSessionInputError("tlx", f"expected an object with {', '.join(TLX_SCALES)}, got {type(answers).__name__}")
+        raise InvalidSessionInputError(
+            "tlx", f"expected an object with {', '.join(TLX_SCALES)}, got {type(answers).__name__}"
+        )
     unknown = sorted(set(answers) - set(TLX_SCALES))
     if unknown:
         raise InvalidSessionInputError(f"tlx.{unknown[0]}", f"unknown scale (scales: {', '.join(TLX_SCALES)})")

@@ -21,7 +21,15 @@ from typing import Any
 
 import numpy as np
 
-from app.simulated_study.scenes import SHIFT_BINS, new_scenes, phase_shift, random_scenes, same_phase_scenes, shift_bin, training_scene
+from app.simulated_study.scenes import (
+    SHIFT_BINS,
+    new_scenes,
+    phase_shift,
+    random_scenes,
+    same_phase_scenes,
+    shift_bin,
+    training_scene,
+)
 from planner import Context, PlannerError, Trajectory, Weights, learn, plan, validate_demonstration
 from planner.baselines.dmp import DMP
 from planner.baselines.phi import PhiPlanner, phi_learn, phi_plan
@@ -31,13 +39,20 @@ from planner.metrics import arclength_points, closest_approach, distance_error, 
 
 METHODS = ("ours", "dmp", "phi", "phi_ours")
 # The demonstrated person: close side, 4 cm from the bag, slow (7 cm/s) near it and 22 cm/s away.
-DEMONSTRATOR = Demonstrator(side="close", height_m=0.20, clearance_m=0.04, speed_near=0.07, speed_far=0.22, noise_m=0.002)
+DEMONSTRATOR = Demonstrator(
+    side="close", height_m=0.20, clearance_m=0.04, speed_near=0.07, speed_far=0.22, noise_m=0.002
+)
 # "Stays close" holds when the clearance is within 5 cm of the demonstrated one.
 CLEARANCE_TOLERANCE = 0.05
 REPEATS = 5  # demonstrations: DEMONSTRATOR's, then four people drawn from REPEAT_RANGES
 RANDOM_SCENES = 30  # per repeat, from scenes.random_scenes
 # Other people with the same three preferences: height, clearance and speeds drawn uniformly.
-REPEAT_RANGES = {"height_m": (0.15, 0.25), "clearance_m": (0.03, 0.06), "speed_near": (0.05, 0.09), "speed_far": (0.18, 0.26)}
+REPEAT_RANGES = {
+    "height_m": (0.15, 0.25),
+    "clearance_m": (0.03, 0.06),
+    "speed_near": (0.05, 0.09),
+    "speed_far": (0.18, 0.26),
+}
 
 
 def demonstrator(seed: int, repeat: int = 0) -> Demonstrator:
@@ -48,7 +63,9 @@ def demonstrator(seed: int, repeat: int = 0) -> Demonstrator:
     return replace(DEMONSTRATOR, **{k: float(rng.uniform(*bounds)) for k, bounds in REPEAT_RANGES.items()})
 
 
-def scene_metrics(context: Context, traj: Trajectory, demo_clearance: float, demo_ratio: float | None) -> dict[str, Any]:
+def scene_metrics(
+    context: Context, traj: Trajectory, demo_clearance: float, demo_ratio: float | None
+) -> dict[str, Any]:
     """Which preferences a trajectory keeps in ``context``, and whether it collides.
 
     Slow-near is kept when the near/far speed ratio is closer to the demonstration's than to 1
@@ -98,9 +115,19 @@ def _learn(method: str, train: Context, demo: Trajectory) -> Learned:
 
 def _failed(exc: PlannerError, elapsed: float) -> dict[str, Any]:
     """A scene where the method found no plan: every preference counts as not kept."""
-    return {"failed": str(exc), "side": None, "side_kept": False, "clearance": None, "clearance_error": None,
-            "clearance_kept": False, "speed_ratio": None, "velocity_kept": False, "collision": False,
-            "plan_s": elapsed, "trajectory": None}
+    return {
+        "failed": str(exc),
+        "side": None,
+        "side_kept": False,
+        "clearance": None,
+        "clearance_error": None,
+        "clearance_kept": False,
+        "speed_ratio": None,
+        "velocity_kept": False,
+        "collision": False,
+        "plan_s": elapsed,
+        "trajectory": None,
+    }
 
 
 def demonstration(seed: int, repeat: int = 0) -> Trajectory:
@@ -112,8 +139,12 @@ def demonstration(seed: int, repeat: int = 0) -> Trajectory:
 
 def scene_sets(seed: int, repeat: int, n_random: int = RANDOM_SCENES) -> dict[str, list[Context]]:
     """The scenes ``repeat`` plans in: the training scene, the nine new ones, the control set, ``n_random`` random ones."""
-    return {"training": [training_scene()], "new": new_scenes(), "same_phase": same_phase_scenes(),
-            "random": random_scenes(np.random.default_rng([seed, 31, repeat]), n_random)}
+    return {
+        "training": [training_scene()],
+        "new": new_scenes(),
+        "same_phase": same_phase_scenes(),
+        "random": random_scenes(np.random.default_rng([seed, 31, repeat]), n_random),
+    }
 
 
 def run_method(method: str, seed: int, repeat: int = 0, n_random: int = RANDOM_SCENES) -> dict[str, Any]:
@@ -154,13 +185,17 @@ def _plan_and_measure(learned: Learned, ctx: Context, demo_metrics: dict[str, An
     return {**metrics, "failed": None, "plan_s": elapsed, "trajectory": traj.to_dict()}
 
 
-def run_comparison(seed: int, map_fn: Callable = map, repeats: int = REPEATS, n_random: int = RANDOM_SCENES) -> dict[str, Any]:
+def run_comparison(
+    seed: int, map_fn: Callable = map, repeats: int = REPEATS, n_random: int = RANDOM_SCENES
+) -> dict[str, Any]:
     """Every method on every repeat's demonstration; ``map_fn`` may be a process pool's ``map``.
 
     ``repeats[m]`` holds every repeat's run; the first is the contract's (:func:`first_runs`).
     """
     jobs = [(m, r) for r in range(repeats) for m in METHODS]
-    rows = list(map_fn(run_method, [m for m, _ in jobs], [seed] * len(jobs), [r for _, r in jobs], [n_random] * len(jobs)))
+    rows = list(
+        map_fn(run_method, [m for m, _ in jobs], [seed] * len(jobs), [r for _, r in jobs], [n_random] * len(jobs))
+    )
     by_job = dict(zip(jobs, rows))
     sets = scene_sets(seed, 0, 0)
     return {
@@ -207,8 +242,11 @@ def _by_shift(rows: list[dict[str, Any]]) -> dict[str, dict[str, int]]:
     bins: dict[str, dict[str, int]] = {}
     for lo, hi in zip(SHIFT_BINS[:-1], SHIFT_BINS[1:]):
         inside = [m for m in rows if lo <= abs(m["phase_shift"]) < hi]
-        bins[shift_bin(lo)] = {"scenes": len(inside), "velocity_judged": sum(m["velocity_kept"] is not None for m in inside),
-                               "velocity_kept": sum(bool(m["velocity_kept"]) for m in inside)}
+        bins[shift_bin(lo)] = {
+            "scenes": len(inside),
+            "velocity_judged": sum(m["velocity_kept"] is not None for m in inside),
+            "velocity_kept": sum(bool(m["velocity_kept"]) for m in inside),
+        }
     return bins
 
 

@@ -62,7 +62,12 @@ def run_experiment2(participant: SimulatedParticipant) -> dict[str, Any]:
             for label, traj in candidates.items()
         }
         scenarios[name]["ground_truth"] = reference.to_dict()
-    return {"participant": participant.id, "training_scenario": train, "weights": weights.to_dict(), "scenarios": scenarios}
+    return {
+        "participant": participant.id,
+        "training_scenario": train,
+        "weights": weights.to_dict(),
+        "scenarios": scenarios,
+    }
 
 
 def summarise_experiment2(runs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -73,7 +78,10 @@ def summarise_experiment2(runs: list[dict[str, Any]]) -> dict[str, Any]:
         row: dict[str, Any] = {}
         for kind in (*KINDS, PAPER_KIND):
             errors = np.array([run["scenarios"][name][kind]["distance_error"] for run in runs])
-            feats = {f: float(np.mean([run["scenarios"][name][kind]["feature_errors"][f] for run in runs])) for f in PREFERENCES}
+            feats = {
+                f: float(np.mean([run["scenarios"][name][kind]["feature_errors"][f] for run in runs]))
+                for f in PREFERENCES
+            }
             row[kind] = {
                 "mean": float(errors.mean()),
                 "min": float(errors.min()),

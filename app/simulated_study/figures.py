@@ -98,7 +98,7 @@ def top_view(panels: Sequence[Panel], path: str, near_distance: float | None = N
         for name, traj in panel.trajectories.items():
             _draw_trajectory(ax, name, traj)
         ax.set_title(panel.title, fontsize=9)
-    for ax in list(axes.flat)[len(panels):]:
+    for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     handles, labels = axes.flat[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=max(1, len(labels)), fontsize=8)
@@ -114,7 +114,9 @@ def spider(errors: Mapping[str, Mapping[str, Mapping[str, float]]], path: str) -
         raise ValueError("spider needs at least one scenario")
     prefs = list(next(iter(next(iter(errors.values())).values())))
     angles = np.linspace(0, 2 * np.pi, len(prefs), endpoint=False)
-    fig, axes = plt.subplots(1, len(scenarios), subplot_kw={"projection": "polar"}, figsize=(4.2 * len(scenarios), 4.2), squeeze=False)
+    fig, axes = plt.subplots(
+        1, len(scenarios), subplot_kw={"projection": "polar"}, figsize=(4.2 * len(scenarios), 4.2), squeeze=False
+    )
     for ax, scenario in zip(axes.flat, scenarios):
         for name, per_pref in errors[scenario].items():
             colour, marker = STYLES.get(name, ("#555555", "."))

@@ -21,13 +21,21 @@ PAPER_TABLE = {
     "dummy2": ("0.27 [0.18, 0.33]", "0.39 [0.28, 0.47]", "0.23 [0.18, 0.28]"),
 }
 TARGET_ERROR = 0.12  # the issue's bar for the optimised trajectory, per scenario
-LABELS = {**METHOD_LABELS, "optimized": "Optimized", PAPER_KIND: "Optimized, paper features only", "dummy1": "Dummy 1 (low)", "dummy2": "Dummy 2 (far side)"}
+LABELS = {
+    **METHOD_LABELS,
+    "optimized": "Optimized",
+    PAPER_KIND: "Optimized, paper features only",
+    "dummy1": "Dummy 1 (low)",
+    "dummy2": "Dummy 2 (far side)",
+}
 
 
 def public_summary(result: dict[str, Any]) -> dict[str, Any]:
     """The ``--json`` document: the contract's keys plus experiment 1 and the settings."""
-    exp2 = {s: {k: {f: v for f, v in row.items() if f != "per_participant"} for k, row in kinds.items()}
-            for s, kinds in result["experiment2"].items()}
+    exp2 = {
+        s: {k: {f: v for f, v in row.items() if f != "per_participant"} for k, row in kinds.items()}
+        for s, kinds in result["experiment2"].items()
+    }
     comparison = {m: {k: v for k, v in row.items() if k != "training"} for m, row in result["comparison"].items()}
     return {
         "experiment2": exp2,
@@ -45,12 +53,15 @@ def targets(result: dict[str, Any]) -> dict[str, bool]:
     others = [m for m in cmp if m != "ours"]
     return {
         "ours_beats_both_dummies_everywhere": all(
-            row["optimized"]["mean"] < min(row["dummy1"]["mean"], row["dummy2"]["mean"]) for row in exp2.values()),
+            row["optimized"]["mean"] < min(row["dummy1"]["mean"], row["dummy2"]["mean"]) for row in exp2.values()
+        ),
         "ours_error_at_most_0.12_everywhere": all(row["optimized"]["mean"] <= TARGET_ERROR for row in exp2.values()),
-        "only_ours_keeps_velocity": cmp["ours"]["velocity_kept"] > 0 and all(cmp[m]["velocity_kept"] == 0 for m in others),
+        "only_ours_keeps_velocity": cmp["ours"]["velocity_kept"] > 0
+        and all(cmp[m]["velocity_kept"] == 0 for m in others),
         "ours_keeps_side_in_all_scenes": cmp["ours"]["side_kept"] == cmp["ours"]["scenes"],
         "ours_keeps_side_and_velocity_in_every_repeat": all(
-            cmp["ours"]["repeats"][k]["min"] == cmp["ours"]["scenes"] for k in ("side_kept", "velocity_kept")),
+            cmp["ours"]["repeats"][k]["min"] == cmp["ours"]["scenes"] for k in ("side_kept", "velocity_kept")
+        ),
     }
 
 
@@ -60,16 +71,27 @@ def _traj(doc: dict[str, Any]) -> Trajectory:
 
 def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
     raw = result["raw"]
-    files = {"spider": "experiment2_spider.png", "feedback": "experiment1_feedback.png", "experiment2": "experiment2_top_view.png",
-             **draw_comparison_figures(result, out)}
+    files = {
+        "spider": "experiment2_spider.png",
+        "feedback": "experiment1_feedback.png",
+        "experiment2": "experiment2_top_view.png",
+        **draw_comparison_figures(result, out),
+    }
     spider = {s: {k: kinds[k]["feature_errors"] for k in KINDS} for s, kinds in result["experiment2"].items()}
     figures.spider(spider, os.path.join(out, files["spider"]))
-    figures.feedback_counts({s: row["feedback"] for s, row in result["experiment1"].items()}, os.path.join(out, files["feedback"]))
+    figures.feedback_counts(
+        {s: row["feedback"] for s, row in result["experiment1"].items()}, os.path.join(out, files["feedback"])
+    )
     first = raw["experiment2"][0]
     exp2_panels = [
-        figures.Panel(f"{s} ({first['participant']}, trained on {first['training_scenario']})", load_scenario(s),
-                      {"ground_truth": _traj(first["scenarios"][s]["ground_truth"]),
-                       **{k: _traj(first["scenarios"][s][k]["trajectory"]) for k in KINDS}})
+        figures.Panel(
+            f"{s} ({first['participant']}, trained on {first['training_scenario']})",
+            load_scenario(s),
+            {
+                "ground_truth": _traj(first["scenarios"][s]["ground_truth"]),
+                **{k: _traj(first["scenarios"][s][k]["trajectory"]) for k in KINDS},
+            },
+        )
         for s in SCENARIOS
     ]
     figures.top_view(exp2_panels, os.path.join(out, files["experiment2"]), columns=3)
@@ -78,10 +100,15 @@ def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
 
 def _velocity_over_repeats(cmp: dict[str, Any]) -> str:
     """One line: how many of the new scenes keep the velocity preference, summed over the repeats."""
-    cells = [f"{METHOD_LABELS[m]} {sum(row['repeats']['velocity_kept']['per_repeat'])}/{row['repeats']['scenes'] * row['repeats']['repeats']}"
-             for m, row in cmp.items()]
-    return ("Velocity kept in the nine new scenes, summed over all comparison demonstrations: " + ", ".join(cells)
-            + " (per scene and per demonstration in the comparison section).")
+    cells = [
+        f"{METHOD_LABELS[m]} {sum(row['repeats']['velocity_kept']['per_repeat'])}/{row['repeats']['scenes'] * row['repeats']['repeats']}"
+        for m, row in cmp.items()
+    ]
+    return (
+        "Velocity kept in the nine new scenes, summed over all comparison demonstrations: "
+        + ", ".join(cells)
+        + " (per scene and per demonstration in the comparison section)."
+    )
 
 
 def _fmt(row: dict[str, Any]) -> str:
@@ -105,9 +132,12 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "",
         "| participant | exp. 1: side, height, clearance, speed style | exp. 2: height, clearance (close side) | exp. 2 trains on |",
         "|---|---|---|---|",
-        *[f"| {p['id']} | {p['free']['side']}, {100 * p['free']['height_m']:.0f} cm, {100 * p['free']['clearance_m']:.0f} cm, "
-          f"{p['speed_style']} | {100 * p['predefined']['height_m']:.0f} cm, {100 * p['predefined']['clearance_m']:.0f} cm | "
-          f"{p['training_scenario']} |" for p in result["participants"]],
+        *[
+            f"| {p['id']} | {p['free']['side']}, {100 * p['free']['height_m']:.0f} cm, {100 * p['free']['clearance_m']:.0f} cm, "
+            f"{p['speed_style']} | {100 * p['predefined']['height_m']:.0f} cm, {100 * p['predefined']['clearance_m']:.0f} cm | "
+            f"{p['training_scenario']} |"
+            for p in result["participants"]
+        ],
         "",
         "## Targets",
         "",
@@ -128,23 +158,45 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         cells = [f"{_fmt(exp2[s][kind])} ({PAPER_TABLE[kind][i]})" for i, s in enumerate(SCENARIOS)]
         lines.append(f"| {LABELS[kind]} | " + " | ".join(cells) + " |")
     lines.append(f"| {LABELS[PAPER_KIND]} | " + " | ".join(_fmt(exp2[s][PAPER_KIND]) for s in SCENARIOS) + " |")
-    lines += ["", f"{LABELS[PAPER_KIND]}: the same learner restricted to the paper's three path features; its monotone "
-              "height sigmoid cannot say \"about this high\" when start and goal heights differ, hence the default RBF set."]
-    lines += ["", "Mean feature-count error |ΔΦ| per preference (the spider plot; smaller is better):", "",
-              "| scenario | trajectory | " + " | ".join(PREFERENCES) + " |", "|---|---|" + "---|" * len(PREFERENCES)]
+    lines += [
+        "",
+        f"{LABELS[PAPER_KIND]}: the same learner restricted to the paper's three path features; its monotone "
+        'height sigmoid cannot say "about this high" when start and goal heights differ, hence the default RBF set.',
+    ]
+    lines += [
+        "",
+        "Mean feature-count error |ΔΦ| per preference (the spider plot; smaller is better):",
+        "",
+        "| scenario | trajectory | " + " | ".join(PREFERENCES) + " |",
+        "|---|---|" + "---|" * len(PREFERENCES),
+    ]
     for s in SCENARIOS:
         for kind in KINDS:
-            lines.append(f"| {s} | {LABELS[kind]} | " + " | ".join(f"{exp2[s][kind]['feature_errors'][f]:.3f}" for f in PREFERENCES) + " |")
-    lines += ["", f"![spider]({files['spider']})", "", f"![experiment 2 paths]({files['experiment2']})", "",
-              "## Experiment 1 — free preferences: feedback until satisfied", "",
-              "Scenario 1 counts the training step (path + separate velocity demonstration) as one feedback, as "
-              "the paper did; a participant is satisfied when the plan passes on their side within 0.08 normalised "
-              "error of their intended path; at most 5 corrections per scenario.", "",
-              "| scenario | feedback (mean) | per participant | satisfied | first-plan error (mean) | speed style kept |",
-              "|---|---|---|---|---|---|"]
+            lines.append(
+                f"| {s} | {LABELS[kind]} | "
+                + " | ".join(f"{exp2[s][kind]['feature_errors'][f]:.3f}" for f in PREFERENCES)
+                + " |"
+            )
+    lines += [
+        "",
+        f"![spider]({files['spider']})",
+        "",
+        f"![experiment 2 paths]({files['experiment2']})",
+        "",
+        "## Experiment 1 — free preferences: feedback until satisfied",
+        "",
+        "Scenario 1 counts the training step (path + separate velocity demonstration) as one feedback, as "
+        "the paper did; a participant is satisfied when the plan passes on their side within 0.08 normalised "
+        "error of their intended path; at most 5 corrections per scenario.",
+        "",
+        "| scenario | feedback (mean) | per participant | satisfied | first-plan error (mean) | speed style kept |",
+        "|---|---|---|---|---|---|",
+    ]
     for s, row in exp1.items():
-        lines.append(f"| {s} | {row['feedback_mean']:.2f} | {row['feedback']} | {row['satisfied']}/{row['participants']} | "
-                     f"{row['first_error_mean']:.3f} | {row['speed_kept']}/{row['speed_preferences']} |")
+        lines.append(
+            f"| {s} | {row['feedback_mean']:.2f} | {row['feedback']} | {row['satisfied']}/{row['participants']} | "
+            f"{row['first_error_mean']:.3f} | {row['speed_kept']}/{row['speed_preferences']} |"
+        )
     lines += ["", f"![feedback]({files['feedback']})", "", *comparison_markdown(result, files)]
     return "\n".join(lines)
 

@@ -18,7 +18,14 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from app.simulated_study.comparison import METHODS, RANDOM_SCENES, REPEATS, run_comparison, run_method, summarise_comparison
+from app.simulated_study.comparison import (
+    METHODS,
+    RANDOM_SCENES,
+    REPEATS,
+    run_comparison,
+    run_method,
+    summarise_comparison,
+)
 from app.simulated_study.experiment1 import run_experiment1, summarise_experiment1
 from app.simulated_study.experiment2 import run_experiment2, summarise_experiment2
 from app.simulated_study.participants import SimulatedParticipant, make_participants
@@ -77,7 +84,9 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
     summaries in the ``prefteach study --json`` shapes, ``raw`` with every trajectory.
     """
     people: list[SimulatedParticipant] = make_participants(config.participants, config.seed)
-    jobs: list[tuple[str, Any]] = [("cmp", (m, config.seed, r, config.random_scenes)) for r in range(config.repeats) for m in METHODS]  # slowest first
+    jobs: list[tuple[str, Any]] = [
+        ("cmp", (m, config.seed, r, config.random_scenes)) for r in range(config.repeats) for m in METHODS
+    ]  # slowest first
     jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
     results: dict[str, dict[str, Any]] = {"exp1": {}, "exp2": {}, "cmp": {}}
     started = time.perf_counter()
@@ -87,13 +96,22 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
         for i, (kind, key, value) in enumerate(pool.imap_unordered(_task, jobs), 1):
             results[kind][key] = value
             progress(i, len(jobs), f"{kind} {key}")
-    comparison = run_comparison(config.seed, lambda _f, methods, _s, reps, _n: [results["cmp"][job] for job in zip(methods, reps)],
-                                config.repeats, config.random_scenes)
+    comparison = run_comparison(
+        config.seed,
+        lambda _f, methods, _s, reps, _n: [results["cmp"][job] for job in zip(methods, reps)],
+        config.repeats,
+        config.random_scenes,
+    )
     exp1 = [results["exp1"][p.id] for p in people]
     exp2 = [results["exp2"][p.id] for p in people]
     return {
-        "config": {"participants": config.participants, "seed": config.seed, "processes": config.processes, "repeats": config.repeats,
-                   "random_scenes": config.random_scenes},
+        "config": {
+            "participants": config.participants,
+            "seed": config.seed,
+            "processes": config.processes,
+            "repeats": config.repeats,
+            "random_scenes": config.random_scenes,
+        },
         "wall_time_s": time.perf_counter() - started,
         "participants": [p.to_dict() for p in people],
         "experiment1": summarise_experiment1(exp1),

@@ -66,7 +66,11 @@ def is_admissible(context: Context) -> bool:
     """The rules every comparison scene keeps (module docstring): in the way, ends clear, reachable."""
     ends = np.stack([context.start, context.goal])
     clear = np.linalg.norm(ends - context.obstacle_center, axis=1).min() >= END_CLEARANCE
-    return bool(clear and line_offset(context) <= context.obstacle_radius + IN_THE_WAY and GRIPPER_DOWN_REACH.contains(ends).all())
+    return bool(
+        clear
+        and line_offset(context) <= context.obstacle_radius + IN_THE_WAY
+        and GRIPPER_DOWN_REACH.contains(ends).all()
+    )
 
 
 def new_scenes() -> list[Context]:
@@ -107,8 +111,9 @@ def random_scenes(rng: np.random.Generator, n: int) -> list[Context]:
         centre = along + rng.uniform(-1.0, 1.0) * (radius + IN_THE_WAY) * side / np.linalg.norm(side)
         centre[2] = radius + rng.uniform(0.0, 0.02)
         try:
-            scene = training_scene().replace(start=start, goal=goal, obstacle_center=centre, obstacle_radius=radius,
-                                             name=f"random-{len(scenes) + 1}")
+            scene = training_scene().replace(
+                start=start, goal=goal, obstacle_center=centre, obstacle_radius=radius, name=f"random-{len(scenes) + 1}"
+            )
         except InvalidContextError:  # an end inside the sphere: draw again
             continue
         if is_admissible(scene):

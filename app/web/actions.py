@@ -38,7 +38,9 @@ class Actions:
     def _require(self, action: str) -> None:
         allowed = self.state.get("allowed", ())
         if action not in allowed:
-            raise ValueError(f"not possible at this step ({self.state.get('step')}); allowed now: {', '.join(allowed) or 'nothing'}")
+            raise ValueError(
+                f"not possible at this step ({self.state.get('step')}); allowed now: {', '.join(allowed) or 'nothing'}"
+            )
 
     # ---- demonstrations -------------------------------------------------------------------
 
@@ -53,7 +55,9 @@ class Actions:
         self.traces.show_trace("guide", line)  # a velocity demonstration moves along this line only
         self.arm.start_recording()
         where = "along the straight line" if kind == "velocity" else "from start to goal"
-        return f"Recording a {kind} demonstration: drag the arrows at the gripper {where}, then press Stop demonstration."
+        return (
+            f"Recording a {kind} demonstration: drag the arrows at the gripper {where}, then press Stop demonstration."
+        )
 
     def stop_demo(self) -> str:
         if not self.arm.recording:
@@ -72,8 +76,10 @@ class Actions:
             self.traces.show_trace("guide", np.zeros((0, 3)))
         self.pending = doc
         self._show_profiles(doc)  # the demonstrated height and speed profile, next to the current plan
-        return (f"Demonstration recorded ({len(doc['t'])} samples, {doc['t'][-1]:.1f} s). "
-                "Press Learn from this demonstration, or Discard demonstration.")
+        return (
+            f"Demonstration recorded ({len(doc['t'])} samples, {doc['t'][-1]:.1f} s). "
+            "Press Learn from this demonstration, or Discard demonstration."
+        )
 
     def _validate(self, doc: dict[str, Any]) -> Trajectory:
         import planner

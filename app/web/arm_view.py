@@ -67,7 +67,10 @@ class ArmView:
         size = tuple(2.0 * h for h in carried_object().half)
         self.carried = scene.add_box(L.CARRIED_NODE, color=CARRIED_COLOR, dimensions=size, position=(0.0, 0.0, -1.0))
         self.handle = scene.add_transform_controls(
-            L.HANDLE_NODE, scale=HANDLE_SCALE, disable_rotations=True, depth_test=False,
+            L.HANDLE_NODE,
+            scale=HANDLE_SCALE,
+            disable_rotations=True,
+            depth_test=False,
         )
         self._last_q: np.ndarray | None = None
 

@@ -29,8 +29,9 @@ _BISECTIONS = 20  # 1 m / 2^20 ≈ 1 µm: the pulled-back target sits on the rea
 REST_SPEED = 1e-4  # m/s: a holding arm slower than this is at rest and is no longer stepped
 
 
-def clamp_to_workspace(xyz: np.ndarray, table_height: float, robot_base: np.ndarray | None = None,
-                       anchor: np.ndarray | None = None) -> np.ndarray:
+def clamp_to_workspace(
+    xyz: np.ndarray, table_height: float, robot_base: np.ndarray | None = None, anchor: np.ndarray | None = None
+) -> np.ndarray:
     """``xyz`` clipped into the workspace box, never below the table top, then pulled back along
     the line to ``anchor`` (a reachable point: the task's start) until the arm reaches it
     gripper-down by the planner's own model, :data:`planner.GRIPPER_DOWN_REACH`.

@@ -43,7 +43,9 @@ class SceneEditor:
         >>> editor.enable(True, context)                                        # doctest: +SKIP
     """
 
-    def __init__(self, scene: viser.SceneApi, preview: Callable[[Context], None], commit: Callable[[Context], None]) -> None:
+    def __init__(
+        self, scene: viser.SceneApi, preview: Callable[[Context], None], commit: Callable[[Context], None]
+    ) -> None:
         self.scene = scene
         self._preview = preview
         self._commit = commit
@@ -64,8 +66,11 @@ class SceneEditor:
         if on:
             for which, field in _FIELDS.items():
                 gizmo = self.scene.add_transform_controls(
-                    f"/edit/{which}", scale=GIZMO_SCALE, disable_rotations=True,
-                    position=tuple(getattr(context, field)), depth_test=False,
+                    f"/edit/{which}",
+                    scale=GIZMO_SCALE,
+                    disable_rotations=True,
+                    position=tuple(getattr(context, field)),
+                    depth_test=False,
                 )
                 gizmo.on_update(self._handler(which))
                 self._gizmos[which] = gizmo
@@ -96,6 +101,7 @@ class SceneEditor:
             if event.phase == "end":
                 self._context = candidate
                 self._commit(candidate)
+
         return on_update
 
     def _run(self) -> None:

@@ -191,7 +191,9 @@ class Participant(Actions):
         if wants_rating and self._likert_for != plan_id:
             self._close_likert()
             self._likert_for = plan_id
-            self._likert = LikertPage(self.client.gui, list(statements), on_next=lambda a: self.submit(self.rate_all, plan_id, a))
+            self._likert = LikertPage(
+                self.client.gui, list(statements), on_next=lambda a: self.submit(self.rate_all, plan_id, a)
+            )
         elif not wants_rating:
             self._close_likert()
         wants_tlx = "submit_tlx" in allowed and state.get("step_kind") == "tlx"
@@ -211,9 +213,14 @@ class Participant(Actions):
     def _wire(self) -> None:
         p, scene = self.panel, self.scene_panel
         actions: list[tuple[Any, Callable[[], str | None]]] = [
-            (p.start, self.start_demo), (p.stop, self.stop_demo), (p.discard, self.discard_demo),
-            (p.learn, self.learn), (p.plan, self.plan), (p.execute, self.execute),
-            (p.continue_, self.advance), (p.use_sliders, self.use_slider_speeds),
+            (p.start, self.start_demo),
+            (p.stop, self.stop_demo),
+            (p.discard, self.discard_demo),
+            (p.learn, self.learn),
+            (p.plan, self.plan),
+            (p.execute, self.execute),
+            (p.continue_, self.advance),
+            (p.use_sliders, self.use_slider_speeds),
             (self.experimenter.export, self.export),
         ]
         for handle, action in actions:
@@ -224,6 +231,7 @@ class Participant(Actions):
     def _clicker(self, action: Callable[[], str | None]) -> Callable:
         async def clicked(_event: viser.GuiEvent) -> None:  # async: clicks are queued in the order they came
             self.submit(action)
+
         return clicked
 
     # ---- the arm loop and the drag handle -------------------------------------------------

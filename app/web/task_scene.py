@@ -24,8 +24,18 @@ GOAL_COLOR = (40, 110, 220)
 
 # Fixed tomato layout inside a unit bag (fractions of the radius): the same picture on every load.
 _TOMATOES = np.array(
-    [[0.0, 0.0, 0.0], [0.45, 0.2, -0.3], [-0.4, 0.3, -0.35], [0.1, -0.5, -0.3], [-0.2, -0.35, 0.25],
-     [0.35, -0.15, 0.35], [-0.35, 0.25, 0.3], [0.15, 0.45, 0.1], [-0.5, -0.1, -0.05], [0.5, 0.05, 0.0]]
+    [
+        [0.0, 0.0, 0.0],
+        [0.45, 0.2, -0.3],
+        [-0.4, 0.3, -0.35],
+        [0.1, -0.5, -0.3],
+        [-0.2, -0.35, 0.25],
+        [0.35, -0.15, 0.35],
+        [-0.35, 0.25, 0.3],
+        [0.15, 0.45, 0.1],
+        [-0.5, -0.1, -0.05],
+        [0.5, 0.05, 0.0],
+    ]
 )
 _TOMATO_RADIUS = 0.3  # of the bag radius
 
@@ -70,7 +80,9 @@ class TaskScene:
         h = context.table_height
         s = self.scene
         s.add_box(
-            "/task/table", color=WOOD, dimensions=TABLE_SIZE,
+            "/task/table",
+            color=WOOD,
+            dimensions=TABLE_SIZE,
             position=(*TABLE_CENTER_XY, h - TABLE_SIZE[2] / 2),
         )
         r = context.obstacle_radius
@@ -78,8 +90,11 @@ class TaskScene:
         s.add_icosphere("/task/obstacle/bag", radius=r, color=NET, opacity=0.35, subdivisions=2)
         for i, offset in enumerate(_TOMATOES):
             s.add_icosphere(
-                f"/task/obstacle/tomato{i}", radius=_TOMATO_RADIUS * r, color=TOMATO,
-                position=offset * r, subdivisions=2,
+                f"/task/obstacle/tomato{i}",
+                radius=_TOMATO_RADIUS * r,
+                color=TOMATO,
+                position=offset * r,
+                subdivisions=2,
             )
         for name, point, color in (("start", context.start, START_COLOR), ("goal", context.goal, GOAL_COLOR)):
             s.add_icosphere(f"/task/{name}", radius=0.018, color=color, position=point)

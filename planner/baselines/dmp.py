@@ -74,8 +74,10 @@ class DynamicPotentialField:
         grad_cos = v / (nv * nr) - cos * r / nr**2
         # the clamp makes p constant below min_distance, so its gradient vanishes there
         grad_p = r / nr if raw_p > self.min_distance else np.zeros(3)
-        grad = self.gain * nv * (
-            -self.beta * (-cos) ** (self.beta - 1.0) * grad_cos / p - (-cos) ** self.beta * grad_p / p**2
+        grad = (
+            self.gain
+            * nv
+            * (-self.beta * (-cos) ** (self.beta - 1.0) * grad_cos / p - (-cos) ** self.beta * grad_p / p**2)
         )
         return -grad
 
@@ -132,7 +134,9 @@ class DMP:
         tau = demonstration.duration
         # resample on a uniform grid so finite differences and the regression are well conditioned
         t = np.linspace(0.0, tau, max(200, 2 * demonstration.t.shape[0]))
-        x = np.column_stack([np.interp(t, demonstration.t - demonstration.t[0], demonstration.x[:, i]) for i in range(3)])
+        x = np.column_stack(
+            [np.interp(t, demonstration.t - demonstration.t[0], demonstration.x[:, i]) for i in range(3)]
+        )
         dt = t[1] - t[0]
         xd = np.gradient(x, dt, axis=0)
         xdd = np.gradient(xd, dt, axis=0)
@@ -171,7 +175,9 @@ class DMP:
         for i in range(steps):
             acc = k * (g - x) - d * v + drive[i]
             if field_ is not None:
-                acc = acc + tau * tau * field_.acceleration(x, v / tau, context.obstacle_center, context.obstacle_radius)
+                acc = acc + tau * tau * field_.acceleration(
+                    x, v / tau, context.obstacle_center, context.obstacle_radius
+                )
             v = v + acc / tau * _DT
             x = x + v / tau * _DT
             xs[i + 1], vs[i + 1] = x, v / tau

@@ -141,4 +141,6 @@ def our_features() -> FeatureSet:
     n = len(names)
     # α = 2: of 2, 4, 8, 16 the best match of close-side demonstrations in the training scene
     # (≈ 0.09–0.12 normalised error); no rate tried made a far-side demonstration flip the side
-    return FeatureSet(names=names, values=_our_values, scale=(1.0,) * n, lower=(-5.0,) * n, upper=(5.0,) * n, learning_rate=2.0)
+    return FeatureSet(
+        names=names, values=_our_values, scale=(1.0,) * n, lower=(-5.0,) * n, upper=(5.0,) * n, learning_rate=2.0
+    )

@@ -22,12 +22,20 @@ from planner import load_scenario
 
 pytestmark = [pytest.mark.browser, pytest.mark.e2e]
 CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--no-first-run"]
+FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 WAIT_MS = 90_000
 
 # Screen point of a point given in the drag handle's own frame, through the page's camera.
-_PROJECT = """([x, y, z]) => {
+_PROJECT = (
+    """([x, y, z]) => {
   const m = window.__viserMutable;
   const key = Object.keys(m.nodeRefFromName).find((k) => k.endsWith("%s") && m.nodeRefFromName[k]);
   const obj = m.nodeRefFromName[key];
@@ -35,7 +43,9 @@ _PROJECT = """([x, y, z]) => {
   const p = obj.localToWorld(new obj.position.constructor(x, y, z)).project(m.camera);
   const r = m.canvas.getBoundingClientRect();
   return [r.left + (p.x + 1) / 2 * r.width, r.top + (1 - p.y) / 2 * r.height];
-}""" % L.HANDLE_NODE
+}"""
+    % L.HANDLE_NODE
+)
 
 
 @pytest.fixture()
@@ -58,7 +68,8 @@ def _wait_status(page, starts: str) -> str:
     page.wait_for_function(
         "([label, starts]) => [...document.querySelectorAll('label')].some((l) => l.textContent === label"
         " && l.closest('div.mantine-Flex-root').querySelector('textarea').value.startsWith(starts))",
-        arg=[L.STATUS, starts], timeout=WAIT_MS,
+        arg=[L.STATUS, starts],
+        timeout=WAIT_MS,
     )
     return _status(page)
 

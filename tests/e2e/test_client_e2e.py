@@ -31,8 +31,12 @@ SPEED = 5.0
 
 
 def _export(db: Path, out: Path) -> dict[str, list[dict[str, str]]]:
-    done = subprocess.run([sys.executable, "-m", "app.cli.main", "export", "--db", str(db), "--out", str(out)],
-                          capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [sys.executable, "-m", "app.cli.main", "export", "--db", str(db), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr
     tables = {}
     for path in out.glob("*.csv"):
@@ -49,12 +53,16 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
     db = tmp_path / "study.sqlite"
     runs: dict[str, ParticipantRun] = {}
     with ServerProcess(str(db)) as server:
-        def take(pid: str, preset: str, seed: int, corrections: int) -> None:
-            runs[pid] = simulate_participant(server.url, pid, preset, seed, speed=SPEED, max_corrections=corrections,
-                                             execution_speed=4)
 
-        threads = [threading.Thread(target=take, args=("e2e-A", "close-low", 1, 1)),
-                   threading.Thread(target=take, args=("e2e-B", "far-high", 2, 0))]
+        def take(pid: str, preset: str, seed: int, corrections: int) -> None:
+            runs[pid] = simulate_participant(
+                server.url, pid, preset, seed, speed=SPEED, max_corrections=corrections, execution_speed=4
+            )
+
+        threads = [
+            threading.Thread(target=take, args=("e2e-A", "close-low", 1, 1)),
+            threading.Thread(target=take, args=("e2e-B", "far-high", 2, 0)),
+        ]
         for thread in threads:
             thread.start()
         for thread in threads:
@@ -63,13 +71,17 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
         assert run.error is None and run.final_step == "done", f"{pid}: {run.to_dict()}"
 
     tables = _export(db, tmp_path / "export")
-    assert {(r["participant"], r["step"], r["finished"]) for r in tables["participants"]} == {("e2e-A", "done", "1"), ("e2e-B", "done", "1")}
+    assert {(r["participant"], r["step"], r["finished"]) for r in tables["participants"]} == {
+        ("e2e-A", "done", "1"),
+        ("e2e-B", "done", "1"),
+    }
     for pid, run in runs.items():
         demos = [r for r in _of(tables["demonstrations"], pid) if r.get("purpose") != "ground_truth_mean"]
         assert [r["kind"] for r in demos] == run.demos  # every confirmed demonstration, in order
         likert = _of(tables["likert"], pid)
-        assert [(r["step"], int(r["plan_id"]), r["statement"], int(r["value"])) for r in likert] == \
-            [(x["step"], x["plan_id"], x["statement"], x["value"]) for x in run.ratings]
+        assert [(r["step"], int(r["plan_id"]), r["statement"], int(r["value"])) for r in likert] == [
+            (x["step"], x["plan_id"], x["statement"], x["value"]) for x in run.ratings
+        ]
         plans = {int(r["id"]): r for r in _of(tables["plans"], pid)}
         for row in likert:  # every rating is of a plan this participant was shown and had executed
             assert int(plans[int(row["plan_id"])]["executions"]) >= 1
@@ -122,11 +134,18 @@ def test_server_killed_mid_study_resumes_at_the_same_step(tmp_path):
         server = ServerProcess(db, port).start()
         driving.join(120)
         assert not driving.is_alive()
-        assert run.resumes == [{"before": {"step": "e1-scenario-1-velocity", "revision": before["revision"], "demonstrations": 1},
-                                "after": {"step": "e1-scenario-1-velocity", "revision": before["revision"], "demonstrations": 1}}]
+        assert run.resumes == [
+            {
+                "before": {"step": "e1-scenario-1-velocity", "revision": before["revision"], "demonstrations": 1},
+                "after": {"step": "e1-scenario-1-velocity", "revision": before["revision"], "demonstrations": 1},
+            }
+        ]
         final = client.state()
         assert final["step"] == "e1-scenario-1-review"
-        assert [d["kind"] for d in final["demonstrations"]] == ["path", "velocity"]  # the interrupted one was redone once
+        assert [d["kind"] for d in final["demonstrations"]] == [
+            "path",
+            "velocity",
+        ]  # the interrupted one was redone once
         client.close()
     finally:
         server.stop()

@@ -18,7 +18,9 @@ def test_the_elbow_closes_the_triangle_above_the_shoulder_wrist_line():
     s = np.array([0.0, 0.0, SHOULDER_Z])
     assert np.linalg.norm(e - s, axis=1) == pytest.approx(UPPER_ARM, abs=1e-6)
     assert np.linalg.norm(w - e, axis=1) == pytest.approx(FOREARM, abs=1e-6)
-    assert np.allclose(w[:, :2] * np.hypot(x[:, 0], x[:, 1])[:, None], x[:, :2] * np.hypot(w[:, 0], w[:, 1])[:, None])  # same plane
+    assert np.allclose(
+        w[:, :2] * np.hypot(x[:, 0], x[:, 1])[:, None], x[:, :2] * np.hypot(w[:, 0], w[:, 1])[:, None]
+    )  # same plane
     t = np.clip(np.einsum("ij,ij->i", e - s, w - s) / np.einsum("ij,ij->i", w - s, w - s), 0, 1)
     assert np.all(e[:, 2] > (s + t[:, None] * (w - s))[:, 2])  # elbow up
 
@@ -31,8 +33,15 @@ def test_a_link_box_distance_is_the_distance_to_the_box():
 
 def test_a_start_where_the_forearm_box_overlaps_the_obstacle_may_still_leave():
     # far side, low: the conservative forearm box reaches over the bag though the tool is clear
-    ctx = Context.from_dict({"start": [0.71, 0.0, 0.05], "goal": [0.45, -0.45, 0.2], "obstacle": {"center": [0.55, 0.0, 0.15], "radius": 0.1},
-                             "table_height": 0.0, "robot_base": [0.0, 0.0, 0.0]})
+    ctx = Context.from_dict(
+        {
+            "start": [0.71, 0.0, 0.05],
+            "goal": [0.45, -0.45, 0.2],
+            "obstacle": {"center": [0.55, 0.0, 0.15], "radius": 0.1},
+            "table_height": 0.0,
+            "robot_base": [0.0, 0.0, 0.0],
+        }
+    )
     start = float(ARM.clearance(ctx.start[None, :], ctx.obstacle_center, ctx.obstacle_radius)[0])
     assert start < -0.02
     x = plan(ctx, Weights()).trajectory.x

@@ -109,10 +109,12 @@ def test_bad_inputs_name_the_field():
 
 def _error(ctx, a, b):
     """Mean distance of 80 arc-length samples, over the start-goal distance."""
+
     def arc(x):
         s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))]
         u = np.linspace(0.0, s[-1], 80)
         return np.column_stack([np.interp(u, s, x[:, i]) for i in range(3)])
+
     return np.linalg.norm(arc(a) - arc(b), axis=1).mean() / ctx.start_goal_distance
 
 
@@ -124,6 +126,8 @@ def test_with_our_features_a_high_demonstration_pulls_the_plan_towards_it():
     untrained = planner.plan(CTX, np.zeros(3), duration=3.0)
     trained = phi_plan(planner, CTX, learned)
     assert _error(CTX, trained.x, demo.x) < 0.7 * _error(CTX, untrained.x, demo.x)
+
     def height_at_obstacle(x):
         return x[np.argmin(np.linalg.norm(x - CTX.obstacle_center, axis=1)), 2]
+
     assert height_at_obstacle(trained.x) > height_at_obstacle(untrained.x) + 0.03

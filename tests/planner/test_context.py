@@ -60,4 +60,3 @@ def test_trajectory_validation():
     with pytest.raises(InvalidTrajectoryError) as info:
         Trajectory.from_dict({"t": [0, 1], "x": [[0, 0, 0], [0, np.inf, 0]]})
     assert info.value.field == "x"
-

@@ -5,7 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from planner import FeatureParams, InvalidWeightsError, Trajectory, Weights, feature_counts, load_scenario, path_features
+from planner import (
+    FeatureParams,
+    InvalidWeightsError,
+    Trajectory,
+    Weights,
+    feature_counts,
+    load_scenario,
+    path_features,
+)
 from planner.features import path_layout, path_size, segments, speed_rbf, velocity_features
 
 CTX = load_scenario("scenario-2")  # obstacle centre (0.55, 0.15, 0.12), r = 0.12
@@ -35,7 +43,9 @@ def test_rbf_features_peak_at_their_centres():
     clear = phi[3 + layout["height_rbf"] : -1]
     assert P.height_centers[int(np.argmax(heights))] == pytest.approx(0.25)
     q = math.hypot(0.2, 0.13) - 0.12
-    assert clear.max() == pytest.approx(max(math.exp(-(((q - c) / P.clearance_width) ** 2)) for c in P.clearance_centers))
+    assert clear.max() == pytest.approx(
+        max(math.exp(-(((q - c) / P.clearance_width) ** 2)) for c in P.clearance_centers)
+    )
     assert path_size("rbf") == 3 + len(P.height_centers) + len(P.clearance_centers) + 1
 
 
@@ -71,7 +81,10 @@ def test_segment_speeds_follow_the_timing():
 def test_weights_round_trip_and_inference():
     w = Weights(path=np.arange(path_size("rbf")) / 10.0, velocity=np.ones((2, 9)))
     assert Weights.from_dict(w.to_dict()).to_dict() == w.to_dict()
-    paper = {"path": {"height": 1, "obstacle_distance": -2, "obstacle_side": 0.5}, "velocity": {"near": [0] * 9, "far": [1] * 9}}
+    paper = {
+        "path": {"height": 1, "obstacle_distance": -2, "obstacle_side": 0.5},
+        "velocity": {"near": [0] * 9, "far": [1] * 9},
+    }
     assert Weights.from_dict(paper).feature_set == "paper"
     assert Weights().feature_set == "rbf" and not Weights().path.any()
 
@@ -79,14 +92,62 @@ def test_weights_round_trip_and_inference():
 @pytest.mark.parametrize(
     "doc, field",
     [
-        ({"path": {"height": 1, "obstacle_distance": 0}, "velocity": {"near": [0] * 9, "far": [0] * 9}}, "path.obstacle_side"),
-        ({"path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0, "tilt": 1}, "velocity": {"near": [0] * 9, "far": [0] * 9}}, "path.tilt"),
-        ({"path": {"height": "x", "obstacle_distance": 0, "obstacle_side": 0}, "velocity": {"near": [0] * 9, "far": [0] * 9}}, "path.height"),
-        ({"path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0}, "velocity": {"near": [0] * 8, "far": [0] * 9}}, "velocity.near"),
-        ({"path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0}, "velocity": {"near": [0] * 9, "far": [float("nan")] * 9}}, "velocity.far"),
-        ({"path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0}, "velocity": {"near": [0] * 9, "far": [0] * 9}, "x": 1}, "x"),
+        (
+            {"path": {"height": 1, "obstacle_distance": 0}, "velocity": {"near": [0] * 9, "far": [0] * 9}},
+            "path.obstacle_side",
+        ),
+        (
+            {
+                "path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0, "tilt": 1},
+                "velocity": {"near": [0] * 9, "far": [0] * 9},
+            },
+            "path.tilt",
+        ),
+        (
+            {
+                "path": {"height": "x", "obstacle_distance": 0, "obstacle_side": 0},
+                "velocity": {"near": [0] * 9, "far": [0] * 9},
+            },
+            "path.height",
+        ),
+        (
+            {
+                "path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0},
+                "velocity": {"near": [0] * 8, "far": [0] * 9},
+            },
+            "velocity.near",
+        ),
+        (
+            {
+                "path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0},
+                "velocity": {"near": [0] * 9, "far": [float("nan")] * 9},
+            },
+            "velocity.far",
+        ),
+        (
+            {
+                "path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0},
+                "velocity": {"near": [0] * 9, "far": [0] * 9},
+                "x": 1,
+            },
+            "x",
+        ),
         ({"feature_set": "fancy", "path": {}, "velocity": {}}, "feature_set"),
-        ({"feature_set": "rbf", "path": {"height": 1, "obstacle_distance": 0, "obstacle_side": 0, "height_rbf": [0] * 3, "clearance_rbf": [0] * 13, "passing_side": 0}, "velocity": {"near": [0] * 9, "far": [0] * 9}}, "path.height_rbf"),
+        (
+            {
+                "feature_set": "rbf",
+                "path": {
+                    "height": 1,
+                    "obstacle_distance": 0,
+                    "obstacle_side": 0,
+                    "height_rbf": [0] * 3,
+                    "clearance_rbf": [0] * 13,
+                    "passing_side": 0,
+                },
+                "velocity": {"near": [0] * 9, "far": [0] * 9},
+            },
+            "path.height_rbf",
+        ),
     ],
 )
 def test_bad_weights_name_the_field(doc, field):

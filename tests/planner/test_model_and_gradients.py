@@ -45,7 +45,9 @@ def test_gradient_matches_finite_differences(feature_set):
         assert np.allclose(np.asarray(grad).ravel(), fd, rtol=1e-5, atol=1e-6)
         cons, jac = g(p, scene_vector(CTX), w.path)
         e = np.eye(3)[1] * 1e-6
-        fd_col = (np.asarray(g(p + e, scene_vector(CTX), w.path)[0]) - np.asarray(g(p - e, scene_vector(CTX), w.path)[0])) / 2e-6
+        fd_col = (
+            np.asarray(g(p + e, scene_vector(CTX), w.path)[0]) - np.asarray(g(p - e, scene_vector(CTX), w.path)[0])
+        ) / 2e-6
         assert np.allclose(np.asarray(jac)[:, 1:2], fd_col, atol=1e-6)
 
 
@@ -69,7 +71,9 @@ def test_table_screening_agrees_with_the_exact_objective():
     w = Weights(path=np.random.default_rng(1).normal(0, 1, path_size("rbf")))
     exact, feasible = evaluate_candidates(CTX, w, grid)
     screened, passed, margin = screen_candidates(CTX, w, grid)
-    assert np.all(margin[passed] >= 0) and np.all(margin[~feasible] < SCREEN_MARGIN)  # infeasible: violated, or in the band
+    assert np.all(margin[passed] >= 0) and np.all(
+        margin[~feasible] < SCREEN_MARGIN
+    )  # infeasible: violated, or in the band
     assert not np.any(passed & ~feasible)  # screening never admits a colliding candidate
     assert passed.sum() >= 0.9 * feasible.sum()
     assert np.corrcoef(exact, screened)[0, 1] > 0.999 and np.median(np.abs(exact - screened)) < 0.005

@@ -28,7 +28,10 @@ def test_multi_gradient_matches_finite_differences():
     p = np.array([0.4, 0.3, 0.25, 0.5, -0.3, 0.3])
     value, grad = f(p, scene_vector(CTX), w.path)
     assert float(value) == pytest.approx(evaluate_multi(CTX, w, p.reshape(2, 3))[0], abs=1e-12)
-    fd = [(evaluate_multi(CTX, w, (p + e).reshape(2, 3))[0] - evaluate_multi(CTX, w, (p - e).reshape(2, 3))[0]) / 2e-6 for e in np.eye(6) * 1e-6]
+    fd = [
+        (evaluate_multi(CTX, w, (p + e).reshape(2, 3))[0] - evaluate_multi(CTX, w, (p - e).reshape(2, 3))[0]) / 2e-6
+        for e in np.eye(6) * 1e-6
+    ]
     assert np.allclose(np.asarray(grad).ravel(), fd, rtol=1e-5, atol=1e-6)
 
 

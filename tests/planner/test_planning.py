@@ -55,7 +55,15 @@ def test_untrained_plan_is_timed_smooth_at_rest_and_collision_free(ctx):
 
 def test_global_search_finds_an_attraction_outside_the_features_reach():
     # the straight line passes 45 cm from the obstacle centre, where ∂φ_d is ≈ 0
-    ctx = Context.from_dict({"start": [0.3, 0.4, 0.1], "goal": [0.3, -0.4, 0.1], "obstacle": {"center": [0.75, 0.0, 0.12], "radius": 0.1}, "table_height": 0.0, "robot_base": [0, 0, 0]})
+    ctx = Context.from_dict(
+        {
+            "start": [0.3, 0.4, 0.1],
+            "goal": [0.3, -0.4, 0.1],
+            "obstacle": {"center": [0.75, 0.0, 0.12], "radius": 0.1},
+            "table_height": 0.0,
+            "robot_base": [0, 0, 0],
+        }
+    )
     before = metrics.closest_approach(ctx, plan(ctx, Weights("paper")).trajectory)["clearance"]
     attract = Weights("paper", path=[0.0, 4.0, 0.0])
     after = metrics.closest_approach(ctx, plan(ctx, attract).trajectory)["clearance"]
@@ -66,7 +74,15 @@ def test_global_search_finds_an_optimum_in_a_corridor_narrower_than_its_grid():
     # Close side of a bag 28 cm from the base: between the bag and the gripper-down reach's inner
     # limit lies a corridor no 9 cm screening point falls in; the optimiser once settled 6 % below
     # the 2 cm grid's best there, swinging 29 cm wide instead of passing close as taught.
-    train = Context.from_dict({"start": [0.45, 0.5, 0.1], "goal": [0.45, -0.56, 0.32], "obstacle": {"center": [0.4, -0.02, 0.12], "radius": 0.12}, "table_height": 0.0, "robot_base": [0, 0, 0]})
+    train = Context.from_dict(
+        {
+            "start": [0.45, 0.5, 0.1],
+            "goal": [0.45, -0.56, 0.32],
+            "obstacle": {"center": [0.4, -0.02, 0.12], "radius": 0.12},
+            "table_height": 0.0,
+            "robot_base": [0, 0, 0],
+        }
+    )
     ctx = train.replace(start=np.array([0.40, 0.62, 0.28]))
     taught = Demonstrator(side="close", height_m=0.20, clearance_m=0.04, speed_near=0.07, speed_far=0.22, noise_m=0.002)
     demo = validate_demonstration(train, taught.demonstrate(train, np.random.default_rng([0, 7919])))
@@ -82,8 +98,24 @@ def test_global_search_finds_an_optimum_in_a_corridor_narrower_than_its_grid():
 def test_a_corridor_seed_may_violate_by_a_whole_grid_step():
     # Low and close past a bag 11 cm across: the grid points nearest the corridor violate the tool
     # constraint by 2–4 cm, more than half the 9 cm step; seeding only within half a step missed it by 13 %.
-    train = Context.from_dict({"start": [0.45, 0.5, 0.1], "goal": [0.45, -0.56, 0.32], "obstacle": {"center": [0.4, -0.02, 0.12], "radius": 0.12}, "table_height": 0.0, "robot_base": [0, 0, 0]})
-    ctx = Context.from_dict({"start": [0.357, 0.545, 0.127], "goal": [0.544, -0.261, 0.171], "obstacle": {"center": [0.4302, 0.0141, 0.1263], "radius": 0.1091}, "table_height": 0.0, "robot_base": [0, 0, 0]})
+    train = Context.from_dict(
+        {
+            "start": [0.45, 0.5, 0.1],
+            "goal": [0.45, -0.56, 0.32],
+            "obstacle": {"center": [0.4, -0.02, 0.12], "radius": 0.12},
+            "table_height": 0.0,
+            "robot_base": [0, 0, 0],
+        }
+    )
+    ctx = Context.from_dict(
+        {
+            "start": [0.357, 0.545, 0.127],
+            "goal": [0.544, -0.261, 0.171],
+            "obstacle": {"center": [0.4302, 0.0141, 0.1263], "radius": 0.1091},
+            "table_height": 0.0,
+            "robot_base": [0, 0, 0],
+        }
+    )
     weights = learn(train, PRESETS["close-low"].demonstrate(train, np.random.default_rng(1)), Weights())
     grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, 0.025)
     exact, feasible = zip(*(evaluate_candidates(ctx, weights, chunk) for chunk in np.array_split(grid, 20)))

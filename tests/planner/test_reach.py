@@ -48,8 +48,15 @@ def test_strong_weights_keep_every_sample_where_the_arm_reaches(path):
 
 def test_a_start_outside_the_model_may_still_leave_it():
     # 0.83 m from the shoulder stretched (0.04 m outside): the path may go no farther out than that
-    ctx = Context.from_dict({"start": [0.78, 0.3, 0.1], "goal": [0.45, -0.4, 0.2], "obstacle": {"center": [0.5, 0.0, 0.1], "radius": 0.08},
-                             "table_height": 0.0, "robot_base": [0.0, 0.0, 0.0]})
+    ctx = Context.from_dict(
+        {
+            "start": [0.78, 0.3, 0.1],
+            "goal": [0.45, -0.4, 0.2],
+            "obstacle": {"center": [0.5, 0.0, 0.1], "radius": 0.08},
+            "table_height": 0.0,
+            "robot_base": [0.0, 0.0, 0.0],
+        }
+    )
     start_margin = float(GRIPPER_DOWN_REACH.margin(ctx.start[None, :])[0])
     assert start_margin < -0.02
     p = plan(ctx, Weights())

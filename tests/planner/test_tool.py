@@ -15,7 +15,10 @@ def test_box_distance_is_the_euclidean_distance_to_the_box():
     tool = ToolEnvelope((ToolPart("cube", -0.02, 0.02, 0.02, 0.03),))
     tcp = (np.array([0.0]), np.array([0.0]), np.array([0.5]))  # one TCP sample
     # straight below the box: the gap to its bottom face; off a corner edge: the 2-D diagonal
-    below, edge = tool.part_distances(NumpyOps, tcp, (0.0, 0.0, 0.3))[0], tool.part_distances(NumpyOps, tcp, (0.1, 0.07, 0.5))[0]
+    below, edge = (
+        tool.part_distances(NumpyOps, tcp, (0.0, 0.0, 0.3))[0],
+        tool.part_distances(NumpyOps, tcp, (0.1, 0.07, 0.5))[0],
+    )
     assert below[0] == pytest.approx(0.18, abs=1e-9)
     assert edge[0] == pytest.approx(np.hypot(0.08, 0.04), abs=1e-9)
     assert tool.clearance(np.array([[0.0, 0.0, 0.5]]), [0.0, 0.0, 0.3], 0.1)[0] == pytest.approx(0.08, abs=1e-9)
@@ -104,5 +107,10 @@ def test_the_constraint_jacobian_is_exact_where_the_hand_is_nearest():
     p = ctx.obstacle_center + [-0.05, -0.2, -0.02]  # a low pass beside the sphere: the hand overlaps it
     values, jac = (np.asarray(a) for a in g(p, scene, theta))
     assert values[:80].min() < 0  # the tool rows are violated: their gradient must lead SLSQP out
-    fd = np.column_stack([(np.asarray(g(p + e, scene, theta)[0]) - np.asarray(g(p - e, scene, theta)[0])).ravel() / 2e-6 for e in np.eye(3) * 1e-6])
+    fd = np.column_stack(
+        [
+            (np.asarray(g(p + e, scene, theta)[0]) - np.asarray(g(p - e, scene, theta)[0])).ravel() / 2e-6
+            for e in np.eye(3) * 1e-6
+        ]
+    )
     assert np.allclose(jac, fd, atol=1e-5)

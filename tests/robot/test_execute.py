@@ -15,8 +15,14 @@ from robot.exceptions import InvalidRobotInputError, UnreachableTargetError, Wor
 from tests.robot.helpers import min_jerk
 
 CONTRACT_KEYS = {
-    "rms_error_m", "max_error_m", "final_error_m", "realtime_factor", "max_torque_ratio",
-    "joint_limit_violations", "contacts", "executed",
+    "rms_error_m",
+    "max_error_m",
+    "final_error_m",
+    "realtime_factor",
+    "max_torque_ratio",
+    "joint_limit_violations",
+    "contacts",
+    "executed",
 }
 
 
@@ -46,7 +52,9 @@ def test_result_dictionary_keeps_the_contract(scenario1):
     assert isinstance(doc["joint_limit_violations"], int) and doc["realtime_factor"] > 0
     assert doc["rms_error_m"] < 0.005 and doc["max_error_m"] >= doc["rms_error_m"]
     assert len(doc["executed"]["t"]) == len(doc["executed"]["x"]) == 421  # 0 … 4.2 s at 100 Hz
-    assert doc["executed"]["t"][0] == 0.0 and np.linalg.norm(np.subtract(doc["executed"]["x"][0], scenario1.start)) < 1e-3
+    assert (
+        doc["executed"]["t"][0] == 0.0 and np.linalg.norm(np.subtract(doc["executed"]["x"][0], scenario1.start)) < 1e-3
+    )
     assert np.allclose(np.diff(doc["executed"]["t"]), 0.01)
 
 
@@ -80,7 +88,11 @@ def _plan_below_table(ctx):
     "make, error, text",
     [
         (_plan_below_table, WorkspaceError, "below the table"),
-        (lambda c: min_jerk(c.start, [1.2, 0.0, 0.2], 4.0), UnreachableTargetError, "out of the Panda's gripper-down reach"),
+        (
+            lambda c: min_jerk(c.start, [1.2, 0.0, 0.2], 4.0),
+            UnreachableTargetError,
+            "out of the Panda's gripper-down reach",
+        ),
         (lambda c: min_jerk(c.start, c.goal, 0.3), WorkspaceError, "m/s"),
         (lambda c: min_jerk(c.start, c.goal, 1000.0, samples=400), WorkspaceError, "are the times in seconds"),
     ],

@@ -24,14 +24,20 @@ _POSES = ([0.45, 0.50, 0.10], [0.62, -0.22, 0.05], [0.35, 0.0, 0.40], [0.70, 0.3
 
 
 def _gripper_geoms(model: mujoco.MjModel) -> list[int]:
-    return [g for g in range(model.ngeom) if model.body(int(model.geom_bodyid[g])).name in _GRIPPER_BODIES and model.geom_contype[g]]
+    return [
+        g
+        for g in range(model.ngeom)
+        if model.body(int(model.geom_bodyid[g])).name in _GRIPPER_BODIES and model.geom_contype[g]
+    ]
 
 
 def _in_part(offsets: np.ndarray, part) -> np.ndarray:
     """Which TCP-relative world offsets lie in one of the planner's boxes (1e-6 m slack)."""
     return (
-        (np.abs(offsets[:, 0]) <= part.half_x + 1e-6) & (np.abs(offsets[:, 1]) <= part.half_y + 1e-6)
-        & (offsets[:, 2] >= part.z_low - 1e-6) & (offsets[:, 2] <= part.z_high + 1e-6)
+        (np.abs(offsets[:, 0]) <= part.half_x + 1e-6)
+        & (np.abs(offsets[:, 1]) <= part.half_y + 1e-6)
+        & (offsets[:, 2] >= part.z_low - 1e-6)
+        & (offsets[:, 2] <= part.z_high + 1e-6)
     )
 
 
@@ -67,7 +73,9 @@ def test_planner_tool_clearance_errs_on_the_safe_side_of_mujoco_distances(name):
     c, r = ctx.obstacle_center, ctx.obstacle_radius
     # TCP points around the sphere's flank and top, 2–12 cm out, where the hand is what comes closest
     directions = [np.array([np.cos(a), np.sin(a), 0.0]) for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
-    points = [c + (r + gap) * u + [0.0, 0.0, dz] for u in directions for gap, dz in ((0.04, -0.03), (0.08, 0.05))] + [c + [0.0, 0.0, r + 0.05]]
+    points = [c + (r + gap) * u + [0.0, 0.0, dz] for u in directions for gap, dz in ((0.04, -0.03), (0.08, 0.05))] + [
+        c + [0.0, 0.0, r + 0.05]
+    ]
     reachable = 0
     for x in points:
         sim.reset(x)

@@ -34,7 +34,9 @@ def test_rms_and_max_cover_the_plan_but_not_the_settle_time():
     tr.tick(1.2, 0.05, 1.3, np.zeros(7), False)  # settling: counts for torque and final error only
     assert tr.rms_error == pytest.approx(0.003) and tr.max_error == pytest.approx(0.003)
     assert tr.max_torque_ratio == pytest.approx(1.3) and tr.final_error == pytest.approx(0.05)
-    result = tr.result(now=1.5, wall_s=0.1, contacts=[ContactEvent("table", 0.3, 0.002)], executed=_tracker().ref.trajectory)
+    result = tr.result(
+        now=1.5, wall_s=0.1, contacts=[ContactEvent("table", 0.3, 0.002)], executed=_tracker().ref.trajectory
+    )
     doc = result.to_dict()
     assert doc["realtime_factor"] == pytest.approx(15.0)
     assert doc["contacts"] == [{"with": "table", "t": 0.3, "depth_m": 0.002, "links": []}]

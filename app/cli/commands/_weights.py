@@ -11,7 +11,10 @@ from planner import FEATURE_SETS, Weights
 def add_weights_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--weights", help="weights JSON (default: the untrained learner)")
     parser.add_argument(
-        "--feature-set", choices=FEATURE_SETS, default=None, help="feature set of the untrained weights (default: rbf); ignored with --weights"
+        "--feature-set",
+        choices=FEATURE_SETS,
+        default=None,
+        help="feature set of the untrained weights (default: rbf); ignored with --weights",
     )
     parser.add_argument("--waypoints", type=int, default=1, help="middle waypoints of the path model (the paper's: 1)")
 

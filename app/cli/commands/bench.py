@@ -20,7 +20,9 @@ PACKAGES = ("planner", "robot", "app")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true", help="fewer repeats and coarser grids (about a minute)")
-    parser.add_argument("--only", choices=PACKAGES, action="append", help="run only this package's benchmarks (repeatable)")
+    parser.add_argument(
+        "--only", choices=PACKAGES, action="append", help="run only this package's benchmarks (repeatable)"
+    )
     parser.add_argument("--json", action="store_true", help="print the results as JSON alone on stdout")
     parser.add_argument("--out", help="also write the JSON results to this file")
 

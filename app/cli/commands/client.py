@@ -32,10 +32,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.add_argument("--url", required=True, help="server address, http://host:port or ws://host:port")
     parser.add_argument("--participant", required=True, help="participant ID to sign in with")
-    parser.add_argument("--script", required=True, help="JSON list of steps, e.g. [{\"plan\": true}]")
+    parser.add_argument("--script", required=True, help='JSON list of steps, e.g. [{"plan": true}]')
     parser.add_argument("--json", action="store_true", help="print the results as one JSON document on stdout")
-    parser.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for each answer of the server (default 60)")
-    parser.add_argument("--speed", type=float, default=1.0, help="play demonstrations this many times faster (default 1)")
+    parser.add_argument(
+        "--timeout", type=float, default=60.0, help="seconds to wait for each answer of the server (default 60)"
+    )
+    parser.add_argument(
+        "--speed", type=float, default=1.0, help="play demonstrations this many times faster (default 1)"
+    )
     parser.add_argument("--free-play", action="store_true", help="sign in to a free-play session (no study protocol)")
 
 
@@ -53,14 +57,21 @@ def run(args: argparse.Namespace) -> int:
 
     results: list[dict] = []
     failure: ScriptStepFailedError | None = None
-    with HeadlessClient(args.url, args.participant, timeout=args.timeout, speed=args.speed, free_play=args.free_play) as client:
+    with HeadlessClient(
+        args.url, args.participant, timeout=args.timeout, speed=args.speed, free_play=args.free_play
+    ) as client:
         try:
             results = run_script(client, steps, on_result=show)
         except ScriptStepFailedError as exc:
             results, failure = exc.results, exc  # type: ignore[attr-defined]
         state = client.state() if client.conn is not None and client.conn.connected else {}
-    doc = {"participant": args.participant, "ok": failure is None, "steps": results,
-           "final_step": state.get("step"), "revision": state.get("revision")}
+    doc = {
+        "participant": args.participant,
+        "ok": failure is None,
+        "steps": results,
+        "final_step": state.get("step"),
+        "revision": state.get("revision"),
+    }
     if args.json:
         write_output(doc, as_json=True, out=None)
     if failure is not None:

@@ -14,7 +14,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_context_argument(parser)
     parser.add_argument("--traj", required=True, help="trajectory JSON {t, x, v?} or a `prefteach plan` output")
     parser.add_argument("--feature-set", choices=("rbf", "paper"), default="rbf", help="which features to count")
-    parser.add_argument("--demo", action="store_true", help="treat it as a raw demonstration: validate, filter, resample first")
+    parser.add_argument(
+        "--demo", action="store_true", help="treat it as a raw demonstration: validate, filter, resample first"
+    )
     add_output_arguments(parser)
 
 

@@ -15,7 +15,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_context_argument(parser)
     parser.add_argument("--demo", required=True, help="demonstration JSON {t, x}: timestamped positions at any rate")
     add_weights_arguments(parser)
-    parser.add_argument("--part", choices=("path", "velocity", "both"), default="both", help="which weights the demonstration teaches")
+    parser.add_argument(
+        "--part", choices=("path", "velocity", "both"), default="both", help="which weights the demonstration teaches"
+    )
     add_output_arguments(parser, "the new weights", " (feed it back with --weights)")
 
 
@@ -26,6 +28,8 @@ def run(args: argparse.Namespace) -> int:
     context = load_context(args.context)
     before = load_weights(args)
     after = learn(context, read_json(args.demo, "demonstration"), before, part=args.part, n_waypoints=args.waypoints)
-    summary = f"updated the {args.part} weights ({after.feature_set} features): |Δθ| = {weight_change(before, after):.3f}"
+    summary = (
+        f"updated the {args.part} weights ({after.feature_set} features): |Δθ| = {weight_change(before, after):.3f}"
+    )
     write_output(after.to_dict(), as_json=args.json, out=args.out, summary=summary if args.out else None)
     return 0

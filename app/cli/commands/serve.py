@@ -14,8 +14,12 @@ HELP = "Start the browser teaching app (viser) on http://HOST:PORT; one particip
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from app.web.server import DEFAULT_HOST, DEFAULT_PORT, DEFAULT_SCENARIO, default_db_path
 
-    parser.add_argument("--host", default=DEFAULT_HOST, help=f"address to bind (default {DEFAULT_HOST}: this machine only)")
-    parser.add_argument("--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT}; 0 = any free port)")
+    parser.add_argument(
+        "--host", default=DEFAULT_HOST, help=f"address to bind (default {DEFAULT_HOST}: this machine only)"
+    )
+    parser.add_argument(
+        "--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT}; 0 = any free port)"
+    )
     parser.add_argument("--db", default=None, help=f"study database (default {default_db_path()})")
     parser.add_argument("--scenario", default=DEFAULT_SCENARIO, help="scene shown before sign-in and in free play")
 
@@ -32,7 +36,11 @@ def run(args: argparse.Namespace) -> int:
         server = TeachingServer(db, host=args.host, port=args.port, scenario=args.scenario)
     except OSError as exc:
         raise CommandError(f"cannot serve on {args.host}:{args.port}: {exc.strerror or exc}") from None
-    print(f"prefteach: serving http://{args.host}:{server.port}  (database {db}; Ctrl-C stops)", file=sys.stderr, flush=True)
+    print(
+        f"prefteach: serving http://{args.host}:{server.port}  (database {db}; Ctrl-C stops)",
+        file=sys.stderr,
+        flush=True,
+    )
     try:
         threading.Event().wait()
     except KeyboardInterrupt:

@@ -16,14 +16,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
     parser.add_argument("--out", required=True, help="folder for report.md, the PNG figures, summary.json and raw.json")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON alone on stdout")
-    parser.add_argument("--participants", type=int, default=DEFAULT_PARTICIPANTS,
-                        help=f"simulated participants (≥ 2; default {DEFAULT_PARTICIPANTS}, as in the paper)")
-    parser.add_argument("--seed", type=int, default=DEFAULT_SEED, help=f"seed of all randomness (default {DEFAULT_SEED})")
+    parser.add_argument(
+        "--participants",
+        type=int,
+        default=DEFAULT_PARTICIPANTS,
+        help=f"simulated participants (≥ 2; default {DEFAULT_PARTICIPANTS}, as in the paper)",
+    )
+    parser.add_argument(
+        "--seed", type=int, default=DEFAULT_SEED, help=f"seed of all randomness (default {DEFAULT_SEED})"
+    )
     parser.add_argument("--processes", type=int, default=None, help="worker processes (default: up to 2 cores)")
-    parser.add_argument("--repeats", type=int, default=REPEATS,
-                        help=f"comparison demonstrations, each by another simulated person (≥ 1; default {REPEATS})")
-    parser.add_argument("--random-scenes", type=int, default=RANDOM_SCENES,
-                        help=f"random comparison scenes per repeat (≥ 1; default {RANDOM_SCENES})")
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=REPEATS,
+        help=f"comparison demonstrations, each by another simulated person (≥ 1; default {REPEATS})",
+    )
+    parser.add_argument(
+        "--random-scenes",
+        type=int,
+        default=RANDOM_SCENES,
+        help=f"random comparison scenes per repeat (≥ 1; default {RANDOM_SCENES})",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,12 +52,17 @@ def run(args: argparse.Namespace) -> int:
         if value is not None and value < 1:
             raise StudyConfigError(name.replace("_", "-"), f"needs at least 1, got {value}")
     prepare_out(args.out)
-    config = StudyConfig(participants=args.participants, seed=args.seed, repeats=args.repeats, random_scenes=args.random_scenes)
+    config = StudyConfig(
+        participants=args.participants, seed=args.seed, repeats=args.repeats, random_scenes=args.random_scenes
+    )
     if args.processes is not None:
         config = replace(config, processes=args.processes)
-    print(f"study: {config.participants} participants, seed {config.seed}, {config.repeats} comparison repeats "
-          f"× {config.random_scenes} random scenes, "
-          f"{config.processes} processes", file=sys.stderr)
+    print(
+        f"study: {config.participants} participants, seed {config.seed}, {config.repeats} comparison repeats "
+        f"× {config.random_scenes} random scenes, "
+        f"{config.processes} processes",
+        file=sys.stderr,
+    )
     result = run_study(config)
     path = write_report(result, args.out)
     print(f"study: wrote {path} in {result['wall_time_s']:.0f} s", file=sys.stderr)

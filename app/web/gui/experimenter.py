@@ -26,7 +26,10 @@ class ExperimenterPanel:
         with self.gui.add_folder("Experimenter", expand_by_default=False):
             self.summary = self.gui.add_markdown("")
             self.gui.add_markdown(help_text("experimenter"))
-            self.export = self.gui.add_button(L.EXPORT, hint="Download this participant's tidy CSV tables as a zip file (all participants: prefteach export)")
+            self.export = self.gui.add_button(
+                L.EXPORT,
+                hint="Download this participant's tidy CSV tables as a zip file (all participants: prefteach export)",
+            )
 
     def refresh(self, state: dict[str, Any]) -> None:
         demos = state.get("demonstrations") or []

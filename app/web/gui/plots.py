@@ -74,10 +74,26 @@ class LearningPlots:
     def __post_init__(self) -> None:
         with self.gui.add_folder("Learning"):
             zero = (np.zeros(1), np.zeros(1))
-            self.history = self.gui.add_uplot(zero, _series(["-"], "update"), title="Path weights per update", aspect=1.6, scales=_PLAIN_X)
-            self.velocity = self.gui.add_uplot(zero, _series(["-"], "speed bin"), title="Velocity weights (latest)", aspect=1.6, scales=_PLAIN_X)
-            self.height = self.gui.add_uplot(zero, _series(["-"], "progress"), title="Height above table (m): plan vs demonstration", aspect=1.6, scales=_PLAIN_X)
-            self.speed = self.gui.add_uplot(zero, _series(["-"], "progress"), title="Speed (m/s): plan vs demonstration", aspect=1.6, scales=_PLAIN_X)
+            self.history = self.gui.add_uplot(
+                zero, _series(["-"], "update"), title="Path weights per update", aspect=1.6, scales=_PLAIN_X
+            )
+            self.velocity = self.gui.add_uplot(
+                zero, _series(["-"], "speed bin"), title="Velocity weights (latest)", aspect=1.6, scales=_PLAIN_X
+            )
+            self.height = self.gui.add_uplot(
+                zero,
+                _series(["-"], "progress"),
+                title="Height above table (m): plan vs demonstration",
+                aspect=1.6,
+                scales=_PLAIN_X,
+            )
+            self.speed = self.gui.add_uplot(
+                zero,
+                _series(["-"], "progress"),
+                title="Speed (m/s): plan vs demonstration",
+                aspect=1.6,
+                scales=_PLAIN_X,
+            )
 
     def show_weights(self, history: Sequence[dict[str, Any]]) -> None:
         """Plot each path weight over the updates so far, and the latest velocity weights per bin."""

@@ -90,6 +90,7 @@ class LikertPage(_Page):
             value = str(event.target.value)
             self.answers[statement] = int(value)
             group.label = L.likert_label(statement, value)
+
         return choose
 
     @property
@@ -125,7 +126,11 @@ class TlxPage(_Page):
                 w = wording[key]
                 self.gui.add_markdown(f"**{label}** — {w['question']}")
                 self.sliders[key] = self.gui.add_slider(
-                    label, min=0, max=100, step=TLX_STEP, initial_value=50,
+                    label,
+                    min=0,
+                    max=100,
+                    step=TLX_STEP,
+                    initial_value=50,
                     marks=((0, w["low"]), (100, w["high"])),
                 )
             self.message = self.gui.add_markdown("")
@@ -138,4 +143,3 @@ class TlxPage(_Page):
 
     async def _submit(self, _event: viser.GuiEvent) -> None:
         self.on_submit(self.values())
-

@@ -74,7 +74,9 @@ class TeachPanel:
     def refresh(self, state: dict[str, Any], *, recording: bool, pending: bool) -> None:
         """Enable exactly the controls the session allows now (``state["allowed"]``)."""
         allowed = set(state.get("allowed", ()))
-        self.instructions.content = f"**Step: {state.get('step', '?')}**{_count(state)}\n\n{state.get('instructions', '')}"
+        self.instructions.content = (
+            f"**Step: {state.get('step', '?')}**{_count(state)}\n\n{state.get('instructions', '')}"
+        )
         kinds = tuple(state.get("demo_kinds") or DEMO_KINDS)
         if tuple(self.kind.options) != kinds:
             self.kind.options = kinds

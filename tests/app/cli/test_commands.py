@@ -25,16 +25,24 @@ def test_learn_then_plan_round_trip(tmp_path, capsys):
     untrained = _json(capsys, ["plan", "--context", str(ctx_file), "--json"])
     assert len(untrained["trajectory"]["x"]) == 80 and untrained["metrics"]["side"] == "close"
 
-    counts = _json(capsys, ["features", "--context", str(ctx_file), "--traj", str(tmp_path / "d.json"), "--demo", "--json"])
+    counts = _json(
+        capsys, ["features", "--context", str(ctx_file), "--traj", str(tmp_path / "d.json"), "--demo", "--json"]
+    )
     assert counts["path"]["obstacle_side"] < 0 and len(counts["velocity"]["near"]) == 9
 
     w_file = tmp_path / "w.json"
-    learned = _json(capsys, ["learn", "--context", str(ctx_file), "--demo", str(tmp_path / "d.json"), "--json", "--out", str(w_file)])
+    learned = _json(
+        capsys,
+        ["learn", "--context", str(ctx_file), "--demo", str(tmp_path / "d.json"), "--json", "--out", str(w_file)],
+    )
     assert Weights.from_dict(json.loads(w_file.read_text())).to_dict() == learned
 
     trained = _json(capsys, ["plan", "--context", "scenario-2", "--weights", str(w_file), "--json"])
     assert trained["metrics"]["side"] == "far"
-    again = _json(capsys, ["features", "--context", "scenario-2", "--traj", str(tmp_path / "d.json"), "--feature-set", "paper", "--json"])
+    again = _json(
+        capsys,
+        ["features", "--context", "scenario-2", "--traj", str(tmp_path / "d.json"), "--feature-set", "paper", "--json"],
+    )
     assert set(again["path"]) == {"height", "obstacle_distance", "obstacle_side"}
 
 
@@ -50,7 +58,10 @@ def test_learn_then_plan_round_trip(tmp_path, capsys):
 def test_bad_input_exits_2_with_one_line(tmp_path, capsys, argv, words):
     files = {
         "demo": ({"t": [0, 1], "x": [[0.45, 0.5, 0.1], [0.45, -0.56, 0.32]]}),
-        "weights": {"path": {"height": 0, "obstacle_distance": 0, "obstacle_side": 0}, "velocity": {"near": [0], "far": [0] * 9}},
+        "weights": {
+            "path": {"height": 0, "obstacle_distance": 0, "obstacle_side": 0},
+            "velocity": {"near": [0], "far": [0] * 9},
+        },
     }
     paths = {}
     for key, doc in files.items():

@@ -8,7 +8,9 @@ def test_cli_output_into_a_closed_pipe_is_quiet():
     # like `prefteach plan ... | head`: the reader is gone before the JSON is written
     proc = subprocess.Popen(
         [sys.executable, "-m", "app.cli.main", "plan", "--context", "scenario-1", "--json"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     proc.stdout.close()
     _, err = proc.communicate(timeout=120)
@@ -26,7 +28,11 @@ def test_every_listed_command_is_built():
 def test_missing_input_file_is_one_line_and_exit_2(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "app.cli.main", "plan", "--context", str(tmp_path / "nope.json")],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 2
-    assert proc.stderr.strip().splitlines() == [f"prefteach: error: context file {str(tmp_path / 'nope.json')!r} does not exist"]
+    assert proc.stderr.strip().splitlines() == [
+        f"prefteach: error: context file {str(tmp_path / 'nope.json')!r} does not exist"
+    ]

@@ -51,27 +51,52 @@ def test_reconnecting_resumes_the_same_participant(url):
         client.continue_()
         before = client.state()
         after = client.reconnect()
-        assert (after["participant"], after["step"], after["revision"]) == ("hc-resume", before["step"], before["revision"])
+        assert (after["participant"], after["step"], after["revision"]) == (
+            "hc-resume",
+            before["step"],
+            before["revision"],
+        )
 
 
 def test_cli_script_prints_each_step_and_names_the_failing_one(url, tmp_path, capsys):
     script = tmp_path / "script.json"
-    script.write_text(json.dumps([{"continue": True}, {"demonstrate": "path", "trajectory": _demo(1)},
-                                  {"learn": "path"}, {"plan": True}]))
+    script.write_text(
+        json.dumps(
+            [{"continue": True}, {"demonstrate": "path", "trajectory": _demo(1)}, {"learn": "path"}, {"plan": True}]
+        )
+    )
     with pytest.raises(SystemExit) as info:
         main(["client", "--url", url, "--participant", "hc-cli", "--script", str(script), "--json", "--speed", "4"])
     assert info.value.code == 2
     out, err = capsys.readouterr()
     doc = json.loads(out)
-    assert [(s["step"], s["kind"], s["ok"]) for s in doc["steps"]] == [(1, "continue", True), (2, "demonstrate", True),
-                                                                        (3, "learn", True), (4, "plan", False)]
+    assert [(s["step"], s["kind"], s["ok"]) for s in doc["steps"]] == [
+        (1, "continue", True),
+        (2, "demonstrate", True),
+        (3, "learn", True),
+        (4, "plan", False),
+    ]
     assert doc["final_step"] == "e1-scenario-1-velocity"
     assert "step 4 (plan) failed" in err.strip().splitlines()[-1]
 
 
 def test_pilot_runs_concurrent_participants_and_reports_what_was_stored(url, capsys):
-    code = main(["pilot", "--url", url, "--participants", "2", "--seed", "5", "--speed", "4",
-                 "--until", "e1-scenario-1-velocity", "--json"])
+    code = main(
+        [
+            "pilot",
+            "--url",
+            url,
+            "--participants",
+            "2",
+            "--seed",
+            "5",
+            "--speed",
+            "4",
+            "--until",
+            "e1-scenario-1-velocity",
+            "--json",
+        ]
+    )
     report = json.loads(capsys.readouterr().out)
     assert code == 0 and report["errors"] == [] and report["completed"] == 2
     assert {p["final_step"] for p in report["participants"]} == {"e1-scenario-1-velocity"}
@@ -123,11 +148,16 @@ def test_a_scenario_change_aims_that_tabs_camera_at_the_new_task_only(url):
 
     def aimed_at(name):
         position, look_at = camera_pose(load_scenario(name))
-        return lambda m: all(k in m.camera for k in ("position", "look_at")) and np.allclose(
-            m.camera["position"], position, atol=1e-6) and np.allclose(m.camera["look_at"], look_at, atol=1e-6)
+        return lambda m: (
+            all(k in m.camera for k in ("position", "look_at"))
+            and np.allclose(m.camera["position"], position, atol=1e-6)
+            and np.allclose(m.camera["look_at"], look_at, atol=1e-6)
+        )
 
-    with HeadlessClient(url, "hc-cam", timeout=30, free_play=True) as client, \
-            HeadlessClient(url, "hc-cam-other", timeout=30, free_play=True) as other:
+    with (
+        HeadlessClient(url, "hc-cam", timeout=30, free_play=True) as client,
+        HeadlessClient(url, "hc-cam-other", timeout=30, free_play=True) as other,
+    ):
         client.set_scenario("scenario-2")
         client.conn.wait_for(aimed_at("scenario-2"), "the camera on scenario-2", 30)
         client.set_scenario("scenario-3")

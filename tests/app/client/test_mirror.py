@@ -10,8 +10,12 @@ from app.client.mirror import Mirror
 
 
 def _frame(name: str, owner: str = "", virtual: bool = False) -> _messages.FrameMessage:
-    msg = _messages.FrameMessage(name, _messages.FrameProps(show_axes=False, axes_length=0.1, axes_radius=0.01,
-                                                            origin_radius=0.02, origin_color=(0, 0, 0), scale=1.0))
+    msg = _messages.FrameMessage(
+        name,
+        _messages.FrameProps(
+            show_axes=False, axes_length=0.1, axes_radius=0.01, origin_radius=0.02, origin_color=(0, 0, 0), scale=1.0
+        ),
+    )
     msg.owner, msg.virtual = owner, virtual
     return msg
 

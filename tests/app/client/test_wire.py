@@ -37,8 +37,15 @@ def test_server_frames_decode_with_aligned_binary_buffers():
     colors = np.array([1, 2, 3], dtype=np.uint8)  # 3 bytes: the next buffer must be re-aligned
 
     def cloud(pts: np.ndarray) -> _messages.PointCloudProps:
-        return _messages.PointCloudProps(points=pts, colors=colors, point_size=0.1, point_shape="square",
-                                         precision="float32", scale=1.0, point_shading="flat")
+        return _messages.PointCloudProps(
+            points=pts,
+            colors=colors,
+            point_size=0.1,
+            point_shape="square",
+            precision="float32",
+            scale=1.0,
+            point_shading="flat",
+        )
 
     odd, props = cloud(np.ones((1, 3), np.float32)), cloud(points)
     frame = encode_server_frame([_messages.PointCloudMessage("/a", odd), _messages.PointCloudMessage("/b", props)])
@@ -94,7 +101,9 @@ def test_mirror_button_text_and_gizmo_round_trip(server):
         assert world == pytest.approx([0.4, 0.0, 0.4])
         conn.send(_messages.TransformControlsDragStartMessage("/demo/handle", owner=""))
         conn.send(_messages.TransformControlsUpdateMessage("/demo/handle", (1, 0, 0, 0), (0.2, 0.1, 0.3), owner=""))
-        conn.send(_messages.TransformControlsUpdateMessage("/demo/handle", (1, 0, 0, 0), (0.2, 0.1, 0.3), owner="7"))  # wrong owner: ignored
+        conn.send(
+            _messages.TransformControlsUpdateMessage("/demo/handle", (1, 0, 0, 0), (0.2, 0.1, 0.3), owner="7")
+        )  # wrong owner: ignored
         conn.send(_messages.TransformControlsDragEndMessage("/demo/handle", owner=""))
         conn.wait_for(lambda m: len(samples) >= 3, "gizmo callbacks")
         with pytest.raises(ElementNotFoundError, match="Readout"):
@@ -121,7 +130,12 @@ def test_per_client_nodes_shadow_shared_ones_and_modals_cover_the_page(server):
     server.scene.add_frame("/shadowed", position=(5.0, 0.0, 0.0), show_axes=False)
     server.gui.add_button("Next")
     with ViserConnection(f"http://127.0.0.1:{server.get_port()}", timeout=10) as conn:
-        conn.wait_for(lambda m: m.modals and ("/shadowed", "") in m.nodes and len([n for n in m.nodes if n[0] == "/shadowed"]) == 2, "both variants")
+        conn.wait_for(
+            lambda m: (
+                m.modals and ("/shadowed", "") in m.nodes and len([n for n in m.nodes if n[0] == "/shadowed"]) == 2
+            ),
+            "both variants",
+        )
         node = conn.read(lambda m: m.effective_node("/shadowed"))
         assert node.owner != "" and node.position == pytest.approx((0.0, 0.0, 1.0))
         assert conn.read(lambda m: m.in_top_modal(m.find("Next")))

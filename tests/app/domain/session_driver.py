@@ -41,7 +41,9 @@ def velocity_demo(context: Context, rng: np.random.Generator, near: float = 0.06
     return Trajectory(t=t[keep], x=x[keep] + rng.normal(0, 0.001, (keep.size, 3)))
 
 
-def step_once(session: TeachingSession, rng: np.random.Generator, corrections: dict[str, int] | None = None) -> str | None:
+def step_once(
+    session: TeachingSession, rng: np.random.Generator, corrections: dict[str, int] | None = None
+) -> str | None:
     """Do the next action the protocol allows; its name (``None`` once the study is done).
 
     ``corrections`` asks for that many corrective demonstrations per experiment-1 scenario.
@@ -50,7 +52,9 @@ def step_once(session: TeachingSession, rng: np.random.Generator, corrections: d
     kind, allowed, ctx = st["step_kind"], st["allowed"], Context.from_dict(st["context"])
     if kind == "done":
         return None
-    if kind == "familiarisation" or (kind == "review" and "advance" in allowed and not _wants_correction(st, corrections)):
+    if kind == "familiarisation" or (
+        kind == "review" and "advance" in allowed and not _wants_correction(st, corrections)
+    ):
         session.advance()
         return "advance"
     if kind == "tlx":
@@ -81,7 +85,9 @@ def _wants_correction(st: dict, corrections: dict[str, int] | None) -> bool:
     return done < wanted
 
 
-def run_until(session: TeachingSession, step: str, rng: np.random.Generator, corrections: dict[str, int] | None = None) -> int:
+def run_until(
+    session: TeachingSession, step: str, rng: np.random.Generator, corrections: dict[str, int] | None = None
+) -> int:
     """Act until the session reaches ``step``; the number of actions taken."""
     n = 0
     while session.state()["step"] != step:
@@ -94,8 +100,13 @@ def run_until(session: TeachingSession, step: str, rng: np.random.Generator, cor
 def confirmed(session: TeachingSession) -> dict:
     """What a participant has been shown as confirmed: the facts the durability test checks."""
     st = session.state()
-    return {"revision": st["revision"], "step": st["step"], "weights": st["weights"],
-            "demonstrations": [d["id"] for d in st["demonstrations"]], "history": [h["id"] for h in st["history"]]}
+    return {
+        "revision": st["revision"],
+        "step": st["step"],
+        "weights": st["weights"],
+        "demonstrations": [d["id"] for d in st["demonstrations"]],
+        "history": [h["id"] for h in st["history"]],
+    }
 
 
 def main(argv: list[str]) -> int:

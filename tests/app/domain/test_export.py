@@ -59,8 +59,14 @@ def test_one_row_per_observation_matching_the_database(study, exported):
         n = a._store.rows(f"SELECT COUNT(*) AS n FROM {table}")[0]["n"]
         assert len(exported[table]) == n, table
     assert [r["participant"] for r in exported["participants"]] == ["A", "B"]
-    assert {r["participant"]: r["step"] for r in exported["participants"]} == {"A": "e2-scenario-1-rate", "B": "free-play"}
-    assert [(r["study_index"], r["training_scenario"]) for r in exported["participants"]] == [("0", "scenario-1"), ("", "")]
+    assert {r["participant"]: r["step"] for r in exported["participants"]} == {
+        "A": "e2-scenario-1-rate",
+        "B": "free-play",
+    }
+    assert [(r["study_index"], r["training_scenario"]) for r in exported["participants"]] == [
+        ("0", "scenario-1"),
+        ("", ""),
+    ]
 
 
 def test_values_round_trip_as_typed_cells(exported):
@@ -84,8 +90,24 @@ def test_values_round_trip_as_typed_cells(exported):
 
 def test_participant_filter_and_json_output_match_the_csv(study, tmp_path):
     db = study[0]
-    proc = subprocess.run([sys.executable, "-m", "app.cli.main", "export", "--db", db, "--out", str(tmp_path), "--json",
-                           "--participant", "B"], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "app.cli.main",
+            "export",
+            "--db",
+            db,
+            "--out",
+            str(tmp_path),
+            "--json",
+            "--participant",
+            "B",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     tables = json.loads(proc.stdout)  # stdout holds the JSON alone
     assert all(r["participant"] == "B" for rows in tables.values() for r in rows)

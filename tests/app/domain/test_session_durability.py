@@ -167,12 +167,17 @@ def _assert_isolated(db: str, participants: tuple[str, ...]) -> None:
     for p in participants:
         s = TeachingSession.open(db, p, executor=ideal_arm)
         st = s.state()
-        own = {t: {r["id"] for r in s._store.rows(f"SELECT id FROM {t} WHERE participant = ?", (p,))}
-               for t in ("demonstrations", "weights", "plans")}
+        own = {
+            t: {r["id"] for r in s._store.rows(f"SELECT id FROM {t} WHERE participant = ?", (p,))}
+            for t in ("demonstrations", "weights", "plans")
+        }
         assert {d["id"] for d in st["demonstrations"]} == own["demonstrations"] and own["demonstrations"]
         assert {h["id"] for h in st["history"]} == own["weights"]
-        linked = s._store.rows("SELECT plan_id FROM likert WHERE participant = ? UNION "
-                               "SELECT plan_id FROM executions WHERE participant = ?", (p, p))
+        linked = s._store.rows(
+            "SELECT plan_id FROM likert WHERE participant = ? UNION "
+            "SELECT plan_id FROM executions WHERE participant = ?",
+            (p, p),
+        )
         assert {r["plan_id"] for r in linked} <= own["plans"]
         wlinks = s._store.rows("SELECT weights_id FROM plans WHERE participant = ?", (p,))
         assert {r["weights_id"] for r in wlinks} <= own["weights"]

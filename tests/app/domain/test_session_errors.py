@@ -5,8 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.exceptions import (AppError, DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError,
-                            LearningFailedError, ProtocolError, StoreError, UnknownTrajectoryError)
+from app.exceptions import (
+    AppError,
+    DemonstrationRejectedError,
+    ExecutionFailedError,
+    InvalidSessionInputError,
+    LearningFailedError,
+    ProtocolError,
+    StoreError,
+    UnknownTrajectoryError,
+)
 from app.domain.protocol import E1_STATEMENTS
 from app.domain.session import TeachingSession
 from app.domain.store import TABLES
@@ -17,10 +25,18 @@ from tests.app.domain.session_driver import FREE, TLX, ideal_arm, run_until
 
 
 def _snapshot(session):
-    counts = {t: session._store.rows(f"SELECT COUNT(*) AS n FROM {t} WHERE participant = ? AND "
-                                     + ("kind NOT IN ('demonstration_rejected', 'execution_failed', 'plan_failed')"  # logged refusals
-                                        if t == "events" else "1"),
-                                     (session.participant,))[0]["n"] for t in TABLES}
+    counts = {
+        t: session._store.rows(
+            f"SELECT COUNT(*) AS n FROM {t} WHERE participant = ? AND "
+            + (
+                "kind NOT IN ('demonstration_rejected', 'execution_failed', 'plan_failed')"  # logged refusals
+                if t == "events"
+                else "1"
+            ),
+            (session.participant,),
+        )[0]["n"]
+        for t in TABLES
+    }
     return counts, session.state()
 
 
@@ -59,7 +75,9 @@ def test_bad_ratings_are_refused_then_a_good_one_is_accepted(review):
 
 def test_out_of_order_actions_name_the_step_and_what_is_allowed(review):
     s, plan = review
-    _refused(s, s.advance, ProtocolError, r"step 'e1-scenario-1-review': cannot advance now \(allowed now: execute, rate\)")
+    _refused(
+        s, s.advance, ProtocolError, r"step 'e1-scenario-1-review': cannot advance now \(allowed now: execute, rate\)"
+    )
     _refused(s, lambda: s.submit_tlx(TLX), ProtocolError, "cannot submit tlx now")
     _refused(s, s.plan, ProtocolError, "cannot plan now")
     _refused(s, lambda: s.set_scenario("scenario-3"), ProtocolError, "cannot set scenario now")
@@ -68,7 +86,9 @@ def test_out_of_order_actions_name_the_step_and_what_is_allowed(review):
     assert s.set_scenario("scenario-1")["step"] == "e1-scenario-1-review"  # its own scenario: a no-op
     for statement in E1_STATEMENTS:
         s.rate(plan["id"], statement, 4)
-    _refused(s, lambda: s.add_demonstration(demo, "velocity"), ProtocolError, "takes path demonstrations, not 'velocity'")
+    _refused(
+        s, lambda: s.add_demonstration(demo, "velocity"), ProtocolError, "takes path demonstrations, not 'velocity'"
+    )
     _refused(s, lambda: s.add_demonstration(demo, "sideways"), InvalidSessionInputError, "^kind: must be one of")
     assert s.advance()["step"] == "e1-scenario-2-review"
 
@@ -83,15 +103,18 @@ def test_demonstrations_failing_validation_store_nothing_but_are_logged(review):
     far_start = {"t": good["t"], "x": (np.asarray(good["x"]) + [0, 0, 0.2]).tolist()}
     backwards = {"t": good["t"][::-1], "x": good["x"]}
     nan = {"t": good["t"], "x": [[float("nan")] * 3] + good["x"][1:]}
-    for bad, match in ((two_points, "^demonstration rejected: t: needs at least"),
-                       (far_start, "^demonstration rejected: x: its first sample is"),
-                       (backwards, "^demonstration rejected: t: must be strictly increasing"),
-                       (nan, "^demonstration rejected: x: contains NaN"),
-                       ({"t": [0, 1, 2, 3, 4, 5]}, "^demonstration rejected: x: missing"),
-                       ("not a trajectory", "^demonstration rejected: demonstration:")):
+    for bad, match in (
+        (two_points, "^demonstration rejected: t: needs at least"),
+        (far_start, "^demonstration rejected: x: its first sample is"),
+        (backwards, "^demonstration rejected: t: must be strictly increasing"),
+        (nan, "^demonstration rejected: x: contains NaN"),
+        ({"t": [0, 1, 2, 3, 4, 5]}, "^demonstration rejected: x: missing"),
+        ("not a trajectory", "^demonstration rejected: demonstration:"),
+    ):
         _refused(s, lambda: s.add_demonstration(bad, "path"), DemonstrationRejectedError, match)
-    rejected = s._store.rows("SELECT COUNT(*) AS n FROM events WHERE participant = ? AND kind = 'demonstration_rejected'",
-                             (s.participant,))[0]["n"]
+    rejected = s._store.rows(
+        "SELECT COUNT(*) AS n FROM events WHERE participant = ? AND kind = 'demonstration_rejected'", (s.participant,)
+    )[0]["n"]
     assert rejected == 6  # the experimenter sees every rejection in events.csv
     demo_id = s.add_demonstration(good, "path")  # still usable: the correction is accepted and learned
     st = s.state()
@@ -105,8 +128,18 @@ def test_incomplete_or_invalid_tlx_is_refused(tmp_path):
     missing = {k: v for k, v in TLX.items() if k != "effort"}
     _refused(s, lambda: s.submit_tlx(missing), InvalidSessionInputError, r"^tlx.effort: missing")
     _refused(s, lambda: s.submit_tlx({**TLX, "fun": 3}), InvalidSessionInputError, "^tlx.fun: unknown scale")
-    _refused(s, lambda: s.submit_tlx({**TLX, "mental": 101}), InvalidSessionInputError, "^tlx.mental: must be between 0 and 100")
-    _refused(s, lambda: s.submit_tlx({**TLX, "physical": "low"}), InvalidSessionInputError, "^tlx.physical: expected a number")
+    _refused(
+        s,
+        lambda: s.submit_tlx({**TLX, "mental": 101}),
+        InvalidSessionInputError,
+        "^tlx.mental: must be between 0 and 100",
+    )
+    _refused(
+        s,
+        lambda: s.submit_tlx({**TLX, "physical": "low"}),
+        InvalidSessionInputError,
+        "^tlx.physical: expected a number",
+    )
     _refused(s, lambda: s.submit_tlx([1, 2, 3]), InvalidSessionInputError, "^tlx: expected an object")
     s.submit_tlx(TLX)
     assert s.state()["step"] == "e2-scenario-1-ground-truth"
@@ -132,7 +165,9 @@ def test_bad_participant_ids_modes_and_scenarios_are_named(tmp_path):
     with pytest.raises(InvalidSessionInputError, match="^scenario: unknown scenario 'scenario-9'"):
         free.set_scenario("scenario-9")
     with pytest.raises(InvalidSessionInputError, match="^obstacle.radius: must be positive"):
-        free.set_scenario({**load_scenario("scenario-1").to_dict(), "obstacle": {"center": [0.5, 0, 0.1], "radius": -1}})
+        free.set_scenario(
+            {**load_scenario("scenario-1").to_dict(), "obstacle": {"center": [0.5, 0, 0.1], "radius": -1}}
+        )
     assert free.state()["scenario"] == "scenario-1"
 
 
@@ -140,8 +175,10 @@ def test_weights_from_an_incompatible_planner_are_a_clear_store_error(tmp_path):
     db = str(tmp_path / "s.db")
     s = TeachingSession.open(db, "P09")
     with s._store.transaction() as conn:  # as if written by a planner with other path features
-        conn.execute("UPDATE participants SET weights_json = ? WHERE participant = 'P09'",
-                     ('{"feature_set": "rbf", "path": {"height": 1.0}, "velocity": {"near": [], "far": []}}',))
+        conn.execute(
+            "UPDATE participants SET weights_json = ? WHERE participant = 'P09'",
+            ('{"feature_set": "rbf", "path": {"height": 1.0}, "velocity": {"near": [], "far": []}}',),
+        )
     s.close()
     with pytest.raises(StoreError, match="^participant 'P09': the stored weights do not fit this planner"):
         TeachingSession.open(db, "P09")
@@ -150,11 +187,19 @@ def test_weights_from_an_incompatible_planner_are_a_clear_store_error(tmp_path):
 def test_the_experimenter_can_skip_an_unfinished_review_but_not_a_demonstration(review):
     s, plan = review
     st = s.state()
-    assert st["time_limit_s"] == 600 and st["step_started_at"] <= s._store.rows("SELECT MAX(created_at) AS t FROM events")[0]["t"]
+    assert (
+        st["time_limit_s"] == 600
+        and st["step_started_at"] <= s._store.rows("SELECT MAX(created_at) AS t FROM events")[0]["t"]
+    )
     assert s.advance(force=True)["step"] == "e1-scenario-2-review"  # unrated: the participant ran out of time
-    forced = s._store.rows("SELECT detail_json FROM events WHERE participant = ? AND kind = 'advance'", (s.participant,))
+    forced = s._store.rows(
+        "SELECT detail_json FROM events WHERE participant = ? AND kind = 'advance'", (s.participant,)
+    )
     assert '"forced": true' in forced[-1]["detail_json"]
-    assert s._store.rows("SELECT scenario FROM feedback WHERE participant = ?", (s.participant,))[-1]["scenario"] == "scenario-1"
+    assert (
+        s._store.rows("SELECT scenario FROM feedback WHERE participant = ?", (s.participant,))[-1]["scenario"]
+        == "scenario-1"
+    )
     other = TeachingSession.open(s._store.path, "P10", executor=ideal_arm)
     other.advance()
     _refused(other, lambda: other.advance(force=True), ProtocolError, "step 'e1-scenario-1-path': cannot advance now")

@@ -78,9 +78,13 @@ def test_experiment_2_shows_counterbalanced_trajectories_and_scores_them(finishe
         assert fe["dummy-2"]["obstacle_side"] > fe["optimized"]["obstacle_side"]  # dummy 2 is on the far side
     ratings = _rows(session, "SELECT * FROM likert WHERE participant = ? AND experiment = 'experiment-2'")
     assert len(ratings) == 9 and {r["statement"] for r in ratings} == set(E2_STATEMENTS)
-    means = _rows(session, "SELECT scenario, learned FROM demonstrations WHERE participant = ? AND purpose = 'ground_truth_mean'")
+    means = _rows(
+        session, "SELECT scenario, learned FROM demonstrations WHERE participant = ? AND purpose = 'ground_truth_mean'"
+    )
     trained = _rows(session, "SELECT training_scenario FROM participants WHERE participant = ?")[0]["training_scenario"]
-    assert {(m["scenario"], m["learned"]) for m in means} == {(s, int(s == trained)) for s in ("scenario-1", "scenario-2", "scenario-3")}
+    assert {(m["scenario"], m["learned"]) for m in means} == {
+        (s, int(s == trained)) for s in ("scenario-1", "scenario-2", "scenario-3")
+    }
 
 
 def test_the_real_arm_executed_every_rated_trajectory(finished):
@@ -106,7 +110,10 @@ def test_experiment_2_trains_on_scenario_3_for_the_next_participant(tmp_path):
     TeachingSession.open(db, "experimenter", mode="free").close()  # free play does not count
     second = TeachingSession.open(db, "second", executor=lambda c, t: {"rms_error_m": 0.0})
     run_until(second, "e2-scenario-1-rate", np.random.default_rng(2))
-    means = _rows(second, "SELECT scenario FROM demonstrations WHERE participant = ? AND purpose = 'ground_truth_mean' AND learned = 1")
+    means = _rows(
+        second,
+        "SELECT scenario FROM demonstrations WHERE participant = ? AND purpose = 'ground_truth_mean' AND learned = 1",
+    )
     assert [m["scenario"] for m in means] == ["scenario-3"]
 
 
@@ -128,7 +135,11 @@ def test_free_play_allows_any_order_and_learns_every_kind(tmp_path):
 
 def test_experiment_2_documents_do_not_give_the_dummies_away(finished):
     session, _ = finished
-    rows = _rows(session, "SELECT source, duration_s, plan_json FROM plans WHERE participant = ? AND experiment = 'experiment-2'")
+    rows = _rows(
+        session, "SELECT source, duration_s, plan_json FROM plans WHERE participant = ? AND experiment = 'experiment-2'"
+    )
     for scenario_rows in (rows[0:3], rows[3:6], rows[6:9]):
-        assert {tuple(sorted(json.loads(r["plan_json"]))) for r in scenario_rows} == {("id", "label", "scenario", "trajectory")}
+        assert {tuple(sorted(json.loads(r["plan_json"]))) for r in scenario_rows} == {
+            ("id", "label", "scenario", "trajectory")
+        }
         assert max(r["duration_s"] for r in scenario_rows) - min(r["duration_s"] for r in scenario_rows) < 1e-6

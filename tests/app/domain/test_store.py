@@ -12,10 +12,21 @@ from app.domain.store import MIGRATIONS, SCHEMA_VERSION, Store, insert
 
 
 def _participant(conn: sqlite3.Connection, name: str) -> None:
-    insert(conn, "participants", {
-        "participant": name, "number": 0, "created_at": 0.0, "mode": "study", "step": "familiarisation",
-        "weights_json": {"path": {}}, "step_started_at": 0.0, "revision": 0, "updated_at": 0.0,
-    })
+    insert(
+        conn,
+        "participants",
+        {
+            "participant": name,
+            "number": 0,
+            "created_at": 0.0,
+            "mode": "study",
+            "step": "familiarisation",
+            "weights_json": {"path": {}},
+            "step_started_at": 0.0,
+            "revision": 0,
+            "updated_at": 0.0,
+        },
+    )
 
 
 def test_new_file_gets_latest_schema_in_wal_mode(tmp_path):

@@ -8,8 +8,16 @@ from app.cli.main import main
 from app.exceptions import StudyConfigError
 from app.simulated_study import comparison
 from app.simulated_study.comparison import demonstration, demonstrator, run_method
-from app.simulated_study.scenes import (MIN_SHIFT, SHIFT_BINS, is_admissible, new_scenes, phase_shift, random_scenes,
-                              same_phase_scenes, training_scene)
+from app.simulated_study.scenes import (
+    MIN_SHIFT,
+    SHIFT_BINS,
+    is_admissible,
+    new_scenes,
+    phase_shift,
+    random_scenes,
+    same_phase_scenes,
+    training_scene,
+)
 from app.simulated_study.experiment2 import run_experiment2
 from app.simulated_study.participants import make_participants
 from planner import Weights, plan
@@ -38,7 +46,9 @@ def test_bad_settings_name_the_field(n, seed, field):
         make_participants(n, seed)
 
 
-@pytest.mark.parametrize("flag, value", [("--participants", "1"), ("--repeats", "0"), ("--processes", "0"), ("--random-scenes", "0")])
+@pytest.mark.parametrize(
+    "flag, value", [("--participants", "1"), ("--repeats", "0"), ("--processes", "0"), ("--random-scenes", "0")]
+)
 def test_cli_refuses_bad_settings_with_one_line(capsys, flag, value, tmp_path):
     out = tmp_path / "never-written"
     with pytest.raises(SystemExit) as exc:
@@ -63,7 +73,9 @@ def test_experiment2_is_reproducible_and_the_optimised_path_beats_the_dummies():
     first, again = run_experiment2(person), run_experiment2(person)
     assert first == again
     for name, row in first["scenarios"].items():
-        assert row["optimized"]["distance_error"] < min(row["dummy1"]["distance_error"], row["dummy2"]["distance_error"]), name
+        assert row["optimized"]["distance_error"] < min(
+            row["dummy1"]["distance_error"], row["dummy2"]["distance_error"]
+        ), name
 
 
 def test_comparison_scenes_need_the_demonstration_to_teach_the_side():
@@ -105,7 +117,25 @@ def test_dmp_in_the_comparison_is_reproducible_and_replays_the_demonstrated_slow
 
 def test_study_command_writes_the_report_and_prints_the_contract(tmp_path, capsys):
     out = tmp_path / "study"
-    assert main(["study", "--out", str(out), "--participants", "2", "--seed", "1", "--repeats", "2", "--random-scenes", "3", "--json"]) == 0
+    assert (
+        main(
+            [
+                "study",
+                "--out",
+                str(out),
+                "--participants",
+                "2",
+                "--seed",
+                "1",
+                "--repeats",
+                "2",
+                "--random-scenes",
+                "3",
+                "--json",
+            ]
+        )
+        == 0
+    )
     doc = json.loads(capsys.readouterr().out)
     for scenario in ("scenario-1", "scenario-2", "scenario-3"):
         for kind in ("optimized", "dummy1", "dummy2"):
@@ -124,8 +154,14 @@ def test_study_command_writes_the_report_and_prints_the_contract(tmp_path, capsy
         assert row["same_phase"]["scenes"] == 9
     report = (out / "report.md").read_text()
     assert "Seed **1**" in report and "--seed 1" in report and "--repeats 2" in report
-    for png in ("comparison_top_view.png", "comparison_same_phase_top_view.png", "comparison_velocity_by_shift.png",
-                "experiment2_spider.png", "experiment1_feedback.png", "experiment2_top_view.png"):
+    for png in (
+        "comparison_top_view.png",
+        "comparison_same_phase_top_view.png",
+        "comparison_velocity_by_shift.png",
+        "experiment2_spider.png",
+        "experiment1_feedback.png",
+        "experiment2_top_view.png",
+    ):
         img = mpimg.imread(out / png)[..., :3]
         assert img.shape[0] > 200 and float((img.min(axis=-1) < 0.9).mean()) > 0.01, png
         assert png in report
@@ -164,6 +200,14 @@ def test_the_study_bench_times_a_small_study_with_its_targets():
     from app.bench.simulated_study import run_benchmarks
 
     figures = run_benchmarks(quick=True)
-    assert figures["config"] == {"participants": 4, "seed": 0, "processes": figures["config"]["processes"], "repeats": 1, "random_scenes": 5}
+    assert figures["config"] == {
+        "participants": 4,
+        "seed": 0,
+        "processes": figures["config"]["processes"],
+        "repeats": 1,
+        "random_scenes": 5,
+    }
     assert figures["study_wall_s"] > 0 and figures["report_wall_s"] > 0
-    assert figures["targets"]["ours_beats_both_dummies_everywhere"] and figures["targets"]["ours_keeps_side_in_all_scenes"]
+    assert (
+        figures["targets"]["ours_beats_both_dummies_everywhere"] and figures["targets"]["ours_keeps_side_in_all_scenes"]
+    )

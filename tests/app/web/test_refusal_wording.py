@@ -63,11 +63,15 @@ def _rejecting_demo() -> str:
     return p.stop_demo()
 
 
-@pytest.mark.parametrize("produce", [
-    lambda: _status_of(_learn_refused),
-    lambda: _status_of(_plan_bug),
-    _rejecting_demo,
-], ids=["expected-error", "unexpected-error", "demonstration-rejected"])
+@pytest.mark.parametrize(
+    "produce",
+    [
+        lambda: _status_of(_learn_refused),
+        lambda: _status_of(_plan_bug),
+        _rejecting_demo,
+    ],
+    ids=["expected-error", "unexpected-error", "demonstration-rejected"],
+)
 def test_every_status_refusal_the_server_writes_is_recognised(produce):
     text = produce()
     assert L.is_refusal(text), text
@@ -89,11 +93,19 @@ def test_page_refusals_are_recognised_and_keep_their_reason():
     assert "answer every statement" in L.refusal_reason(likert.message.content)
 
 
-@pytest.mark.parametrize("text", [
-    "Signed in as P01.", "Next step.", "Demonstration discarded.", "Demonstration recorded (4.2 s).",
-    "Learned from demonstration 3 (path). The new plan is shown.", "Scenario scenario-2.",
-    "Executed at 2× real time: tracking error RMS 3.1 mm, max 7.9 mm.", "Ready.",
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "Signed in as P01.",
+        "Next step.",
+        "Demonstration discarded.",
+        "Demonstration recorded (4.2 s).",
+        "Learned from demonstration 3 (path). The new plan is shown.",
+        "Scenario scenario-2.",
+        "Executed at 2× real time: tracking error RMS 3.1 mm, max 7.9 mm.",
+        "Ready.",
+    ],
+)
 def test_outcomes_that_are_not_refusals_are_not_taken_for_one(text):
     assert not L.is_refusal(text)
 
@@ -101,8 +113,11 @@ def test_outcomes_that_are_not_refusals_are_not_taken_for_one(text):
 def test_the_wording_is_written_nowhere_but_in_ui_labels():
     # a second copy of the wording would let the server drift from what the client recognises
     offenders = [
-        str(path.relative_to(APP)) for path in APP.rglob("*.py") if path.name != "ui_labels.py"
-        for literal in (L._REFUSED, L._FAILED, L._REJECTED.strip()) if literal in path.read_text()
+        str(path.relative_to(APP))
+        for path in APP.rglob("*.py")
+        if path.name != "ui_labels.py"
+        for literal in (L._REFUSED, L._FAILED, L._REJECTED.strip())
+        if literal in path.read_text()
     ]
     assert offenders == []
 

@@ -91,8 +91,11 @@ def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
         conn = client.conn
         conn.set_value(conn.read(lambda m: m.find(L.START_DEMO, "Button")), True)
         conn.wait_for(lambda m: not m.find(L.STOP_DEMO, "Button").disabled, "recording to start", 30)
-        client._drag(np.array([load_scenario("scenario-1").start + [0.02 * k, 0, 0.01 * k] for k in range(5)]), 0.3,
-                     conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner))
+        client._drag(
+            np.array([load_scenario("scenario-1").start + [0.02 * k, 0, 0.01 * k] for k in range(5)]),
+            0.3,
+            conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner),
+        )
     # the tab is gone mid-recording; the server drops its arm and nothing was stored
     deadline = time.time() + 10
     while len(server.participants) and time.time() < deadline:

@@ -40,12 +40,15 @@ def test_a_velocity_demonstration_drags_along_the_line_only(server):
         t = np.linspace(0.0, 6.0, 61)
         s = 0.5 - 0.5 * np.cos(np.pi * t / 6.0)
         off_line = np.array([0.0, 0.0, 0.15]) * np.sin(np.pi * s)[:, None]  # the hand wanders upwards
-        client.demonstrate({"t": t.tolist(), "x": (ctx.start + s[:, None] * (ctx.goal - ctx.start) + off_line).tolist()},
-                           "velocity")
+        client.demonstrate(
+            {"t": t.tolist(), "x": (ctx.start + s[:, None] * (ctx.goal - ctx.start) + off_line).tolist()}, "velocity"
+        )
         state = client.learn("velocity")
         assert state["step"] == "e1-scenario-1-review"
     with sqlite3.connect(server.db_path) as conn:
-        (doc,) = conn.execute("SELECT trajectory_json FROM demonstrations WHERE participant = 'T-vel' AND kind = 'velocity'").fetchone()
+        (doc,) = conn.execute(
+            "SELECT trajectory_json FROM demonstrations WHERE participant = 'T-vel' AND kind = 'velocity'"
+        ).fetchone()
     import json
 
     x = np.asarray(json.loads(doc)["x"])
@@ -69,8 +72,13 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
     try:
         conn = client.conn
         plans: list[float] = []
-        conn.add_listener(lambda msg, t: plans.append(t) if getattr(msg, "name", "") == "/traces/plan"
-                          and isinstance(msg, _messages.LineSegmentsMessage) else None)
+        conn.add_listener(
+            lambda msg, t: (
+                plans.append(t)
+                if getattr(msg, "name", "") == "/traces/plan" and isinstance(msg, _messages.LineSegmentsMessage)
+                else None
+            )
+        )
         first = client.plan()
         conn.set_value(conn.read(lambda m: m.find(L.EDIT_SCENE)), True)
         gizmo = conn.wait_for(lambda m: m.effective_node("/edit/obstacle"), "the obstacle gizmo")
@@ -81,14 +89,28 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
         for k in range(1, 31):  # 1.5 s at the browser's 20 Hz, 12 cm toward the robot
             time.sleep(0.05)
             position = ctx.obstacle_center + np.array([-0.004 * k, 0.0, 0.0])
-            conn.send(_messages.TransformControlsUpdateMessage("/edit/obstacle", (1.0, 0.0, 0.0, 0.0), tuple(position), owner=gizmo.owner))
+            conn.send(
+                _messages.TransformControlsUpdateMessage(
+                    "/edit/obstacle", (1.0, 0.0, 0.0, 0.0), tuple(position), owner=gizmo.owner
+                )
+            )
         conn.send(_messages.TransformControlsDragEndMessage("/edit/obstacle", owner=gizmo.owner))
-        conn.wait_for(lambda m: abs((m.state or {}).get("context", {}).get("obstacle", {}).get("center", [0])[0] - position[0]) < 1e-6,
-                      "the edited scene in the session", 30)
+        conn.wait_for(
+            lambda m: (
+                abs((m.state or {}).get("context", {}).get("obstacle", {}).get("center", [0])[0] - position[0]) < 1e-6
+            ),
+            "the edited scene in the session",
+            30,
+        )
         previews = len(plans) - before
         assert previews / (time.perf_counter() - started) >= 5  # live: most drag updates got a plan (bench: rate)
-        plan = client.conn.wait_for(lambda m: ((m.state or {}).get("plan") or {}).get("id") not in (None, first["id"])
-                                    and (m.state or {})["plan"], "a stored plan of the new scene", 30)
+        plan = client.conn.wait_for(
+            lambda m: (
+                ((m.state or {}).get("plan") or {}).get("id") not in (None, first["id"]) and (m.state or {})["plan"]
+            ),
+            "a stored plan of the new scene",
+            30,
+        )
         x = np.asarray(plan["trajectory"]["x"])
         assert np.linalg.norm(x - position, axis=1).min() > ctx.obstacle_radius  # clears the moved obstacle
     finally:
@@ -99,7 +121,9 @@ def test_the_experimenter_exports_this_participants_tables(server):
     client = _sign_in_free(server.url, "T-export")
     try:
         files: list = []
-        client.conn.add_listener(lambda msg, t: files.append(msg) if isinstance(msg, _messages.FileTransferStartDownload) else None)
+        client.conn.add_listener(
+            lambda msg, t: files.append(msg) if isinstance(msg, _messages.FileTransferStartDownload) else None
+        )
         client.conn.set_value(client.conn.read(lambda m: m.find(L.EXPORT, "Button")), True)
         client.conn.wait_for(lambda m: "exported" in (m.status.latest or ""), "the export", 30)
         assert files and files[0].filename == "prefteach-study.zip"

@@ -21,15 +21,27 @@ def test_a_regular_install_ships_every_asset_and_reads_its_own_copy(tmp_path):
         shutil.copytree(ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
     for name in ("setup.py", "pyproject.toml", "README.md"):
         shutil.copy(ROOT / name, src / name)
-    subprocess.run([sys.executable, "setup.py", "-q", "build_py", "--build-lib", str(site)], cwd=src,
-                   check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, "setup.py", "-q", "build_py", "--build-lib", str(site)],
+        cwd=src,
+        check=True,
+        capture_output=True,
+    )
     assets = sorted(p.relative_to(ROOT / "static") for p in (ROOT / "static").rglob("*") if p.is_file())
-    shipped = sorted(p.relative_to(site / "app" / "static") for p in (site / "app" / "static").rglob("*") if p.is_file())
+    shipped = sorted(
+        p.relative_to(site / "app" / "static") for p in (site / "app" / "static").rglob("*") if p.is_file()
+    )
     assert assets and shipped == assets
     # the installed copy, imported from elsewhere (no checkout beside it), finds its own assets
     probe = "from app.web.gui.assets import static_dir, help_text; print(static_dir()); help_text('welcome')"
-    out = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, env={"PYTHONPATH": str(site)},
-                         check=True, capture_output=True, text=True).stdout.strip()
+    out = subprocess.run(
+        [sys.executable, "-c", probe],
+        cwd=tmp_path,
+        env={"PYTHONPATH": str(site)},
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
     assert Path(out) == site / "app" / "static"
 
 

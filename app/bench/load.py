@@ -27,7 +27,8 @@ from viser import _messages
 
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
-from app.exceptions import ActionRefusedError, AppError
+from app.client.exceptions import ActionRefusedError
+from app.exceptions import AppError
 from app.client.side_by_side import side_by_side
 
 ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved

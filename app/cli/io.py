@@ -1,4 +1,5 @@
-"""Turning expected errors into one clear line on stderr and exit code 2."""
+"""The commands' input and output: JSON files in, JSON or a summary out, and expected errors as
+one clear line on stderr with exit code 2."""
 
 from __future__ import annotations
 
@@ -9,28 +10,8 @@ import os
 import sys
 from collections.abc import Iterator
 
-from planner.exceptions import PlannerError
-
-
-class CommandError(Exception):
-    """A CLI command cannot proceed (missing file, unreadable JSON, ...)."""
-
-
-def _expected() -> tuple[type[BaseException], ...]:
-    kinds: list[type[BaseException]] = [CommandError, PlannerError]
-    try:  # robot/app errors join when those packages are installed and importable
-        from robot.exceptions import RobotError
-
-        kinds.append(RobotError)
-    except ImportError:
-        pass
-    try:
-        from app.exceptions import AppError
-
-        kinds.append(AppError)
-    except ImportError:
-        pass
-    return tuple(kinds)
+from app.cli.exceptions import CommandError
+from app.exceptions import expected_errors
 
 
 @contextlib.contextmanager
@@ -38,7 +19,7 @@ def report_errors() -> Iterator[None]:
     """Print ``prefteach: error: …`` for expected errors and exit 2; let real bugs raise."""
     try:
         yield
-    except _expected() as exc:
+    except expected_errors() as exc:
         print(f"prefteach: error: {exc}", file=sys.stderr)
         sys.exit(2)
     except KeyboardInterrupt:

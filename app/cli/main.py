@@ -12,7 +12,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-# command name -> module under app.cli.commands (the module may be absent while its issue is open)
+# command name -> its module under app.cli.commands
 COMMANDS: dict[str, str] = {
     "plan": "plan",
     "learn": "learn",
@@ -33,12 +33,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, module_name in COMMANDS.items():
-        try:
-            module = importlib.import_module(f"app.cli.commands.{module_name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"app.cli.commands.{module_name}":
-                continue  # command not built yet
-            raise
+        # every listed command must import: a renamed module fails loudly here instead of vanishing
+        module = importlib.import_module(f"app.cli.commands.{module_name}")
         cmd = sub.add_parser(name, help=module.HELP, description=module.HELP)
         module.add_arguments(cmd)
         cmd.set_defaults(_run=module.run)

@@ -20,7 +20,7 @@ from collections.abc import Callable
 from app import ui_labels as L
 from app.client.connection import ViserConnection
 from app.client.mirror import Mirror
-from app.exceptions import ActionRefusedError, ClientTimeoutError
+from app.client.exceptions import ActionRefusedError, ClientTimeoutError
 
 # A refusal is a new, final status that stays put this long while the expected effect is absent.
 REFUSAL_SETTLE_S = 0.6

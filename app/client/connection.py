@@ -25,7 +25,7 @@ from websockets.sync.client import ClientConnection, connect
 
 from app.client.mirror import GuiElement, Mirror
 from app.client.wire import SUBPROTOCOL, decode_server_frame, encode_client_message
-from app.exceptions import ClientTimeoutError, ConnectionLostError, WireFormatError
+from app.client.exceptions import ClientTimeoutError, ConnectionLostError, WireFormatError
 
 T = TypeVar("T")
 

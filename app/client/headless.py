@@ -29,7 +29,7 @@ from app.client.connection import ViserConnection
 from app.client.answers import await_answer
 from app.client.lookups import button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
 from app.client.mirror import GuiElement, Mirror
-from app.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
+from app.client.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
 from planner.trajectory import Trajectory
 
 # A browser sends gizmo updates at most every 50 ms; sending denser samples would test a load no

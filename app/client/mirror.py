@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from viser import _messages
 
-from app.exceptions import ElementNotFoundError
+from app.client.exceptions import ElementNotFoundError
 from app.ui_labels import SESSION_STATE, STATUS
 
 _IDENTITY_WXYZ = (1.0, 0.0, 0.0, 0.0)

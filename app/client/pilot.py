@@ -28,10 +28,11 @@ import numpy as np
 
 from app import ui_labels as L
 from app.client.headless import HeadlessClient
-from app.exceptions import ActionRefusedError, AppError, ClientError, ConnectionLostError
+from app.client.exceptions import ActionRefusedError, ClientError, ConnectionLostError
+from app.exceptions import AppError
 from app.client.side_by_side import side_by_side
 from app.domain.speed_sliders import SPEED_RANGE, slider_demonstration
-from app.web.traces import trajectory_of
+from app.domain.snapshot import trajectory_of
 from planner import Context, metrics
 from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
 

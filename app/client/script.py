@@ -23,7 +23,8 @@ from typing import Any
 
 from app import ui_labels as L
 from app.client.headless import HeadlessClient
-from app.exceptions import AppError, ScriptError, ScriptStepFailedError
+from app.client.exceptions import ScriptError, ScriptStepFailedError
+from app.exceptions import AppError
 from planner.exceptions import PlannerError
 from planner.trajectory import Trajectory
 
@@ -44,7 +45,7 @@ _KINDS = (
 
 
 @dataclass(frozen=True)
-class Step:
+class ScriptStep:
     """One validated script step: ``kind`` and its argument (already type-checked)."""
 
     index: int  # 1-based, as reported to the user
@@ -53,14 +54,14 @@ class Step:
     trajectory: Trajectory | None = None
 
 
-def parse_script(doc: Any) -> list[Step]:
+def parse_script(doc: Any) -> list[ScriptStep]:
     """Validate a script document; raises :class:`ScriptError` naming e.g. ``steps[3].rate.value``."""
     if not isinstance(doc, list) or not doc:
         raise ScriptError("steps", "a script is a non-empty JSON list of steps")
     return [_parse_step(i, item) for i, item in enumerate(doc)]
 
 
-def _parse_step(i: int, item: Any) -> Step:
+def _parse_step(i: int, item: Any) -> ScriptStep:
     where = f"steps[{i}]"
     if not isinstance(item, dict):
         raise ScriptError(where, f"must be an object with one key, got {type(item).__name__}")
@@ -111,7 +112,7 @@ def _parse_step(i: int, item: Any) -> Step:
         for key in ("near", "far"):
             if isinstance(arg[key], bool) or not isinstance(arg[key], (int, float)) or not arg[key] > 0:
                 raise ScriptError(f"{at}.{key}", f"must be a positive speed in m/s, got {arg[key]!r}")
-    return Step(i + 1, kind, arg, trajectory)
+    return ScriptStep(i + 1, kind, arg, trajectory)
 
 
 def _need(arg: Any, at: str, keys: tuple[str, ...]) -> None:
@@ -126,7 +127,7 @@ def _need(arg: Any, at: str, keys: tuple[str, ...]) -> None:
         )
 
 
-def run_step(client: HeadlessClient, step: Step) -> Any:
+def run_step(client: HeadlessClient, step: ScriptStep) -> Any:
     """Do one step with ``client``; returns its JSON-able result."""
     arg = step.arg
     if step.kind == "scenario":
@@ -154,7 +155,7 @@ def run_step(client: HeadlessClient, step: Step) -> Any:
 
 
 def run_script(
-    client: HeadlessClient, steps: list[Step], on_result: Callable[[dict[str, Any]], None] | None = None
+    client: HeadlessClient, steps: list[ScriptStep], on_result: Callable[[dict[str, Any]], None] | None = None
 ) -> list[dict[str, Any]]:
     """Run steps in order; each result goes to ``on_result`` as it happens.
 

@@ -16,7 +16,7 @@ import sys
 import threading
 import time
 
-from app.exceptions import ClientError
+from app.client.exceptions import ClientError
 
 
 class ServerProcess:

@@ -32,7 +32,7 @@ from viser import _messages
 from viser.infra._infra import _append_aligned_buffers
 from viser.infra._messages import _non_init_field_names, is_binary_placeholder
 
-from app.exceptions import WireFormatError
+from app.client.exceptions import WireFormatError
 
 VISER_VERSION: str = viser.__version__
 SUBPROTOCOL: str = f"viser-v{VISER_VERSION}"  # the server closes (1002) on any other version

@@ -20,7 +20,7 @@ import os
 from datetime import datetime, timezone
 from typing import Any
 
-from app.exceptions import StoreError
+from app.domain.exceptions import StoreError
 from app.domain.protocol import TLX_SCALES
 from app.domain.store import Store
 

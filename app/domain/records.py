@@ -12,9 +12,9 @@ from collections.abc import Callable
 from typing import Any
 
 import planner
-from app.exceptions import ConcurrentUpdateError
+from app.domain.exceptions import ConcurrentUpdateError
 from app.domain.protocol import SCENARIOS, Step, steps_for, training_scenario
-from app.domain.snapshot import Participant
+from app.domain.snapshot import ParticipantRecord
 from app.domain.store import Store, insert
 from planner import Context, Trajectory, Weights
 
@@ -22,7 +22,7 @@ from planner import Context, Trajectory, Weights
 Work = Callable[[sqlite3.Connection], tuple[Any, dict[str, Any]]]
 
 
-def commit_changes(store: Store, p: Participant, work: Work | dict[str, Any], event: tuple[str, dict[str, Any]]) -> Any:
+def commit_changes(store: Store, p: ParticipantRecord, work: Work | dict[str, Any], event: tuple[str, dict[str, Any]]) -> Any:
     """One transaction: check nobody changed the participant since ``p`` was read (its
     ``revision``), do ``work``, apply its participant changes, bump ``revision``, log ``event``.
 
@@ -117,7 +117,7 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
     log_event(conn, participant, first, scenario, "step_started", {"step": first.id}, now)
 
 
-def enter_step(conn: sqlite3.Connection, p: Participant, step: Step, now: float) -> dict[str, Any]:
+def enter_step(conn: sqlite3.Connection, p: ParticipantRecord, step: Step, now: float) -> dict[str, Any]:
     """Log the start of ``step``; the participant changes that move there (its scenario loaded,
     no plan shown yet)."""
     changes: dict[str, Any] = {"step": step.id, "step_started_at": now, "plan_id": None}
@@ -129,7 +129,7 @@ def enter_step(conn: sqlite3.Connection, p: Participant, step: Step, now: float)
 
 def insert_demonstration(
     conn: sqlite3.Connection,
-    p: Participant,
+    p: ParticipantRecord,
     traj: Trajectory,
     kind: str,
     purpose: str,
@@ -162,7 +162,7 @@ def insert_demonstration(
 
 def insert_weights(
     conn: sqlite3.Connection,
-    p: Participant,
+    p: ParticipantRecord,
     weights: Weights,
     reason: str,
     part: str | None,
@@ -208,7 +208,7 @@ def ground_truth_mean(store: Store, participant: str, scenario: str) -> Trajecto
 
 def store_training(
     conn: sqlite3.Connection,
-    p: Participant,
+    p: ParticipantRecord,
     means: dict[str, Trajectory],
     contexts: dict[str, Context],
     train_on: str,
@@ -227,7 +227,7 @@ def store_training(
     return {"weights_json": weights.to_dict(), "plan_id": None}
 
 
-def record_feedback(conn: sqlite3.Connection, p: Participant, now: float) -> None:
+def record_feedback(conn: sqlite3.Connection, p: ParticipantRecord, now: float) -> None:
     """Experiment 1's effort measures for the scenario being left.
 
     ``feedback_count`` counts path demonstrations (the paper counts scenario 1's training

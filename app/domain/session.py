@@ -16,14 +16,7 @@ from typing import Any
 
 import planner
 from app.domain import evaluation, records
-from app.exceptions import (
-    DemonstrationRejectedError,
-    ExecutionFailedError,
-    InvalidSessionInputError,
-    LearningFailedError,
-    PlanningFailedError,
-    ProtocolError,
-)
+from app.domain.exceptions import DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError, LearningFailedError, PlanningFailedError, ProtocolError
 from app.domain.protocol import (
     DEMO_KINDS,
     GROUND_TRUTH_PER_SCENARIO,
@@ -36,7 +29,7 @@ from app.domain.protocol import (
     next_step,
 )
 from app.domain.snapshot import (
-    Participant,
+    ParticipantRecord,
     demonstration_document,
     load_participant,
     plan_document,
@@ -388,7 +381,7 @@ class TeachingSession:
             return self.state()
 
     # ----------------------------------------------------------------- internals
-    def _participant(self) -> Participant:
+    def _participant(self) -> ParticipantRecord:
         p = load_participant(self._store, self.participant)
         if p is None:
             raise InvalidSessionInputError(
@@ -396,14 +389,14 @@ class TeachingSession:
             )
         return p
 
-    def _require(self, p: Participant, action: str) -> Progress:
+    def _require(self, p: ParticipantRecord, action: str) -> Progress:
         prog = progress(self._store, p)
         allowed = allowed_actions(p.step, prog)
         if action not in allowed:
             raise ProtocolError(p.step.id, f"cannot {action.replace('_', ' ')} now", allowed)
         return prog
 
-    def _validated(self, p: Participant, trajectory: Mapping[str, Any] | Trajectory, kind: str) -> Trajectory:
+    def _validated(self, p: ParticipantRecord, trajectory: Mapping[str, Any] | Trajectory, kind: str) -> Trajectory:
         """The demonstration as given (raw samples are what we store), once the planner accepts it."""
         try:
             planner.validate_demonstration(p.context, trajectory)
@@ -412,15 +405,15 @@ class TeachingSession:
             self._log(p, "demonstration_rejected", {"kind": kind, "field": exc.field, "problem": exc.problem})
             raise DemonstrationRejectedError(exc.field, exc.problem) from None
 
-    def _commit(self, p: Participant, work: records.Work | dict, event: tuple[str, dict[str, Any]]) -> Any:
+    def _commit(self, p: ParticipantRecord, work: records.Work | dict, event: tuple[str, dict[str, Any]]) -> Any:
         return records.commit_changes(self._store, p, work, event)
 
-    def _log(self, p: Participant, kind: str, detail: dict[str, Any]) -> None:
+    def _log(self, p: ParticipantRecord, kind: str, detail: dict[str, Any]) -> None:
         """An event that changes no state (rejections, failures): no revision bump."""
         with self._store.transaction() as conn:
             records.log_event(conn, self.participant, p.step, p.scenario, kind, detail, time.time())
 
-    def _experiment2_training(self, p: Participant, last: Trajectory) -> dict[str, Any]:
+    def _experiment2_training(self, p: ParticipantRecord, last: Trajectory) -> dict[str, Any]:
         """Experiment 2's ground-truth means and trained model (computed here, stored by the caller)."""
         demos = {name: records.ground_truth(self._store, self.participant, name) for name in SCENARIOS}
         demos[p.scenario].append(last)

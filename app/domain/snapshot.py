@@ -1,6 +1,6 @@
 """What a participant's session looks like now, read back from the study store.
 
-Nothing is cached between calls: every session action starts from a fresh :class:`Participant`
+Nothing is cached between calls: every session action starts from a fresh :class:`ParticipantRecord`
 so two windows (or processes) on one participant never act on stale state.
 """
 
@@ -22,13 +22,13 @@ from app.domain.protocol import (
 )
 from app.domain.protocol import statements as step_statements
 from app.domain.protocol import steps_for
-from app.exceptions import StoreError
+from app.domain.exceptions import StoreError
 from app.domain.store import Store
-from planner import Context, InvalidWeightsError, Weights
+from planner import Trajectory, Context, InvalidWeightsError, Weights
 
 
 @dataclass(frozen=True)
-class Participant:
+class ParticipantRecord:
     """One row of ``participants``, decoded: the protocol position and the learned weights."""
 
     participant: str
@@ -45,7 +45,7 @@ class Participant:
     revision: int
 
     @classmethod
-    def from_row(cls, row: dict[str, Any]) -> "Participant":
+    def from_row(cls, row: dict[str, Any]) -> "ParticipantRecord":
         try:
             weights = Weights.from_dict(json.loads(row["weights_json"]))
         except InvalidWeightsError as exc:  # a database written by a planner with other features
@@ -69,17 +69,17 @@ class Participant:
         )
 
 
-def load_participant(store: Store, participant: str) -> Participant | None:
+def load_participant(store: Store, participant: str) -> ParticipantRecord | None:
     """The participant's current row, or ``None`` if they never signed in."""
     rows = store.rows(
         "SELECT p.*, (SELECT COUNT(*) FROM participants q WHERE q.mode = 'study' AND q.number < p.number) "
         "AS study_index FROM participants p WHERE p.participant = ?",
         (participant,),
     )
-    return Participant.from_row(rows[0]) if rows else None
+    return ParticipantRecord.from_row(rows[0]) if rows else None
 
 
-def progress(store: Store, p: Participant) -> Progress:
+def progress(store: Store, p: ParticipantRecord) -> Progress:
     """What has happened in the current step: plan shown, executed, rated, demonstrations given."""
     says = step_statements(p.step)
     executed, unexecutable, rated = False, False, frozenset()
@@ -135,7 +135,7 @@ def demonstration_document(store: Store, participant: str, demonstration_id: Any
     }
 
 
-def state_dict(store: Store, p: Participant, prog: Progress) -> dict[str, Any]:
+def state_dict(store: Store, p: ParticipantRecord, prog: Progress) -> dict[str, Any]:
     """The JSON-able state a UI draws from (see :meth:`app.domain.session.TeachingSession.state`)."""
     steps = steps_for(p.mode)
     step_ids = [s.id for s in steps]
@@ -185,3 +185,13 @@ def state_dict(store: Store, p: Participant, prog: Progress) -> dict[str, Any]:
         "demonstrations": demos,
         "revision": p.revision,
     }
+
+def trajectory_of(doc: Any) -> Trajectory:
+    """A :class:`Trajectory` from a bare ``{"t", "x", "v"?}`` dict or one nested under ``"trajectory"``."""
+    if isinstance(doc, Trajectory):
+        return doc
+    if isinstance(doc, dict) and "trajectory" in doc:
+        doc = doc["trajectory"]
+    if not isinstance(doc, dict):
+        raise TypeError(f"expected a trajectory dict, got {type(doc).__name__}")
+    return Trajectory.from_dict({k: doc[k] for k in ("t", "x", "v") if k in doc})

@@ -10,7 +10,7 @@ import time
 from collections.abc import Iterator, Mapping
 from typing import Any
 
-from app.exceptions import StoreError
+from app.domain.exceptions import StoreError
 
 BUSY_TIMEOUT_S = 30.0  # how long a connection waits for another process's write lock
 

@@ -10,7 +10,7 @@ import re
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from app.exceptions import InvalidSessionInputError, UnknownTrajectoryError
+from app.domain.exceptions import InvalidSessionInputError, UnknownTrajectoryError
 from app.domain.protocol import LIKERT_MAX, LIKERT_MIN, TLX_SCALES
 from planner import Context, InvalidInputError, load_scenario
 

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from app.exceptions import StudyConfigError
+from app.simulated_study.exceptions import StudyConfigError
 from planner.demonstrators import Demonstrator
 
 SCENARIOS = ("scenario-1", "scenario-2", "scenario-3")

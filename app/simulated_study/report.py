@@ -6,7 +6,7 @@ import json
 import os
 from typing import Any
 
-from app.exceptions import StudyConfigError
+from app.simulated_study.exceptions import StudyConfigError
 from app.simulated_study import figures
 from app.simulated_study.report_comparison import LABELS as METHOD_LABELS
 from app.simulated_study.report_comparison import comparison_markdown, draw_comparison_figures

@@ -1,8 +1,8 @@
 """What each button of the teaching app does: one method per action, returning the Status text.
 
-Mixed into :class:`app.web.tab.Participant`; every method runs on that participant's worker
-thread, so actions never overlap. A method raises an expected error (``AppError``,
-``PlannerError``, ``RobotError``, ``ValueError``) to refuse; the caller shows it in "Status".
+Every method runs on the participant's worker thread (:class:`app.web.tab.ParticipantTab`), so
+actions never overlap. A method raises an expected error (:func:`app.exceptions.expected_errors`)
+to refuse; the tab shows it in "Status".
 """
 
 from __future__ import annotations
@@ -11,69 +11,112 @@ import io
 import tempfile
 import zipfile
 from pathlib import Path
-from typing import Any
+import threading
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from app import ui_labels as L
+from app.exceptions import expected_errors
+from app.web.exceptions import ActionNotPossibleError
 from app.domain.speed_sliders import slider_demonstration
-from app.web.traces import trajectory_of
+from app.domain.snapshot import trajectory_of
 from planner import Context, Trajectory
+
+if TYPE_CHECKING:
+    import viser
+
+    from app.web.browser_arm import BrowserArm
+    from app.web.gui.plots import LearningPlots
+    from app.web.gui.teach_panel import TeachPanel
+    from app.web.traces import TraceView
 
 EXECUTION_GRACE_S = 30.0  # a real-time execution may lag its plan by this much before finishing headless
 
 
-def expected_errors() -> tuple[type[BaseException], ...]:
-    """Errors that are the user's or the protocol's, shown in Status, not logged as bugs."""
-    from app.exceptions import AppError
-    from planner import PlannerError
-    from robot import RobotError
+class TabParts(Protocol):
+    """What the actions use of a participant's tab: its page, its arm and its session."""
 
-    return (AppError, PlannerError, RobotError, ValueError)
+    client: viser.ClientHandle
+    db_path: str
+    session: Any  # a TeachingSession once signed in
+    context: Context
+    state: dict[str, Any]
+    panel: TeachPanel
+    plots: LearningPlots
+    arm: BrowserArm
+    traces: TraceView
+    closed: threading.Event
+    executed_trace: list[np.ndarray]
+    shown_plan: Any
+
+    def notify(self, text: str, *, error: bool = False) -> None: ...
+
+    def submit(self, action: Callable[..., str | None], *args: Any) -> None: ...
+
+    def close_likert(self) -> None: ...
 
 
 class Actions:
-    """Participant actions (see the module docstring); needs the attributes Participant sets."""
+    """The participant's actions on one tab, and the demonstration recorded but not yet learned.
+
+    Composed into :class:`app.web.tab.ParticipantTab`, which it reaches only through
+    :class:`TabParts`. Each action returns the text for "Status" or raises an expected error.
+
+    Example:
+        >>> tab = FakeTab(load_scenario("scenario-1"))   # a test double of TabParts
+        >>> actions = Actions(tab)
+        >>> actions.discard_demo()
+        'Demonstration discarded.'
+        >>> actions.pending is None
+        True
+    """
+
+    def __init__(self, tab: TabParts) -> None:
+        self.tab = tab
+        self.pending: dict[str, Any] | None = None  # recorded (or slider-made), not yet learned
+        self.pending_kind = "path"
 
     def _require(self, action: str) -> None:
-        allowed = self.state.get("allowed", ())
+        allowed = self.tab.state.get("allowed", ())
         if action not in allowed:
-            raise ValueError(
-                f"not possible at this step ({self.state.get('step')}); allowed now: {', '.join(allowed) or 'nothing'}"
+            raise ActionNotPossibleError(
+                f"not possible at this step ({self.tab.state.get('step')}); allowed now: {', '.join(allowed) or 'nothing'}"
             )
 
     # ---- demonstrations -------------------------------------------------------------------
 
     def start_demo(self) -> str:
         self._require("demonstrate")
-        kind = str(self.panel.kind.value)
+        kind = str(self.tab.panel.kind.value)
         self.pending, self.pending_kind = None, kind
-        self.arm.reset()  # every demonstration starts with the gripper at the start marker
-        self.arm.begin_drag("velocity" if kind == "velocity" else "kinesthetic")
-        self.traces.show_trace("demo", np.zeros((0, 3)))
-        line = np.stack([self.context.start, self.context.goal]) if kind == "velocity" else np.zeros((0, 3))
-        self.traces.show_trace("guide", line)  # a velocity demonstration moves along this line only
-        self.arm.start_recording()
+        self.tab.arm.reset()  # every demonstration starts with the gripper at the start marker
+        self.tab.arm.begin_drag("velocity" if kind == "velocity" else "kinesthetic")
+        self.tab.traces.show_trace("demo", np.zeros((0, 3)))
+        line = np.stack([self.tab.context.start, self.tab.context.goal]) if kind == "velocity" else np.zeros((0, 3))
+        self.tab.traces.show_trace("guide", line)  # a velocity demonstration moves along this line only
+        self.tab.arm.start_recording()
         where = "along the straight line" if kind == "velocity" else "from start to goal"
         return (
             f"Recording a {kind} demonstration: drag the arrows at the gripper {where}, then press Stop demonstration."
         )
 
     def stop_demo(self) -> str:
-        if not self.arm.recording:
-            raise ValueError("no demonstration is being recorded; press Start demonstration first")
+        if not self.tab.arm.recording:
+            raise ActionNotPossibleError("no demonstration is being recorded; press Start demonstration first")
         try:
-            doc = self.arm.stop_recording()
-            self.traces.show_trace("demo", np.array(doc["x"]).reshape(-1, 3))
+            doc = self.tab.arm.stop_recording()
+            self.tab.traces.show_trace("demo", np.array(doc["x"]).reshape(-1, 3))
             self._validate(doc)
         except expected_errors() as exc:
             self.pending = None
             message = L.demonstration_rejected(exc)
-            self.notify(message, error=True)
+            self.tab.notify(message, error=True)
             return message
         finally:
-            self.arm.hold()
-            self.traces.show_trace("guide", np.zeros((0, 3)))
+            self.tab.arm.hold()
+            self.tab.traces.show_trace("guide", np.zeros((0, 3)))
         self.pending = doc
         self._show_profiles(doc)  # the demonstrated height and speed profile, next to the current plan
         return (
@@ -84,46 +127,46 @@ class Actions:
     def _validate(self, doc: dict[str, Any]) -> Trajectory:
         import planner
 
-        return planner.validate_demonstration(self.context, Trajectory.from_dict(doc))
+        return planner.validate_demonstration(self.tab.context, Trajectory.from_dict(doc))
 
     def discard_demo(self) -> str:
-        self.arm.cancel_recording()
-        self.arm.hold()
+        self.tab.arm.cancel_recording()
+        self.tab.arm.hold()
         self.pending = None
         for which in ("demo", "guide"):
-            self.traces.show_trace(which, np.zeros((0, 3)))
+            self.tab.traces.show_trace(which, np.zeros((0, 3)))
         return "Demonstration discarded."
 
     def use_slider_speeds(self) -> str:
         self._require("demonstrate")
-        doc = slider_demonstration(self.context, float(self.panel.speed_near.value), float(self.panel.speed_far.value))
+        doc = slider_demonstration(self.tab.context, float(self.tab.panel.speed_near.value), float(self.tab.panel.speed_far.value))
         self.pending, self.pending_kind = doc, "sliders"
-        self.traces.show_trace("demo", np.array(doc["x"]))
+        self.tab.traces.show_trace("demo", np.array(doc["x"]))
         return f"Slider speeds ready as a velocity demonstration ({doc['t'][-1]:.1f} s). Press Learn from this demonstration."
 
     # ---- learning, planning, execution ----------------------------------------------------
 
     def learn(self) -> str:
         if self.pending is None:
-            raise ValueError("there is no recorded demonstration to learn from: Start, drag, Stop first")
+            raise ActionNotPossibleError("there is no recorded demonstration to learn from: Start, drag, Stop first")
         # The part to learn is the dropdown's at Learn time; slider speeds are velocity-only.
         doc = self.pending
-        kind = "velocity" if self.pending_kind == "sliders" else str(self.panel.kind.value)
+        kind = "velocity" if self.pending_kind == "sliders" else str(self.tab.panel.kind.value)
         self.pending = None  # taken before learning: a double click cannot learn one demonstration twice
-        self.panel.busy(True)
+        self.tab.panel.busy(True)
         try:
-            demo_id = self.session.add_demonstration(doc, kind)
+            demo_id = self.tab.session.add_demonstration(doc, kind)
         except expected_errors() as exc:
-            from app.exceptions import LearningFailedError
+            from app.domain.exceptions import LearningFailedError
 
             if not isinstance(exc, LearningFailedError):  # refused, nothing stored: keep it for another try
                 self.pending = doc
             raise
-        self.state = self.session.state()
-        stored = next((d for d in self.state.get("demonstrations", []) if d.get("id") == demo_id), {})
-        planned = "plan" in self.state.get("allowed", ())
+        self.tab.state = self.tab.session.state()
+        stored = next((d for d in self.tab.state.get("demonstrations", []) if d.get("id") == demo_id), {})
+        planned = "plan" in self.tab.state.get("allowed", ())
         if planned:
-            self.session.plan()
+            self.tab.session.plan()
         self._show_profiles(doc)
         then = " The new plan is shown." if planned else ""
         if not stored.get("learned", True):  # practice and ground truth are stored, not learned from
@@ -131,76 +174,76 @@ class Actions:
         return f"Learned from demonstration {demo_id} ({kind}).{then}"
 
     def plan(self) -> str:
-        self.panel.busy(True)
-        self.session.plan()
+        self.tab.panel.busy(True)
+        self.tab.session.plan()
         self._show_profiles(None)
         return "New plan shown: blue is slow, red is fast; dots are 0.25 s apart."
 
     def _show_profiles(self, demo: dict[str, Any] | None) -> None:
-        plan = self.session.state().get("plan")
+        plan = self.tab.session.state().get("plan")
         demo_traj = Trajectory.from_dict(demo) if demo else None
-        self.plots.show_profiles(trajectory_of(plan) if plan else None, demo_traj, self.context.table_height)
+        self.tab.plots.show_profiles(trajectory_of(plan) if plan else None, demo_traj, self.tab.context.table_height)
 
     def execute(self) -> str:
-        self.panel.busy(True)
-        metrics = self.session.execute()  # runs execute_on_arm below: the run you watch is the one measured
+        self.tab.panel.busy(True)
+        metrics = self.tab.session.execute()  # runs execute_on_arm below: the run you watch is the one measured
         rms, peak = metrics["rms_error_m"] * 1000, metrics["max_error_m"] * 1000
-        self.panel.tracking.content = f"Tracking error: RMS {rms:.1f} mm, max {peak:.1f} mm"
+        self.tab.panel.tracking.content = f"Tracking error: RMS {rms:.1f} mm, max {peak:.1f} mm"
         contacts = sorted({c["with"] for c in metrics.get("contacts") or []})
         touched = f"; it touched the {', '.join(contacts)}" if contacts else ""
-        return f"Executed at {self.panel.speed_factor:g}× real time: tracking error RMS {rms:.1f} mm, max {peak:.1f} mm{touched}."
+        return f"Executed at {self.tab.panel.speed_factor:g}× real time: tracking error RMS {rms:.1f} mm, max {peak:.1f} mm{touched}."
 
     def execute_on_arm(self, context: Context, trajectory: Trajectory) -> Any:
         """The session's executor: play the plan on this tab's arm, paced by the live loop."""
-        self.executed_trace = []
-        self.traces.show_trace("executed", np.zeros((0, 3)))
-        speed = getattr(getattr(self, "panel", None), "speed_factor", 1.0)
-        self.arm.play(trajectory, speed)
+        self.tab.executed_trace = []
+        self.tab.traces.show_trace("executed", np.zeros((0, 3)))
+        speed = getattr(getattr(self.tab, "panel", None), "speed_factor", 1.0)
+        self.tab.arm.play(trajectory, speed)
         deadline = trajectory.duration / speed + EXECUTION_GRACE_S
         waited = 0.0
-        while not self.arm.execution_finished:
-            if self.closed.is_set() or waited > deadline:
+        while not self.tab.arm.execution_finished:
+            if self.tab.closed.is_set() or waited > deadline:
                 break  # the tab closed (or the loop starved): finish the run headless, still measured
-            self.closed.wait(0.05)
+            self.tab.closed.wait(0.05)
             waited += 0.05
-        result = self.arm.finish_execution()
-        self.traces.show_trace("executed", np.asarray(result.executed.x))
+        result = self.tab.arm.finish_execution()
+        self.tab.traces.show_trace("executed", np.asarray(result.executed.x))
         return result
 
     # ---- protocol and questionnaires ------------------------------------------------------
 
     def advance(self) -> str:
-        self.session.advance()
+        self.tab.session.advance()
         self.pending = None
         return "Next step."
 
     def set_scenario(self, name: str) -> str:
-        if name == self.state.get("scenario"):
+        if name == self.tab.state.get("scenario"):
             return ""
-        self.session.set_scenario(name)
+        self.tab.session.set_scenario(name)
         return f"Scenario {name}."
 
     def rate_all(self, plan_id: Any, answers: dict[str, int]) -> str:
         for statement, value in answers.items():
-            self.session.rate(plan_id, statement, value)  # each answer is committed as it is given
-        self._close_likert()
+            self.tab.session.rate(plan_id, statement, value)  # each answer is committed as it is given
+        self.tab.close_likert()
         return "Thank you, your ratings are saved."
 
     def submit_tlx(self, values: dict[str, int]) -> str:
-        self.session.submit_tlx(values)
+        self.tab.session.submit_tlx(values)
         return "Thank you, your workload ratings are saved."
 
     def export(self) -> str:
         from app.domain.export import export_csv
 
         with tempfile.TemporaryDirectory() as out:
-            export_csv(self.db_path, out, participant=self.session.participant)  # this participant only
+            export_csv(self.tab.db_path, out, participant=self.tab.session.participant)  # this participant only
             buffer = io.BytesIO()
             with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as zf:
                 for path in sorted(Path(out).glob("*.csv")):
                     zf.write(path, path.name)
-        self.client.send_file_download("prefteach-study.zip", buffer.getvalue())
-        return f"Data of {self.session.participant} exported (prefteach-study.zip); all participants: prefteach export."
+        self.tab.client.send_file_download("prefteach-study.zip", buffer.getvalue())
+        return f"Data of {self.tab.session.participant} exported (prefteach-study.zip); all participants: prefteach export."
 
     # ---- scene editing --------------------------------------------------------------------
 
@@ -208,16 +251,16 @@ class Actions:
         """Draw the plan for a scene being dragged (editor thread; not stored)."""
         import planner
 
-        plan = planner.plan(context, planner.Weights.from_dict(self.state["weights"]))
-        self.traces.show_plan(plan.trajectory)
-        self._shown_plan = "preview"
+        plan = planner.plan(context, planner.Weights.from_dict(self.tab.state["weights"]))
+        self.tab.traces.show_plan(plan.trajectory)
+        self.tab.shown_plan = "preview"
 
     def commit_context(self, context: Context) -> None:
-        self.submit(self._store_context, context)
+        self.tab.submit(self._store_context, context)
 
     def _store_context(self, context: Context) -> str:
-        self.arm.check_reachable(context)  # refuse a scene the arm cannot work in, before it is stored
-        state = self.session.set_scenario(context)
+        self.tab.arm.check_reachable(context)  # refuse a scene the arm cannot work in, before it is stored
+        state = self.tab.session.set_scenario(context)
         if "plan" in state.get("allowed", ()):
-            self.session.plan()  # the live preview becomes the stored plan of the new scene
+            self.tab.session.plan()  # the live preview becomes the stored plan of the new scene
         return "Scene changed; the plan follows it."

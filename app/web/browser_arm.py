@@ -68,14 +68,14 @@ class ArmSnapshot:
     executing: bool
 
 
-class Arm:
+class BrowserArm:
     """The per-client simulated Panda: modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``.
 
     ``advance(dt)`` steps the 1 kHz physics by ``dt`` wall seconds times the playback speed
     (1 except while executing faster than real time).
 
     Example:
-        >>> arm = Arm(load_scenario("scenario-1"))          # doctest: +SKIP
+        >>> arm = BrowserArm(load_scenario("scenario-1"))          # doctest: +SKIP
         >>> arm.begin_drag("kinesthetic"); arm.set_hand_target((0.5, 0.3, 0.2))  # doctest: +SKIP
         >>> arm.advance(1 / 30).tcp                         # doctest: +SKIP
     """

@@ -1,4 +1,4 @@
-"""The viser server of the teaching app: one :class:`app.web.tab.Participant` per browser tab.
+"""The viser server of the teaching app: one :class:`app.web.tab.ParticipantTab` per browser tab.
 
 Each connection gets its own scene, GUI and simulated arm (``client.scene``, ``client.gui``),
 built on connect and dropped on disconnect; a reload is a new connection that signs in again
@@ -15,7 +15,8 @@ from pathlib import Path
 
 import viser
 
-from app.web.tab import Participant
+from app.web.exceptions import ServerConfigError
+from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
 from app.domain.store import Store
 import planner
@@ -57,13 +58,13 @@ class TeachingServer:
         verbose: bool = False,
     ) -> None:
         if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
-            raise ValueError(f"port: must be an integer between 0 and 65535, got {port!r}")
+            raise ServerConfigError(f"port: must be an integer between 0 and 65535, got {port!r}")
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
         Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
         self.scenario = scenario
-        self.participants: dict[int, Participant] = {}
+        self.participants: dict[int, ParticipantTab] = {}
         self._lock = threading.Lock()
         self.host = host
         self.viser = viser.ViserServer(host=host, port=port, label="prefteach", verbose=verbose)
@@ -96,7 +97,7 @@ class TeachingServer:
 
     def _connected(self, client: viser.ClientHandle) -> None:
         try:
-            participant = Participant(client, db_path=self.db_path, scenario=self.scenario)
+            participant = ParticipantTab(client, db_path=self.db_path, scenario=self.scenario)
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
             traceback.print_exc()
             client.add_notification("Error", "This page could not be set up; reload it.", color="red")

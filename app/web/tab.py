@@ -21,8 +21,9 @@ import numpy as np
 import viser
 
 from app import ui_labels as L
-from app.web.actions import Actions, expected_errors
-from app.web.browser_arm import Arm
+from app.exceptions import expected_errors
+from app.web.actions import Actions
+from app.web.browser_arm import BrowserArm
 from app.web.arm_view import ArmView
 from app.web.gui.experimenter import ExperimenterPanel
 from app.web.gui.plots import LearningPlots
@@ -32,34 +33,40 @@ from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
 from app.web.task_scene import TaskScene, aim_camera
 from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
-from app.web.traces import TraceView, trajectory_of
+from app.domain.snapshot import trajectory_of
+from app.web.traces import TraceView
 from planner import Context, load_scenario
 
 TRACE_EVERY = 5  # redraw the live trace every 5th tick (6 Hz): a line resend costs more than a pose
 
 
-class Participant(Actions):
+class ParticipantTab:
     """Everything one browser tab sees and does. Created on connect, closed on disconnect.
 
     Example:
-        >>> p = Participant(client, db_path="study.sqlite", scenario="scenario-1")  # doctest: +SKIP
+        >>> p = ParticipantTab(client, db_path="study.sqlite", scenario="scenario-1")  # doctest: +SKIP
         >>> p.close()                                                            # doctest: +SKIP
     """
+
+    # built at sign-in
+    panel: TeachPanel
+    scene_panel: ScenePanel
+    plots: LearningPlots
+    experimenter: ExperimenterPanel
+    editor: SceneEditor
 
     def __init__(self, client: viser.ClientHandle, *, db_path: str, scenario: str) -> None:
         self.client = client
         self.db_path = db_path
         self.session: Any = None
         self.context: Context = load_scenario(scenario)
-        self.pending: dict[str, Any] | None = None
-        self.pending_kind = "path"
         self.state: dict[str, Any] = {}
         self.closed = threading.Event()
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-actions-{client.client_id}")
         self._likert: LikertPage | None = None
         self._likert_for: Any = None
         self._tlx: TlxPage | None = None
-        self._shown_plan: Any = None
+        self.shown_plan: Any = None
         self._dragging = False
         self._ticks = 0
         self.executed_trace: list[np.ndarray] = []
@@ -67,9 +74,10 @@ class Participant(Actions):
 
         self.task = TaskScene(client.scene)
         self.task.show(self.context)
-        self.arm = Arm(self.context)
+        self.arm = BrowserArm(self.context)
         self.view = ArmView(client, self.context.robot_base)
         self.traces = TraceView(client.scene)
+        self.actions = Actions(self)
         self.view.handle.on_update(self._on_handle)
         self.live = LiveLoop(self._tick, name=str(client.client_id))
         self.live.start()
@@ -129,7 +137,7 @@ class Participant(Actions):
 
         try:
             session = TeachingSession.open(
-                self.db_path, text, mode="free" if free_play else None, executor=self.execute_on_arm
+                self.db_path, text, mode="free" if free_play else None, executor=self.actions.execute_on_arm
             )
         except expected_errors() as exc:
             self.sign_in.refuse(str(exc))
@@ -141,7 +149,7 @@ class Participant(Actions):
         self.scene_panel = ScenePanel(gui)
         self.plots = LearningPlots(gui)
         self.experimenter = ExperimenterPanel(gui)
-        self.editor = SceneEditor(self.client.scene, self.preview_context, self.commit_context)
+        self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
         self._wire()
         self.refresh()
         return L.signed_in(session.participant)
@@ -152,7 +160,7 @@ class Participant(Actions):
         self.state = state
         self.panel.session_state.value = json.dumps(state, separators=(",", ":"), default=str)
         allowed = set(state.get("allowed", ()))
-        self.panel.refresh(state, recording=self.arm.recording, pending=self.pending is not None)
+        self.panel.refresh(state, recording=self.arm.recording, pending=self.actions.pending is not None)
         self.scene_panel.refresh(allowed=allowed, scenario=state.get("scenario"))
         self.experimenter.refresh(state)
         context = Context.from_dict(state["context"])
@@ -160,8 +168,8 @@ class Participant(Actions):
             self._show_context(context)
         plan = state.get("plan")
         plan_id = plan.get("id") if plan else None
-        if plan_id != self._shown_plan:
-            self._shown_plan = plan_id
+        if plan_id != self.shown_plan:
+            self.shown_plan = plan_id
             if plan:
                 self.traces.show_plan(trajectory_of(plan))
             else:
@@ -189,21 +197,21 @@ class Participant(Actions):
         # Rate what was just executed (the protocol only allows it then; free play: after each run).
         wants_rating = "rate" in allowed and plan_id is not None and bool(statements) and bool(state.get("executed"))
         if wants_rating and self._likert_for != plan_id:
-            self._close_likert()
+            self.close_likert()
             self._likert_for = plan_id
             self._likert = LikertPage(
-                self.client.gui, list(statements), on_next=lambda a: self.submit(self.rate_all, plan_id, a)
+                self.client.gui, list(statements), on_next=lambda a: self.submit(self.actions.rate_all, plan_id, a)
             )
         elif not wants_rating:
-            self._close_likert()
+            self.close_likert()
         wants_tlx = "submit_tlx" in allowed and state.get("step_kind") == "tlx"
         if wants_tlx and self._tlx is None:
-            self._tlx = TlxPage(self.client.gui, on_submit=lambda v: self.submit(self.submit_tlx, v))
+            self._tlx = TlxPage(self.client.gui, on_submit=lambda v: self.submit(self.actions.submit_tlx, v))
         elif not wants_tlx and self._tlx is not None:
             self._tlx.close()
             self._tlx = None
 
-    def _close_likert(self) -> None:
+    def close_likert(self) -> None:
         if self._likert is not None:
             self._likert.close()
         self._likert, self._likert_for = None, None
@@ -213,19 +221,19 @@ class Participant(Actions):
     def _wire(self) -> None:
         p, scene = self.panel, self.scene_panel
         actions: list[tuple[Any, Callable[[], str | None]]] = [
-            (p.start, self.start_demo),
-            (p.stop, self.stop_demo),
-            (p.discard, self.discard_demo),
-            (p.learn, self.learn),
-            (p.plan, self.plan),
-            (p.execute, self.execute),
-            (p.continue_, self.advance),
-            (p.use_sliders, self.use_slider_speeds),
-            (self.experimenter.export, self.export),
+            (p.start, self.actions.start_demo),
+            (p.stop, self.actions.stop_demo),
+            (p.discard, self.actions.discard_demo),
+            (p.learn, self.actions.learn),
+            (p.plan, self.actions.plan),
+            (p.execute, self.actions.execute),
+            (p.continue_, self.actions.advance),
+            (p.use_sliders, self.actions.use_slider_speeds),
+            (self.experimenter.export, self.actions.export),
         ]
         for handle, action in actions:
             handle.on_click(self._clicker(action))
-        scene.scenario.on_update(self._clicker(lambda: self.set_scenario(scene.scenario.value)))
+        scene.scenario.on_update(self._clicker(lambda: self.actions.set_scenario(scene.scenario.value)))
         scene.edit.on_update(self._clicker(lambda: self.editor.enable(scene.edit.value, self.context)))
 
     def _clicker(self, action: Callable[[], str | None]) -> Callable:

@@ -26,16 +26,6 @@ GUIDE_COLOR = (120, 120, 120)  # the straight start→goal line a velocity demon
 _COLORS = {"demo": DEMO_COLOR, "executed": EXECUTED_COLOR, "guide": GUIDE_COLOR}
 
 
-def trajectory_of(doc: Any) -> Trajectory:
-    """A :class:`Trajectory` from a bare ``{"t", "x", "v"?}`` dict or one nested under ``"trajectory"``."""
-    if isinstance(doc, Trajectory):
-        return doc
-    if isinstance(doc, dict) and "trajectory" in doc:
-        doc = doc["trajectory"]
-    if not isinstance(doc, dict):
-        raise TypeError(f"expected a trajectory dict, got {type(doc).__name__}")
-    return Trajectory.from_dict({k: doc[k] for k in ("t", "x", "v") if k in doc})
-
 
 def speeds(traj: Trajectory) -> np.ndarray:
     """Speed ‖ẋ‖ (m/s) per sample: the given velocities, else finite differences of x over t."""
@@ -50,7 +40,7 @@ def speed_colors(v: np.ndarray) -> np.ndarray:
     return ((1 - a) * SLOW + a * FAST).astype(np.uint8)
 
 
-def segments(x: np.ndarray) -> np.ndarray:
+def line_segments(x: np.ndarray) -> np.ndarray:
     """Polyline points (N, 3) → line segments (N−1, 2, 3) for ``add_line_segments``."""
     x = np.asarray(x, dtype=float)
     return np.stack([x[:-1], x[1:]], axis=1)
@@ -80,7 +70,7 @@ class TraceView:
         v = speeds(traj)
         colors = speed_colors(v)
         seg_colors = np.stack([colors[:-1], colors[1:]], axis=1)
-        self.scene.add_line_segments("/traces/plan", segments(traj.x), seg_colors, thickness=0.012)
+        self.scene.add_line_segments("/traces/plan", line_segments(traj.x), seg_colors, thickness=0.012)
         # Small light dots on the coloured line: they count time without hiding the speed colour.
         self.scene.add_point_cloud(
             "/traces/plan_markers", time_markers(traj), (245, 245, 245), point_size=0.009, point_shape="circle"
@@ -98,4 +88,4 @@ class TraceView:
         if len(points) < 2:
             self.scene.add_frame(name, show_axes=False)
             return
-        self.scene.add_line_segments(name, segments(points), color, thickness=0.005)
+        self.scene.add_line_segments(name, line_segments(points), color, thickness=0.005)

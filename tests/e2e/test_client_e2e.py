@@ -23,7 +23,7 @@ from app import ui_labels as L
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
 from app.client.pilot import ParticipantRun, StudyDriver, simulate_participant
-from app.exceptions import ConnectionLostError
+from app.client.exceptions import ConnectionLostError
 from planner.demonstrators import PRESETS
 
 pytestmark = pytest.mark.e2e

@@ -1,7 +1,7 @@
 """``prefteach bench``: speed, optimality and accuracy figures of every package that has a bench module.
 
 Calls ``run_benchmarks(quick) -> dict`` of ``planner.bench``, ``robot.bench`` and ``app.bench``
-(those present) and merges their dicts under the package names. With ``--json`` stdout holds the
+and merges their dicts under the package names. With ``--json`` stdout holds the
 JSON alone; progress goes to stderr.
 """
 
@@ -30,13 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     results: dict[str, object] = {}
     for package in args.only or PACKAGES:
-        try:
-            module = importlib.import_module(f"{package}.bench")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{package}.bench":
-                print(f"bench: {package} has no bench module, skipped", file=sys.stderr)
-                continue
-            raise
+        module = importlib.import_module(f"{package}.bench")
         print(f"bench: {package} ...", file=sys.stderr, flush=True)
         t0 = time.perf_counter()
         results[package] = module.run_benchmarks(args.quick)

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from app.cli.io import CommandError, write_output
+from app.cli.exceptions import CommandError
+from app.cli.io import write_output
 
 HELP = "Run N simulated participants (different preferences) through the whole study on a running server."
 

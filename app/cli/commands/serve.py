@@ -6,7 +6,7 @@ import argparse
 import sys
 import threading
 
-from app.cli.io import CommandError
+from app.cli.exceptions import CommandError
 
 HELP = "Start the browser teaching app (viser) on http://HOST:PORT; one participant session per tab."
 

@@ -41,7 +41,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.exceptions import StudyConfigError
+    from app.simulated_study.exceptions import StudyConfigError
     from app.simulated_study.participants import make_participants
     from app.simulated_study.report import prepare_out, public_summary, targets, write_report
     from app.simulated_study.runner import StudyConfig, run_study

@@ -11,7 +11,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from app.exceptions import StaticAssetsNotFoundError
+from app.web.exceptions import StaticAssetsNotFoundError
 
 _APP = Path(__file__).resolve().parents[2]  # app/ (this file is app/web/gui/assets.py)
 # Installed first: an installed copy must never read a stray checkout next to site-packages.

@@ -9,7 +9,7 @@ import pytest
 
 from app.cli.main import main
 from app.client.headless import HeadlessClient
-from app.exceptions import ActionRefusedError
+from app.client.exceptions import ActionRefusedError
 from planner import load_scenario
 from planner.demonstrators import PRESETS
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.exceptions import ConcurrentUpdateError, InvalidSessionInputError, UnknownTrajectoryError
+from app.domain.exceptions import ConcurrentUpdateError, InvalidSessionInputError, UnknownTrajectoryError
 from app.domain.session import TeachingSession
 from tests.app.domain.session_driver import confirmed, ideal_arm, run_until
 

@@ -5,16 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.exceptions import (
-    AppError,
-    DemonstrationRejectedError,
-    ExecutionFailedError,
-    InvalidSessionInputError,
-    LearningFailedError,
-    ProtocolError,
-    StoreError,
-    UnknownTrajectoryError,
-)
+from app.domain.exceptions import DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError, LearningFailedError, ProtocolError, StoreError, UnknownTrajectoryError
+
+from app.exceptions import AppError
 from app.domain.protocol import E1_STATEMENTS
 from app.domain.session import TeachingSession
 from app.domain.store import TABLES

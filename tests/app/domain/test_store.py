@@ -7,7 +7,7 @@ import threading
 
 import pytest
 
-from app.exceptions import StoreError
+from app.domain.exceptions import StoreError
 from app.domain.store import MIGRATIONS, SCHEMA_VERSION, Store, insert
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from app.cli.main import main
-from app.exceptions import StudyConfigError
+from app.simulated_study.exceptions import StudyConfigError
 from app.simulated_study import comparison
 from app.simulated_study.comparison import demonstration, demonstrator, run_method
 from app.simulated_study.scenes import (

@@ -12,7 +12,8 @@ import pytest
 from app import ui_labels as L
 from app.exceptions import AppError
 from app.web.gui.study_pages import LikertPage, SignInPage
-from app.web.tab import Participant
+from app.web.actions import Actions
+from app.web.tab import ParticipantTab
 from planner import load_scenario
 
 APP = Path(__file__).resolve().parents[3] / "app"
@@ -29,9 +30,9 @@ class _Panel:
         self.status.append(text)
 
 
-def _participant() -> Participant:
-    """A Participant's action plumbing without a browser: status and notifications are recorded."""
-    p = Participant.__new__(Participant)
+def _participant() -> ParticipantTab:
+    """A ParticipantTab's action plumbing without a browser: status and notifications are recorded."""
+    p = ParticipantTab.__new__(ParticipantTab)
     p.closed, p.session, p.panel, p.notes = threading.Event(), object(), _Panel(), []
     p.refresh = lambda: None
     p.notify = lambda text, error=False: p.notes.append((text, error))
@@ -60,7 +61,7 @@ def _rejecting_demo() -> str:
     p.context = ctx
     p.arm = SimpleNamespace(recording=True, stop_recording=lambda: doc, hold=lambda: None)
     p.traces = SimpleNamespace(show_trace=lambda which, pts: None)
-    return p.stop_demo()
+    return Actions(p).stop_demo()
 
 
 @pytest.mark.parametrize(

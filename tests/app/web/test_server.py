@@ -14,7 +14,7 @@ import pytest
 
 from app import ui_labels as L
 from app.client.headless import HeadlessClient
-from app.exceptions import ActionRefusedError
+from app.client.exceptions import ActionRefusedError
 from app.web.server import TeachingServer
 from planner import Trajectory, demonstrators, load_scenario
 

@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 
 import planner
-from app.web.browser_arm import WORKSPACE_HIGH, Arm
+from app.web.browser_arm import WORKSPACE_HIGH, BrowserArm
 from planner import load_scenario
 
 
 @pytest.fixture(scope="module")
 def arm():
-    return Arm(load_scenario("scenario-1"))
+    return BrowserArm(load_scenario("scenario-1"))
 
 
 def test_a_wild_drag_is_clamped_and_the_arm_stays_valid(arm):

@@ -14,7 +14,8 @@ from app.web.gui.plots import flatten_weights, profile
 from app.web.live import MIN_PERIOD_S, LiveLoop
 from app.web.task_scene import camera_pose
 from app.domain.speed_sliders import NEAR_DISTANCE_M, slider_demonstration
-from app.web.traces import MARKER_INTERVAL_S, segments, speed_colors, speeds, time_markers, trajectory_of
+from app.domain.snapshot import trajectory_of
+from app.web.traces import MARKER_INTERVAL_S, line_segments, speed_colors, speeds, time_markers
 from planner import Trajectory, load_scenario, validate_demonstration
 
 
@@ -50,7 +51,7 @@ def test_time_markers_are_equally_spaced_in_time_and_crowd_where_slow():
 def test_speed_colours_run_from_blue_to_red_and_segments_pair_points():
     colors = speed_colors(np.array([0.0, 10.0]))
     assert colors[0, 2] > colors[0, 0] and colors[1, 0] > colors[1, 2]
-    segs = segments(np.arange(12.0).reshape(4, 3))
+    segs = line_segments(np.arange(12.0).reshape(4, 3))
     assert segs.shape == (3, 2, 3) and np.array_equal(segs[1, 0], segs[0, 1])
 
 

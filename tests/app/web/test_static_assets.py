@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from app.exceptions import StaticAssetsNotFoundError
+from app.web.exceptions import StaticAssetsNotFoundError
 from app.web.gui.assets import static_dir
 
 ROOT = Path(__file__).resolve().parents[3]

@@ -1,0 +1,71 @@
+"""Errors of the study domain: bad session input, protocol refusals, the store.
+
+A session method that raises one of these has written nothing: the session stays usable.
+
+Each derives from :class:`app.exceptions.AppError` and says what was wrong and how to fix it.
+"""
+
+from __future__ import annotations
+
+from app.exceptions import AppError
+
+
+class InvalidSessionInputError(AppError, ValueError):
+    """An argument of a session call has the wrong type or value.
+
+    ``field`` names the offending argument or key (e.g. ``"value"``, ``"tlx.effort"``).
+    """
+
+    def __init__(self, field: str, problem: str) -> None:
+        self.field = field
+        self.problem = problem
+        super().__init__(f"{field}: {problem}")
+
+
+class DemonstrationRejectedError(InvalidSessionInputError):
+    """A demonstration failed validation (too short, NaN, far from start/goal, ...); nothing was stored."""
+
+    def __init__(self, field: str, problem: str) -> None:
+        super().__init__(field, problem)
+        self.args = (f"demonstration rejected: {field}: {problem}",)
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+class ProtocolError(AppError):
+    """The action is not allowed at this protocol step (e.g. rating before executing).
+
+    ``step`` is the current step id and ``allowed`` the actions that are allowed now.
+    """
+
+    def __init__(self, step: str, problem: str, allowed: list[str] | None = None) -> None:
+        self.step = step
+        self.problem = problem
+        self.allowed = list(allowed or [])
+        hint = f" (allowed now: {', '.join(self.allowed)})" if self.allowed else ""
+        super().__init__(f"step {step!r}: {problem}{hint}")
+
+
+class UnknownTrajectoryError(InvalidSessionInputError):
+    """A rating names a trajectory id this participant was never shown."""
+
+
+class ConcurrentUpdateError(AppError):
+    """Another window or process changed this participant's session meanwhile; reload and retry."""
+
+
+class StoreError(AppError):
+    """The study database cannot be opened or used (wrong file, newer schema, locked, ...)."""
+
+
+class LearningFailedError(AppError):
+    """The demonstration was stored but learning from it failed (the weights are unchanged)."""
+
+
+class PlanningFailedError(AppError):
+    """The planner found no acceptable trajectory in this scene; move the obstacle or the goal."""
+
+
+class ExecutionFailedError(AppError):
+    """The simulated arm could not execute the plan (unreachable, unsafe); the plan is kept."""

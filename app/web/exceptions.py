@@ -1,0 +1,26 @@
+"""Errors of the web layer.
+
+Each derives from :class:`app.exceptions.AppError` and says what was wrong and how to fix it.
+"""
+
+from __future__ import annotations
+
+from app.exceptions import AppError
+
+
+class StaticAssetsNotFoundError(AppError):
+    """The app's web assets (help text, questionnaire wording) are in none of the places it looks."""
+
+    def __init__(self, searched: list[str]) -> None:
+        super().__init__(
+            f"static assets not found (looked in {', '.join(searched)}): reinstall prefteach "
+            "('pip install .' ships the repository's static/ folder as app/static), or run from a checkout that has static/"
+        )
+
+
+class ActionNotPossibleError(AppError):
+    """A button was pressed when its action cannot run (e.g. Stop with nothing recording); the message says what to do."""
+
+
+class ServerConfigError(AppError, ValueError):
+    """A ``TeachingServer`` setting is unusable (a port outside 0-65535, ...); the message names it."""

@@ -1,6 +1,6 @@
 """The headless client's figures for ``prefteach bench``: 8 participants dragging at once.
 
-Goal (issue 6): gizmo → arm pose latency median ≤ 100 ms with 8 concurrent participants on this
+Goal: gizmo → arm pose latency median ≤ 100 ms with 8 concurrent participants on this
 2-core machine, and no confirmed demonstration lost. See :mod:`app.bench.load`.
 """
 

@@ -32,7 +32,7 @@ from app.exceptions import AppError
 from app.client.side_by_side import side_by_side
 
 ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved
-LATENCY_GOAL_MS = 100.0  # the median target with 8 participants on 2 cores
+LATENCY_GOAL_MS = 100.0  # median target (ms) with 8 participants on 2 cores
 _POSE_MESSAGES = (_messages.SetPositionMessage, _messages.SetOrientationMessage)
 
 

@@ -1,6 +1,6 @@
 """``prefteach bench`` figures of the simulated study: how long ``prefteach study`` takes here.
 
-The issue asks for a run that "finishes in minutes on this machine (use both cores)": the full
+A study run must finish in minutes on this 2-core machine, using both cores: the full
 default study (14 participants, 5 comparison repeats × 30 random scenes) is timed against
 :data:`TARGET_S`, with the targets the run met, so a slowdown or a broken claim shows in one place.
 ``quick`` times a small study (4 participants, 1 repeat × 5 random scenes) instead.

@@ -6,3 +6,7 @@ websocket plus its reader thread), :mod:`~app.client.headless` (``HeadlessClient
 participant does), :mod:`~app.client.script` (JSON scripts), :mod:`~app.client.pilot` (many
 simulated participants at once).
 """
+
+from app.client.headless import HeadlessClient
+
+__all__ = ["HeadlessClient"]

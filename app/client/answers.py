@@ -8,7 +8,7 @@ else past the time limit is a :class:`ClientTimeoutError`.
 
 Example:
     >>> marks = conn.read(Mirror.marks)                                    # doctest: +SKIP
-    >>> conn.set_value(conn.read(lambda m: m.find(L.PLAN)), True)           # doctest: +SKIP
+    >>> conn.set_value(conn.read(lambda m: m.find(ui_labels.PLAN)), True)           # doctest: +SKIP
     >>> await_answer(conn, "plan", lambda m: m.state["plan"], marks, 60.0)  # doctest: +SKIP
 """
 
@@ -17,7 +17,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
-from app import ui_labels as L
+from app import ui_labels
 from app.client.connection import ViserConnection
 from app.client.mirror import Mirror
 from app.client.exceptions import ActionRefusedError, ClientTimeoutError
@@ -34,7 +34,7 @@ def await_answer(
 
     def outcome(m: Mirror) -> str | None:
         news = m.news_since(marks)
-        if news and L.is_refusal(news[-1]) and not m.busy():
+        if news and ui_labels.is_refusal(news[-1]) and not m.busy():
             return "refused"
         if done(m) and m.status.seq > marks[0]:
             return "done"
@@ -49,10 +49,10 @@ def await_answer(
         if result == "done":
             return
         if result == "refused":
-            raise ActionRefusedError(action, L.refusal_reason(news[-1]))
+            raise ActionRefusedError(action, ui_labels.refusal_reason(news[-1]))
         seen = conn.read(Mirror.marks)
         time.sleep(REFUSAL_SETTLE_S)  # a refusal stays; a success follows with its effect at once
         if conn.read(outcome) == "done":
             return
         if conn.read(Mirror.marks) == seen and conn.read(lambda m: not m.busy()) and not conn.read(done):
-            raise ActionRefusedError(action, L.refusal_reason(news[-1]))
+            raise ActionRefusedError(action, ui_labels.refusal_reason(news[-1]))

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from viser import _messages
 
-from app import ui_labels as L
+from app import ui_labels
 from app.client.connection import ViserConnection
 from app.client.answers import await_answer
 from app.client.lookups import button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
@@ -106,18 +106,20 @@ class HeadlessClient:
     def sign_in(self) -> dict[str, Any]:
         """Type the participant ID, press "Sign in", wait until the state names this participant."""
         conn = self._conn()
-        field = conn.wait_for(lambda m: first_shown(m, L.PARTICIPANT_ID), "the sign-in page")
+        field = conn.wait_for(lambda m: first_shown(m, ui_labels.PARTICIPANT_ID), "the sign-in page")
         conn.set_value(field, self.participant)
         if self.free_play:
-            conn.set_value(conn.read(lambda m: m.find(L.FREE_PLAY, "Checkbox")), True)
+            conn.set_value(conn.read(lambda m: m.find(ui_labels.FREE_PLAY, "Checkbox")), True)
         # the sign-in's own Status must have arrived, or it would read as the answer to the next action
-        signed_in = L.signed_in(self.participant)
+        signed_in = ui_labels.signed_in(self.participant)
         self._press_and_wait(
             "sign-in",
-            L.SIGN_IN,
+            ui_labels.SIGN_IN,
             lambda m: (m.state or {}).get("participant") == self.participant and m.status.latest == signed_in,
         )
-        conn.wait_for(lambda m: not m.busy() and m.effective_node(L.HANDLE_NODE) is not None, "the teaching scene")
+        conn.wait_for(
+            lambda m: not m.busy() and m.effective_node(ui_labels.HANDLE_NODE) is not None, "the teaching scene"
+        )
         return self.state()
 
     # -- reading -----------------------------------------------------------------------------
@@ -132,12 +134,12 @@ class HeadlessClient:
     # -- protocol ----------------------------------------------------------------------------
     def set_scenario(self, name: str) -> dict[str, Any]:
         """Pick a scenario from the "Scenario" dropdown; waits until the state shows it."""
-        return self._choose("scenario", L.SCENARIO, name, lambda m: (m.state or {}).get("scenario") == name)
+        return self._choose("scenario", ui_labels.SCENARIO, name, lambda m: (m.state or {}).get("scenario") == name)
 
     def continue_(self) -> dict[str, Any]:
         """Press "Continue" (the step's instructions are followed); waits for the next step."""
         step = self.state().get("step")
-        self._press_and_wait("continue", L.CONTINUE, lambda m: (m.state or {}).get("step") != step)
+        self._press_and_wait("continue", ui_labels.CONTINUE, lambda m: (m.state or {}).get("step") != step)
         return self.state()
 
     # -- demonstrations ----------------------------------------------------------------------
@@ -150,19 +152,21 @@ class HeadlessClient:
         """
         traj = trajectory if isinstance(trajectory, Trajectory) else Trajectory.from_dict(trajectory)
         conn = self._conn()
-        self._select(L.DEMO_KIND, kind)
-        self._press_and_wait("start demonstration", L.START_DEMO, lambda m: button_enabled(m, L.STOP_DEMO))
-        handle = conn.wait_for(lambda m: m.effective_node(L.HANDLE_NODE), f"the gizmo {L.HANDLE_NODE}")
+        self._select(ui_labels.DEMO_KIND, kind)
+        self._press_and_wait(
+            "start demonstration", ui_labels.START_DEMO, lambda m: button_enabled(m, ui_labels.STOP_DEMO)
+        )
+        handle = conn.wait_for(lambda m: m.effective_node(ui_labels.HANDLE_NODE), f"the gizmo {ui_labels.HANDLE_NODE}")
         sent = self._drag(traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner)
         self._settle(traj.x[-1])
-        self._press_and_wait("stop demonstration", L.STOP_DEMO, lambda m: button_enabled(m, L.LEARN))
+        self._press_and_wait("stop demonstration", ui_labels.STOP_DEMO, lambda m: button_enabled(m, ui_labels.LEARN))
         return {"kind": kind, "samples_sent": sent, "duration_s": traj.duration / self.speed, "status": self.status()}
 
     def _settle(self, target: np.ndarray) -> None:
         """Let the compliant arm, which trails the hand, arrive before "Stop" (as a person waits)."""
 
         def arrived(m: Mirror) -> bool:
-            return bool(np.linalg.norm(m.world_pose(L.HANDLE_NODE)[1] - target) <= SETTLE_TOLERANCE_M)
+            return bool(np.linalg.norm(m.world_pose(ui_labels.HANDLE_NODE)[1] - target) <= SETTLE_TOLERANCE_M)
 
         time.sleep(0.1)  # the handle follows the arm again once the drag ended
         try:
@@ -173,26 +177,30 @@ class HeadlessClient:
     def set_speeds(self, near: float, far: float) -> dict[str, Any]:
         """A velocity demonstration from the two speed sliders (m/s) and "Use slider speeds"."""
         conn = self._conn()
-        for label, value in ((L.SPEED_NEAR, near), (L.SPEED_FAR, far)):
+        for label, value in ((ui_labels.SPEED_NEAR, near), (ui_labels.SPEED_FAR, far)):
             conn.set_value(conn.read(lambda m, label=label: m.find(label, "Slider")), float(value))
-        self._press_and_wait("use slider speeds", L.USE_SLIDER_SPEEDS, lambda m: button_enabled(m, L.LEARN))
+        self._press_and_wait(
+            "use slider speeds", ui_labels.USE_SLIDER_SPEEDS, lambda m: button_enabled(m, ui_labels.LEARN)
+        )
         return {"near": near, "far": far, "status": self.status()}
 
     def discard(self) -> str:
         """Drop the pending demonstration."""
-        self._press_and_wait("discard demonstration", L.DISCARD_DEMO, lambda m: not button_enabled(m, L.LEARN))
+        self._press_and_wait(
+            "discard demonstration", ui_labels.DISCARD_DEMO, lambda m: not button_enabled(m, ui_labels.LEARN)
+        )
         return self.status()
 
     def learn(self, part: str = "both") -> dict[str, Any]:
         """Learn from the pending demonstration (``part``: path | velocity | both); returns the state."""
-        self._select(L.DEMO_KIND, part)
-        self._session_action("learn", L.LEARN)
+        self._select(ui_labels.DEMO_KIND, part)
+        self._session_action("learn", ui_labels.LEARN)
         return self.state()
 
     # -- robot -------------------------------------------------------------------------------
     def plan(self) -> dict[str, Any]:
         """Press "Plan"; returns the plan the state now shows (a dict with its ``id``)."""
-        self._session_action("plan", L.PLAN)
+        self._session_action("plan", ui_labels.PLAN)
         return dict(self.state().get("plan") or {})
 
     def execute(self, speed: float | None = None, timeout: float | None = None) -> dict[str, Any]:
@@ -200,14 +208,16 @@ class HeadlessClient:
         and wait until the arm finished; returns the state."""
         if speed is not None:
             self.set_execution_speed(speed)
-        self._session_action("execute", L.EXECUTE, timeout)
+        self._session_action("execute", ui_labels.EXECUTE, timeout)
         return self.state()
 
     def set_execution_speed(self, speed: float) -> None:
         """Choose "Execution speed" (the app offers 1×, 2×, 4×); waits until the label shows it."""
         conn = self._conn()
-        is_speed = prefix_matcher(L.EXECUTION_SPEED)
-        group = conn.wait_for(lambda m: first_shown(m, is_speed, "ButtonGroup"), f"the {L.EXECUTION_SPEED!r} choice")
+        is_speed = prefix_matcher(ui_labels.EXECUTION_SPEED)
+        group = conn.wait_for(
+            lambda m: first_shown(m, is_speed, "ButtonGroup"), f"the {ui_labels.EXECUTION_SPEED!r} choice"
+        )
         option = next(
             (o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None
         )
@@ -215,10 +225,11 @@ class HeadlessClient:
             raise ActionRefusedError(
                 f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}"
             )
-        if group.label != L.execution_speed_label(option):
+        if group.label != ui_labels.execution_speed_label(option):
             conn.set_value(group, option)
             conn.wait_for(
-                lambda m: m.gui[group.uuid].label == L.execution_speed_label(option), f"the execution speed {option}"
+                lambda m: m.gui[group.uuid].label == ui_labels.execution_speed_label(option),
+                f"the execution speed {option}",
             )
 
     # -- questionnaires ----------------------------------------------------------------------
@@ -230,16 +241,16 @@ class HeadlessClient:
         conn.wait_for(likert_items, f"a Likert page (to rate {statement!r})")
         group = conn.read(lambda m: first_shown(m, likert_matcher(statement), "ButtonGroup"))
         if group is None:
-            asked = [L.likert_statement(g.label) for g in conn.read(likert_items)]
+            asked = [ui_labels.likert_statement(g.label) for g in conn.read(likert_items)]
             raise ActionRefusedError(f"rating {statement!r}", f"the open page asks about {asked}")
         conn.set_value(group, str(value))
-        chosen = L.likert_label(statement, str(value))
+        chosen = ui_labels.likert_label(statement, str(value))
         conn.wait_for(
             lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}"
         )
-        page_done = conn.read(lambda m: all(L.likert_statement(g.label) != g.label for g in likert_items(m)))
+        page_done = conn.read(lambda m: all(ui_labels.likert_statement(g.label) != g.label for g in likert_items(m)))
         if page_done:
-            self._submit_page("Likert page", L.LIKERT_NEXT)
+            self._submit_page("Likert page", ui_labels.LIKERT_NEXT)
         return {"statement": statement, "value": value, "page_submitted": page_done}
 
     def rate_all(self, answers: dict[str, int]) -> dict[str, Any]:
@@ -249,21 +260,21 @@ class HeadlessClient:
     def pending_statements(self) -> list[str]:
         """Statements on the open Likert page that are not answered yet."""
         items = self._conn().read(likert_items)
-        return [g.label for g in items if L.likert_statement(g.label) == g.label]
+        return [g.label for g in items if ui_labels.likert_statement(g.label) == g.label]
 
     def submit_tlx(self, values: dict[str, int]) -> dict[str, Any]:
         """Set the six NASA-TLX sliders (0–100, step 5) and press "Submit"."""
-        missing = [k for k in L.TLX_SCALES if k not in values]
-        if missing or set(values) - set(L.TLX_SCALES):
-            raise ScriptError("tlx", f"needs exactly {', '.join(L.TLX_SCALES)} (missing {missing or 'none'})")
+        missing = [k for k in ui_labels.TLX_SCALES if k not in values]
+        if missing or set(values) - set(ui_labels.TLX_SCALES):
+            raise ScriptError("tlx", f"needs exactly {', '.join(ui_labels.TLX_SCALES)} (missing {missing or 'none'})")
         conn = self._conn()
-        for key, label in L.TLX_SCALES.items():
+        for key, label in ui_labels.TLX_SCALES.items():
             value = values[key]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 100:
                 raise ScriptError(f"tlx.{key}", f"must be a number 0..100, got {value!r}")
             slider = conn.wait_for(lambda m, label=label: first_shown(m, label, "Slider"), f"the TLX slider {label!r}")
             conn.set_value(slider, float(value))
-        self._submit_page("NASA-TLX page", L.TLX_SUBMIT)
+        self._submit_page("NASA-TLX page", ui_labels.TLX_SUBMIT)
         return self.state()
 
     # -- mechanics ---------------------------------------------------------------------------
@@ -278,10 +289,10 @@ class HeadlessClient:
         points = np.asarray(points, dtype=float)
         times = np.linspace(0.0, times, len(points)) if np.isscalar(times) else np.asarray(times, dtype=float)
         times, points = _continuous(times, points, 1.0 / self.drag_rate_hz)
-        rotation, origin = conn.read(lambda m: m.world_pose(L.HANDLE_NODE.rsplit("/", 1)[0]))
-        wxyz = conn.read(lambda m: m.effective_node(L.HANDLE_NODE).wxyz)
+        rotation, origin = conn.read(lambda m: m.world_pose(ui_labels.HANDLE_NODE.rsplit("/", 1)[0]))
+        wxyz = conn.read(lambda m: m.effective_node(ui_labels.HANDLE_NODE).wxyz)
         keep = _paced(times, 1.0 / self.drag_rate_hz)
-        conn.send(_messages.TransformControlsDragStartMessage(L.HANDLE_NODE, owner=owner))
+        conn.send(_messages.TransformControlsDragStartMessage(ui_labels.HANDLE_NODE, owner=owner))
         t0 = time.perf_counter()
         for k in keep:
             delay = t0 + times[k] - time.perf_counter()
@@ -290,10 +301,10 @@ class HeadlessClient:
             local = rotation.T @ (points[k] - origin)  # viser poses are T_parent_local
             conn.send(
                 _messages.TransformControlsUpdateMessage(
-                    L.HANDLE_NODE, wxyz, tuple(float(v) for v in local), owner=owner
+                    ui_labels.HANDLE_NODE, wxyz, tuple(float(v) for v in local), owner=owner
                 )
             )
-        conn.send(_messages.TransformControlsDragEndMessage(L.HANDLE_NODE, owner=owner))
+        conn.send(_messages.TransformControlsDragEndMessage(ui_labels.HANDLE_NODE, owner=owner))
         return len(keep)
 
     def _select(self, label: str, value: str) -> None:

@@ -4,14 +4,14 @@ Labels come from :mod:`app.ui_labels`; a button group whose label grows with the
 ("Execution speed: 4×", a Likert statement with its answer) is matched by a matcher function.
 
 Example:
-    >>> conn.wait_for(lambda m: button_enabled(m, L.LEARN), "Learn to be enabled")  # doctest: +SKIP
+    >>> conn.wait_for(lambda m: button_enabled(m, ui_labels.LEARN), "Learn to be enabled")  # doctest: +SKIP
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
-from app import ui_labels as L
+from app import ui_labels
 from app.client.mirror import GuiElement, Mirror
 
 
@@ -31,7 +31,7 @@ def likert_matcher(statement: str) -> Callable[[str], bool]:
     """Labels of the Likert item for ``statement``, answered or not (see ``ui_labels.likert_label``)."""
 
     def matches(label: str) -> bool:
-        return L.likert_statement(label) == statement
+        return ui_labels.likert_statement(label) == statement
 
     matches.__doc__ = statement
     return matches
@@ -53,7 +53,7 @@ def likert_items(m: Mirror) -> list[GuiElement]:
         e
         for e in m.gui.values()
         if e.kind == "ButtonGroup"
-        and tuple(e.props.get("options", ())) == L.LIKERT_OPTIONS
+        and tuple(e.props.get("options", ())) == ui_labels.LIKERT_OPTIONS
         and m.in_top_modal(e)
         and m.shown(e)
     ]

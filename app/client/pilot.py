@@ -8,8 +8,8 @@ satisfied; NASA-TLX; experiment 2's ground-truth demonstrations (the predefined 
 close side, far from the obstacle, high above the table) and ratings of the three trajectories.
 
 A simulated rating is ``7 − 20·e`` rounded into 1..7, with ``e`` the paper's normalised distance
-error of the shown trajectory against the person's own ground-truth mean: 0.12 (the issue's
-acceptance level) maps to a middling 5, a perfect match to 7.
+error of the shown trajectory against the person's own ground-truth mean: 0.12 (the largest
+error the study accepts for the optimised plan) maps to a middling 5, a perfect match to 7.
 
 Example:
     >>> report = run_pilot("http://127.0.0.1:8080", 2, seed=1)   # doctest: +SKIP
@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from app import ui_labels as L
+from app import ui_labels
 from app.client.headless import HeadlessClient
 from app.client.exceptions import ActionRefusedError, ClientError, ConnectionLostError
 from app.exceptions import AppError
@@ -144,7 +144,7 @@ class StudyDriver:
         elif kind == "ground-truth":
             self._demonstrate(E2_PERSON, context, "path")
         elif kind == "tlx":
-            self.run.tlx = {k: int(self.rng.integers(0, 21)) * 5 for k in L.TLX_SCALES}
+            self.run.tlx = {k: int(self.rng.integers(0, 21)) * 5 for k in ui_labels.TLX_SCALES}
             self._timed("tlx", self.client.submit_tlx, self.run.tlx)
         elif state.get("statements"):
             self._rate(state, context)

@@ -21,14 +21,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from app import ui_labels as L
+from app import ui_labels
+from planner.learning import PARTS
 from app.client.headless import HeadlessClient
 from app.client.exceptions import ScriptError, ScriptStepFailedError
 from app.exceptions import AppError
 from planner.exceptions import PlannerError
 from planner.trajectory import Trajectory
 
-PARTS = ("path", "velocity", "both")
 _KINDS = (
     "scenario",
     "demonstrate",
@@ -102,8 +102,8 @@ def _parse_step(i: int, item: Any) -> ScriptStep:
         if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 7:
             raise ScriptError(f"{at}.value", f"must be an integer 1..7, got {value!r}")
     if kind == "tlx":
-        _need(arg, at, tuple(L.TLX_SCALES))
-        for key in L.TLX_SCALES:
+        _need(arg, at, tuple(ui_labels.TLX_SCALES))
+        for key in ui_labels.TLX_SCALES:
             value = arg[key]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 100:
                 raise ScriptError(f"{at}.{key}", f"must be a number 0..100, got {value!r}")

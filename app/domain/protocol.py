@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from planner.learning import PARTS  # the demonstration kinds: which reward part a demonstration teaches
+
 SCENARIOS = ("scenario-1", "scenario-2", "scenario-3")
 
 E1_STATEMENTS = (
@@ -25,16 +27,16 @@ TLX_SCALES = ("mental", "physical", "temporal", "performance", "effort", "frustr
 LIKERT_MIN, LIKERT_MAX = 1, 7
 GROUND_TRUTH_PER_SCENARIO = 4  # the paper collected four demonstrations per scenario
 REVIEW_TIME_LIMIT_S = 600.0  # the paper allowed corrections for at most 10 minutes per scenario
-DEMO_KINDS = ("path", "velocity", "both")
 ACTIONS = ("set_scenario", "demonstrate", "plan", "execute", "rate", "submit_tlx", "advance")
 
-# the two dummies of the paper's Fig. "trajs": each breaks one predefined preference
+# the two dummies of the paper's Fig. "trajs": each breaks one predefined preference. The one
+# definition of their names: the store and export write these; ``prefteach study`` drops the dash.
 DUMMY_SOURCES = {"dummy-1": "low", "dummy-2": "far_side"}
-PRESENTED = ("optimized", "dummy-1", "dummy-2")
-# two 3×3 Latin squares: within one participant every trajectory takes every position once
-_SQUARES = (
-    (("optimized", "dummy-1", "dummy-2"), ("dummy-1", "dummy-2", "optimized"), ("dummy-2", "optimized", "dummy-1")),
-    (("optimized", "dummy-2", "dummy-1"), ("dummy-2", "dummy-1", "optimized"), ("dummy-1", "optimized", "dummy-2")),
+PRESENTED = ("optimized", *DUMMY_SOURCES)
+# two 3×3 Latin squares over PRESENTED: within one participant every trajectory takes every position once
+_SQUARES = tuple(
+    tuple(tuple(PRESENTED[i] for i in row) for row in square)
+    for square in (((0, 1, 2), (1, 2, 0), (2, 0, 1)), ((0, 2, 1), (2, 1, 0), (1, 0, 2)))
 )
 
 
@@ -214,7 +216,7 @@ def allowed_actions(step: Step, progress: Progress) -> list[str]:
 def demo_kinds(step: Step) -> tuple[str, ...]:
     """Demonstration kinds the step accepts (corrections in experiment 1 are path-only)."""
     return {"path": ("path",), "velocity": ("velocity",), "review": ("path",), "ground-truth": ("path", "both")}.get(
-        step.kind, DEMO_KINDS
+        step.kind, PARTS
     )
 
 

@@ -22,7 +22,9 @@ from planner import Context, Trajectory, Weights
 Work = Callable[[sqlite3.Connection], tuple[Any, dict[str, Any]]]
 
 
-def commit_changes(store: Store, p: ParticipantRecord, work: Work | dict[str, Any], event: tuple[str, dict[str, Any]]) -> Any:
+def commit_changes(
+    store: Store, p: ParticipantRecord, work: Work | dict[str, Any], event: tuple[str, dict[str, Any]]
+) -> Any:
     """One transaction: check nobody changed the participant since ``p`` was read (its
     ``revision``), do ``work``, apply its participant changes, bump ``revision``, log ``event``.
 

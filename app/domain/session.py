@@ -16,9 +16,15 @@ from typing import Any
 
 import planner
 from app.domain import evaluation, records
-from app.domain.exceptions import DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError, LearningFailedError, PlanningFailedError, ProtocolError
+from app.domain.exceptions import (
+    DemonstrationRejectedError,
+    ExecutionFailedError,
+    InvalidSessionInputError,
+    LearningFailedError,
+    PlanningFailedError,
+    ProtocolError,
+)
 from app.domain.protocol import (
-    DEMO_KINDS,
     GROUND_TRUTH_PER_SCENARIO,
     PRESENTED,
     SCENARIOS,
@@ -38,6 +44,7 @@ from app.domain.snapshot import (
 )
 from app.domain.store import Store, insert
 from app.domain.validation import as_context, check_participant_id, check_rating, check_tlx, check_trajectory_id
+from planner.learning import PARTS
 from planner import Context, PlannerError, Trajectory, Weights
 from robot.exceptions import RobotError
 
@@ -158,8 +165,8 @@ class TeachingSession:
         with self._lock:
             p = self._participant()
             prog = self._require(p, "demonstrate")
-            if kind not in DEMO_KINDS:
-                raise InvalidSessionInputError("kind", f"must be one of {', '.join(DEMO_KINDS)}, got {kind!r}")
+            if kind not in PARTS:
+                raise InvalidSessionInputError("kind", f"must be one of {', '.join(PARTS)}, got {kind!r}")
             if kind not in demo_kinds(p.step):
                 raise ProtocolError(
                     p.step.id,

@@ -186,6 +186,7 @@ def state_dict(store: Store, p: ParticipantRecord, prog: Progress) -> dict[str, 
         "revision": p.revision,
     }
 
+
 def trajectory_of(doc: Any) -> Trajectory:
     """A :class:`Trajectory` from a bare ``{"t", "x", "v"?}`` dict or one nested under ``"trajectory"``."""
     if isinstance(doc, Trajectory):

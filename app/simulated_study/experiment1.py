@@ -17,7 +17,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from app.simulated_study.participants import SCENARIOS, SimulatedParticipant
+from app.domain.protocol import GROUND_TRUTH_PER_SCENARIO, SCENARIOS
+from app.simulated_study.participants import SimulatedParticipant
 from planner import Weights, learn, load_scenario, plan
 from planner.demonstrators import mean_demonstration
 from planner.metrics import distance_error, obstacle_side, speed_ratio
@@ -47,7 +48,7 @@ def run_experiment1(
     out: dict[str, Any] = {}
     for name in SCENARIOS:
         ctx = load_scenario(name)
-        intent = mean_demonstration(person.ground_truth(ctx, 4, rng))
+        intent = mean_demonstration(person.ground_truth(ctx, GROUND_TRUTH_PER_SCENARIO, rng))
         feedback = 0
         if name == SCENARIOS[0]:
             weights = learn(ctx, person.demonstrate(ctx, rng), weights, part="path")

@@ -13,14 +13,16 @@ from typing import Any
 
 import numpy as np
 
-from app.simulated_study.participants import SCENARIOS, SimulatedParticipant
+from app.domain.protocol import DUMMY_SOURCES, GROUND_TRUTH_PER_SCENARIO, SCENARIOS
+from app.simulated_study.participants import SimulatedParticipant
 from planner import Trajectory, Weights, feature_counts, learn, load_scenario, plan
 from planner.demonstrators import mean_demonstration
 from planner.dummies import dummy_trajectory
 from planner.metrics import distance_error
 
-# The paper's two dummies: dummy 1 misses the height preference, dummy 2 the obstacle side.
-DUMMIES = {"dummy1": "low", "dummy2": "far_side"}
+# The paper's two dummies (the protocol's DUMMY_SOURCES), spelt as ``prefteach study --json`` has
+# always spelt them: "dummy1", "dummy2" where the store and the export write "dummy-1", "dummy-2".
+DUMMIES = {source.replace("-", ""): kind for source, kind in DUMMY_SOURCES.items()}
 KINDS = ("optimized", *DUMMIES)
 # Also reported: ours with exactly the paper's three path features (no height/clearance RBFs).
 PAPER_KIND = "optimized_paper"
@@ -42,7 +44,7 @@ def run_experiment2(participant: SimulatedParticipant) -> dict[str, Any]:
     "feature_errors", "trajectory"}, "ground_truth": trajectory}}}`` (trajectories as dicts).
     """
     rng = participant.rng("exp2")
-    truth = {s: mean_demonstration(participant.predefined.ground_truth(load_scenario(s), 4, rng)) for s in SCENARIOS}
+    truth = {s: mean_demonstration(participant.predefined.ground_truth(load_scenario(s), GROUND_TRUTH_PER_SCENARIO, rng)) for s in SCENARIOS}
     train = participant.training_scenario
     weights = learn(load_scenario(train), truth[train], Weights(), part="path")
     paper_weights = learn(load_scenario(train), truth[train], Weights("paper"), part="path")

@@ -23,6 +23,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
+from app.simulated_study.experiment2 import DUMMIES  # noqa: E402
 from planner import Context, Trajectory  # noqa: E402
 
 # One colour per method, as in the paper (ours dark blue, PHI red/purple, DMP yellow, demo green).
@@ -34,8 +35,7 @@ STYLES: dict[str, tuple[str, str]] = {
     "phi_ours": ("#8e44ad", "x"),
     "phi_tau_0.45": ("#d62728", "."),
     "optimized": ("#1f3b99", "o"),
-    "dummy1": ("#7fb3e6", "^"),
-    "dummy2": ("#0b5394", "v"),
+    **dict(zip(DUMMIES, (("#7fb3e6", "^"), ("#0b5394", "v")), strict=True)),
     "ground_truth": ("#2ca02c", "D"),
 }
 MARKER_DT = 0.25  # s between markers: 4 per second of motion

@@ -13,12 +13,10 @@ from typing import Any
 
 import numpy as np
 
+from app.domain.protocol import SCENARIOS, training_scenario
 from app.simulated_study.exceptions import StudyConfigError
 from planner.demonstrators import Demonstrator
 
-SCENARIOS = ("scenario-1", "scenario-2", "scenario-3")
-# Experiment 2 trains on scenario 1 for even-numbered participants and on 3 for the others.
-TRAINING_SCENARIOS = ("scenario-1", "scenario-3")
 
 # Experiment 1's free speed styles (m/s, near the obstacle / elsewhere). Most of the paper's
 # participants chose a constant medium speed; slower and faster near it each appeared too.
@@ -105,5 +103,5 @@ def make_participants(n: int, seed: int) -> list[SimulatedParticipant]:
             speed_far=0.15,
             noise_m=noise,
         )
-        out.append(SimulatedParticipant(f"P{i + 1:02d}", i, seed, style, free, predefined, TRAINING_SCENARIOS[i % 2]))
+        out.append(SimulatedParticipant(f"P{i + 1:02d}", i, seed, style, free, predefined, training_scenario(i)))
     return out

@@ -10,23 +10,23 @@ from app.simulated_study.exceptions import StudyConfigError
 from app.simulated_study import figures
 from app.simulated_study.report_comparison import LABELS as METHOD_LABELS
 from app.simulated_study.report_comparison import comparison_markdown, draw_comparison_figures
-from app.simulated_study.experiment2 import KINDS, PAPER_KIND, PREFERENCES
-from app.simulated_study.participants import SCENARIOS
+from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PREFERENCES
+from app.domain.protocol import SCENARIOS
 from planner import Trajectory, load_scenario
 
+DUMMY_1, DUMMY_2 = DUMMIES
 # The paper's Table (real participants): mean [min, max] normalised distance error.
 PAPER_TABLE = {
     "optimized": ("0.14 [0.09, 0.18]", "0.20 [0.12, 0.27]", "0.17 [0.13, 0.24]"),
-    "dummy1": ("0.24 [0.13, 0.34]", "0.26 [0.16, 0.38]", "0.30 [0.21, 0.41]"),
-    "dummy2": ("0.27 [0.18, 0.33]", "0.39 [0.28, 0.47]", "0.23 [0.18, 0.28]"),
+    DUMMY_1: ("0.24 [0.13, 0.34]", "0.26 [0.16, 0.38]", "0.30 [0.21, 0.41]"),
+    DUMMY_2: ("0.27 [0.18, 0.33]", "0.39 [0.28, 0.47]", "0.23 [0.18, 0.28]"),
 }
-TARGET_ERROR = 0.12  # the issue's bar for the optimised trajectory, per scenario
+TARGET_ERROR = 0.12  # required of the optimised trajectory's mean distance error, per scenario
 LABELS = {
     **METHOD_LABELS,
     "optimized": "Optimized",
     PAPER_KIND: "Optimized, paper features only",
-    "dummy1": "Dummy 1 (low)",
-    "dummy2": "Dummy 2 (far side)",
+    **{name: f"Dummy {i} ({kind.replace('_', ' ')})" for i, (name, kind) in enumerate(DUMMIES.items(), 1)},
 }
 
 
@@ -48,12 +48,12 @@ def public_summary(result: dict[str, Any]) -> dict[str, Any]:
 
 
 def targets(result: dict[str, Any]) -> dict[str, bool]:
-    """The issue's acceptance targets, each checked on this run."""
+    """The study's acceptance targets (the paper's claims and our error bar), each checked on this run."""
     exp2, cmp = result["experiment2"], result["comparison"]
     others = [m for m in cmp if m != "ours"]
     return {
         "ours_beats_both_dummies_everywhere": all(
-            row["optimized"]["mean"] < min(row["dummy1"]["mean"], row["dummy2"]["mean"]) for row in exp2.values()
+            row["optimized"]["mean"] < min(row[d]["mean"] for d in DUMMIES) for row in exp2.values()
         ),
         "ours_error_at_most_0.12_everywhere": all(row["optimized"]["mean"] <= TARGET_ERROR for row in exp2.values()),
         "only_ours_keeps_velocity": cmp["ours"]["velocity_kept"] > 0

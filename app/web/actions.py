@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
-from app import ui_labels as L
+from app import ui_labels
 from app.exceptions import expected_errors
 from app.web.exceptions import ActionNotPossibleError
 from app.domain.speed_sliders import slider_demonstration
@@ -111,7 +111,7 @@ class Actions:
             self._validate(doc)
         except expected_errors() as exc:
             self.pending = None
-            message = L.demonstration_rejected(exc)
+            message = ui_labels.demonstration_rejected(exc)
             self.tab.notify(message, error=True)
             return message
         finally:
@@ -139,7 +139,9 @@ class Actions:
 
     def use_slider_speeds(self) -> str:
         self._require("demonstrate")
-        doc = slider_demonstration(self.tab.context, float(self.tab.panel.speed_near.value), float(self.tab.panel.speed_far.value))
+        doc = slider_demonstration(
+            self.tab.context, float(self.tab.panel.speed_near.value), float(self.tab.panel.speed_far.value)
+        )
         self.pending, self.pending_kind = doc, "sliders"
         self.tab.traces.show_trace("demo", np.array(doc["x"]))
         return f"Slider speeds ready as a velocity demonstration ({doc['t'][-1]:.1f} s). Press Learn from this demonstration."

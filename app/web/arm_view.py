@@ -14,7 +14,7 @@ import numpy as np
 import viser
 from viser.extras import ViserUrdf
 
-from app import ui_labels as L
+from app import ui_labels
 from app.exceptions import AppError
 from planner import TOOL, ToolPart
 
@@ -65,9 +65,11 @@ class ArmView:
             self._urdf = ViserUrdf(client, shared_urdf(), root_node_name="/panda")
         # The carried object is the planner's own box (gripper down: world-aligned at the TCP).
         size = tuple(2.0 * h for h in carried_object().half)
-        self.carried = scene.add_box(L.CARRIED_NODE, color=CARRIED_COLOR, dimensions=size, position=(0.0, 0.0, -1.0))
+        self.carried = scene.add_box(
+            ui_labels.CARRIED_NODE, color=CARRIED_COLOR, dimensions=size, position=(0.0, 0.0, -1.0)
+        )
         self.handle = scene.add_transform_controls(
-            L.HANDLE_NODE,
+            ui_labels.HANDLE_NODE,
             scale=HANDLE_SCALE,
             disable_rotations=True,
             depth_test=False,

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import viser
 
-from app import ui_labels as L
+from app import ui_labels
 from app.exceptions import expected_errors
 from app.web.actions import Actions
 from app.web.browser_arm import BrowserArm
@@ -94,11 +94,11 @@ class ParticipantTab:
         try:
             message = action(*args)
         except expected_errors() as exc:
-            message = L.refused(_title(action), exc)
+            message = ui_labels.refused(_title(action), exc)
             self.notify(message, error=True)
         except Exception as exc:  # noqa: BLE001 - a bug must not take the participant's page down
             traceback.print_exc()
-            message = L.failed_unexpectedly(_title(action), exc)
+            message = ui_labels.failed_unexpectedly(_title(action), exc)
             self.notify(message, error=True)
         if self.session is None or self.closed.is_set():
             return
@@ -152,7 +152,7 @@ class ParticipantTab:
         self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
         self._wire()
         self.refresh()
-        return L.signed_in(session.participant)
+        return ui_labels.signed_in(session.participant)
 
     def refresh(self) -> None:
         """Read the session state and redraw what depends on it."""

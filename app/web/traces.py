@@ -26,7 +26,6 @@ GUIDE_COLOR = (120, 120, 120)  # the straight start→goal line a velocity demon
 _COLORS = {"demo": DEMO_COLOR, "executed": EXECUTED_COLOR, "guide": GUIDE_COLOR}
 
 
-
 def speeds(traj: Trajectory) -> np.ndarray:
     """Speed ‖ẋ‖ (m/s) per sample: the given velocities, else finite differences of x over t."""
     if traj.v is not None:

@@ -15,7 +15,7 @@ import sqlite3
 import numpy as np
 import pytest
 
-from app import ui_labels as L
+from app import ui_labels
 from app.web.arm_view import HANDLE_SCALE
 from app.web.server import TeachingServer
 from planner import load_scenario
@@ -44,7 +44,7 @@ _PROJECT = (
   const r = m.canvas.getBoundingClientRect();
   return [r.left + (p.x + 1) / 2 * r.width, r.top + (1 - p.y) / 2 * r.height];
 }"""
-    % L.HANDLE_NODE
+    % ui_labels.HANDLE_NODE
 )
 
 
@@ -61,14 +61,14 @@ def _row(page, label: str):
 
 
 def _status(page) -> str:
-    return _row(page, L.STATUS).locator("textarea").input_value()
+    return _row(page, ui_labels.STATUS).locator("textarea").input_value()
 
 
 def _wait_status(page, starts: str) -> str:
     page.wait_for_function(
         "([label, starts]) => [...document.querySelectorAll('label')].some((l) => l.textContent === label"
         " && l.closest('div.mantine-Flex-root').querySelector('textarea').value.startsWith(starts))",
-        arg=[L.STATUS, starts],
+        arg=[ui_labels.STATUS, starts],
         timeout=WAIT_MS,
     )
     return _status(page)
@@ -109,30 +109,30 @@ def test_a_participant_teaches_the_arm_in_a_real_browser(server, tmp_path):
         try:
             page = browser.new_page(viewport={"width": 1100, "height": 700})
             page.goto(f"http://127.0.0.1:{server.port}")
-            _row(page, L.PARTICIPANT_ID).locator("input").fill("B01", timeout=WAIT_MS)
-            _row(page, L.FREE_PLAY).locator("input").check()
-            page.get_by_role("button", name=L.SIGN_IN).click()
+            _row(page, ui_labels.PARTICIPANT_ID).locator("input").fill("B01", timeout=WAIT_MS)
+            _row(page, ui_labels.FREE_PLAY).locator("input").check()
+            page.get_by_role("button", name=ui_labels.SIGN_IN).click()
             _wait_status(page, "Signed in as B01")
             page.wait_for_timeout(3000)  # meshes arrive and render at software speed
             shot = page.screenshot()
             (tmp_path / "scene.png").write_bytes(shot)
             assert _scene_is_drawn(shot)
 
-            page.get_by_role("button", name=L.START_DEMO).click()
+            page.get_by_role("button", name=ui_labels.START_DEMO).click()
             _wait_status(page, "Recording a path demonstration")
             page.wait_for_timeout(2000)
             # Up above the bag first, then across to the goal: two drags along the handle's own axes.
             _drag_axis(page, 2, float(ctx.goal[2] - ctx.start[2]))
             _drag_axis(page, 1, float(ctx.goal[1] - ctx.start[1]))
-            page.get_by_role("button", name=L.STOP_DEMO).click()
+            page.get_by_role("button", name=ui_labels.STOP_DEMO).click()
             status = _wait_status(page, "Demonstration")
             assert status.startswith("Demonstration recorded"), status
 
-            page.get_by_role("button", name=L.LEARN).click()
+            page.get_by_role("button", name=ui_labels.LEARN).click()
             _wait_status(page, "Learned from demonstration")
-            page.get_by_role("button", name=L.PLAN).click()
+            page.get_by_role("button", name=ui_labels.PLAN).click()
             _wait_status(page, "New plan shown")
-            page.get_by_role("button", name=L.EXECUTE).click()
+            page.get_by_role("button", name=ui_labels.EXECUTE).click()
             assert "tracking error" in _wait_status(page, "Executed at")
 
             statements = server.participants[next(iter(server.participants))].state["statements"]
@@ -140,8 +140,8 @@ def test_a_participant_teaches_the_arm_in_a_real_browser(server, tmp_path):
                 group = page.locator("div.mantine-Flex-root", has=page.get_by_text(statement, exact=True)).last
                 group.get_by_role("button", name="5", exact=True).click(timeout=WAIT_MS)
             for statement in statements:  # each item's label now shows the choice
-                page.get_by_text(L.likert_label(statement, "5")).wait_for(timeout=WAIT_MS)
-            page.get_by_role("button", name=L.LIKERT_NEXT).click()
+                page.get_by_text(ui_labels.likert_label(statement, "5")).wait_for(timeout=WAIT_MS)
+            page.get_by_role("button", name=ui_labels.LIKERT_NEXT).click()
             _wait_status(page, "Thank you, your ratings are saved")
         finally:
             browser.close()

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app import ui_labels as L
+from app import ui_labels
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
 from app.client.pilot import ParticipantRun, StudyDriver, simulate_participant
@@ -96,7 +96,7 @@ def test_two_participants_take_both_experiments_and_the_export_matches(tmp_path)
 
 
 def _recording(m) -> bool:
-    stop = m.candidates(L.STOP_DEMO, "Button")
+    stop = m.candidates(ui_labels.STOP_DEMO, "Button")
     return bool(stop) and not stop[0].disabled
 
 

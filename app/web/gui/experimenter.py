@@ -7,7 +7,7 @@ from typing import Any
 
 import viser
 
-from app import ui_labels as L
+from app import ui_labels
 from app.web.gui.assets import help_text
 
 
@@ -27,7 +27,7 @@ class ExperimenterPanel:
             self.summary = self.gui.add_markdown("")
             self.gui.add_markdown(help_text("experimenter"))
             self.export = self.gui.add_button(
-                L.EXPORT,
+                ui_labels.EXPORT,
                 hint="Download this participant's tidy CSV tables as a zip file (all participants: prefteach export)",
             )
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import viser
 
-from app import ui_labels as L
+from app import ui_labels
 from planner import scenario_names
 
 
@@ -23,9 +23,11 @@ class ScenePanel:
 
     def __post_init__(self) -> None:
         with self.gui.add_folder("Scene", expand_by_default=False):
-            self.scenario = self.gui.add_dropdown(L.SCENARIO, scenario_names(), initial_value=scenario_names()[0])
+            self.scenario = self.gui.add_dropdown(
+                ui_labels.SCENARIO, scenario_names(), initial_value=scenario_names()[0]
+            )
             self.edit = self.gui.add_checkbox(
-                L.EDIT_SCENE, False, hint="Drag start, goal and obstacle; the plan follows live."
+                ui_labels.EDIT_SCENE, False, hint="Drag start, goal and obstacle; the plan follows live."
             )
             self.info = self.gui.add_markdown("")
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import viser
 
-from app import ui_labels as L
+from app import ui_labels
 from app.web.gui.assets import help_text, tlx_scales
 
 TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper form)
@@ -25,7 +25,7 @@ class _Page:
 
     def refuse(self, why: str) -> None:
         """Keep the page open and say, in bold on the page, why its answer was not accepted."""
-        self.message.content = L.page_refusal(why)
+        self.message.content = ui_labels.page_refusal(why)
 
     def close(self) -> None:
         self.modal.close()
@@ -46,12 +46,12 @@ class SignInPage(_Page):
         self.modal = self.gui.add_modal("prefteach — teaching study")
         with self.modal:
             self.gui.add_markdown(help_text("welcome"))
-            self.participant = self.gui.add_text(L.PARTICIPANT_ID, "")
+            self.participant = self.gui.add_text(ui_labels.PARTICIPANT_ID, "")
             self.free_play = self.gui.add_checkbox(
-                L.FREE_PLAY, False, hint="For the experimenter and for trying things out: no study protocol"
+                ui_labels.FREE_PLAY, False, hint="For the experimenter and for trying things out: no study protocol"
             )
             self.message = self.gui.add_markdown("")
-            button = self.gui.add_button(L.SIGN_IN)
+            button = self.gui.add_button(ui_labels.SIGN_IN)
         button.on_click(self._clicked)
 
     async def _clicked(self, _event: viser.GuiEvent) -> None:
@@ -79,17 +79,17 @@ class LikertPage(_Page):
         with self.modal:
             self.gui.add_markdown(help_text("likert"))
             for statement in self.statements:
-                group = self.gui.add_button_group(L.likert_label(statement), L.LIKERT_OPTIONS)
+                group = self.gui.add_button_group(ui_labels.likert_label(statement), ui_labels.LIKERT_OPTIONS)
                 group.on_click(self._chooser(statement, group))
             self.message = self.gui.add_markdown("")
-            button = self.gui.add_button(L.LIKERT_NEXT)
+            button = self.gui.add_button(ui_labels.LIKERT_NEXT)
         button.on_click(self._next)
 
     def _chooser(self, statement: str, group: viser.GuiButtonGroupHandle) -> Callable:
         async def choose(event: viser.GuiEvent) -> None:
             value = str(event.target.value)
             self.answers[statement] = int(value)
-            group.label = L.likert_label(statement, value)
+            group.label = ui_labels.likert_label(statement, value)
 
         return choose
 
@@ -122,7 +122,7 @@ class TlxPage(_Page):
         wording = tlx_scales()
         with self.modal:
             self.gui.add_markdown(help_text("tlx"))
-            for key, label in L.TLX_SCALES.items():
+            for key, label in ui_labels.TLX_SCALES.items():
                 w = wording[key]
                 self.gui.add_markdown(f"**{label}** — {w['question']}")
                 self.sliders[key] = self.gui.add_slider(
@@ -134,7 +134,7 @@ class TlxPage(_Page):
                     marks=((0, w["low"]), (100, w["high"])),
                 )
             self.message = self.gui.add_markdown("")
-            button = self.gui.add_button(L.TLX_SUBMIT)
+            button = self.gui.add_button(ui_labels.TLX_SUBMIT)
         button.on_click(self._submit)
 
     def values(self) -> dict[str, int]:

@@ -11,11 +11,11 @@ from typing import Any
 
 import viser
 
-from app import ui_labels as L
+from app import ui_labels
+from planner.learning import PARTS
 from app.web.gui.assets import help_text
 from app.domain.speed_sliders import SPEED_RANGE
 
-DEMO_KINDS = ("path", "velocity", "both")
 EXECUTION_SPEEDS = ("1×", "2×", "4×")  # "real time, and faster on request"
 
 
@@ -33,34 +33,34 @@ class TeachPanel:
     def __post_init__(self) -> None:
         g = self.gui
         self.instructions = g.add_markdown("")
-        self.continue_ = g.add_button(L.CONTINUE, color="green")
-        self.status = g.add_text(L.STATUS, "Ready.", disabled=True, multiline=True)
+        self.continue_ = g.add_button(ui_labels.CONTINUE, color="green")
+        self.status = g.add_text(ui_labels.STATUS, "Ready.", disabled=True, multiline=True)
         self.progress = g.add_progress_bar(100.0, animated=True, visible=False)
         with g.add_folder("Demonstration"):
-            self.kind = g.add_dropdown(L.DEMO_KIND, DEMO_KINDS, initial_value="path")
-            self.start = g.add_button(L.START_DEMO, color="blue")
-            self.stop = g.add_button(L.STOP_DEMO)
-            self.discard = g.add_button(L.DISCARD_DEMO, color="gray")
+            self.kind = g.add_dropdown(ui_labels.DEMO_KIND, PARTS, initial_value="path")
+            self.start = g.add_button(ui_labels.START_DEMO, color="blue")
+            self.stop = g.add_button(ui_labels.STOP_DEMO)
+            self.discard = g.add_button(ui_labels.DISCARD_DEMO, color="gray")
             lo, hi = SPEED_RANGE
-            self.speed_near = g.add_slider(L.SPEED_NEAR, min=lo, max=hi, step=0.01, initial_value=0.08)
-            self.speed_far = g.add_slider(L.SPEED_FAR, min=lo, max=hi, step=0.01, initial_value=0.25)
-            self.use_sliders = g.add_button(L.USE_SLIDER_SPEEDS)
+            self.speed_near = g.add_slider(ui_labels.SPEED_NEAR, min=lo, max=hi, step=0.01, initial_value=0.08)
+            self.speed_far = g.add_slider(ui_labels.SPEED_FAR, min=lo, max=hi, step=0.01, initial_value=0.25)
+            self.use_sliders = g.add_button(ui_labels.USE_SLIDER_SPEEDS)
         with g.add_folder("Robot"):
-            self.learn = g.add_button(L.LEARN, color="green")
-            self.plan = g.add_button(L.PLAN)
-            self.execution_speed = g.add_button_group(L.EXECUTION_SPEED, EXECUTION_SPEEDS)
-            self.execute = g.add_button(L.EXECUTE, color="orange")
+            self.learn = g.add_button(ui_labels.LEARN, color="green")
+            self.plan = g.add_button(ui_labels.PLAN)
+            self.execution_speed = g.add_button_group(ui_labels.EXECUTION_SPEED, EXECUTION_SPEEDS)
+            self.execute = g.add_button(ui_labels.EXECUTE, color="orange")
             self.tracking = g.add_markdown("")
         with g.add_folder("Help", expand_by_default=False):
             g.add_markdown(help_text("teach"))
         with g.add_folder("Session state (for the headless client)", expand_by_default=False):
-            self.session_state = g.add_text(L.SESSION_STATE, "{}", disabled=True)
+            self.session_state = g.add_text(ui_labels.SESSION_STATE, "{}", disabled=True)
         self.speed_factor = 1.0
         self.execution_speed.on_click(self._speed_chosen)
 
     async def _speed_chosen(self, event: viser.GuiEvent) -> None:
         self.speed_factor = float(str(event.target.value).rstrip("×"))
-        self.execution_speed.label = L.execution_speed_label(str(event.target.value))
+        self.execution_speed.label = ui_labels.execution_speed_label(str(event.target.value))
 
     def set_status(self, text: str) -> None:
         self.status.value = text
@@ -77,7 +77,7 @@ class TeachPanel:
         self.instructions.content = (
             f"**Step: {state.get('step', '?')}**{_count(state)}\n\n{state.get('instructions', '')}"
         )
-        kinds = tuple(state.get("demo_kinds") or DEMO_KINDS)
+        kinds = tuple(state.get("demo_kinds") or PARTS)
         if tuple(self.kind.options) != kinds:
             self.kind.options = kinds
         if self.kind.value not in kinds:

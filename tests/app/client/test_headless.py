@@ -114,32 +114,32 @@ def test_free_play_sign_in_and_scenario_choice(url):
 
 
 def test_execution_speed_choice_shows_in_its_label_and_an_unoffered_one_is_refused(url):
-    from app import ui_labels as L
+    from app import ui_labels
 
     with HeadlessClient(url, "hc-speed", timeout=30, free_play=True) as client:
         client.set_execution_speed(4)
         labels = client.conn.read(lambda m: [e.label for e in m.gui.values() if e.kind == "ButtonGroup"])
-        assert L.execution_speed_label("4×") in labels
+        assert ui_labels.execution_speed_label("4×") in labels
         with pytest.raises(ActionRefusedError, match="the app offers 1×, 2×, 4×"):
             client.set_execution_speed(3)
 
 
 def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(url):
-    from app import ui_labels as L
+    from app import ui_labels
     from planner import TOOL
 
     part = next(p for p in TOOL.parts if p.name == "object")
     with HeadlessClient(url, "hc-carried", timeout=30, free_play=True) as client:
-        node = client.conn.read(lambda m: m.effective_node(L.CARRIED_NODE))
+        node = client.conn.read(lambda m: m.effective_node(ui_labels.CARRIED_NODE))
         assert tuple(node.props["dimensions"]) == pytest.approx(tuple(2 * h for h in part.half))
 
         def posed(m):  # the first arm tick places both (a loaded machine may not have run it yet)
-            box, hand = m.world_pose(L.CARRIED_NODE)[1], m.world_pose(L.HANDLE_NODE)[1]
+            box, hand = m.world_pose(ui_labels.CARRIED_NODE)[1], m.world_pose(ui_labels.HANDLE_NODE)[1]
             return hand[0] > 0.1 and np.linalg.norm(box[:2] - hand[:2]) < 1e-6
 
         client.conn.wait_for(posed, "the carried object under the hand", 30)
-        tcp = client.conn.read(lambda m: m.world_pose(L.HANDLE_NODE)[1])
-        bottom = client.conn.read(lambda m: m.world_pose(L.CARRIED_NODE)[1])[2] - part.half[2]
+        tcp = client.conn.read(lambda m: m.world_pose(ui_labels.HANDLE_NODE)[1])
+        bottom = client.conn.read(lambda m: m.world_pose(ui_labels.CARRIED_NODE)[1])[2] - part.half[2]
         assert bottom == pytest.approx(tcp[2] - TOOL.depth, abs=1e-3)  # the tool's lowest point, as planned
 
 

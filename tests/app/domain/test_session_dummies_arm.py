@@ -21,5 +21,8 @@ def test_the_arm_accepts_every_dummy_for_low_to_very_high_interpretations(height
         truth = mean_demonstration([person.demonstrate(ctx, np.random.default_rng(i)) for i in range(4)])
         sim.set_context(ctx)
         for kind in DUMMY_SOURCES.values():
-            sim.start_execution(dummy_trajectory(ctx, kind, reference=truth))  # raises if any point is unreachable
+            dummy = dummy_trajectory(ctx, kind, reference=truth)
+            sim.start_execution(dummy)  # checks every point first: raises if one is out of reach
+            assert sim.mode == "execute", (name, kind)
+            assert np.linalg.norm(sim.tcp_position - dummy.x[0]) < 0.005, (name, kind)  # placed at its start
             sim.set_mode("hold")

@@ -5,7 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.domain.exceptions import DemonstrationRejectedError, ExecutionFailedError, InvalidSessionInputError, LearningFailedError, ProtocolError, StoreError, UnknownTrajectoryError
+from app.domain.exceptions import (
+    DemonstrationRejectedError,
+    ExecutionFailedError,
+    InvalidSessionInputError,
+    LearningFailedError,
+    ProtocolError,
+    StoreError,
+    UnknownTrajectoryError,
+)
 
 from app.exceptions import AppError
 from app.domain.protocol import E1_STATEMENTS

@@ -9,7 +9,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from app import ui_labels as L
+from app import ui_labels
 from app.exceptions import AppError
 from app.web.gui.study_pages import LikertPage, SignInPage
 from app.web.actions import Actions
@@ -75,23 +75,26 @@ def _rejecting_demo() -> str:
 )
 def test_every_status_refusal_the_server_writes_is_recognised(produce):
     text = produce()
-    assert L.is_refusal(text), text
-    assert L.refusal_reason(text) == text  # a status line has nothing to strip
+    assert ui_labels.is_refusal(text), text
+    assert ui_labels.refusal_reason(text) == text  # a status line has nothing to strip
 
 
 def test_page_refusals_are_recognised_and_keep_their_reason():
     sign_in = SignInPage.__new__(SignInPage)
     sign_in.message = SimpleNamespace(content="")
     sign_in.refuse("participant_id: may hold letters, digits, '-' and '_' only")
-    assert L.is_refusal(sign_in.message.content)
-    assert L.refusal_reason(sign_in.message.content) == "participant_id: may hold letters, digits, '-' and '_' only"
+    assert ui_labels.is_refusal(sign_in.message.content)
+    assert (
+        ui_labels.refusal_reason(sign_in.message.content)
+        == "participant_id: may hold letters, digits, '-' and '_' only"
+    )
 
     likert = LikertPage.__new__(LikertPage)
     likert.statements, likert.answers, likert.message = ["A", "B"], {"A": 3}, SimpleNamespace(content="")
     likert.on_next = lambda answers: pytest.fail("an incomplete page must not be handed on")
     asyncio.run(likert._next(None))
-    assert L.is_refusal(likert.message.content)
-    assert "answer every statement" in L.refusal_reason(likert.message.content)
+    assert ui_labels.is_refusal(likert.message.content)
+    assert "answer every statement" in ui_labels.refusal_reason(likert.message.content)
 
 
 @pytest.mark.parametrize(
@@ -108,7 +111,7 @@ def test_page_refusals_are_recognised_and_keep_their_reason():
     ],
 )
 def test_outcomes_that_are_not_refusals_are_not_taken_for_one(text):
-    assert not L.is_refusal(text)
+    assert not ui_labels.is_refusal(text)
 
 
 def test_the_wording_is_written_nowhere_but_in_ui_labels():
@@ -117,7 +120,7 @@ def test_the_wording_is_written_nowhere_but_in_ui_labels():
         str(path.relative_to(APP))
         for path in APP.rglob("*.py")
         if path.name != "ui_labels.py"
-        for literal in (L._REFUSED, L._FAILED, L._REJECTED.strip())
+        for literal in (ui_labels._REFUSED, ui_labels._FAILED, ui_labels._REJECTED.strip())
         if literal in path.read_text()
     ]
     assert offenders == []

@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from app import ui_labels as L
+from app import ui_labels
 from app.client.headless import HeadlessClient
 from app.client.exceptions import ActionRefusedError
 from app.web.server import TeachingServer
@@ -46,7 +46,9 @@ def test_a_participant_teaches_executes_and_rates_through_the_page(server):
         statements = client.pending_statements()
         assert len(statements) == 3
         conn = client.conn
-        conn.set_value(conn.read(lambda m: m.find(L.LIKERT_NEXT, "Button")), True)  # "Next" with nothing answered
+        conn.set_value(
+            conn.read(lambda m: m.find(ui_labels.LIKERT_NEXT, "Button")), True
+        )  # "Next" with nothing answered
         conn.wait_for(lambda m: any("answer every statement" in text for _, text in m.notes), "the page's refusal", 30)
         assert conn.read(lambda m: len(m.modals)) == 1  # the page stays open
         assert _rows(server, "SELECT COUNT(*) FROM likert WHERE participant = ?", "T-flow") == [(0,)]
@@ -71,11 +73,11 @@ def test_bad_input_is_refused_plainly_and_the_session_stays_usable(server):
         wild = {"t": [0.0, 0.3, 0.6], "x": [ctx.start.tolist(), [3.0, 3.0, -1.0], [-2.0, -3.0, 2.0]]}
         with pytest.raises(ActionRefusedError, match="Demonstration rejected"):
             client.demonstrate(wild, "path")
-        pose = client.conn.read(lambda m: m.world_pose(L.HANDLE_NODE)[1])
+        pose = client.conn.read(lambda m: m.world_pose(ui_labels.HANDLE_NODE)[1])
         assert np.all(np.isfinite(pose)) and pose[2] > ctx.table_height - 0.01
         # a double click on Learn learns once; the second click is refused in Status
         client.demonstrate(_demo(), "path")
-        learn = client.conn.read(lambda m: m.find(L.LEARN, "Button"))
+        learn = client.conn.read(lambda m: m.find(ui_labels.LEARN, "Button"))
         client.conn.set_value(learn, True)
         client.conn.set_value(learn, True)
         client.conn.wait_for(lambda m: "refused" in (m.status.latest or ""), "the second click's refusal", 30)
@@ -89,12 +91,12 @@ def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
     with HeadlessClient(url, "T-close", timeout=60) as client:
         client.continue_()
         conn = client.conn
-        conn.set_value(conn.read(lambda m: m.find(L.START_DEMO, "Button")), True)
-        conn.wait_for(lambda m: not m.find(L.STOP_DEMO, "Button").disabled, "recording to start", 30)
+        conn.set_value(conn.read(lambda m: m.find(ui_labels.START_DEMO, "Button")), True)
+        conn.wait_for(lambda m: not m.find(ui_labels.STOP_DEMO, "Button").disabled, "recording to start", 30)
         client._drag(
             np.array([load_scenario("scenario-1").start + [0.02 * k, 0, 0.01 * k] for k in range(5)]),
             0.3,
-            conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner),
+            conn.read(lambda m: m.effective_node(ui_labels.HANDLE_NODE).owner),
         )
     # the tab is gone mid-recording; the server drops its arm and nothing was stored
     deadline = time.time() + 10
@@ -111,8 +113,8 @@ def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
 def test_each_tab_has_its_own_arm_and_scene(server):
     url = server.url
     with HeadlessClient(url, "T-one", timeout=60) as a, HeadlessClient(url, "T-two", timeout=60) as b:
-        owner_a = a.conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner)
-        owner_b = b.conn.read(lambda m: m.effective_node(L.HANDLE_NODE).owner)
+        owner_a = a.conn.read(lambda m: m.effective_node(ui_labels.HANDLE_NODE).owner)
+        owner_b = b.conn.read(lambda m: m.effective_node(ui_labels.HANDLE_NODE).owner)
         assert owner_a != owner_b and "" not in (owner_a, owner_b)  # per-client nodes, not shared
         a.continue_()
         assert a.state()["step"] == "e1-scenario-1-path" and b.state()["step"] == "familiarisation"
@@ -132,8 +134,10 @@ def test_a_refused_learn_keeps_the_demonstration_for_another_try(server):
         client.continue_()
         client.demonstrate(_demo(), "path")
         conn = client.conn
-        conn.set_value(conn.read(lambda m: m.find(L.DEMO_KIND)), "both")  # this step takes path demonstrations only
-        conn.set_value(conn.read(lambda m: m.find(L.LEARN, "Button")), True)
+        conn.set_value(
+            conn.read(lambda m: m.find(ui_labels.DEMO_KIND)), "both"
+        )  # this step takes path demonstrations only
+        conn.set_value(conn.read(lambda m: m.find(ui_labels.LEARN, "Button")), True)
         conn.wait_for(lambda m: "Learn refused" in (m.status.latest or ""), "the refusal", 30)
         assert "path" in client.status() and client.state()["demonstrations"] == []
         state = client.learn("path")  # the same recording, learned once the part is right

@@ -9,7 +9,7 @@ import time
 import numpy as np
 from viser import _messages
 
-from app import ui_labels as L
+from app import ui_labels
 from app.client.connection import ViserConnection
 from app.client.headless import HeadlessClient
 from app.domain.session import TeachingSession
@@ -61,7 +61,7 @@ def test_a_velocity_demonstration_drags_along_the_line_only(server):
 def _sign_in_free(url: str, pid: str) -> HeadlessClient:
     client = HeadlessClient(url, pid, timeout=60)
     client.conn = ViserConnection(url, timeout=60).open()
-    box = client.conn.wait_for(lambda m: m.candidates(L.FREE_PLAY), "the free-play checkbox")[0]
+    box = client.conn.wait_for(lambda m: m.candidates(ui_labels.FREE_PLAY), "the free-play checkbox")[0]
     client.conn.set_value(box, True)
     client.sign_in()
     return client
@@ -80,7 +80,7 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
             )
         )
         first = client.plan()
-        conn.set_value(conn.read(lambda m: m.find(L.EDIT_SCENE)), True)
+        conn.set_value(conn.read(lambda m: m.find(ui_labels.EDIT_SCENE)), True)
         gizmo = conn.wait_for(lambda m: m.effective_node("/edit/obstacle"), "the obstacle gizmo")
         ctx = load_scenario("scenario-1")
         before = len(plans)
@@ -124,7 +124,7 @@ def test_the_experimenter_exports_this_participants_tables(server):
         client.conn.add_listener(
             lambda msg, t: files.append(msg) if isinstance(msg, _messages.FileTransferStartDownload) else None
         )
-        client.conn.set_value(client.conn.read(lambda m: m.find(L.EXPORT, "Button")), True)
+        client.conn.set_value(client.conn.read(lambda m: m.find(ui_labels.EXPORT, "Button")), True)
         client.conn.wait_for(lambda m: "exported" in (m.status.latest or ""), "the export", 30)
         assert files and files[0].filename == "prefteach-study.zip"
     finally:

@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from app import ui_labels as L
+from app import ui_labels
 from app.web.browser_arm import clamp_to_workspace
 from app.web.gui.plots import flatten_weights, profile
 from app.web.live import MIN_PERIOD_S, LiveLoop
@@ -87,9 +87,9 @@ def test_camera_sees_start_goal_and_obstacle_from_across_the_table():
 
 
 def test_likert_labels_round_trip():
-    label = L.likert_label("The robot accomplished the task well", "5")
+    label = ui_labels.likert_label("The robot accomplished the task well", "5")
     assert label != "The robot accomplished the task well"
-    assert L.likert_statement(label) == "The robot accomplished the task well"
+    assert ui_labels.likert_statement(label) == "The robot accomplished the task well"
 
 
 def test_live_loop_is_paced_and_survives_a_failing_tick():

@@ -25,11 +25,11 @@ from typing import Any
 import numpy as np
 from viser import _messages
 
+from app.client.exceptions import ActionRefusedError
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
-from app.client.exceptions import ActionRefusedError
-from app.exceptions import AppError
 from app.client.side_by_side import side_by_side
+from app.exceptions import AppError
 
 ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved
 LATENCY_GOAL_MS = 100.0  # median target (ms) with 8 participants on 2 cores

@@ -82,7 +82,6 @@ def _timed_learn(client: Any, part: str) -> float:
 def _preview_rate(seconds: float) -> float:
     """Plans per second for an obstacle dragged across the table (what the scene editor draws)."""
     import planner
-
     from app.web.traces import TraceView
 
     class _NullScene:  # the line is built exactly as for a browser; only the sending is skipped

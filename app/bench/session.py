@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 
+from app.client.side_by_side import side_by_side
 from app.domain.protocol import TLX_SCALES
 from app.domain.session import TeachingSession
-from app.client.side_by_side import side_by_side
 from planner import Context, Trajectory
 from planner.demonstrators import Demonstrator
 

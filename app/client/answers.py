@@ -19,8 +19,8 @@ from collections.abc import Callable
 
 from app import ui_labels
 from app.client.connection import ViserConnection
-from app.client.mirror import Mirror
 from app.client.exceptions import ActionRefusedError, ClientTimeoutError
+from app.client.mirror import Mirror
 
 # A refusal is a new, final status that stays put this long while the expected effect is absent.
 REFUSAL_SETTLE_S = 0.6

@@ -23,9 +23,9 @@ import websockets.exceptions
 from viser import _messages
 from websockets.sync.client import ClientConnection, connect
 
+from app.client.exceptions import ClientTimeoutError, ConnectionLostError, WireFormatError
 from app.client.mirror import GuiElement, Mirror
 from app.client.wire import SUBPROTOCOL, decode_server_frame, encode_client_message
-from app.client.exceptions import ClientTimeoutError, ConnectionLostError, WireFormatError
 
 T = TypeVar("T")
 
@@ -64,7 +64,7 @@ class ViserConnection:
         self._send_listeners: list[Callable[[_messages.Message, float], None]] = []
 
     # -- lifecycle ---------------------------------------------------------------------------
-    def open(self) -> "ViserConnection":
+    def open(self) -> ViserConnection:
         try:
             self._ws = connect(
                 self.url, subprotocols=[SUBPROTOCOL], max_size=None, compression=None, open_timeout=self.timeout
@@ -83,7 +83,7 @@ class ViserConnection:
         if self._reader is not None and self._reader is not threading.current_thread():
             self._reader.join(timeout=5.0)
 
-    def __enter__(self) -> "ViserConnection":
+    def __enter__(self) -> ViserConnection:
         return self.open()
 
     def __exit__(self, *exc: object) -> None:

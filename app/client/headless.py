@@ -25,11 +25,11 @@ import numpy as np
 from viser import _messages
 
 from app import ui_labels
-from app.client.connection import ViserConnection
 from app.client.answers import await_answer
+from app.client.connection import ViserConnection
+from app.client.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
 from app.client.lookups import button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
 from app.client.mirror import GuiElement, Mirror
-from app.client.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
 from planner.trajectory import Trajectory
 
 # A browser sends gizmo updates at most every 50 ms; sending denser samples would test a load no
@@ -73,7 +73,7 @@ class HeadlessClient:
         self.conn: ViserConnection | None = None
 
     # -- connection and sign-in --------------------------------------------------------------
-    def __enter__(self) -> "HeadlessClient":
+    def __enter__(self) -> HeadlessClient:
         self.connect()
         return self
 

@@ -27,12 +27,12 @@ from typing import Any
 import numpy as np
 
 from app import ui_labels
-from app.client.headless import HeadlessClient
 from app.client.exceptions import ActionRefusedError, ClientError, ConnectionLostError
-from app.exceptions import AppError
+from app.client.headless import HeadlessClient
 from app.client.side_by_side import side_by_side
-from app.domain.speed_sliders import SPEED_RANGE, slider_demonstration
 from app.domain.snapshot import trajectory_of
+from app.domain.speed_sliders import SPEED_RANGE, slider_demonstration
+from app.exceptions import AppError
 from planner import Context, metrics
 from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
 

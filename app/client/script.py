@@ -22,11 +22,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from app import ui_labels
-from planner.learning import PARTS
-from app.client.headless import HeadlessClient
 from app.client.exceptions import ScriptError, ScriptStepFailedError
+from app.client.headless import HeadlessClient
 from app.exceptions import AppError
 from planner.exceptions import PlannerError
+from planner.learning import PARTS
 from planner.trajectory import Trajectory
 
 _KINDS = (

@@ -17,7 +17,7 @@ from __future__ import annotations
 import csv
 import json
 import os
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import Any
 
 from app.domain.exceptions import StoreError
@@ -83,7 +83,7 @@ def _stamp(row: dict[str, Any]) -> dict[str, Any]:
     if "id" in row:
         out["id"] = row["id"]
     out["created_at"] = row["created_at"]
-    out["created_at_utc"] = datetime.fromtimestamp(row["created_at"], timezone.utc).isoformat(timespec="milliseconds")
+    out["created_at_utc"] = datetime.fromtimestamp(row["created_at"], UTC).isoformat(timespec="milliseconds")
     for key, value in row.items():
         if key not in out:
             out[key[:-5] if key.endswith("_json") else key] = value

@@ -44,8 +44,8 @@ from app.domain.snapshot import (
 )
 from app.domain.store import Store, insert
 from app.domain.validation import as_context, check_participant_id, check_rating, check_tlx, check_trajectory_id
-from planner.learning import PARTS
 from planner import Context, PlannerError, Trajectory, Weights
+from planner.learning import PARTS
 from robot.exceptions import RobotError
 
 Executor = Callable[[Context, Trajectory], Any]  # returns an object with .to_dict() or a dict
@@ -84,7 +84,7 @@ class TeachingSession:
         mode: str | None = None,
         executor: Executor | None = None,
         feature_set: str | None = None,
-    ) -> "TeachingSession":
+    ) -> TeachingSession:
         """Create the participant's session or resume it; ``mode`` is ``"study"`` (default) or ``"free"``.
 
         ``executor(context, trajectory)`` runs plans (default: :func:`robot.execute_plan`, headless,

@@ -10,6 +10,7 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
+from app.domain.exceptions import StoreError
 from app.domain.protocol import (
     GROUND_TRUTH_PER_SCENARIO,
     PRESENTED,
@@ -19,12 +20,11 @@ from app.domain.protocol import (
     allowed_actions,
     demo_kinds,
     find_step,
+    steps_for,
 )
 from app.domain.protocol import statements as step_statements
-from app.domain.protocol import steps_for
-from app.domain.exceptions import StoreError
 from app.domain.store import Store
-from planner import Trajectory, Context, InvalidWeightsError, Weights
+from planner import Context, InvalidWeightsError, Trajectory, Weights
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,7 @@ class ParticipantRecord:
     revision: int
 
     @classmethod
-    def from_row(cls, row: dict[str, Any]) -> "ParticipantRecord":
+    def from_row(cls, row: dict[str, Any]) -> ParticipantRecord:
         try:
             weights = Weights.from_dict(json.loads(row["weights_json"]))
         except InvalidWeightsError as exc:  # a database written by a planner with other features

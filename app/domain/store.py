@@ -114,7 +114,7 @@ class Store:
         self.path = path
 
     @classmethod
-    def open(cls, path: str, *, migrations: tuple[str, ...] = MIGRATIONS) -> "Store":
+    def open(cls, path: str, *, migrations: tuple[str, ...] = MIGRATIONS) -> Store:
         """Open (creating if needed) and migrate the database at ``path``."""
         try:
             # isolation_level=None: no implicit transactions, ours are explicit

@@ -44,7 +44,10 @@ def run_experiment2(participant: SimulatedParticipant) -> dict[str, Any]:
     "feature_errors", "trajectory"}, "ground_truth": trajectory}}}`` (trajectories as dicts).
     """
     rng = participant.rng("exp2")
-    truth = {s: mean_demonstration(participant.predefined.ground_truth(load_scenario(s), GROUND_TRUTH_PER_SCENARIO, rng)) for s in SCENARIOS}
+    truth = {
+        s: mean_demonstration(participant.predefined.ground_truth(load_scenario(s), GROUND_TRUTH_PER_SCENARIO, rng))
+        for s in SCENARIOS
+    }
     train = participant.training_scenario
     weights = learn(load_scenario(train), truth[train], Weights(), part="path")
     paper_weights = learn(load_scenario(train), truth[train], Weights("paper"), part="path")

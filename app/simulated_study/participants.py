@@ -13,10 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from app.domain.protocol import SCENARIOS, training_scenario
+from app.domain.protocol import training_scenario
 from app.simulated_study.exceptions import StudyConfigError
 from planner.demonstrators import Demonstrator
-
 
 # Experiment 1's free speed styles (m/s, near the obstacle / elsewhere). Most of the paper's
 # participants chose a constant medium speed; slower and faster near it each appeared too.

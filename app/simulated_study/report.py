@@ -6,12 +6,12 @@ import json
 import os
 from typing import Any
 
-from app.simulated_study.exceptions import StudyConfigError
+from app.domain.protocol import SCENARIOS
 from app.simulated_study import figures
+from app.simulated_study.exceptions import StudyConfigError
+from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PREFERENCES
 from app.simulated_study.report_comparison import LABELS as METHOD_LABELS
 from app.simulated_study.report_comparison import comparison_markdown, draw_comparison_figures
-from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PREFERENCES
-from app.domain.protocol import SCENARIOS
 from planner import Trajectory, load_scenario
 
 DUMMY_1, DUMMY_2 = DUMMIES

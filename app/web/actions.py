@@ -9,19 +9,19 @@ from __future__ import annotations
 
 import io
 import tempfile
-import zipfile
-from pathlib import Path
 import threading
+import zipfile
 from collections.abc import Callable
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from app import ui_labels
+from app.domain.snapshot import trajectory_of
+from app.domain.speed_sliders import slider_demonstration
 from app.exceptions import expected_errors
 from app.web.exceptions import ActionNotPossibleError
-from app.domain.speed_sliders import slider_demonstration
-from app.domain.snapshot import trajectory_of
 from planner import Context, Trajectory
 
 if TYPE_CHECKING:

@@ -42,7 +42,7 @@ def carried_center(tcp: np.ndarray) -> np.ndarray:
 
 
 @cache
-def shared_urdf() -> "yourdfpy.URDF":
+def shared_urdf() -> yourdfpy.URDF:
     """The Panda with visual meshes, loaded once per process."""
     from robot.model import load_panda_urdf
 

@@ -183,7 +183,7 @@ class BrowserArm:
         """True once a plan played by :meth:`play` (and its settle time) is over."""
         return self._mode != "execute"
 
-    def finish_execution(self) -> "ExecutionResult":
+    def finish_execution(self) -> ExecutionResult:
         """Run what is left of the current execution at full speed, then its result (metrics)."""
         with self._lock:
             while not self._sim.execution_finished:

@@ -15,11 +15,11 @@ from pathlib import Path
 
 import viser
 
+import planner
+from app.domain.store import Store
 from app.web.exceptions import ServerConfigError
 from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
-from app.domain.store import Store
-import planner
 from planner import load_scenario
 
 # A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.

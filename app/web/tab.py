@@ -21,19 +21,19 @@ import numpy as np
 import viser
 
 from app import ui_labels
+from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
 from app.web.actions import Actions
-from app.web.browser_arm import BrowserArm
 from app.web.arm_view import ArmView
+from app.web.browser_arm import BrowserArm
 from app.web.gui.experimenter import ExperimenterPanel
 from app.web.gui.plots import LearningPlots
 from app.web.gui.scene_panel import ScenePanel
 from app.web.gui.study_pages import LikertPage, SignInPage, TlxPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
-from app.web.task_scene import TaskScene, aim_camera
 from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
-from app.domain.snapshot import trajectory_of
+from app.web.task_scene import TaskScene, aim_camera
 from app.web.traces import TraceView
 from planner import Context, load_scenario
 

@@ -7,7 +7,6 @@ A plan is drawn as in the paper's figures: a line whose colour runs from blue (s
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import viser

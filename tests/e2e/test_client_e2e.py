@@ -20,10 +20,10 @@ import numpy as np
 import pytest
 
 from app import ui_labels
-from app.client.headless import HeadlessClient
-from app.client.server_process import ServerProcess
-from app.client.pilot import ParticipantRun, StudyDriver, simulate_participant
 from app.client.exceptions import ConnectionLostError
+from app.client.headless import HeadlessClient
+from app.client.pilot import ParticipantRun, StudyDriver, simulate_participant
+from app.client.server_process import ServerProcess
 from planner.demonstrators import PRESETS
 
 pytestmark = pytest.mark.e2e

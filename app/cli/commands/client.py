@@ -44,9 +44,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from app.client.exceptions import ScriptStepFailedError
     from app.client.headless import HeadlessClient
     from app.client.script import parse_script, run_script
-    from app.client.exceptions import ScriptStepFailedError
 
     steps = parse_script(read_json(args.script, "script"))  # checked before connecting
 

@@ -7,7 +7,6 @@ import argparse
 from app.cli.commands._weights import add_weights_arguments, load_weights
 from app.cli.context_arg import add_context_argument, load_context
 from app.cli.io import add_output_arguments, read_json, write_output
-
 from planner.learning import PARTS
 
 HELP = "Update the weights from one demonstration (plan with the current weights, compare, update)."
@@ -17,9 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_context_argument(parser)
     parser.add_argument("--demo", required=True, help="demonstration JSON {t, x}: timestamped positions at any rate")
     add_weights_arguments(parser)
-    parser.add_argument(
-        "--part", choices=PARTS, default="both", help="which weights the demonstration teaches"
-    )
+    parser.add_argument("--part", choices=PARTS, default="both", help="which weights the demonstration teaches")
     add_output_arguments(parser, "the new weights", " (feed it back with --weights)")
 
 

@@ -12,9 +12,9 @@ from typing import Any
 import viser
 
 from app import ui_labels
-from planner.learning import PARTS
-from app.web.gui.assets import help_text
 from app.domain.speed_sliders import SPEED_RANGE
+from app.web.gui.assets import help_text
+from planner.learning import PARTS
 
 EXECUTION_SPEEDS = ("1×", "2×", "4×")  # "real time, and faster on request"
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from app.cli.main import main
-from app.client.headless import HeadlessClient
 from app.client.exceptions import ActionRefusedError
+from app.client.headless import HeadlessClient
 from planner import load_scenario
 from planner.demonstrators import PRESETS
 

@@ -7,8 +7,8 @@ import json
 import pytest
 
 from app.cli.main import main
-from app.client.script import parse_script
 from app.client.exceptions import ScriptError
+from app.client.script import parse_script
 
 LINE = {"t": [0.0, 1.0, 2.0], "x": [[0.45, 0.5, 0.1], [0.45, 0.0, 0.3], [0.45, -0.56, 0.32]]}
 

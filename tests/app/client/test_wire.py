@@ -13,8 +13,8 @@ import viser
 from viser import _messages
 
 from app.client.connection import ViserConnection, websocket_url
-from app.client.wire import SUBPROTOCOL, VISER_VERSION, decode_server_frame, encode_server_frame
 from app.client.exceptions import ConnectionLostError, ElementNotFoundError, WireFormatError
+from app.client.wire import SUBPROTOCOL, VISER_VERSION, decode_server_frame, encode_server_frame
 
 
 @pytest.fixture(scope="module")
@@ -113,8 +113,8 @@ def test_mirror_button_text_and_gizmo_round_trip(server):
 
 
 def test_a_server_that_never_answers_times_out_naming_what_was_awaited(server):
-    from app.client.headless import HeadlessClient
     from app.client.exceptions import ClientTimeoutError
+    from app.client.headless import HeadlessClient
 
     with pytest.raises(ClientTimeoutError, match="sign-in page"):
         HeadlessClient(f"http://127.0.0.1:{server.get_port()}", "P1", timeout=0.5).connect()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import planner
 from app.domain.exceptions import (
     DemonstrationRejectedError,
     ExecutionFailedError,
@@ -14,14 +15,12 @@ from app.domain.exceptions import (
     StoreError,
     UnknownTrajectoryError,
 )
-
-from app.exceptions import AppError
 from app.domain.protocol import E1_STATEMENTS
 from app.domain.session import TeachingSession
 from app.domain.store import TABLES
-from robot.exceptions import RobotError
-import planner
+from app.exceptions import AppError
 from planner import load_scenario
+from robot.exceptions import RobotError
 from tests.app.domain.session_driver import FREE, TLX, ideal_arm, run_until
 
 

@@ -5,9 +5,11 @@ import numpy as np
 import pytest
 
 from app.cli.main import main
-from app.simulated_study.exceptions import StudyConfigError
 from app.simulated_study import comparison
 from app.simulated_study.comparison import demonstration, demonstrator, run_method
+from app.simulated_study.exceptions import StudyConfigError
+from app.simulated_study.experiment2 import run_experiment2
+from app.simulated_study.participants import make_participants
 from app.simulated_study.scenes import (
     MIN_SHIFT,
     SHIFT_BINS,
@@ -18,8 +20,6 @@ from app.simulated_study.scenes import (
     same_phase_scenes,
     training_scene,
 )
-from app.simulated_study.experiment2 import run_experiment2
-from app.simulated_study.participants import make_participants
 from planner import Weights, plan
 from planner.metrics import obstacle_side
 

@@ -11,8 +11,8 @@ import pytest
 
 from app import ui_labels
 from app.exceptions import AppError
-from app.web.gui.study_pages import LikertPage, SignInPage
 from app.web.actions import Actions
+from app.web.gui.study_pages import LikertPage, SignInPage
 from app.web.tab import ParticipantTab
 from planner import load_scenario
 

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from app import ui_labels
-from app.client.headless import HeadlessClient
 from app.client.exceptions import ActionRefusedError
+from app.client.headless import HeadlessClient
 from app.web.server import TeachingServer
 from planner import Trajectory, demonstrators, load_scenario
 

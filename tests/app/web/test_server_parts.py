@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from app import ui_labels
+from app.domain.snapshot import trajectory_of
+from app.domain.speed_sliders import NEAR_DISTANCE_M, slider_demonstration
 from app.web.browser_arm import clamp_to_workspace
 from app.web.gui.plots import flatten_weights, profile
 from app.web.live import MIN_PERIOD_S, LiveLoop
 from app.web.task_scene import camera_pose
-from app.domain.speed_sliders import NEAR_DISTANCE_M, slider_demonstration
-from app.domain.snapshot import trajectory_of
 from app.web.traces import MARKER_INTERVAL_S, line_segments, speed_colors, speeds, time_markers
 from planner import Trajectory, load_scenario, validate_demonstration
 

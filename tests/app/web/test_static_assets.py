@@ -5,6 +5,7 @@ from __future__ import annotations
 import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -19,14 +20,17 @@ def test_a_regular_install_ships_every_asset_and_reads_its_own_copy(tmp_path):
     src, site = tmp_path / "src", tmp_path / "site"
     for name in ("app", "planner", "robot", "static"):
         shutil.copytree(ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
-    for name in ("setup.py", "pyproject.toml", "README.md"):
+    for name in ("pyproject.toml", "README.md"):
         shutil.copy(ROOT / name, src / name)
+    # a wheel, built by the project's own build backend, unpacked as pip would install it
     subprocess.run(
-        [sys.executable, "setup.py", "-q", "build_py", "--build-lib", str(site)],
+        [sys.executable, "-m", "hatchling", "build", "-t", "wheel", "-d", str(tmp_path / "dist")],
         cwd=src,
         check=True,
         capture_output=True,
     )
+    (wheel,) = (tmp_path / "dist").glob("prefteach-*.whl")
+    zipfile.ZipFile(wheel).extractall(site)
     assets = sorted(p.relative_to(ROOT / "static") for p in (ROOT / "static").rglob("*") if p.is_file())
     shipped = sorted(
         p.relative_to(site / "app" / "static") for p in (site / "app" / "static").rglob("*") if p.is_file()

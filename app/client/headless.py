@@ -17,6 +17,7 @@ Example:
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
 from typing import Any
@@ -178,7 +179,7 @@ class HeadlessClient:
         """A velocity demonstration from the two speed sliders (m/s) and "Use slider speeds"."""
         conn = self._conn()
         for label, value in ((ui_labels.SPEED_NEAR, near), (ui_labels.SPEED_FAR, far)):
-            conn.set_value(conn.read(lambda m, label=label: m.find(label, "Slider")), float(value))
+            conn.set_value(conn.read(functools.partial(Mirror.find, label=label, kind="Slider")), float(value))
         self._press_and_wait(
             "use slider speeds", ui_labels.USE_SLIDER_SPEEDS, lambda m: button_enabled(m, ui_labels.LEARN)
         )
@@ -241,14 +242,14 @@ class HeadlessClient:
         conn.wait_for(likert_items, f"a Likert page (to rate {statement!r})")
         group = conn.read(lambda m: first_shown(m, likert_matcher(statement), "ButtonGroup"))
         if group is None:
-            asked = [ui_labels.likert_statement(g.label) for g in conn.read(likert_items)]
+            asked = [ui_labels.likert_statement(g.label or "") for g in conn.read(likert_items)]
             raise ActionRefusedError(f"rating {statement!r}", f"the open page asks about {asked}")
         conn.set_value(group, str(value))
         chosen = ui_labels.likert_label(statement, str(value))
         conn.wait_for(
             lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}"
         )
-        page_done = conn.read(lambda m: all(ui_labels.likert_statement(g.label) != g.label for g in likert_items(m)))
+        page_done = conn.read(lambda m: all(ui_labels.likert_statement(g.label or "") != g.label for g in likert_items(m)))
         if page_done:
             self._submit_page("Likert page", ui_labels.LIKERT_NEXT)
         return {"statement": statement, "value": value, "page_submitted": page_done}
@@ -260,7 +261,7 @@ class HeadlessClient:
     def pending_statements(self) -> list[str]:
         """Statements on the open Likert page that are not answered yet."""
         items = self._conn().read(likert_items)
-        return [g.label for g in items if ui_labels.likert_statement(g.label) == g.label]
+        return [g.label for g in items if g.label and ui_labels.likert_statement(g.label) == g.label]
 
     def submit_tlx(self, values: dict[str, int]) -> dict[str, Any]:
         """Set the six NASA-TLX sliders (0–100, step 5) and press "Submit"."""
@@ -272,7 +273,7 @@ class HeadlessClient:
             value = values[key]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 100:
                 raise ScriptError(f"tlx.{key}", f"must be a number 0..100, got {value!r}")
-            slider = conn.wait_for(lambda m, label=label: first_shown(m, label, "Slider"), f"the TLX slider {label!r}")
+            slider = conn.wait_for(functools.partial(first_shown, label=label, kind="Slider"), f"the TLX slider {label!r}")
             conn.set_value(slider, float(value))
         self._submit_page("NASA-TLX page", ui_labels.TLX_SUBMIT)
         return self.state()
@@ -287,10 +288,14 @@ class HeadlessClient:
         """Drag the gizmo through ``points`` (world frame) at ``times`` (s from now); returns updates sent."""
         conn = self._conn()
         points = np.asarray(points, dtype=float)
-        times = np.linspace(0.0, times, len(points)) if np.isscalar(times) else np.asarray(times, dtype=float)
+        times = (
+            np.linspace(0.0, float(times), len(points))
+            if isinstance(times, int | float)
+            else np.asarray(times, dtype=float)
+        )
         times, points = _continuous(times, points, 1.0 / self.drag_rate_hz)
         rotation, origin = conn.read(lambda m: m.world_pose(ui_labels.HANDLE_NODE.rsplit("/", 1)[0]))
-        wxyz = conn.read(lambda m: m.effective_node(ui_labels.HANDLE_NODE).wxyz)
+        wxyz = conn.wait_for(lambda m: m.effective_node(ui_labels.HANDLE_NODE), "the gizmo").wxyz
         keep = _paced(times, 1.0 / self.drag_rate_hz)
         conn.send(_messages.TransformControlsDragStartMessage(ui_labels.HANDLE_NODE, owner=owner))
         t0 = time.perf_counter()
@@ -301,7 +306,7 @@ class HeadlessClient:
             local = rotation.T @ (points[k] - origin)  # viser poses are T_parent_local
             conn.send(
                 _messages.TransformControlsUpdateMessage(
-                    ui_labels.HANDLE_NODE, wxyz, tuple(float(v) for v in local), owner=owner
+                    ui_labels.HANDLE_NODE, wxyz, (float(local[0]), float(local[1]), float(local[2])), owner=owner
                 )
             )
         conn.send(_messages.TransformControlsDragEndMessage(ui_labels.HANDLE_NODE, owner=owner))

@@ -164,11 +164,13 @@ class Mirror:
 
     def _set_position(self, message: _messages.SetPositionMessage) -> None:
         if (node := self._node(message)) is not None:
-            node.position = tuple(float(v) for v in message.position)
+            x, y, z = (float(v) for v in message.position)
+            node.position = (x, y, z)
 
     def _set_orientation(self, message: _messages.SetOrientationMessage) -> None:
         if (node := self._node(message)) is not None:
-            node.wxyz = tuple(float(v) for v in message.wxyz)
+            w, x, y, z = (float(v) for v in message.wxyz)
+            node.wxyz = (w, x, y, z)
 
     def _set_visibility(self, message: _messages.SetSceneNodeVisibilityMessage) -> None:
         if (node := self._node(message)) is not None:

@@ -133,6 +133,8 @@ def run_step(client: HeadlessClient, step: ScriptStep) -> Any:
     if step.kind == "scenario":
         return _brief(client.set_scenario(arg))
     if step.kind == "demonstrate":
+        if step.trajectory is None:  # parse_script gives every demonstrate step its trajectory
+            raise ScriptError(f"steps[{step.index - 1}].demonstrate", "has no trajectory")
         return client.demonstrate(step.trajectory, arg)
     if step.kind == "learn":
         return _brief(client.learn(arg))

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Any
+from typing import Any, cast
 
 import msgspec.msgpack
 import numpy as np
@@ -54,7 +54,7 @@ def encode_client_message(message: _messages.Message) -> bytes:
 
 def decode_client_message(data: bytes) -> _messages.Message:
     """Inverse of :func:`encode_client_message` (viser's own ``deserialize``)."""
-    return _messages.Message.deserialize(data)
+    return cast(_messages.Message, _messages.Message.deserialize(data))  # viser types it as its infra base
 
 
 def encode_server_frame(messages: list[_messages.Message]) -> bytes:
@@ -107,7 +107,7 @@ def decode_message(mapping: dict[str, Any]) -> _messages.Message | None:
     if cls is None:
         return None
     kwargs = cls._from_serializable_dict(mapping)
-    late = {k: kwargs.pop(k) for k in _non_init_field_names(cls) if k in kwargs}  # owner/virtual stamps
+    late = {k: kwargs.pop(k) for k in _non_init_field_names(cast(Any, cls)) if k in kwargs}  # owner/virtual stamps
     message = cls(**kwargs)
     for key, value in late.items():
         setattr(message, key, value)

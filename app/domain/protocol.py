@@ -50,6 +50,13 @@ class Step:
     scenario: str | None
     instructions: str
 
+    @property
+    def fixed_scenario(self) -> str:
+        """The scenario this step fixes; asking a step that fixes none is a bug."""
+        if self.scenario is None:
+            raise ValueError(f"step {self.id!r} fixes no scenario")
+        return self.scenario
+
 
 @dataclass(frozen=True)
 class Progress:

@@ -12,8 +12,9 @@ from collections.abc import Callable
 from typing import Any
 
 import planner
+from app.domain.evaluation import Composed
 from app.domain.exceptions import ConcurrentUpdateError
-from app.domain.protocol import SCENARIOS, Step, steps_for, training_scenario
+from app.domain.protocol import SCENARIOS, Step, next_step, steps_for, training_scenario
 from app.domain.snapshot import ParticipantRecord
 from app.domain.store import Store, insert
 from planner import Context, Trajectory, Weights
@@ -266,3 +267,78 @@ def record_feedback(conn: sqlite3.Connection, p: ParticipantRecord, now: float) 
             "interaction_time_s": now - (started if started is not None else p.step_started_at),
         },
     )
+
+
+def insert_execution(
+    conn: sqlite3.Connection, p: ParticipantRecord, plan_id: int, metrics: dict[str, Any], now: float
+) -> int:
+    """One run of plan ``plan_id`` on the arm, with the metrics the arm reported; its id."""
+    row = {"participant": p.participant, "created_at": now, "step": p.step.id, "scenario": p.scenario}
+    return insert(conn, "executions", {**row, "plan_id": plan_id, "metrics_json": metrics})
+
+
+def insert_likert(
+    conn: sqlite3.Connection, p: ParticipantRecord, plan_id: int, statement: str, value: int, now: float
+) -> None:
+    """One 7-point answer about plan ``plan_id``."""
+    row = {"participant": p.participant, "created_at": now, "experiment": p.step.experiment, "step": p.step.id}
+    insert(conn, "likert", {**row, "scenario": p.scenario, "plan_id": plan_id, "statement": statement, "value": value})
+
+
+def insert_tlx(conn: sqlite3.Connection, p: ParticipantRecord, scales: dict[str, float], now: float) -> None:
+    """One NASA-TLX questionnaire (the six scales, 0-100)."""
+    row = {"participant": p.participant, "created_at": now, "experiment": p.step.experiment, "step": p.step.id}
+    insert(conn, "tlx", {**row, **scales})
+
+
+def store_demonstration(
+    conn: sqlite3.Connection,
+    p: ParticipantRecord,
+    traj: Trajectory,
+    kind: str,
+    purpose: str,
+    learned: Weights | None,
+    training: dict[str, Any] | None,
+    ground_truth_done: bool,
+    now: float,
+) -> tuple[int, dict[str, Any]]:
+    """A demonstration, the weights learned from it, experiment 2's training once its ground truth is
+    complete, and the next step where this one ends; the demonstration's id and the participant changes."""
+    demo_id = insert_demonstration(conn, p, traj, kind, purpose, learned is not None, now)
+    changes: dict[str, Any] = {}
+    if learned is not None:
+        wid = insert_weights(conn, p, learned, "demonstration", kind, demo_id, now)
+        conn.execute("UPDATE demonstrations SET weights_id = ? WHERE id = ?", (wid, demo_id))
+        changes = {"weights_json": learned.to_dict(), "plan_id": None}
+    if training is not None:
+        changes = store_training(conn, p, **training, now=now)
+    if (learned is not None and p.step.kind in ("path", "velocity")) or ground_truth_done:
+        changes.update(enter_step(conn, p, next_step(p.mode, p.step.id), now))
+    return demo_id, changes
+
+
+def insert_plan(conn: sqlite3.Connection, p: ParticipantRecord, c: Composed, now: float) -> dict[str, Any]:
+    """A plan shown to the participant, with the weights it was planned with; its JSON document (with ``id``)."""
+    traj = Trajectory.from_dict(c.document["trajectory"])
+    wid = conn.execute("SELECT MAX(id) FROM weights WHERE participant = ?", (p.participant,)).fetchone()[0]
+    row = {"participant": p.participant, "created_at": now, "experiment": p.step.experiment, "step": p.step.id}
+    plan_id = insert(
+        conn,
+        "plans",
+        {
+            **row,
+            "scenario": p.scenario,
+            "source": c.source,
+            "position": c.position,
+            "weights_id": wid,
+            "duration_s": traj.duration,
+            "length_m": traj.length,
+            "distance_error": c.distance_error,
+            "feature_errors_json": c.feature_errors,
+            "context_json": p.context.to_dict(),
+            "plan_json": "{}",
+        },
+    )
+    full = {"id": plan_id, "scenario": p.scenario, **c.document}
+    conn.execute("UPDATE plans SET plan_json = ? WHERE id = ?", (json.dumps(full), plan_id))
+    return full

@@ -6,12 +6,11 @@ has no UI import and calls :mod:`planner` (learn, plan) and :mod:`robot` (execut
 
 from __future__ import annotations
 
-import json
 import os
 import sqlite3
 import threading
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 import planner
@@ -24,13 +23,13 @@ from app.domain.exceptions import (
     PlanningFailedError,
     ProtocolError,
 )
+from app.domain.execution import Executor, simulated_executor
 from app.domain.protocol import (
     GROUND_TRUTH_PER_SCENARIO,
     PRESENTED,
     SCENARIOS,
     Progress,
     allowed_actions,
-    demo_kinds,
     demo_purpose,
     next_step,
 )
@@ -42,13 +41,19 @@ from app.domain.snapshot import (
     progress,
     state_dict,
 )
-from app.domain.store import Store, insert
-from app.domain.validation import as_context, check_participant_id, check_rating, check_tlx, check_trajectory_id
+from app.domain.store import Store
+from app.domain.validation import (
+    as_context,
+    check_demonstration_kind,
+    check_open_arguments,
+    check_participant_id,
+    check_rating,
+    check_rating_target,
+    check_tlx,
+    check_trajectory_id,
+)
 from planner import Context, PlannerError, Trajectory, Weights
-from planner.learning import PARTS
 from robot.exceptions import RobotError
-
-Executor = Callable[[Context, Trajectory], Any]  # returns an object with .to_dict() or a dict
 
 
 class TeachingSession:
@@ -91,16 +96,7 @@ class TeachingSession:
         faster than real time); the browser app passes one that animates its scene.
         """
         participant = check_participant_id(participant)
-        if not isinstance(db_path, (str, os.PathLike)):
-            raise InvalidSessionInputError("db_path", f"expected a file path, got {type(db_path).__name__}")
-        if mode is not None and mode not in ("study", "free"):
-            raise InvalidSessionInputError("mode", f"must be 'study' or 'free', got {mode!r}")
-        if executor is not None and not callable(executor):
-            raise InvalidSessionInputError("executor", "must be a function executor(context, trajectory)")
-        if feature_set is not None and feature_set not in planner.FEATURE_SETS:
-            raise InvalidSessionInputError(
-                "feature_set", f"must be one of {', '.join(planner.FEATURE_SETS)}, got {feature_set!r}"
-            )
+        check_open_arguments(db_path, mode, executor, feature_set)
         store = Store.open(os.fspath(db_path))
         session = cls(store, participant, executor)
         existing = load_participant(store, participant)
@@ -165,14 +161,7 @@ class TeachingSession:
         with self._lock:
             p = self._participant()
             prog = self._require(p, "demonstrate")
-            if kind not in PARTS:
-                raise InvalidSessionInputError("kind", f"must be one of {', '.join(PARTS)}, got {kind!r}")
-            if kind not in demo_kinds(p.step):
-                raise ProtocolError(
-                    p.step.id,
-                    f"this step takes {' or '.join(demo_kinds(p.step))} demonstrations, not {kind!r}",
-                    allowed_actions(p.step, prog),
-                )
+            check_demonstration_kind(kind, p.step, prog)
             traj = self._validated(p, trajectory, kind)
             purpose = demo_purpose(p.step)
             learned: Weights | None = None
@@ -187,17 +176,7 @@ class TeachingSession:
             now = time.time()
 
             def work(conn: sqlite3.Connection) -> tuple[int, dict[str, Any]]:
-                demo_id = records.insert_demonstration(conn, p, traj, kind, purpose, learned is not None, now)
-                changes: dict[str, Any] = {}
-                if learned is not None:
-                    wid = records.insert_weights(conn, p, learned, "demonstration", kind, demo_id, now)
-                    conn.execute("UPDATE demonstrations SET weights_id = ? WHERE id = ?", (wid, demo_id))
-                    changes = {"weights_json": learned.to_dict(), "plan_id": None}
-                if training is not None:
-                    changes = records.store_training(conn, p, **training, now=now)
-                if (learned is not None and p.step.kind in ("path", "velocity")) or gt_done:
-                    changes.update(records.enter_step(conn, p, next_step(p.mode, p.step.id), now))
-                return demo_id, changes
+                return records.store_demonstration(conn, p, traj, kind, purpose, learned, training, gt_done, now)
 
             demo_id = self._commit(
                 p, work, ("demonstration", {"kind": kind, "purpose": purpose, "learned": learned is not None})
@@ -214,8 +193,9 @@ class TeachingSession:
             prog = self._require(p, "plan")
             try:
                 if p.step.kind == "rate":
-                    gt = records.ground_truth_mean(self._store, self.participant, p.step.scenario)
-                    c = evaluation.compose_shown(p.study_index, p.step.scenario, prog.shown, p.context, p.weights, gt)
+                    scenario = p.step.fixed_scenario
+                    gt = records.ground_truth_mean(self._store, self.participant, scenario)
+                    c = evaluation.compose_shown(p.study_index, scenario, prog.shown, p.context, p.weights, gt)
                 else:
                     c = evaluation.compose_plan(p.context, p.weights, f"Plan {prog.shown + 1}")
             except PlannerError as exc:
@@ -224,33 +204,8 @@ class TeachingSession:
             now = time.time()
 
             def work(conn: sqlite3.Connection) -> tuple[dict[str, Any], dict[str, Any]]:
-                traj = Trajectory.from_dict(c.document["trajectory"])
-                wid = conn.execute("SELECT MAX(id) FROM weights WHERE participant = ?", (self.participant,)).fetchone()[
-                    0
-                ]
-                plan_id = insert(
-                    conn,
-                    "plans",
-                    {
-                        "participant": self.participant,
-                        "created_at": now,
-                        "experiment": p.step.experiment,
-                        "step": p.step.id,
-                        "scenario": p.scenario,
-                        "source": c.source,
-                        "position": c.position,
-                        "weights_id": wid,
-                        "duration_s": traj.duration,
-                        "length_m": traj.length,
-                        "distance_error": c.distance_error,
-                        "feature_errors_json": c.feature_errors,
-                        "context_json": p.context.to_dict(),
-                        "plan_json": "{}",
-                    },
-                )
-                full = {"id": plan_id, "scenario": p.scenario, **c.document}
-                conn.execute("UPDATE plans SET plan_json = ? WHERE id = ?", (json.dumps(full), plan_id))
-                return full, {"plan_id": plan_id}
+                full = records.insert_plan(conn, p, c, now)
+                return full, {"plan_id": full["id"]}
 
             return self._commit(p, work, ("plan", {"source": c.source, "position": c.position}))
 
@@ -264,36 +219,25 @@ class TeachingSession:
             with self._lock:
                 p = self._participant()
                 self._require(p, "execute")
-                traj = Trajectory.from_dict(plan_document(self._store, self.participant, p.plan_id)["trajectory"])
+                plan_id, traj = self._current_plan(p)
             try:
                 result = self._run(p.context, traj)
             except Exception as exc:  # robot errors are expected; name them for the participant
                 if not isinstance(exc, (RobotError, PlannerError)):
                     raise
                 with self._lock:
-                    self._log(p, "execution_failed", {"plan_id": p.plan_id, "error": str(exc)})
-                raise ExecutionFailedError(f"the arm could not execute plan {p.plan_id}: {exc}") from exc
+                    self._log(p, "execution_failed", {"plan_id": plan_id, "error": str(exc)})
+                raise ExecutionFailedError(f"the arm could not execute plan {plan_id}: {exc}") from exc
             metrics = result.to_dict() if hasattr(result, "to_dict") else dict(result)
             now = time.time()
 
             def work(conn: sqlite3.Connection) -> tuple[dict[str, Any], dict[str, Any]]:
-                eid = insert(
-                    conn,
-                    "executions",
-                    {
-                        "participant": self.participant,
-                        "created_at": now,
-                        "step": p.step.id,
-                        "scenario": p.scenario,
-                        "plan_id": p.plan_id,
-                        "metrics_json": metrics,
-                    },
-                )
-                return {"id": eid, "plan_id": p.plan_id, **metrics}, {}
+                eid = records.insert_execution(conn, p, plan_id, metrics, now)
+                return {"id": eid, "plan_id": plan_id, **metrics}, {}
 
             summary = {k: v for k, v in metrics.items() if isinstance(v, (int, float, str, bool))}
             with self._lock:
-                return self._commit(p, work, ("execute", {"plan_id": p.plan_id, **summary}))
+                return self._commit(p, work, ("execute", {"plan_id": plan_id, **summary}))
 
     def rate(self, trajectory_id: int, statement: str, value: int) -> None:
         """Store a 7-point Likert answer (1 = strongly disagree … 7 = strongly agree) about a plan."""
@@ -304,19 +248,7 @@ class TeachingSession:
                 trajectory_id, lambda i: plan_document(self._store, self.participant, i) is not None
             )
             value = check_rating(value)
-            if statement not in prog.statements:
-                raise InvalidSessionInputError(
-                    "statement", f"unknown statement {statement!r} here (rate: {'; '.join(prog.statements)})"
-                )
-            if p.mode == "study":
-                if plan_id != p.plan_id:
-                    raise ProtocolError(
-                        p.step.id, f"rate the trajectory shown now (id {p.plan_id}), not {plan_id}", ["rate"]
-                    )
-                if statement in prog.rated:
-                    raise ProtocolError(
-                        p.step.id, f"{statement!r} was already rated for trajectory {plan_id}", ["rate"]
-                    )
+            check_rating_target(p, prog, plan_id, statement)
             now = time.time()
             last = (
                 p.step.kind == "rate"
@@ -325,20 +257,7 @@ class TeachingSession:
             )
 
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
-                insert(
-                    conn,
-                    "likert",
-                    {
-                        "participant": self.participant,
-                        "created_at": now,
-                        "experiment": p.step.experiment,
-                        "step": p.step.id,
-                        "scenario": p.scenario,
-                        "plan_id": plan_id,
-                        "statement": statement,
-                        "value": value,
-                    },
-                )
+                records.insert_likert(conn, p, plan_id, statement, value, now)
                 return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if last else {}
 
             self._commit(p, work, ("rate", {"plan_id": plan_id, "statement": statement, "value": value}))
@@ -352,17 +271,7 @@ class TeachingSession:
             now = time.time()
 
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
-                insert(
-                    conn,
-                    "tlx",
-                    {
-                        "participant": self.participant,
-                        "created_at": now,
-                        "experiment": p.step.experiment,
-                        "step": p.step.id,
-                        **scales,
-                    },
-                )
+                records.insert_tlx(conn, p, scales, now)
                 return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if p.mode == "study" else {}
 
             self._commit(p, work, ("submit_tlx", scales))
@@ -396,6 +305,13 @@ class TeachingSession:
             )
         return p
 
+    def _current_plan(self, p: ParticipantRecord) -> tuple[int, Trajectory]:
+        """The plan shown now and its trajectory (the caller has checked that the step allows it)."""
+        doc = plan_document(self._store, self.participant, p.plan_id) if p.plan_id is not None else None
+        if p.plan_id is None or doc is None:
+            raise ProtocolError(p.step.id, "there is no plan to execute: plan first", ["plan"])
+        return p.plan_id, Trajectory.from_dict(doc["trajectory"])
+
     def _require(self, p: ParticipantRecord, action: str) -> Progress:
         prog = progress(self._store, p)
         allowed = allowed_actions(p.step, prog)
@@ -412,7 +328,9 @@ class TeachingSession:
             self._log(p, "demonstration_rejected", {"kind": kind, "field": exc.field, "problem": exc.problem})
             raise DemonstrationRejectedError(exc.field, exc.problem) from None
 
-    def _commit(self, p: ParticipantRecord, work: records.Work | dict, event: tuple[str, dict[str, Any]]) -> Any:
+    def _commit(
+        self, p: ParticipantRecord, work: records.Work | dict[str, Any], event: tuple[str, dict[str, Any]]
+    ) -> Any:
         return records.commit_changes(self._store, p, work, event)
 
     def _log(self, p: ParticipantRecord, kind: str, detail: dict[str, Any]) -> None:
@@ -423,15 +341,12 @@ class TeachingSession:
     def _experiment2_training(self, p: ParticipantRecord, last: Trajectory) -> dict[str, Any]:
         """Experiment 2's ground-truth means and trained model (computed here, stored by the caller)."""
         demos = {name: records.ground_truth(self._store, self.participant, name) for name in SCENARIOS}
-        demos[p.scenario].append(last)
+        demos[p.step.fixed_scenario].append(last)
         return evaluation.experiment2_training(demos, p.training_scenario or SCENARIOS[0], p.weights.feature_set)
 
     def _run(self, context: Context, trajectory: Trajectory) -> Any:
         if self._executor is None:
-            from robot import PandaSim, execute_plan  # local: the simulator loads only when a plan is executed
-
-            sim = PandaSim(context)  # one arm per session: rebuilding the MuJoCo scene per plan is wasted time
-            self._executor = lambda ctx, traj: execute_plan(ctx, traj, sim=sim)
+            self._executor = simulated_executor(context)
         return self._executor(context, trajectory)
 
 

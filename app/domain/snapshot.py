@@ -82,7 +82,8 @@ def load_participant(store: Store, participant: str) -> ParticipantRecord | None
 def progress(store: Store, p: ParticipantRecord) -> Progress:
     """What has happened in the current step: plan shown, executed, rated, demonstrations given."""
     says = step_statements(p.step)
-    executed, unexecutable, rated = False, False, frozenset()
+    executed, unexecutable = False, False
+    rated: frozenset[str] = frozenset()
     if p.plan_id is not None:
         executed = bool(
             store.rows("SELECT 1 FROM executions WHERE plan_id = ? AND participant = ?", (p.plan_id, p.participant))

@@ -233,7 +233,10 @@ def insert(conn: sqlite3.Connection, table: str, row: Mapping[str, Any]) -> int:
     cols = list(row)
     values = [_cell(row[c]) for c in cols]
     sql = f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' for _ in cols)})"
-    return int(conn.execute(sql, values).lastrowid)
+    row_id = conn.execute(sql, values).lastrowid
+    if row_id is None:  # sqlite3 sets it for every INSERT; None would mean the row was not written
+        raise StoreError(f"the insert into {table!r} wrote no row")
+    return row_id
 
 
 def _cell(value: Any) -> Any:

@@ -1,4 +1,5 @@
-"""Checks of what participants enter: IDs, Likert values, NASA-TLX answers, trajectory ids.
+"""Checks of what participants and callers enter: IDs, Likert values, NASA-TLX answers, trajectory ids,
+the session's settings.
 
 Each check returns the clean value or raises :class:`InvalidSessionInputError` naming the field.
 """
@@ -6,13 +7,17 @@ Each check returns the clean value or raises :class:`InvalidSessionInputError` n
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from app.domain.exceptions import InvalidSessionInputError, UnknownTrajectoryError
-from app.domain.protocol import LIKERT_MAX, LIKERT_MIN, TLX_SCALES
+import planner
+from app.domain.exceptions import InvalidSessionInputError, ProtocolError, UnknownTrajectoryError
+from app.domain.protocol import LIKERT_MAX, LIKERT_MIN, MODES, TLX_SCALES, Progress, Step, allowed_actions, demo_kinds
+from app.domain.snapshot import ParticipantRecord
 from planner import Context, InvalidInputError, load_scenario
+from planner.learning import PARTS
 
 # an ID, not a name: letters, digits and - _ . only, so it is safe in file names and CSV cells
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
@@ -97,3 +102,42 @@ def as_context(value: Any) -> Context:
     except InvalidInputError as exc:
         raise InvalidSessionInputError(exc.field, exc.problem) from None
     raise InvalidSessionInputError("scenario", f"expected a scenario name or a context, got {type(value).__name__}")
+
+
+def check_open_arguments(db_path: Any, mode: Any, executor: Any, feature_set: Any) -> None:
+    """The settings of :meth:`TeachingSession.open` besides the participant ID, each named if unusable."""
+    if not isinstance(db_path, str | os.PathLike):
+        raise InvalidSessionInputError("db_path", f"expected a file path, got {type(db_path).__name__}")
+    if mode is not None and mode not in MODES:
+        raise InvalidSessionInputError("mode", f"must be 'study' or 'free', got {mode!r}")
+    if executor is not None and not callable(executor):
+        raise InvalidSessionInputError("executor", "must be a function executor(context, trajectory)")
+    if feature_set is not None and feature_set not in planner.FEATURE_SETS:
+        raise InvalidSessionInputError(
+            "feature_set", f"must be one of {', '.join(planner.FEATURE_SETS)}, got {feature_set!r}"
+        )
+
+
+def check_demonstration_kind(kind: Any, step: Step, progress: Progress) -> None:
+    """``kind`` is one of :data:`planner.learning.PARTS` and one that ``step`` takes."""
+    if kind not in PARTS:
+        raise InvalidSessionInputError("kind", f"must be one of {', '.join(PARTS)}, got {kind!r}")
+    if kind not in demo_kinds(step):
+        raise ProtocolError(
+            step.id,
+            f"this step takes {' or '.join(demo_kinds(step))} demonstrations, not {kind!r}",
+            allowed_actions(step, progress),
+        )
+
+
+def check_rating_target(p: ParticipantRecord, progress: Progress, plan_id: int, statement: str) -> None:
+    """A rating asks a statement of this step, and in the study only about the plan shown, once."""
+    if statement not in progress.statements:
+        raise InvalidSessionInputError(
+            "statement", f"unknown statement {statement!r} here (rate: {'; '.join(progress.statements)})"
+        )
+    if p.mode == "study":
+        if plan_id != p.plan_id:
+            raise ProtocolError(p.step.id, f"rate the trajectory shown now (id {p.plan_id}), not {plan_id}", ["rate"])
+        if statement in progress.rated:
+            raise ProtocolError(p.step.id, f"{statement!r} was already rated for trajectory {plan_id}", ["rate"])

@@ -65,8 +65,9 @@ def _participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, 
     out.update(confirmed=0, rejected=0, stored=0, error=None, probe=probe)
     try:
         with HeadlessClient(url, pid, timeout=timeout) as client:
-            client.conn.add_listener(probe.on_message)
-            client.conn.add_listener(probe.on_send, sent=True)
+            conn = client.connection
+            conn.add_listener(probe.on_message)
+            conn.add_listener(probe.on_send, sent=True)
             context = client.state()["context"]
             start, goal = np.asarray(context["start"]), np.asarray(context["goal"])
             for _ in range(demos):

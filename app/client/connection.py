@@ -20,9 +20,9 @@ from typing import Any, TypeVar
 from urllib.parse import urlsplit
 
 import websockets.exceptions
-from websockets.typing import Subprotocol
 from viser import _messages
 from websockets.sync.client import ClientConnection, connect
+from websockets.typing import Subprotocol
 
 from app.client.exceptions import ClientTimeoutError, ConnectionLostError, WireFormatError
 from app.client.mirror import GuiElement, Mirror
@@ -68,7 +68,11 @@ class ViserConnection:
     def open(self) -> ViserConnection:
         try:
             self._ws = connect(
-                self.url, subprotocols=[Subprotocol(SUBPROTOCOL)], max_size=None, compression=None, open_timeout=self.timeout
+                self.url,
+                subprotocols=[Subprotocol(SUBPROTOCOL)],
+                max_size=None,
+                compression=None,
+                open_timeout=self.timeout,
             )
         except (OSError, websockets.exceptions.WebSocketException, TimeoutError) as exc:
             raise ConnectionLostError(f"cannot connect to {self.url}: {exc}") from None
@@ -149,9 +153,7 @@ class ViserConnection:
                 element.value = value
 
     # -- waiting -----------------------------------------------------------------------------
-    def wait_for(
-        self, predicate: Callable[[Mirror], T | None], waiting_for: str, timeout: float | None = None
-    ) -> T:
+    def wait_for(self, predicate: Callable[[Mirror], T | None], waiting_for: str, timeout: float | None = None) -> T:
         """Block until ``predicate(mirror)`` is truthy and return it; time-out or loss raise."""
         limit = self.timeout if timeout is None else timeout
         deadline = time.monotonic() + limit

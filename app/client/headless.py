@@ -249,7 +249,7 @@ class HeadlessClient:
         conn.wait_for(
             lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}"
         )
-        page_done = conn.read(lambda m: all(ui_labels.likert_statement(g.label or "") != g.label for g in likert_items(m)))
+        page_done = conn.read(lambda m: all(_answered(g) for g in likert_items(m)))
         if page_done:
             self._submit_page("Likert page", ui_labels.LIKERT_NEXT)
         return {"statement": statement, "value": value, "page_submitted": page_done}
@@ -261,7 +261,7 @@ class HeadlessClient:
     def pending_statements(self) -> list[str]:
         """Statements on the open Likert page that are not answered yet."""
         items = self._conn().read(likert_items)
-        return [g.label for g in items if g.label and ui_labels.likert_statement(g.label) == g.label]
+        return [g.label for g in items if g.label and not _answered(g)]
 
     def submit_tlx(self, values: dict[str, int]) -> dict[str, Any]:
         """Set the six NASA-TLX sliders (0–100, step 5) and press "Submit"."""
@@ -273,10 +273,16 @@ class HeadlessClient:
             value = values[key]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 100:
                 raise ScriptError(f"tlx.{key}", f"must be a number 0..100, got {value!r}")
-            slider = conn.wait_for(functools.partial(first_shown, label=label, kind="Slider"), f"the TLX slider {label!r}")
+            find_slider = functools.partial(first_shown, label=label, kind="Slider")
+            slider = conn.wait_for(find_slider, f"the TLX slider {label!r}")
             conn.set_value(slider, float(value))
         self._submit_page("NASA-TLX page", ui_labels.TLX_SUBMIT)
         return self.state()
+
+    @property
+    def connection(self) -> ViserConnection:
+        """The open websocket connection (for listeners that watch every frame); raises if closed."""
+        return self._conn()
 
     # -- mechanics ---------------------------------------------------------------------------
     def _conn(self) -> ViserConnection:
@@ -405,3 +411,8 @@ def _paced(times: np.ndarray, period: float) -> list[int]:
         if times[k] - times[keep[-1]] >= period - 1e-9 or k == len(times) - 1:  # 1e-9: float-even spacing counts
             keep.append(k)
     return keep
+
+
+def _answered(item: GuiElement) -> bool:
+    """A Likert item's label carries its chosen answer once it has one."""
+    return ui_labels.likert_statement(item.label or "") != item.label

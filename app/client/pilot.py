@@ -128,7 +128,8 @@ class StudyDriver:
                 after = self.client.reconnect(within=reconnect_within)
                 self.run.resumes.append({"before": _position(state), "after": _position(after)})
         raise ClientError(
-            f"the protocol did not reach {last_step!r} after {MAX_ACTIONS} actions (stuck at {self.client.state().get('step')!r})"
+            f"the protocol did not reach {last_step!r} after {MAX_ACTIONS} actions "
+            f"(stuck at {self.client.state().get('step')!r})"
         )
 
     def step(self, state: dict[str, Any]) -> None:

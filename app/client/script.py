@@ -123,7 +123,8 @@ def _need(arg: Any, at: str, keys: tuple[str, ...]) -> None:
     if missing or unknown:
         raise ScriptError(
             at,
-            f"needs exactly {', '.join(keys)} (missing: {', '.join(missing) or 'none'}; unknown: {', '.join(unknown) or 'none'})",
+            f"needs exactly {', '.join(keys)} "
+            f"(missing: {', '.join(missing) or 'none'}; unknown: {', '.join(unknown) or 'none'})",
         )
 
 

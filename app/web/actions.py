@@ -82,7 +82,8 @@ class Actions:
         allowed = self.tab.state.get("allowed", ())
         if action not in allowed:
             raise ActionNotPossibleError(
-                f"not possible at this step ({self.tab.state.get('step')}); allowed now: {', '.join(allowed) or 'nothing'}"
+                f"not possible at this step ({self.tab.state.get('step')}); "
+                f"allowed now: {', '.join(allowed) or 'nothing'}"
             )
 
     # ---- demonstrations -------------------------------------------------------------------
@@ -144,7 +145,10 @@ class Actions:
         )
         self.pending, self.pending_kind = doc, "sliders"
         self.tab.traces.show_trace("demo", np.array(doc["x"]))
-        return f"Slider speeds ready as a velocity demonstration ({doc['t'][-1]:.1f} s). Press Learn from this demonstration."
+        return (
+            f"Slider speeds ready as a velocity demonstration ({doc['t'][-1]:.1f} s). "
+            "Press Learn from this demonstration."
+        )
 
     # ---- learning, planning, execution ----------------------------------------------------
 
@@ -165,7 +169,9 @@ class Actions:
                 self.pending = doc
             raise
         self.tab.state = self.tab.session.state()
-        stored = next((d for d in self.tab.state.get("demonstrations", []) if d.get("id") == demo_id), {})
+        stored: dict[str, Any] = next(
+            (d for d in self.tab.state.get("demonstrations", []) if d.get("id") == demo_id), {}
+        )
         planned = "plan" in self.tab.state.get("allowed", ())
         if planned:
             self.tab.session.plan()
@@ -193,7 +199,8 @@ class Actions:
         self.tab.panel.tracking.content = f"Tracking error: RMS {rms:.1f} mm, max {peak:.1f} mm"
         contacts = sorted({c["with"] for c in metrics.get("contacts") or []})
         touched = f"; it touched the {', '.join(contacts)}" if contacts else ""
-        return f"Executed at {self.tab.panel.speed_factor:g}× real time: tracking error RMS {rms:.1f} mm, max {peak:.1f} mm{touched}."
+        factor = self.tab.panel.speed_factor
+        return f"Executed at {factor:g}× real time: tracking error RMS {rms:.1f} mm, max {peak:.1f} mm{touched}."
 
     def execute_on_arm(self, context: Context, trajectory: Trajectory) -> Any:
         """The session's executor: play the plan on this tab's arm, paced by the live loop."""
@@ -245,7 +252,8 @@ class Actions:
                 for path in sorted(Path(out).glob("*.csv")):
                     zf.write(path, path.name)
         self.tab.client.send_file_download("prefteach-study.zip", buffer.getvalue())
-        return f"Data of {self.tab.session.participant} exported (prefteach-study.zip); all participants: prefteach export."
+        who = self.tab.session.participant
+        return f"Data of {who} exported (prefteach-study.zip); all participants: prefteach export."
 
     # ---- scene editing --------------------------------------------------------------------
 

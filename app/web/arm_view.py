@@ -64,7 +64,8 @@ class ArmView:
         with _URDF_LOCK:
             self._urdf = ViserUrdf(client, shared_urdf(), root_node_name="/panda")
         # The carried object is the planner's own box (gripper down: world-aligned at the TCP).
-        size = tuple(2.0 * h for h in carried_object().half)
+        hx, hy, hz = (2.0 * float(h) for h in carried_object().half)
+        size = (hx, hy, hz)
         self.carried = scene.add_box(
             ui_labels.CARRIED_NODE, color=CARRIED_COLOR, dimensions=size, position=(0.0, 0.0, -1.0)
         )

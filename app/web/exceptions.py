@@ -14,12 +14,16 @@ class StaticAssetsNotFoundError(AppError):
     def __init__(self, searched: list[str]) -> None:
         super().__init__(
             f"static assets not found (looked in {', '.join(searched)}): reinstall prefteach "
-            "('pip install .' ships the repository's static/ folder as app/static), or run from a checkout that has static/"
+            "('pip install .' ships the repository's static/ folder as app/static), "
+            "or run from a checkout that has static/"
         )
 
 
 class ActionNotPossibleError(AppError):
-    """A button was pressed when its action cannot run (e.g. Stop with nothing recording); the message says what to do."""
+    """A button was pressed when its action cannot run (e.g. Stop with nothing recording).
+
+    The message says what to do instead.
+    """
 
 
 class ServerConfigError(AppError, ValueError):

@@ -112,6 +112,8 @@ class SceneEditor:
                 if self._stopped:
                     return
                 context, self._latest = self._latest, None
+            if context is None:  # woken with nothing new (the wait ends only on news or stop)
+                continue
             try:
                 self._preview(context)
             except Exception:  # noqa: BLE001 - an unplannable preview scene is skipped, not fatal

@@ -158,7 +158,8 @@ class ParticipantTab:
         """Read the session state and redraw what depends on it."""
         state = self.session.state()
         self.state = state
-        self.panel.session_state.value = json.dumps(state, separators=(",", ":"), default=str)
+        text = json.dumps(state, separators=(",", ":"), default=str)
+        self.panel.session_state.value = text  # type: ignore[misc]  # viser's Props base hides the setter
         allowed = set(state.get("allowed", ()))
         self.panel.refresh(state, recording=self.arm.recording, pending=self.actions.pending is not None)
         self.scene_panel.refresh(allowed=allowed, scenario=state.get("scenario"))

@@ -35,9 +35,9 @@ class ScenePanel:
         """Show the session's scenario; editing and picking only where the protocol allows it."""
         can = "set_scenario" in allowed
         if scenario in self.scenario.options and self.scenario.value != scenario:
-            self.scenario.value = scenario
+            self.scenario.value = scenario  # type: ignore[misc]  # viser's Props base hides the setter
         self.scenario.disabled = not can
         self.edit.disabled = not can
         if not can and self.edit.value:
-            self.edit.value = False
+            self.edit.value = False  # type: ignore[misc]  # viser's Props base hides the setter
         self.info.content = "" if can else "_The study protocol fixes the scene at this step._"

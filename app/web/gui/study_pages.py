@@ -10,6 +10,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import viser
+from viser._gui_handles import GuiModalHandle  # viser does not re-export the modal's handle type
 
 from app import ui_labels
 from app.web.gui.assets import help_text, tlx_scales
@@ -20,7 +21,7 @@ TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper 
 class _Page:
     """A modal page with a message line: ``refuse(why)`` keeps it open and says why; ``close()``."""
 
-    modal: viser.GuiModalHandle
+    modal: GuiModalHandle
     message: viser.GuiMarkdownHandle
 
     def refuse(self, why: str) -> None:

@@ -63,7 +63,7 @@ class TeachPanel:
         self.execution_speed.label = ui_labels.execution_speed_label(str(event.target.value))
 
     def set_status(self, text: str) -> None:
-        self.status.value = text
+        self.status.value = text  # type: ignore[misc]  # viser's Props base hides the setter
 
     def busy(self, on: bool) -> None:
         """Show the progress bar (learning/planning) and block the buttons that would interfere."""
@@ -81,7 +81,8 @@ class TeachPanel:
         if tuple(self.kind.options) != kinds:
             self.kind.options = kinds
         if self.kind.value not in kinds:
-            self.kind.value = kinds[0]  # e.g. the velocity step offers "velocity" only
+            # e.g. the velocity step offers "velocity" only
+            self.kind.value = kinds[0]  # type: ignore[misc]  # viser's Props base hides the setter
         demonstrate = "demonstrate" in allowed
         self.continue_.disabled = "advance" not in allowed or recording
         self.start.disabled = not demonstrate or recording

@@ -9,6 +9,7 @@ import json
 import os
 import sys
 from collections.abc import Iterator
+from typing import Any
 
 from app.cli.exceptions import CommandError
 from app.exceptions import expected_errors
@@ -32,8 +33,12 @@ def report_errors() -> Iterator[None]:
         sys.exit(141)
 
 
-def read_json(path: str, what: str) -> object:
-    """Load a JSON file, or raise :class:`CommandError` saying which file and why."""
+def read_json(path: str, what: str) -> Any:
+    """Load a JSON file, or raise :class:`CommandError` saying which file and why.
+
+    The document can be any JSON value: the parser it is given to (``Context.from_dict``,
+    ``validate_demonstration``, ``parse_script`` ...) checks its shape and names the bad field.
+    """
     try:
         with open(path, encoding="utf-8") as fh:
             return json.load(fh)

@@ -5,16 +5,19 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Any
 
 from app.cli.io import read_json, write_output
 
 HELP = "Drive a running prefteach server as one participant, following a JSON script of steps."
 
 
-EPILOG = """A script is a JSON list of steps, one key each. Experiment 1's first scenario, for example:
+EPILOG = (
+    """A script is a JSON list of steps, one key each. Experiment 1's first scenario, for example:
   [{"continue": true},
    {"demonstrate": "path", "trajectory": {"t": [0, 1, 2, 3, 4, 5],
-     "x": [[0.45, 0.5, 0.1], [0.42, 0.35, 0.2], [0.36, 0.05, 0.27], [0.38, -0.25, 0.3], [0.43, -0.48, 0.32], [0.45, -0.56, 0.32]]}},
+     "x": [[0.45, 0.5, 0.1], [0.42, 0.35, 0.2], [0.36, 0.05, 0.27], """
+    """[0.38, -0.25, 0.3], [0.43, -0.48, 0.32], [0.45, -0.56, 0.32]]}},
    {"learn": "path"},
    {"speeds": {"near": 0.05, "far": 0.25}}, {"learn": "velocity"},
    {"execute": {"speed": 4}},
@@ -25,6 +28,7 @@ EPILOG = """A script is a JSON list of steps, one key each. Experiment 1's first
 Other kinds: scenario, plan, execute, tlx {mental, physical, temporal, performance, effort,
 frustration: 0-100}, discard, state. The script is checked before connecting; the first failing
 step ends the run with exit code 2 and names the step."""
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -50,12 +54,12 @@ def run(args: argparse.Namespace) -> int:
 
     steps = parse_script(read_json(args.script, "script"))  # checked before connecting
 
-    def show(result: dict) -> None:
+    def show(result: dict[str, Any]) -> None:
         stream = sys.stderr if args.json else sys.stdout
         outcome = json.dumps(result.get("result")) if result["ok"] else f"FAILED: {result['error']}"
         print(f"step {result['step']} {result['kind']}: {outcome}", file=stream, flush=True)
 
-    results: list[dict] = []
+    results: list[dict[str, Any]] = []
     failure: ScriptStepFailedError | None = None
     with HeadlessClient(
         args.url, args.participant, timeout=args.timeout, speed=args.speed, free_play=args.free_play

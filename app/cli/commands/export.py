@@ -7,7 +7,10 @@ import sys
 
 from app.cli.io import write_output
 
-HELP = "Write a study database's tables as tidy CSV files (participants, demonstrations, plans, weights, likert, tlx, events, ...)."
+HELP = (
+    "Write a study database's tables as tidy CSV files "
+    "(participants, demonstrations, plans, weights, likert, tlx, events, ...)."
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

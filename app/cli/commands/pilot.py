@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from app.cli.exceptions import CommandError
 from app.cli.io import write_output
@@ -51,9 +52,10 @@ def run(args: argparse.Namespace) -> int:
     return 1 if report["errors"] else 0  # a pilot with a failed participant must fail a CI job
 
 
-def _summary(report: dict) -> str:
+def _summary(report: dict[str, Any]) -> str:
     lines = [
-        f"{report['completed']}/{len(report['participants'])} participants completed in {report['elapsed_s']} s (seed {report['seed']})"
+        f"{report['completed']}/{len(report['participants'])} participants completed "
+        f"in {report['elapsed_s']} s (seed {report['seed']})"
     ]
     for p in report["participants"]:
         stored = ", ".join(f"{k} {v}" for k, v in p["stored"].items())

@@ -27,7 +27,8 @@ def run(args: argparse.Namespace) -> int:
     close = doc["metrics"]["closest_approach"]
     summary = (
         f"{result.trajectory.duration:.2f} s, {result.trajectory.length:.3f} m, {doc['metrics']['side']} side, "
-        f"closest approach {close['clearance'] * 100:.1f} cm from the obstacle at {close['height'] * 100:.1f} cm height; "
+        f"closest approach {close['clearance'] * 100:.1f} cm from the obstacle "
+        f"at {close['height'] * 100:.1f} cm height; "
         f"planned in {1000 * (result.timings['path'] + result.timings['velocity']):.0f} ms"
     )
     write_output(doc, as_json=args.json, out=args.out, summary=summary)

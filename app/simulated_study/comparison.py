@@ -15,8 +15,9 @@ than to 1 (constant speed), not judged when the path never comes within d_c.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, replace
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
@@ -60,7 +61,14 @@ def demonstrator(seed: int, repeat: int = 0) -> Demonstrator:
     if repeat == 0:
         return DEMONSTRATOR
     rng = np.random.default_rng([seed, 7919, repeat, 1])
-    return replace(DEMONSTRATOR, **{k: float(rng.uniform(*bounds)) for k, bounds in REPEAT_RANGES.items()})
+    drawn = {k: float(rng.uniform(*bounds)) for k, bounds in REPEAT_RANGES.items()}  # one draw per key, in order
+    return replace(
+        DEMONSTRATOR,
+        height_m=drawn["height_m"],
+        clearance_m=drawn["clearance_m"],
+        speed_near=drawn["speed_near"],
+        speed_far=drawn["speed_far"],
+    )
 
 
 def scene_metrics(
@@ -138,7 +146,8 @@ def demonstration(seed: int, repeat: int = 0) -> Trajectory:
 
 
 def scene_sets(seed: int, repeat: int, n_random: int = RANDOM_SCENES) -> dict[str, list[Context]]:
-    """The scenes ``repeat`` plans in: the training scene, the nine new ones, the control set, ``n_random`` random ones."""
+    """The scenes ``repeat`` plans in: the training scene, the nine new ones, the control set and
+    ``n_random`` random ones."""
     return {
         "training": [training_scene()],
         "new": new_scenes(),
@@ -165,13 +174,20 @@ def run_method(method: str, seed: int, repeat: int = 0, n_random: int = RANDOM_S
             row = _plan_and_measure(learned, ctx, demo_metrics)
             if set_name == "random":
                 row["trajectory"] = None
-            sets[set_name][ctx.name] = {**row, "phase_shift": phase_shift(ctx)}
+            sets[set_name][_name(ctx)] = {**row, "phase_shift": phase_shift(ctx)}
     training = sets["training"]["training"]
     if training["trajectory"] is not None:
         training["distance_error"] = distance_error(train, Trajectory.from_dict(training["trajectory"]), demo)
     if learned.intermediate is not None:
         training["intermediate_trajectory"] = learned.intermediate(train).to_dict()
     return {"learn_s": learn_s, "demo_metrics": demo_metrics, "scene_sets": sets}
+
+
+def _name(ctx: Context) -> str:
+    """A comparison scene's name, the key of its row (every scene set names its scenes)."""
+    if ctx.name is None:
+        raise ValueError("a comparison scene needs a name")
+    return ctx.name
 
 
 def _plan_and_measure(learned: Learned, ctx: Context, demo_metrics: dict[str, Any]) -> dict[str, Any]:
@@ -186,7 +202,10 @@ def _plan_and_measure(learned: Learned, ctx: Context, demo_metrics: dict[str, An
 
 
 def run_comparison(
-    seed: int, map_fn: Callable = map, repeats: int = REPEATS, n_random: int = RANDOM_SCENES
+    seed: int,
+    map_fn: Callable[..., Iterable[dict[str, Any]]] = map,
+    repeats: int = REPEATS,
+    n_random: int = RANDOM_SCENES,
 ) -> dict[str, Any]:
     """Every method on every repeat's demonstration; ``map_fn`` may be a process pool's ``map``.
 
@@ -196,13 +215,13 @@ def run_comparison(
     rows = list(
         map_fn(run_method, [m for m, _ in jobs], [seed] * len(jobs), [r for _, r in jobs], [n_random] * len(jobs))
     )
-    by_job = dict(zip(jobs, rows))
+    by_job = dict(zip(jobs, rows, strict=True))  # map_fn returns one row per job
     sets = scene_sets(seed, 0, 0)
     return {
         "demonstration": demonstration(seed).to_dict(),
         "demo_metrics": by_job[(METHODS[0], 0)]["demo_metrics"],
         "demonstrators": [asdict(demonstrator(seed, r)) for r in range(repeats)],
-        "scenes": {ctx.name: ctx.to_dict() for key in ("training", "new", "same_phase") for ctx in sets[key]},
+        "scenes": {_name(ctx): ctx.to_dict() for key in ("training", "new", "same_phase") for ctx in sets[key]},
         "repeats": {m: [by_job[(m, r)] for r in range(repeats)] for m in METHODS},
     }
 
@@ -240,7 +259,7 @@ def _spread(per_repeat: list[dict[str, Any]]) -> dict[str, Any]:
 def _by_shift(rows: list[dict[str, Any]]) -> dict[str, dict[str, int]]:
     """Velocity kept / judged per |phase shift| bin: does the slowdown follow the obstacle?"""
     bins: dict[str, dict[str, int]] = {}
-    for lo, hi in zip(SHIFT_BINS[:-1], SHIFT_BINS[1:]):
+    for lo, hi in pairwise(SHIFT_BINS):
         inside = [m for m in rows if lo <= abs(m["phase_shift"]) < hi]
         bins[shift_bin(lo)] = {
             "scenes": len(inside),

@@ -20,6 +20,7 @@ matplotlib.use("Agg")  # no display: the study runs headless and in CI
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
@@ -59,17 +60,17 @@ def _speed_widths(traj: Trajectory) -> np.ndarray:
     return np.clip(lo + (hi - lo) * (inverse - 0.5) / 2.5, lo, hi)
 
 
-def _draw_trajectory(ax: plt.Axes, name: str, traj: Trajectory) -> None:
+def _draw_trajectory(ax: Axes, name: str, traj: Trajectory) -> None:
     colour, marker = STYLES.get(name, ("#555555", "."))
     xy = traj.x[:, [1, 0]] * np.array([-1.0, 1.0])  # seen from above: y (left) to the left, x up
-    segments = np.stack([xy[:-1], xy[1:]], axis=1)
+    segments = list(np.stack([xy[:-1], xy[1:]], axis=1))  # one (2, 2) array per segment
     ax.add_collection(LineCollection(segments, linewidths=_speed_widths(traj), colors=colour, alpha=0.85))
     t_marks = np.arange(traj.t[0], traj.t[-1] + 1e-9, MARKER_DT)
     marks = np.column_stack([np.interp(t_marks, traj.t, xy[:, i]) for i in range(2)])
     ax.plot(marks[:, 0], marks[:, 1], linestyle="none", marker=marker, markersize=3.5, color=colour, label=name)
 
 
-def _draw_scene(ax: plt.Axes, ctx: Context, near_distance: float | None) -> None:
+def _draw_scene(ax: Axes, ctx: Context, near_distance: float | None) -> None:
     def flip(p: np.ndarray) -> tuple[float, float]:
         return (-float(p[1]), float(p[0]))
 
@@ -93,7 +94,7 @@ def top_view(panels: Sequence[Panel], path: str, near_distance: float | None = N
     columns = min(columns, len(panels))
     rows = int(np.ceil(len(panels) / columns))
     fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.2 * rows), squeeze=False)
-    for ax, panel in zip(axes.flat, panels):
+    for ax, panel in zip(axes.flat, panels, strict=False):  # the grid's last row may have spare axes
         _draw_scene(ax, panel.context, near_distance)
         for name, traj in panel.trajectories.items():
             _draw_trajectory(ax, name, traj)
@@ -117,7 +118,7 @@ def spider(errors: Mapping[str, Mapping[str, Mapping[str, float]]], path: str) -
     fig, axes = plt.subplots(
         1, len(scenarios), subplot_kw={"projection": "polar"}, figsize=(4.2 * len(scenarios), 4.2), squeeze=False
     )
-    for ax, scenario in zip(axes.flat, scenarios):
+    for ax, scenario in zip(axes.flat, scenarios, strict=True):  # one polar axes per scenario
         for name, per_pref in errors[scenario].items():
             colour, marker = STYLES.get(name, ("#555555", "."))
             values = np.array([per_pref[p] for p in prefs])
@@ -139,8 +140,8 @@ def feedback_counts(counts: Mapping[str, Sequence[int]], path: str, seed: int = 
         raise ValueError("feedback_counts needs at least one scenario")
     rng = np.random.default_rng(seed)  # jitter only: a fixed seed keeps the PNG reproducible
     fig, ax = plt.subplots(figsize=(5, 3.5))
-    for i, (scenario, values) in enumerate(counts.items()):
-        values = np.asarray(values, dtype=float)
+    for i, per_participant in enumerate(counts.values()):
+        values = np.asarray(per_participant, dtype=float)
         ax.plot(i + rng.uniform(-0.12, 0.12, values.size), values, "x", color="grey")
         ax.errorbar(i, values.mean(), yerr=values.std(), fmt="o", color="#1f3b99", capsize=5)
     ax.set_xticks(range(len(counts)))
@@ -164,7 +165,7 @@ def kept_by_shift(rates: Mapping[str, Mapping[str, tuple[int, int]]], path: str)
         share = np.divide(kept, judged, out=np.zeros_like(kept), where=judged > 0)
         x = np.arange(len(bins)) + (j - (len(methods) - 1) / 2) * width
         ax.bar(x, share, width, color=STYLES.get(method, ("#555555", "."))[0], label=method)
-        for xi, si, k, n in zip(x, share, kept, judged):
+        for xi, si, k, n in zip(x, share, kept, judged, strict=True):  # one entry per bin each
             ax.text(xi, si + 0.02, f"{int(k)}/{int(n)}", ha="center", fontsize=6)
     ax.set_xticks(range(len(bins)))
     ax.set_xticklabels([f"|shift| {b}" for b in bins])

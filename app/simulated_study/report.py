@@ -101,7 +101,8 @@ def _draw_figures(result: dict[str, Any], out: str) -> dict[str, str]:
 def _velocity_over_repeats(cmp: dict[str, Any]) -> str:
     """One line: how many of the new scenes keep the velocity preference, summed over the repeats."""
     cells = [
-        f"{METHOD_LABELS[m]} {sum(row['repeats']['velocity_kept']['per_repeat'])}/{row['repeats']['scenes'] * row['repeats']['repeats']}"
+        f"{METHOD_LABELS[m]} {sum(row['repeats']['velocity_kept']['per_repeat'])}/"
+        f"{row['repeats']['scenes'] * row['repeats']['repeats']}"
         for m, row in cmp.items()
     ]
     return (
@@ -121,20 +122,24 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "# prefteach — the paper's studies re-run with simulated participants",
         "",
         f"Seed **{cfg['seed']}**, **{cfg['participants']}** simulated participants. Reproduce with "
-        f"`prefteach study --out DIR --participants {cfg['participants']} --seed {cfg['seed']} --repeats {cfg['repeats']} --random-scenes {cfg['random_scenes']}`: every number "
+        f"`prefteach study --out DIR --participants {cfg['participants']} --seed {cfg['seed']} "
+        f"--repeats {cfg['repeats']} --random-scenes {cfg['random_scenes']}`: every number "
         "below except wall-clock times is a function of the seed alone (each participant draws from "
-        f"`numpy.random.default_rng([seed, index, stream])`, the comparison's first demonstration from `[seed, 7919]`, "
-        "repeat r's person and demonstration from `[seed, 7919, r, 1]` and `[seed, 7919, r]`, its random scenes from `[seed, 31, r]`), "
+        "`numpy.random.default_rng([seed, index, stream])`, the comparison's first demonstration from "
+        "`[seed, 7919]`, repeat r's person and demonstration from `[seed, 7919, r, 1]` and `[seed, 7919, r]`, "
+        "its random scenes from `[seed, 31, r]`), "
         "and the same for any `--processes` (each task seeds itself; checked with 1 and 2 workers).",
         "",
         "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
         "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",
         "",
-        "| participant | exp. 1: side, height, clearance, speed style | exp. 2: height, clearance (close side) | exp. 2 trains on |",
+        "| participant | exp. 1: side, height, clearance, speed style "
+        "| exp. 2: height, clearance (close side) | exp. 2 trains on |",
         "|---|---|---|---|",
         *[
-            f"| {p['id']} | {p['free']['side']}, {100 * p['free']['height_m']:.0f} cm, {100 * p['free']['clearance_m']:.0f} cm, "
-            f"{p['speed_style']} | {100 * p['predefined']['height_m']:.0f} cm, {100 * p['predefined']['clearance_m']:.0f} cm | "
+            f"| {p['id']} | {p['free']['side']}, {100 * p['free']['height_m']:.0f} cm, "
+            f"{100 * p['free']['clearance_m']:.0f} cm, {p['speed_style']} | "
+            f"{100 * p['predefined']['height_m']:.0f} cm, {100 * p['predefined']['clearance_m']:.0f} cm | "
             f"{p['training_scenario']} |"
             for p in result["participants"]
         ],

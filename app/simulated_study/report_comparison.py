@@ -82,15 +82,16 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
     cfg, cmp, raw = result["config"], result["comparison"], result["raw"]["comparison"]
     methods, demo = first_runs(raw), raw["demo_metrics"]
     header = (
-        "| method |{} side kept | clearance within {:.0f} cm | mean clearance error (cm) | velocity kept (not judged) | "
-        "mean near/far speed ratio | collisions | no plan |"
+        "| method |{} side kept | clearance within {:.0f} cm | mean clearance error (cm) "
+        "| velocity kept (not judged) | mean near/far speed ratio | collisions | no plan |"
     )
     lines = [
         "## Comparison study — one demonstration: close side, stay close, slow near the obstacle",
         "",
-        f"Near = within d_c = {DEFAULT_PARAMS.near_distance * 100:.1f} cm of the obstacle centre. Criteria, fixed before "
-        f"the methods ran: side kept on the demonstrated side; clearance within {100 * CLEARANCE_TOLERANCE:.0f} cm of the "
-        "demonstration's; velocity kept when the near/far speed ratio is closer to the demonstration's than to 1 "
+        f"Near = within d_c = {DEFAULT_PARAMS.near_distance * 100:.1f} cm of the obstacle centre. "
+        "Criteria, fixed before the methods ran: side kept on the demonstrated side; "
+        f"clearance within {100 * CLEARANCE_TOLERANCE:.0f} cm of the demonstration's; "
+        "velocity kept when the near/far speed ratio is closer to the demonstration's than to 1 "
         "(constant speed), 'not judged' (and not kept) when the path never comes within d_c.",
         "",
         "**Training scene (a deviation from the paper).** Scenario 1 with the obstacle 10 cm nearer the robot: in "
@@ -101,8 +102,9 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         '**Which scenes test the velocity preference.** "Slow near the obstacle" and "slow at mid-motion" look the '
         "same wherever the obstacle is met at the same point of the motion as in training. Each scene's *phase shift* "
         "is how far (as a fraction of the straight start→goal line) the point nearest the obstacle moved from the "
-        f"training scene's. The nine new scenes move the goal, the start or the obstacle so that |shift| ≥ {MIN_SHIFT}; the "
-        "control set — the nine scenes first used, which moved them mostly sideways and in height — keeps |shift| ≤ 0.07 "
+        "training scene's. The nine new scenes move the goal, the start or the obstacle so that "
+        f"|shift| ≥ {MIN_SHIFT}; the control set — the nine scenes first used, which moved them mostly "
+        "sideways and in height — keeps |shift| ≤ 0.07 "
         f"for the goal and start moves. {cfg['random_scenes']} random scenes per repeat (a fixed distribution, "
         "`app.simulated_study.scenes.random_scenes`) show the effect of the shift without anyone choosing the scenes.",
         "",
@@ -125,7 +127,8 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         if m != "ours" and kept:
             lines.append(
                 f"\n{LABELS[m]} still slows down near the obstacle in {', '.join(kept)}: its time-indexed replay "
-                "slows down over most of the demonstration's duration, and a small shift leaves the obstacle inside that window."
+                "slows down over most of the demonstration's duration, "
+                "and a small shift leaves the obstacle inside that window."
             )
     lines += [
         "",
@@ -178,7 +181,8 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
             + " | ".join(
                 f"{c['velocity_kept']} / {c['velocity_judged']} ({c['scenes']})" for c in rnd["by_shift"].values()
             )
-            + f" | {rnd['side_kept']}/{rnd['scenes']} | {rnd['clearance_kept']}/{rnd['scenes']} | {rnd['collisions']} | {rnd['failed']} |"
+            + f" | {rnd['side_kept']}/{rnd['scenes']} | {rnd['clearance_kept']}/{rnd['scenes']} "
+            f"| {rnd['collisions']} | {rnd['failed']} |"
         )
     lines += [
         "",
@@ -195,7 +199,8 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         f"![control set]({files['same_phase']})",
         "",
         f"The first demonstration: {demo['side']} side, clearance {100 * demo['clearance']:.1f} cm, near/far speed "
-        f"ratio {demo['speed_ratio']:.2f}. Times are wall-clock on this machine, with {cfg['processes']} worker processes.",
+        f"ratio {demo['speed_ratio']:.2f}. "
+        f"Times are wall-clock on this machine, with {cfg['processes']} worker processes.",
         "",
         "Top views: markers at equal time intervals (close together = slow), line width ∝ 1 / normalised speed. "
         "In the training panel, phi_tau_0.45 is PHI_φorig with the weights it had after 45 % of the demonstration "

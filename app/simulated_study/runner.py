@@ -33,6 +33,8 @@ from app.simulated_study.participants import SimulatedParticipant, make_particip
 DEFAULT_PARTICIPANTS = 14  # as many as the paper's user study
 DEFAULT_SEED = 0
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+# A task's result is keyed by the participant's ID (experiments) or by (method, repeat) (comparison).
+TaskKey = str | tuple[str, int]
 
 
 @dataclass(frozen=True)
@@ -47,7 +49,7 @@ class StudyConfig:
     processes: int = max(1, min(2, os.cpu_count() or 1))
 
 
-def _task(job: tuple[str, Any]) -> tuple[str, Any, Any]:
+def _task(job: tuple[str, Any]) -> tuple[str, TaskKey, dict[str, Any]]:
     kind, arg = job
     if kind == "exp1":
         return kind, arg.id, run_experiment1(arg)
@@ -88,7 +90,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
         ("cmp", (m, config.seed, r, config.random_scenes)) for r in range(config.repeats) for m in METHODS
     ]  # slowest first
     jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
-    results: dict[str, dict[str, Any]] = {"exp1": {}, "exp2": {}, "cmp": {}}
+    results: dict[str, dict[TaskKey, dict[str, Any]]] = {"exp1": {}, "exp2": {}, "cmp": {}}
     started = time.perf_counter()
     with _single_threaded_children():
         pool = multiprocessing.get_context("spawn").Pool(config.processes)
@@ -98,7 +100,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
             progress(i, len(jobs), f"{kind} {key}")
     comparison = run_comparison(
         config.seed,
-        lambda _f, methods, _s, reps, _n: [results["cmp"][job] for job in zip(methods, reps)],
+        lambda _f, methods, _s, reps, _n: [results["cmp"][job] for job in zip(methods, reps, strict=True)],
         config.repeats,
         config.random_scenes,
     )

@@ -27,6 +27,8 @@ Example:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from planner import Context, InvalidContextError, load_scenario
@@ -128,7 +130,14 @@ def shift_bin(shift: float) -> str:
     return f"≥ {lo:.2f}" if not np.isfinite(hi) else f"{lo:.2f}–{hi:.2f}"
 
 
-def _moved(base: Context, goals: tuple, starts: tuple, obstacles: tuple, prefix: str = "") -> list[Context]:
+def _moved(
+    base: Context,
+    goals: Sequence[Sequence[float]],
+    starts: Sequence[Sequence[float]],
+    obstacles: Sequence[tuple[Sequence[float], float]],
+    prefix: str = "",
+) -> list[Context]:
+    """``base`` with each goal, each start and each obstacle (centre, radius) in turn, named by what moved."""
     scenes = [base.replace(goal=np.array(g), name=f"{prefix}goal-{i + 1}") for i, g in enumerate(goals)]
     scenes += [base.replace(start=np.array(s), name=f"{prefix}start-{i + 1}") for i, s in enumerate(starts)]
     scenes += [

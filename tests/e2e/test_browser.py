@@ -34,18 +34,15 @@ FLAGS = [
 WAIT_MS = 90_000
 
 # Screen point of a point given in the drag handle's own frame, through the page's camera.
-_PROJECT = (
-    """([x, y, z]) => {
+_PROJECT = f"""([x, y, z]) => {{
   const m = window.__viserMutable;
-  const key = Object.keys(m.nodeRefFromName).find((k) => k.endsWith("%s") && m.nodeRefFromName[k]);
+  const key = Object.keys(m.nodeRefFromName).find((k) => k.endsWith("{ui_labels.HANDLE_NODE}") && m.nodeRefFromName[k]);
   const obj = m.nodeRefFromName[key];
   obj.updateWorldMatrix(true, false);
   const p = obj.localToWorld(new obj.position.constructor(x, y, z)).project(m.camera);
   const r = m.canvas.getBoundingClientRect();
   return [r.left + (p.x + 1) / 2 * r.width, r.top + (1 - p.y) / 2 * r.height];
-}"""
-    % ui_labels.HANDLE_NODE
-)
+}}"""
 
 
 @pytest.fixture()

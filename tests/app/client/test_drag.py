@@ -15,7 +15,7 @@ def test_sparse_samples_become_a_continuous_drag_through_each_sample():
     x = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.5, 0.0]])
     tt, xx = _continuous(t, x, PERIOD)
     assert np.diff(tt).max() <= PERIOD + 1e-12
-    for ti, xi in zip(t, x):
+    for ti, xi in zip(t, x, strict=True):
         (k,) = np.flatnonzero(np.isclose(tt, ti))
         assert xx[k] == pytest.approx(xi)
     assert _paced(tt, PERIOD) == list(range(len(tt)))  # nothing more to drop

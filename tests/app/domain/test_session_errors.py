@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -111,7 +113,7 @@ def test_demonstrations_failing_validation_store_nothing_but_are_logged(review):
         ({"t": [0, 1, 2, 3, 4, 5]}, "^demonstration rejected: x: missing"),
         ("not a trajectory", "^demonstration rejected: demonstration:"),
     ):
-        _refused(s, lambda: s.add_demonstration(bad, "path"), DemonstrationRejectedError, match)
+        _refused(s, functools.partial(s.add_demonstration, bad, "path"), DemonstrationRejectedError, match)
     rejected = s._store.rows(
         "SELECT COUNT(*) AS n FROM events WHERE participant = ? AND kind = 'demonstration_rejected'", (s.participant,)
     )[0]["n"]

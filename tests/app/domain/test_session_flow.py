@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from itertools import pairwise
 
 import numpy as np
 import pytest
@@ -26,7 +27,7 @@ def finished(tmp_path_factory):
         revisions.append(st["revision"])
         if st["step"] != seen[-1]:
             seen.append(st["step"])
-    assert all(b > a for a, b in zip(revisions, revisions[1:]))  # every action is a visible change
+    assert all(b > a for a, b in pairwise(revisions))  # every action is a visible change
     return session, seen
 
 

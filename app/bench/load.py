@@ -8,10 +8,7 @@ update of every participant. Afterwards each participant's own session state mus
 demonstration it had confirmed: ``lost`` counts the ones missing. Demonstrations the server
 rejects (the arm lagged too far behind the hand) are counted in ``rejected_by_server``.
 
-Example:
-    >>> result = load_benchmark(quick=True)   # doctest: +SKIP
-    >>> result["latency_ms"]["median"] <= 100
-    True
+Run it with ``prefteach bench --only app`` (part ``client``): its figures are benchmarks, not tests.
 """
 
 from __future__ import annotations

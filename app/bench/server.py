@@ -10,9 +10,7 @@ client), as a browser would see it:
 - ``preview_plans_per_s``: plans drawn per second while a scene gizmo is dragged (plan + line
   resend, back to back; goal ≥ 10 Hz).
 
-Example:
-    >>> run_benchmarks(quick=True)["gizmo_to_pose_ms"]["median"] <= 50   # doctest: +SKIP
-    True
+Run it with ``prefteach bench --only app`` (part ``server``): its figures are benchmarks, not tests.
 """
 
 from __future__ import annotations

@@ -6,10 +6,15 @@ the action arrived. It is *refused* when a new status or page note reads as a re
 one settles for :data:`REFUSAL_SETTLE_S` without the effect while the app is idle. Anything
 else past the time limit is a :class:`ClientTimeoutError`.
 
-Example:
-    >>> marks = conn.read(Mirror.marks)                                    # doctest: +SKIP
-    >>> conn.set_value(conn.read(lambda m: m.find(ui_labels.PLAN)), True)           # doctest: +SKIP
-    >>> await_answer(conn, "plan", lambda m: m.state["plan"], marks, 60.0)  # doctest: +SKIP
+Example (``server_url``: a running ``prefteach serve``):
+    >>> from app.client.headless import HeadlessClient
+    >>> with HeadlessClient(server_url, "A01", free_play=True) as client:
+    ...     conn = client.connection
+    ...     marks = conn.read(Mirror.marks)
+    ...     conn.set_value(conn.read(lambda m: m.find(ui_labels.PLAN, "Button")), True)
+    ...     await_answer(conn, "plan", lambda m: bool(m.state.get("plan")), marks, 60.0)   # returns once done
+    ...     conn.read(lambda m: m.status.latest).startswith("New plan shown")
+    True
 """
 
 from __future__ import annotations

@@ -6,9 +6,12 @@ counts a client as connected only after its first camera message), then wait for
 mirror under one condition variable, so callers block in :meth:`ViserConnection.wait_for` until
 the model shows what they wait for.
 
-Example:
-    >>> with ViserConnection("http://127.0.0.1:8080") as conn:   # doctest: +SKIP
-    ...     conn.set_value(conn.read(lambda m: m.find(ui_labels.PLAN, "Button")), True)
+Example (``server_url``: a running ``prefteach serve``):
+    >>> from app import ui_labels
+    >>> with ViserConnection(server_url) as conn:
+    ...     field = conn.wait_for(lambda m: m.candidates(ui_labels.PARTICIPANT_ID), "the sign-in page")[0]
+    ...     field.kind
+    'Text'
 """
 
 from __future__ import annotations

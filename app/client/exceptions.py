@@ -5,6 +5,8 @@ Each derives from :class:`app.exceptions.AppError` and says what was wrong and h
 
 from __future__ import annotations
 
+from typing import Any
+
 from app.exceptions import AppError
 
 
@@ -59,10 +61,14 @@ class ScriptError(ClientError):
 
 
 class ScriptStepFailedError(ClientError):
-    """One step of a client script failed; ``index`` (1-based) and ``kind`` name it, the cause says why."""
+    """One step of a client script failed; ``index`` (1-based) and ``kind`` name it, the cause says why.
+
+    ``results`` holds the results of the steps before it and the failed step's own entry.
+    """
 
     def __init__(self, index: int, kind: str, cause: Exception) -> None:
         self.index = index
         self.kind = kind
         self.cause = cause
+        self.results: list[dict[str, Any]] = []
         super().__init__(f"step {index} ({kind}) failed: {cause}")

@@ -7,12 +7,11 @@ the "Session state" text (its ``revision`` grows when the session changed), the 
 confirm in ``timeout`` seconds raises :class:`ClientTimeoutError`; one it answers with a new
 status while idle and without the expected effect raises :class:`ActionRefusedError`.
 
-Example:
-    >>> with HeadlessClient("http://127.0.0.1:8080", "P01") as client:   # doctest: +SKIP
-    ...     client.continue_()
-    ...     client.demonstrate(trajectory, "path"); client.learn("path")
-    ...     plan = client.plan(); client.execute()
-    ...     client.rate("The robot accomplished the task well", 6)
+Example (``server_url``: a running ``prefteach serve``):
+    >>> with HeadlessClient(server_url, "H01", free_play=True) as client:
+    ...     plan = client.plan()
+    ...     client.state()["step"], client.state()["plan"]["id"] == plan["id"]
+    ('free-play', True)
 """
 
 from __future__ import annotations

@@ -3,8 +3,11 @@
 Labels come from :mod:`app.ui_labels`; a button group whose label grows with the current choice
 ("Execution speed: 4×", a Likert statement with its answer) is matched by a matcher function.
 
-Example:
-    >>> conn.wait_for(lambda m: button_enabled(m, ui_labels.LEARN), "Learn to be enabled")  # doctest: +SKIP
+Example (``server_url``: a running ``prefteach serve``):
+    >>> from app.client.headless import HeadlessClient
+    >>> with HeadlessClient(server_url, "L01", free_play=True) as client:
+    ...     client.connection.read(lambda m: (button_enabled(m, ui_labels.PLAN), button_enabled(m, ui_labels.LEARN)))
+    (True, False)
 """
 
 from __future__ import annotations

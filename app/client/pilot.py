@@ -11,9 +11,9 @@ A simulated rating is ``7 − 20·e`` rounded into 1..7, with ``e`` the paper's 
 error of the shown trajectory against the person's own ground-truth mean: 0.12 (the largest
 error the study accepts for the optimised plan) maps to a middling 5, a perfect match to 7.
 
-Example:
-    >>> report = run_pilot("http://127.0.0.1:8080", 2, seed=1)   # doctest: +SKIP
-    >>> report["errors"]                                         # doctest: +SKIP
+Example (``server_url``: a running ``prefteach serve``; two participants through familiarisation):
+    >>> report = run_pilot(server_url, 2, seed=1, last_step="e1-scenario-1-path")
+    >>> report["errors"]
     []
 """
 
@@ -89,8 +89,11 @@ class StudyDriver:
     """Drives one signed-in client through the protocol, one action per :meth:`step`.
 
     Example:
-        >>> run = ParticipantRun("P01", "slow-near")                                   # doctest: +SKIP
-        >>> StudyDriver(client, PRESETS["slow-near"], np.random.default_rng(0), run).run_to("e1-tlx")  # doctest: +SKIP
+        >>> with HeadlessClient(server_url, "S01") as client:
+        ...     run = ParticipantRun("S01", "slow-near")
+        ...     StudyDriver(client, PRESETS["slow-near"], np.random.default_rng(0), run).run_to("e1-scenario-1-path")
+        ...     client.state()["step"]
+        'e1-scenario-1-path'
     """
 
     def __init__(

@@ -174,7 +174,7 @@ def run_script(
             if on_result:
                 on_result(results[-1])
             failure = ScriptStepFailedError(step.index, step.kind, exc)
-            failure.results = results  # type: ignore[attr-defined]
+            failure.results = results
             raise failure from None
         results.append(result)
         if on_result:

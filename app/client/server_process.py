@@ -3,9 +3,10 @@
 The server prints ``prefteach: serving http://HOST:PORT`` on stderr once it listens; the port is
 read from that line, so ``--port 0`` works and a restart can ask for the same port again.
 
-Example:
-    >>> with ServerProcess("/tmp/study.sqlite") as server:   # doctest: +SKIP
-    ...     print(server.url)
+Example (``db_path``: where the server keeps its study database):
+    >>> with ServerProcess(db_path) as server:
+    ...     server.url.startswith("http://127.0.0.1:")
+    True
 """
 
 from __future__ import annotations

@@ -65,12 +65,13 @@ class Actions:
     :class:`TabParts`. Each action returns the text for "Status" or raises an expected error.
 
     Example:
-        >>> tab = FakeTab(load_scenario("scenario-1"))   # a test double of TabParts
-        >>> actions = Actions(tab)
-        >>> actions.discard_demo()
+        >>> from app.web.tab import ParticipantTab
+        >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
+        >>> tab.actions.discard_demo()
         'Demonstration discarded.'
-        >>> actions.pending is None
+        >>> tab.actions.pending is None
         True
+        >>> tab.close()
     """
 
     def __init__(self, tab: TabParts) -> None:

@@ -53,8 +53,13 @@ class ArmView:
     """Panda meshes under ``/panda``, the carried object at the TCP, and the ``HANDLE_NODE`` gizmo.
 
     Example:
-        >>> view = ArmView(client, base=(0, 0, 0))   # doctest: +SKIP
-        >>> view.show(q8, tcp)                             # doctest: +SKIP
+        >>> from robot import HOME_Q
+        >>> view = ArmView(client, base=np.zeros(3))
+        >>> q8 = np.append(HOME_Q, 0.04)   # seven joints and the finger opening (m)
+        >>> view.show(q8, np.array([0.307, 0.0, 0.487]), move_handle=True)
+        True
+        >>> view.show(q8, np.array([0.307, 0.0, 0.487]), move_handle=True)   # unchanged: nothing is sent
+        False
     """
 
     def __init__(self, client: viser.ClientHandle, base: np.ndarray) -> None:

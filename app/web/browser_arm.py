@@ -75,9 +75,14 @@ class BrowserArm:
     (1 except while executing faster than real time).
 
     Example:
-        >>> arm = BrowserArm(load_scenario("scenario-1"))          # doctest: +SKIP
-        >>> arm.begin_drag("kinesthetic"); arm.set_hand_target((0.5, 0.3, 0.2))  # doctest: +SKIP
-        >>> arm.advance(1 / 30).tcp                         # doctest: +SKIP
+        >>> from planner import load_scenario
+        >>> arm = BrowserArm(load_scenario("scenario-1"))
+        >>> arm.begin_drag("kinesthetic")
+        >>> target = arm.set_hand_target(np.array([0.45, 0.1, 0.25]))
+        >>> for _ in range(60):   # two seconds of 30 Hz ticks
+        ...     snap = arm.advance(1 / 30)
+        >>> bool(np.linalg.norm(snap.tcp - target) < 0.05)   # the compliant arm follows the hand
+        True
     """
 
     def __init__(self, context: Context) -> None:

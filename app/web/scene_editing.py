@@ -39,8 +39,15 @@ class SceneEditor:
     ``commit(context)`` is called once when a drag ends on a valid scene.
 
     Example:
-        >>> editor = SceneEditor(client.scene, preview=draw_plan, commit=save)  # doctest: +SKIP
-        >>> editor.enable(True, context)                                        # doctest: +SKIP
+        >>> from planner import load_scenario
+        >>> editor = SceneEditor(client.scene, preview=print, commit=print)
+        >>> editor.enable(True, load_scenario("scenario-1"))
+        'Drag the gizmos to move start, goal and obstacle.'
+        >>> sorted(editor._gizmos)
+        ['goal', 'obstacle', 'start']
+        >>> editor.enable(False, load_scenario("scenario-1"))
+        'Scene editing off.'
+        >>> editor.stop()
     """
 
     def __init__(

@@ -43,9 +43,13 @@ class TeachingServer:
     the next free port when the asked one is taken, so always read :attr:`port`.
 
     Example:
-        >>> server = TeachingServer("study.sqlite", port=0)   # doctest: +SKIP
-        >>> print(server.url)                                 # doctest: +SKIP
-        >>> server.stop()                                     # doctest: +SKIP
+        >>> import contextlib, io
+        >>> with contextlib.redirect_stdout(io.StringIO()):   # viser prints a banner at start and stop
+        ...     server = TeachingServer(db_path, port=0)
+        ...     url = server.url
+        ...     server.stop()
+        >>> url.startswith("http://127.0.0.1:")
+        True
     """
 
     def __init__(

@@ -44,8 +44,10 @@ class ParticipantTab:
     """Everything one browser tab sees and does. Created on connect, closed on disconnect.
 
     Example:
-        >>> p = ParticipantTab(client, db_path="study.sqlite", scenario="scenario-1")  # doctest: +SKIP
-        >>> p.close()                                                            # doctest: +SKIP
+        >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
+        >>> tab.session is None, tab.arm.mode   # the sign-in page is shown; the arm holds at the start
+        (True, 'hold')
+        >>> tab.close()
     """
 
     # built at sign-in

@@ -69,8 +69,9 @@ class TaskScene:
     (the planner's collision sphere, exactly) with tomatoes inside.
 
     Example:
-        >>> scene = TaskScene(client.scene)        # doctest: +SKIP
-        >>> scene.show(load_scenario("scenario-1"))  # doctest: +SKIP
+        >>> from planner import load_scenario
+        >>> scene = TaskScene(client.scene)
+        >>> scene.show(load_scenario("scenario-1"))   # start, goal, obstacle and table under /task
     """
 
     scene: viser.SceneApi

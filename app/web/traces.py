@@ -56,9 +56,12 @@ class TraceView:
     """The plan, the live demonstration trace and the executed trace under ``/traces``.
 
     Example:
-        >>> view = TraceView(client.scene)       # doctest: +SKIP
-        >>> view.show_plan(plan_dict)            # doctest: +SKIP
-        >>> view.show_trace("demo", points)      # doctest: +SKIP
+        >>> from planner import Weights, load_scenario, plan
+        >>> context = load_scenario("scenario-1")
+        >>> view = TraceView(client.scene)
+        >>> view.show_plan(plan(context, Weights()).trajectory)   # blue (slow) to red (fast), dots every 0.25 s
+        >>> view.show_trace("demo", np.stack([context.start, context.goal]))
+        >>> view.hide_plan()
     """
 
     scene: viser.SceneApi

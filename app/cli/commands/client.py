@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             results = run_script(client, steps, on_result=show)
         except ScriptStepFailedError as exc:
-            results, failure = exc.results, exc  # type: ignore[attr-defined]
+            results, failure = exc.results, exc
         state = client.state() if client.conn is not None and client.conn.connected else {}
     doc = {
         "participant": args.participant,

@@ -16,8 +16,11 @@ class ExperimenterPanel:
     """A collapsed "Experimenter" folder: who, which step, what was recorded, and an export button.
 
     Example:
-        >>> panel = ExperimenterPanel(client.gui)  # doctest: +SKIP
-        >>> panel.refresh(session.state())         # doctest: +SKIP
+        >>> from app.domain.session import TeachingSession
+        >>> panel = ExperimenterPanel(client.gui)
+        >>> panel.refresh(TeachingSession.open(db_path, "P07", mode="free").state())
+        >>> print(panel.summary.content.splitlines()[0])
+        - participant: `P07`
     """
 
     gui: viser.GuiApi

@@ -64,9 +64,13 @@ class LearningPlots:
     """Four charts in a "Learning" folder: path-weight history, velocity weights, height and speed profiles.
 
     Example:
-        >>> plots = LearningPlots(client.gui)                   # doctest: +SKIP
-        >>> plots.show_weights([w0, w1])                        # doctest: +SKIP
-        >>> plots.show_profiles(plan, demo, table_height=0.0)   # doctest: +SKIP
+        >>> from planner import Weights, load_scenario, plan
+        >>> plots = LearningPlots(client.gui)
+        >>> plots.show_weights([Weights().to_dict()])
+        >>> context = load_scenario("scenario-1")
+        >>> plots.show_profiles(plan(context, Weights()).trajectory, None, context.table_height)
+        >>> len(plots.height.data)   # progress, then one height series: the plan's
+        2
     """
 
     gui: viser.GuiApi

@@ -15,8 +15,13 @@ class ScenePanel:
     """The "Scene" folder: the scenario dropdown and the "Edit scene" switch.
 
     Example:
-        >>> panel = ScenePanel(client.gui)  # doctest: +SKIP
-        >>> panel.refresh(allowed={"set_scenario"}, scenario="scenario-2")  # doctest: +SKIP
+        >>> panel = ScenePanel(client.gui)
+        >>> panel.refresh(allowed={"set_scenario"}, scenario="scenario-2")
+        >>> panel.scenario.value, panel.edit.disabled
+        ('scenario-2', False)
+        >>> panel.refresh(allowed=set(), scenario="scenario-2")   # a step that fixes the scene
+        >>> panel.edit.disabled
+        True
     """
 
     gui: viser.GuiApi

@@ -37,7 +37,11 @@ class SignInPage(_Page):
     """The welcome modal with the "Participant ID" field and the "Sign in" button.
 
     Example:
-        >>> page = SignInPage(client.gui, on_sign_in=lambda pid, free: ...)  # doctest: +SKIP
+        >>> page = SignInPage(client.gui, on_sign_in=lambda pid, free: print(pid, free))
+        >>> page.refuse("participant_id: may hold letters, digits, '-' and '_' only")
+        >>> "may hold letters" in page.message.content
+        True
+        >>> page.close()
     """
 
     gui: viser.GuiApi
@@ -66,7 +70,10 @@ class LikertPage(_Page):
     ``answers`` maps each statement to its chosen value (1–7) once clicked.
 
     Example:
-        >>> page = LikertPage(client.gui, ["The robot accomplished the task well"], on_next=print)  # doctest: +SKIP
+        >>> page = LikertPage(client.gui, ["The robot accomplished the task well"], on_next=print)
+        >>> page.missing
+        ['The robot accomplished the task well']
+        >>> page.close()
     """
 
     gui: viser.GuiApi
@@ -111,7 +118,10 @@ class TlxPage(_Page):
     """NASA-TLX: six 0–100 sliders (step 5) with their end labels and questions, then "Submit".
 
     Example:
-        >>> page = TlxPage(client.gui, on_submit=print)  # doctest: +SKIP
+        >>> page = TlxPage(client.gui, on_submit=print)
+        >>> page.values()["effort"]   # every slider starts in the middle of 0-100
+        50
+        >>> page.close()
     """
 
     gui: viser.GuiApi

@@ -24,8 +24,15 @@ class TeachPanel:
     """Buttons and read-outs of one participant's teaching session.
 
     Example:
-        >>> panel = TeachPanel(client.gui)        # doctest: +SKIP
-        >>> panel.refresh(session.state(), recording=False, pending=False)  # doctest: +SKIP
+        >>> from app.domain.session import TeachingSession
+        >>> panel = TeachPanel(client.gui)
+        >>> session = TeachingSession.open(db_path, "P08")   # a study participant: familiarisation first
+        >>> panel.refresh(session.state(), recording=False, pending=False)
+        >>> panel.start.disabled, panel.stop.disabled, panel.continue_.disabled
+        (False, True, False)
+        >>> panel.refresh(session.state(), recording=True, pending=False)   # while a demonstration records
+        >>> panel.start.disabled, panel.stop.disabled, panel.continue_.disabled
+        (True, False, True)
     """
 
     gui: viser.GuiApi

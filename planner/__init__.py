@@ -12,6 +12,7 @@ No UI and no simulator imports here.
 """
 
 from planner import demonstrators, metrics
+from planner.arm import ARM, ArmEnvelope
 from planner.context import Context, load_scenario, scenario_names
 from planner.exceptions import (
     InvalidContextError,
@@ -28,7 +29,6 @@ from planner.objective import path_objective
 from planner.path_optimizer import SearchRegion, optimize_path
 from planner.planning import Plan, plan
 from planner.preprocess import validate_demonstration
-from planner.arm import ARM, ArmEnvelope
 from planner.reach import GRIPPER_DOWN_REACH, ReachModel
 from planner.tool import TOOL, ToolEnvelope, ToolPart
 from planner.trajectory import Trajectory

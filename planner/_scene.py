@@ -30,7 +30,7 @@ class Scene:
     base: tuple[Any, Any, Any] = (0.0, 0.0, 0.0)  # robot base: the reach model is relative to it
 
     @classmethod
-    def from_vector(cls, v: Any) -> "Scene":
+    def from_vector(cls, v: Any) -> Scene:
         """Unpack a length-17 vector (numpy array or casadi SX) in :func:`scene_vector` order."""
         e = [v[i] for i in range(SCENE_SIZE)]
         return cls(tuple(e[0:3]), tuple(e[3:6]), tuple(e[6:9]), e[9], e[10], (e[11], e[12]), e[13], tuple(e[14:17]))

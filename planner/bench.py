@@ -23,13 +23,13 @@ from typing import Any
 import numpy as np
 
 from planner import metrics
+from planner.arm import ARM
 from planner.context import load_scenario, scenario_names
 from planner.demonstrators import PRESETS, mean_demonstration
 from planner.learning import learn
 from planner.objective import casadi_functions, evaluate_candidates
 from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.planning import plan
-from planner.arm import ARM
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
 from planner.weights import Weights

@@ -67,7 +67,7 @@ class Context:
         return float(np.linalg.norm(self.goal - self.start))
 
     @classmethod
-    def from_dict(cls, doc: Any) -> "Context":
+    def from_dict(cls, doc: Any) -> Context:
         """Build from the JSON shape; raises :class:`InvalidContextError` naming the bad field."""
         check_keys(doc, "", _KEYS, _OPTIONAL, InvalidContextError)
         obstacle = check_keys(doc["obstacle"], "obstacle", ("center", "radius"), (), InvalidContextError)
@@ -97,7 +97,7 @@ class Context:
             out["name"] = self.name
         return out
 
-    def replace(self, **changes: Any) -> "Context":
+    def replace(self, **changes: Any) -> Context:
         """A validated copy with some fields changed (e.g. a dragged obstacle)."""
         values = {k: getattr(self, k) for k in self.__dataclass_fields__}
         values.update(changes)

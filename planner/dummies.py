@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner._scene import side_normal
-from planner.context import Context
 from planner.arm import ARM
+from planner.context import Context
 from planner.exceptions import InvalidInputError, OptimizationError
 from planner.path_model import N_SAMPLES, sample_path
 from planner.reach import GRIPPER_DOWN_REACH

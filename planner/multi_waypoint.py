@@ -21,7 +21,7 @@ Example:
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from typing import Any
 
 import casadi as ca
@@ -100,7 +100,7 @@ def evaluate_multi(context: Context, weights: Weights, waypoints: np.ndarray) ->
     return float(value), bool(feasible_samples(NumpyOps, scene, points, FEASIBILITY_TOL))
 
 
-@lru_cache(maxsize=None)
+@cache
 def casadi_functions_multi(feature_set: str, m: int) -> tuple[ca.Function, ca.Function]:
     """(J with gradient, per-sample constraints with Jacobian) over the 3m waypoint coordinates."""
     p = ca.MX.sym("p", 3 * m)

@@ -21,18 +21,18 @@ object's point, where a demonstration is recorded; see :mod:`planner.features`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import lru_cache
 from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cache
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from planner._ops import CasadiOps, NumpyOps, safe_norm, soft_min
-from planner.arm import ARM
 from planner._scene import SCENE_SIZE, Scene, numeric_scene
 from planner._validate import as_array
+from planner.arm import ARM
 from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import (
@@ -40,10 +40,10 @@ from planner.features import (
     arc_weights,
     distance_terms,
     height_terms,
-    path_size,
-    sample_geometry,
     pass_weights,
     path_counts,
+    path_size,
+    sample_geometry,
     side_term,
     term_groups,
 )
@@ -246,7 +246,7 @@ def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:
     return float(value[0])
 
 
-@lru_cache(maxsize=None)
+@cache
 def casadi_functions(feature_set: str) -> tuple[ca.Function, ca.Function]:
     """(objective with gradient, constraints with Jacobian) over p_m, for any scene and θ_HP.
 

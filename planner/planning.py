@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from planner.context import Context
 from planner.exceptions import InvalidContextError, InvalidInputError, InvalidWeightsError
-from planner.path_model import sample_path
 from planner.multi_waypoint import MAX_WAYPOINTS, optimize_path_multi, sample_path_multi
+from planner.path_model import sample_path
 from planner.path_optimizer import DEFAULT_REGION, SearchRegion, optimize_path
 from planner.trajectory import Trajectory
 from planner.velocity_optimizer import LIMITS, VelocityLimits, optimize_velocity

@@ -57,7 +57,7 @@ class Trajectory:
         return float(np.linalg.norm(np.diff(self.x, axis=0), axis=1).sum())
 
     @classmethod
-    def from_dict(cls, doc: Any) -> "Trajectory":
+    def from_dict(cls, doc: Any) -> Trajectory:
         """Build from ``{"t": [...], "x": [[x, y, z], ...], "v": [...]?}``."""
         check_keys(doc, "", ("t", "x"), ("v",), InvalidTrajectoryError)
         return cls(t=doc["t"], x=doc["x"], v=doc.get("v"))

@@ -56,18 +56,18 @@ class Weights:
             object.__setattr__(self, name, arr)
 
     @classmethod
-    def default(cls, feature_set: str = DEFAULT_FEATURE_SET) -> "Weights":
+    def default(cls, feature_set: str = DEFAULT_FEATURE_SET) -> Weights:
         """The untrained weights (zeros) of a feature set."""
         return cls(feature_set=feature_set)
 
-    def replace(self, path: np.ndarray | None = None, velocity: np.ndarray | None = None) -> "Weights":
+    def replace(self, path: np.ndarray | None = None, velocity: np.ndarray | None = None) -> Weights:
         """A copy with the path and/or velocity part replaced."""
         return Weights(
             self.feature_set, self.path if path is None else path, self.velocity if velocity is None else velocity
         )
 
     @classmethod
-    def from_dict(cls, doc: Any) -> "Weights":
+    def from_dict(cls, doc: Any) -> Weights:
         """Parse the JSON shape; the feature set is ``doc["feature_set"]`` or inferred from the path keys.
 
         Raises :class:`InvalidWeightsError` naming the field for unknown keys, wrong lengths or

@@ -17,8 +17,8 @@ from collections.abc import Callable
 from typing import Any
 
 from planner import Context, Trajectory
-from robot.controller import ImpedanceGains
 from robot._validate import as_number
+from robot.controller import ImpedanceGains
 from robot.sim import SETTLE_S, PandaSim
 from robot.tracking import ExecutionResult
 

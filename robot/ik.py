@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from robot.controller import GRIPPER_DOWN, posture_yaw
 from robot._validate import as_point
+from robot.controller import GRIPPER_DOWN, posture_yaw
 from robot.exceptions import UnreachableTargetError
 from robot.model import FINGER_OPENING_M, HOME_Q
 from robot.scene import Scene

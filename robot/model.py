@@ -96,7 +96,7 @@ def resolve_package_uri(fname: str) -> str:
     return fname
 
 
-def load_panda_urdf(load_meshes: bool = True) -> "yourdfpy.URDF":  # import kept local: trimesh is slow to import
+def load_panda_urdf(load_meshes: bool = True) -> yourdfpy.URDF:  # import kept local: trimesh is slow to import
     """The Panda as a ``yourdfpy.URDF`` with visual meshes, for ``viser.extras.ViserUrdf``.
 
     Each call returns a fresh object (ViserUrdf mutates its URDF; do kinematics on your own copy).
@@ -152,7 +152,7 @@ def panda_spec() -> mujoco.MjSpec:
     return spec
 
 
-def build_model(context: "Context") -> mujoco.MjModel:
+def build_model(context: Context) -> mujoco.MjModel:
     """The compiled MuJoCo model of the Panda in ``context``'s scene (see :func:`robot.scene.build_scene`)."""
     from robot.scene import build_scene  # local: the scene module builds on this one
 

@@ -32,11 +32,11 @@ import mujoco
 import numpy as np
 
 from planner import Context, Trajectory
+from robot._validate import as_number, as_point
 from robot.clearance import gripper_clearance
 from robot.contacts import ContactMonitor, current_contacts
 from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
-from robot._validate import as_number, as_point
 from robot.ik import PandaIK
 from robot.model import FINGER_OPENING_M, TIMESTEP_S
 from robot.modes import FREE_DAMPING, MODES, LineGuide, Mode, hand_force

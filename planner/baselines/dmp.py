@@ -123,7 +123,7 @@ class DMP:
             return psi
         return psi / np.maximum(psi.sum(axis=1, keepdims=True), 1e-12)
 
-    def fit(self, demonstration: Trajectory) -> "DMP":
+    def fit(self, demonstration: Trajectory) -> DMP:
         """Learn the forcing term from one timed demonstration; returns ``self``."""
         if not isinstance(demonstration, Trajectory):
             raise InvalidTrajectoryError("demonstration", "expected a planner.Trajectory")

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from planner import Context, InvalidContextError, Trajectory, InvalidTrajectoryError, load_scenario, scenario_names
+from planner import Context, InvalidContextError, InvalidTrajectoryError, Trajectory, load_scenario, scenario_names
 
 GOOD = {
     "start": [0.45, 0.5, 0.1],

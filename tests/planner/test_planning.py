@@ -21,10 +21,10 @@ from planner import (
     validate_demonstration,
 )
 from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
-from planner.objective import evaluate_candidates
-from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.features import path_size
+from planner.objective import evaluate_candidates
 from planner.path_model import sample_path
+from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.tool import TOOL
 from planner.velocity_optimizer import ramp_caps
 

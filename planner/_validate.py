@@ -46,7 +46,7 @@ def as_array(
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise error(field, f"expected numbers, got {_short(value)}") from None
-    if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
+    if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape, strict=True)):
         want = "×".join("N" if s is None else str(s) for s in shape) or "a number"
         raise error(field, f"expected shape {want}, got {arr.shape if arr.ndim else 'a scalar'}")
     if not np.all(np.isfinite(arr)):

@@ -74,7 +74,7 @@ class LinkBox:
     def distance(self, ops: Any, rel: tuple[Any, Any, Any]) -> Any:
         """Distance (m) from a point given in the frame (three components) to the box (≥ 0)."""
         gaps = []
-        for r, lo, hi in zip(rel, self.low, self.high):
+        for r, lo, hi in zip(rel, self.low, self.high, strict=True):
             mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
             gaps.append(ops.maximum(ops.abs(r - mid) - half, 0.0 * r))
         return safe_norm(ops, *gaps)

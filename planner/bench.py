@@ -121,7 +121,7 @@ def _optimality(contexts: list, weights: list[Weights], spacing: float) -> dict[
 def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> dict[str, Any]:
     person = PRESETS[name]
     rows = []
-    for ctx, gt in zip(contexts, truths):
+    for ctx, gt in zip(contexts, truths, strict=True):
         tr = plan(ctx, weights).trajectory
         got, want = metrics.closest_approach(ctx, tr), metrics.closest_approach(ctx, gt)
         rows.append(

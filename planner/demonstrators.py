@@ -6,9 +6,11 @@ lifts early to a cruising height and holds it, unlike the planner's three-point 
 point sits on the chosen side, ``height_m`` above the table and ``clearance_m`` from the obstacle
 surface (TCP). Where the gripper itself (planner.tool.TOOL) would come within ``TOOL_GAP`` of the
 obstacle, the curve is pushed away from it, as the bag pushes a dragged hand: no demonstrator
-shows a path the gripper cannot take, and its "close" means as close as the hand allows. Speed follows a human-like profile over arc length: ``speed_near`` within 10 cm of the
-obstacle surface, ``speed_far`` elsewhere (smooth blend), with constant-acceleration ramps at
-both ends and a short rest before and after. Samples arrive at an irregular 20–100 Hz with
+shows a path the gripper cannot take, and its "close" means as close as the hand allows.
+
+Speed follows a human-like profile over arc length: ``speed_near`` within 10 cm of the obstacle
+surface, ``speed_far`` elsewhere (smooth blend), with constant-acceleration ramps at both ends
+and a short rest before and after. Samples arrive at an irregular 20–100 Hz with
 Gaussian position noise, and each demonstration jitters the via points by ``variation_m``.
 
 Example:
@@ -69,10 +71,8 @@ class Demonstrator:
         for name in ("height_m", "clearance_m", "speed_near", "speed_far", "noise_m", "variation_m"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0) or (name.startswith("speed") and value <= 0):
-                raise InvalidInputError(
-                    name,
-                    f"must be a finite {'positive' if name.startswith('speed') else 'non-negative'} number, got {value!r}",
-                )
+                kind = "positive" if name.startswith("speed") else "non-negative"
+                raise InvalidInputError(name, f"must be a finite {kind} number, got {value!r}")
 
     def via_points(self, context: Context, rng: np.random.Generator | None = None) -> np.ndarray:
         """The five via points (5×3) for one demonstration in ``context``."""

@@ -70,18 +70,18 @@ class Passing:
 
 def obstacle_frame(context: Context) -> tuple[np.ndarray, np.ndarray]:
     """(u, l): horizontal unit vectors along start → goal and toward the obstacle's far side."""
-    l = np.array([*side_normal(context), 0.0])
-    return np.array([l[1], -l[0], 0.0]), l
+    far = np.array([*side_normal(context), 0.0])
+    return np.array([far[1], -far[0], 0.0]), far
 
 
 def passing(context: Context, x: np.ndarray) -> Passing:
     """The :class:`Passing` of positions ``x`` (N×3, metres)."""
     x = np.asarray(x, dtype=float)
-    u, l = obstacle_frame(context)
+    u, far = obstacle_frame(context)
     rel = x - context.obstacle_center
     k = int(np.argmin(np.abs(rel @ u)))
     clearance = float(np.min(np.linalg.norm(rel, axis=1)) - context.obstacle_radius)
-    return Passing(float(rel[k] @ l), float(x[k, 2] - context.table_height), clearance)
+    return Passing(float(rel[k] @ far), float(x[k, 2] - context.table_height), clearance)
 
 
 def preferences_met(context: Context, trajectory: Trajectory) -> dict[str, bool]:
@@ -156,7 +156,7 @@ def _feasible_path(context: Context, kind: str, lateral: float, height: float) -
     every sample is reachable, the whole tool keeps TOOL_GAP from the obstacle and the table, and
     the dummy still meets exactly its two preferences.
     """
-    _, l = obstacle_frame(context)
+    _, far = obstacle_frame(context)
     want = {p: p != DUMMY_KINDS[kind] for p in PREFERENCES}
     last = min(height, max(HIGH_HEIGHT + MARGIN, height - 0.25)) if kind != "low" else height
     if kind == "near_obstacle":
@@ -166,7 +166,7 @@ def _feasible_path(context: Context, kind: str, lateral: float, height: float) -
     for h in np.linspace(height, last, 7):
         above = np.array([*context.obstacle_center[:2], context.table_height + h])
         for scale in scales:
-            x = sample_path(context, above + scale * lateral * l, N_SAMPLES)
+            x = sample_path(context, above + scale * lateral * far, N_SAMPLES)
             if _in_workspace(context, x) and _tool_clear(context, x) and _met(context, x) == want:
                 return x
     raise OptimizationError(f"no reachable {kind!r} dummy in this scene: the arm cannot pass there gripper-down")

@@ -32,8 +32,9 @@ def coactive_update(
 
     Example:
         >>> w = Weights("paper")
-        >>> h = {"path": {"height": 0.2, "obstacle_distance": 0.1, "obstacle_side": -0.5}, "velocity": {"near": [0] * 9, "far": [0] * 9}}
-        >>> r = {"path": {"height": 0.6, "obstacle_distance": 0.1, "obstacle_side": 0.5}, "velocity": {"near": [0] * 9, "far": [0] * 9}}
+        >>> still = {"near": [0] * 9, "far": [0] * 9}
+        >>> h = {"path": {"height": 0.2, "obstacle_distance": 0.1, "obstacle_side": -0.5}, "velocity": still}
+        >>> r = {"path": {"height": 0.6, "obstacle_distance": 0.1, "obstacle_side": 0.5}, "velocity": still}
         >>> coactive_update(w, h, r).to_dict()["path"]["obstacle_side"]
         -1.0
     """

@@ -47,7 +47,10 @@ MAX_WAYPOINTS = 6
 def spline_points_multi(ops: Any, scene: Scene, waypoints: list[tuple[Any, Any, Any]], s: Any) -> tuple[Any, Any, Any]:
     """Positions (x, y, z components) at normalised times ``s`` for m middle waypoints."""
     pts = [tuple(scene.start), *waypoints, tuple(scene.goal)]
-    chords = [safe_norm(ops, *(a - b for a, b in zip(pts[i + 1], pts[i]))) + KNOT_FLOOR for i in range(len(pts) - 1)]
+    chords = [
+        safe_norm(ops, *(a - b for a, b in zip(pts[i + 1], pts[i], strict=True))) + KNOT_FLOOR
+        for i in range(len(pts) - 1)
+    ]
     total = chords[0]
     for c in chords[1:]:
         total = total + c
@@ -159,7 +162,7 @@ def optimize_path_multi(
         start.ravel(),
         jac=True,
         method="SLSQP",
-        bounds=list(zip(np.tile(lo, m), np.tile(hi, m))),
+        bounds=list(zip(np.tile(lo, m), np.tile(hi, m), strict=True)),
         constraints=constraints,
         options={"maxiter": 100, "ftol": 1e-8},
     )

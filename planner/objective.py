@@ -11,12 +11,13 @@ Robot path objectives Φ_RP (weights θ_RP hand-tuned, see ``ROBOT``):
 Feasibility is a hard constraint, not a cost: at every one of the N samples, every box of the
 carried tool (:data:`planner.tool.TOOL`: hand, fingers, wrist, held object) and the arm's forearm
 and wrist housing (:data:`planner.arm.ARM`: a far-side pass low beside the bag put the forearm on
-it) keep ``margin`` from the obstacle surface, the tool's lowest point stays ``table_margin`` above the table, and the TCP
-stays where the arm reaches gripper-down (:data:`planner.reach.GRIPPER_DOWN_REACH`; the waypoint's
-search region alone let path samples, and even waypoints, go where the arm cannot)
-(:func:`constraint_values`). A TCP-only constraint let the hand, 4–16 cm above the TCP, dig into
-the sphere's bulge. The CHOMP cost and the human features still measure from the TCP (the carried
-object's point, where a demonstration is recorded; see :mod:`planner.features`).
+it) keep ``margin`` from the obstacle surface, the tool's lowest point stays ``table_margin`` above
+the table, and the TCP stays where the arm reaches gripper-down
+(:data:`planner.reach.GRIPPER_DOWN_REACH`; the waypoint's search region alone let path samples, and
+even waypoints, go where the arm cannot) (:func:`constraint_values`). A TCP-only constraint let the
+hand, 4–16 cm above the TCP, dig into the sphere's bulge. The CHOMP cost and the human features
+still measure from the TCP (the carried object's point, where a demonstration is recorded; see
+:mod:`planner.features`).
 """
 
 from __future__ import annotations

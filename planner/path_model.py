@@ -31,7 +31,7 @@ def time_fraction(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any]) -> Any
     optimisers stall on it; rounding each corner over ±TAU_BAND keeps J smooth (works for both
     backends).
     """
-    r = safe_norm(ops, *(w - s for w, s in zip(waypoint, scene.start))) / scene.span
+    r = safe_norm(ops, *(w - s for w, s in zip(waypoint, scene.start, strict=True))) / scene.span
     b = TAU_BAND
     hi = ops.where(r >= TAU_MAX + b, TAU_MAX + 0.0 * r, r - (r - (TAU_MAX - b)) ** 2 / (4 * b))
     hi = ops.where(r <= TAU_MAX - b, r, hi)
@@ -50,7 +50,7 @@ def spline_points(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any], s: Any
     blend weights are computed once and shared by the three coordinates.
     """
     c0, c1, c2 = spline_basis(ops, time_fraction(ops, scene, waypoint), s)
-    return tuple(c0 * p0 + c1 * p1 + c2 * p2 for p0, p1, p2 in zip(scene.start, waypoint, scene.goal))
+    return tuple(c0 * p0 + c1 * p1 + c2 * p2 for p0, p1, p2 in zip(scene.start, waypoint, scene.goal, strict=True))
 
 
 def spline_basis(ops: Any, tau: Any, s: Any) -> tuple[Any, Any, Any]:

@@ -57,7 +57,7 @@ class SearchRegion:
     def lattice(self, table_height: float, robot_base: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
         """The box's regular lattice at roughly ``spacing`` metres (A×B×C×3) and which points are inside."""
         lo, hi = self.bounds(table_height)
-        axes = [np.linspace(a, b, max(2, int(round((b - a) / spacing)) + 1)) for a, b in zip(lo, hi)]
+        axes = [np.linspace(a, b, max(2, int(round((b - a) / spacing)) + 1)) for a, b in zip(lo, hi, strict=True)]
         pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
         return pts, self.contains(pts, table_height, robot_base)
 
@@ -183,7 +183,7 @@ def _refine(
         k = int(np.argmax(values))
         return points[k], float(values[k]), bool(feasible[1])
 
-    box = list(zip(lo, hi))
+    box = list(zip(lo, hi, strict=True))
     if box_first:
         res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, options={"maxiter": 50, "ftol": LOCAL_FTOL})
         best, value, ok = pick(res.x)

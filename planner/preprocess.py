@@ -66,7 +66,8 @@ def validate_demonstration(
             which = "first" if index == 0 else "last"
             raise InvalidTrajectoryError(
                 "x",
-                f"its {which} sample is {gap * 100:.1f} cm from the context's {where} (allowed: {END_TOLERANCE * 100:.0f} cm)",
+                f"its {which} sample is {gap * 100:.1f} cm from the context's {where} "
+                f"(allowed: {END_TOLERANCE * 100:.0f} cm)",
             )
     return resample_arclength(traj, n)
 

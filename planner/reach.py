@@ -16,7 +16,8 @@ this convex-cone term (d: the wedge's mid-direction, β: its half-width; ≈ ρ 
 its edge). The fifth is a ceiling: the model is calibrated up to z = 0.75 m, and higher the
 stretched reach shrinks (cold IK failed all round at z = 0.80 m, warm-started IK along a path
 2.3 mm short at z = 0.78 m). The soft minimum never exceeds the exact minimum and undercuts it by
-at most log(5)/k (3.2 mm at k = 500 /m, ≈ 0 where one bound is clearly nearest). Positions are relative to the robot base.
+at most log(5)/k (3.2 mm at k = 500 /m, ≈ 0 where one bound is clearly nearest). Positions are
+relative to the robot base.
 
 The numbers were calibrated from ``robot``'s own gripper-down IK (5500 cold-start solves at random
 points of x ∈ [0, 0.9], y ∈ [−0.85, 0.85], z ∈ [0, 0.75]): h = 0.24 m separates reached from
@@ -50,7 +51,8 @@ class ReachModel:
 
     Example:
         >>> m = ReachModel()
-        >>> round(float(m.margin(np.array([[0.5, 0.0, 0.15]]))[0]), 3)   # ‖(0.5, 0, 0.057)‖ − 0.31: nearer folded than stretched
+        >>> # ‖(0.5, 0, 0.057)‖ − 0.31: nearer folded than stretched
+        >>> round(float(m.margin(np.array([[0.5, 0.0, 0.15]]))[0]), 3)
         0.193
     """
 

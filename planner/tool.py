@@ -85,7 +85,7 @@ class ToolEnvelope:
         out = []
         for part in self.parts:
             m = (points[0], points[1], points[2] + part.offset)
-            gaps = [ops.maximum(ops.abs(c - mi) - h, 0.0 * mi) for c, mi, h in zip(center, m, part.half)]
+            gaps = [ops.maximum(ops.abs(c - mi) - h, 0.0 * mi) for c, mi, h in zip(center, m, part.half, strict=True)]
             out.append(safe_norm(ops, *gaps))
         return out
 

@@ -85,7 +85,9 @@ class PandaIK:
         q = posture.copy() if q_init is None else np.clip(np.asarray(q_init, dtype=float), self._low, self._high)
         best = (math.inf, q.copy(), math.inf)
         jac = self._jac
-        for it in range(1, self.max_iterations + 1):
+        iterations = 0
+        while iterations < self.max_iterations:
+            iterations += 1
             d.qpos[s.arm_qpos] = q
             d.qpos[s.finger_qpos] = FINGER_OPENING_M
             mujoco.mj_kinematics(m, d)
@@ -115,7 +117,7 @@ class PandaIK:
             reached=pos_err < REACHED_POSITION_M and rot_err < 10 * ORIENTATION_TOLERANCE_RAD,
             position_error_m=pos_err,
             orientation_error_rad=rot_err,
-            iterations=it,
+            iterations=iterations,
         )
 
     def require_reachable(

@@ -217,7 +217,10 @@ class PandaSim:
         return max(0.0, self._tracker.end_time - self.time)
 
     def execution_result(self, wall_seconds: float | None = None) -> ExecutionResult:
-        """Statistics of the current/last execution; ``wall_seconds`` (default: time spent in step()) sets the realtime factor."""
+        """Statistics of the current/last execution.
+
+        ``wall_seconds`` (default: the time spent in :meth:`step`) sets the realtime factor.
+        """
         if self._tracker is None or self._ref is None:
             raise ModeError("no plan has been executed; call start_execution(trajectory) first")
         executed = self._executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([self.tcp_position] * 2))

@@ -41,7 +41,8 @@ def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height
     if speed[k] > MAX_SPEED_M_S:
         raise WorkspaceError(
             "t",
-            f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s (Panda limit {MAX_SPEED_M_S} m/s); slow it down",
+            f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s "
+            f"(Panda limit {MAX_SPEED_M_S} m/s); slow it down",
         )
     accel = np.linalg.norm(ref.a, axis=1)
     k = int(np.argmax(accel))

@@ -68,8 +68,9 @@ class PhiPlanner:
     clamped spline at equal time steps; the executed trajectory runs along it at constant speed
     for ``duration`` seconds.
     ``optimize`` is local (L-BFGS-B with exact gradients; per-sample feature gradients analytic
-    where the feature set gives them, else central differences); ``plan`` adds a few initial guesses (straight, either side, over the top) as
-    trajopt's straight-line start alone would pick a side arbitrarily.
+    where the feature set gives them, else central differences); ``plan`` adds a few initial
+    guesses (straight, either side, over the top) as trajopt's straight-line start alone would
+    pick a side arbitrarily.
 
     Example:
         >>> from planner.baselines.phi_features import original_features

@@ -21,7 +21,7 @@ def _outcome(name, feature_set, seed=0):
     truths = [mean_demonstration(person.ground_truth(ctx, 4, rng)) for ctx in SCENARIOS]
     w = learn(SCENARIOS[0], truths[0], Weights(feature_set))
     rows = []
-    for ctx, gt in zip(SCENARIOS, truths):
+    for ctx, gt in zip(SCENARIOS, truths, strict=True):
         tr = plan(ctx, w).trajectory
         got, want = metrics.closest_approach(ctx, tr), metrics.closest_approach(ctx, gt)
         rows.append(

@@ -89,7 +89,9 @@ def test_global_search_finds_an_optimum_in_a_corridor_narrower_than_its_grid():
     weights = learn(train, demo, Weights(), part="both")
     solution = optimize_path(ctx, weights)
     grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, 0.02)
-    exact, feasible = zip(*(evaluate_candidates(ctx, weights, chunk) for chunk in np.array_split(grid, 30)))
+    exact, feasible = zip(
+        *(evaluate_candidates(ctx, weights, chunk) for chunk in np.array_split(grid, 30)), strict=True
+    )
     best = np.max(np.where(np.concatenate(feasible), np.concatenate(exact), -np.inf))
     assert solution.value >= best - 0.005 * abs(best)
     assert metrics.closest_approach(ctx, plan(ctx, weights).trajectory)["clearance"] < 0.08
@@ -118,7 +120,9 @@ def test_a_corridor_seed_may_violate_by_a_whole_grid_step():
     )
     weights = learn(train, PRESETS["close-low"].demonstrate(train, np.random.default_rng(1)), Weights())
     grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, 0.025)
-    exact, feasible = zip(*(evaluate_candidates(ctx, weights, chunk) for chunk in np.array_split(grid, 20)))
+    exact, feasible = zip(
+        *(evaluate_candidates(ctx, weights, chunk) for chunk in np.array_split(grid, 20)), strict=True
+    )
     best = np.max(np.where(np.concatenate(feasible), np.concatenate(exact), -np.inf))
     assert optimize_path(ctx, weights).value >= best - 0.005 * abs(best)
 

@@ -21,7 +21,7 @@ def test_box_clearance_is_conservative_and_close_to_mujoco():
     parts = ("panda_hand", "panda_leftfinger", "panda_rightfinger", "panda_link7")
     geoms = [g for g in range(m.ngeom) if m.body(int(m.geom_bodyid[g])).name in parts]
     boxed = gripper_clearance(path, ctx.obstacle_center, ctx.obstacle_radius)
-    for x, box in zip(path, boxed):
+    for x, box in zip(path, boxed, strict=True):
         sim.reset(x)
         exact = min(mujoco.mj_geomDistance(m, d, sim.scene.obstacle_geom, g, 1.0, None) for g in geoms)
         assert box <= exact + 1e-3

@@ -35,7 +35,7 @@ def test_the_model_is_inside_what_the_ik_reaches_and_tight_around_it():
     margin = GRIPPER_DOWN_REACH.margin(points, ctx.robot_base)
     inside, far_out = margin >= 0, margin < -BAND
     assert inside.sum() > 80 and far_out.sum() > 80  # both sides are exercised
-    for p, m in zip(points, margin):
+    for p, m in zip(points, margin, strict=True):
         result = ik.solve(p)
         if m >= 0:
             assert result.reached, (p, m, result.position_error_m)

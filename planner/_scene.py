@@ -17,8 +17,21 @@ SCENE_SIZE = 17  # start 3, goal 3, centre 3, radius, table, side normal 2, star
 
 
 @dataclass(frozen=True)
-class Scene:
-    """start, goal, obstacle centre (3 values each), radius, table height, side normal (2), span, base (3)."""
+class NumericScene:
+    """The numbers of a context that the features and constraints read, as floats or casadi symbols.
+
+    World frame, metres: ``start``, ``goal``, obstacle ``center`` and robot ``base`` (3 values
+    each), obstacle ``radius``, ``table`` height, the unit horizontal ``normal`` n of the side
+    plane (:func:`side_normal`, 2 values, dimensionless) and ``span`` = ‖goal − start‖. Not the
+    simulated world (that is ``robot.scene.Scene``): one casadi function built over these symbols
+    serves every context.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> scene = numeric_scene(load_scenario("scenario-1"))
+        >>> round(float(scene.span), 2), float(scene.radius)
+        (1.08, 0.12)
+    """
 
     start: tuple[Any, Any, Any]
     goal: tuple[Any, Any, Any]
@@ -30,10 +43,19 @@ class Scene:
     base: tuple[Any, Any, Any] = (0.0, 0.0, 0.0)  # robot base: the reach model is relative to it
 
     @classmethod
-    def from_vector(cls, v: Any) -> Scene:
-        """Unpack a length-17 vector (numpy array or casadi SX) in :func:`scene_vector` order."""
+    def from_vector(cls, v: Any) -> NumericScene:
+        """Unpack a length-SCENE_SIZE vector (numpy array or casadi SX) in :func:`scene_vector` order."""
         e = [v[i] for i in range(SCENE_SIZE)]
-        return cls(tuple(e[0:3]), tuple(e[3:6]), tuple(e[6:9]), e[9], e[10], (e[11], e[12]), e[13], tuple(e[14:17]))
+        return cls(
+            (e[0], e[1], e[2]),
+            (e[3], e[4], e[5]),
+            (e[6], e[7], e[8]),
+            e[9],
+            e[10],
+            (e[11], e[12]),
+            e[13],
+            (e[14], e[15], e[16]),
+        )
 
 
 def side_normal(context: Context) -> np.ndarray:
@@ -54,7 +76,7 @@ def side_normal(context: Context) -> np.ndarray:
 
 
 def scene_vector(context: Context) -> np.ndarray:
-    """The 17 numbers of :class:`Scene` for a context."""
+    """The SCENE_SIZE numbers of :class:`NumericScene` for a context."""
     return np.concatenate(
         [
             context.start,
@@ -68,5 +90,6 @@ def scene_vector(context: Context) -> np.ndarray:
     )
 
 
-def numeric_scene(context: Context) -> Scene:
-    return Scene.from_vector(scene_vector(context))
+def numeric_scene(context: Context) -> NumericScene:
+    """The :class:`NumericScene` of a context, as floats (what the numpy backend reads)."""
+    return NumericScene.from_vector(scene_vector(context))

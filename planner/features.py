@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from planner._ops import NumpyOps, safe_norm
-from planner._scene import Scene, numeric_scene
+from planner._scene import NumericScene, numeric_scene
 from planner.context import Context
 from planner.exceptions import InvalidWeightsError
 from planner.trajectory import Trajectory
@@ -123,7 +123,9 @@ def side_term(ops: Any, lateral: Any, params: FeatureParams = DEFAULT_PARAMS, sh
     return 2.0 / (1.0 + ops.exp((params.side_shape if shape is None else shape) * lateral)) - 1.0
 
 
-def pass_weights(ops: Any, scene: Scene, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS) -> Any:
+def pass_weights(
+    ops: Any, scene: NumericScene, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
+) -> Any:
     """Arc-length weights × e^{−q/κ} (q = clearance): they concentrate where the path passes the obstacle.
 
     ``passing_side`` is φ_s averaged with these weights. The paper's side feature is averaged along
@@ -145,7 +147,7 @@ def term_groups(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tup
     return height, distance, 2
 
 
-def sample_geometry(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+def sample_geometry(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
     """(height above the table, distance to the obstacle centre, signed lateral distance S)."""
     px, py, pz = points
     c, n = scene.center, scene.normal
@@ -154,7 +156,11 @@ def sample_geometry(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tup
 
 
 def sample_features(
-    ops: Any, scene: Scene, feature_set: str, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
+    ops: Any,
+    scene: NumericScene,
+    feature_set: str,
+    points: tuple[Any, Any, Any],
+    params: FeatureParams = DEFAULT_PARAMS,
 ) -> list[Any]:
     """Per-sample path features φ_P (one array per feature, in :func:`path_layout` order)."""
     h, d, lateral = sample_geometry(ops, scene, points)
@@ -176,7 +182,11 @@ def arc_weights(ops: Any, points: tuple[Any, Any, Any]) -> Any:
 
 
 def path_counts(
-    ops: Any, scene: Scene, feature_set: str, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
+    ops: Any,
+    scene: NumericScene,
+    feature_set: str,
+    points: tuple[Any, Any, Any],
+    params: FeatureParams = DEFAULT_PARAMS,
 ) -> list[Any]:
     """Φ_P: arc-length-weighted means of :func:`sample_features` (``passing_side``: :func:`pass_weights`)."""
     w = arc_weights(ops, points)

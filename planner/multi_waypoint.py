@@ -29,7 +29,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from planner._ops import CasadiOps, NumpyOps, safe_norm
-from planner._scene import SCENE_SIZE, Scene, numeric_scene, scene_vector
+from planner._scene import SCENE_SIZE, NumericScene, numeric_scene, scene_vector
 from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import path_size
@@ -44,7 +44,9 @@ KNOT_FLOOR = 0.01  # m added to every chord length (ε above)
 MAX_WAYPOINTS = 6
 
 
-def spline_points_multi(ops: Any, scene: Scene, waypoints: list[tuple[Any, Any, Any]], s: Any) -> tuple[Any, Any, Any]:
+def spline_points_multi(
+    ops: Any, scene: NumericScene, waypoints: list[tuple[Any, Any, Any]], s: Any
+) -> tuple[Any, Any, Any]:
     """Positions (x, y, z components) at normalised times ``s`` for m middle waypoints."""
     pts = [tuple(scene.start), *waypoints, tuple(scene.goal)]
     chords = [
@@ -108,7 +110,7 @@ def casadi_functions_multi(feature_set: str, m: int) -> tuple[ca.Function, ca.Fu
     """(J with gradient, per-sample constraints with Jacobian) over the 3m waypoint coordinates."""
     p = ca.MX.sym("p", 3 * m)
     scene_v = ca.MX.sym("scene", SCENE_SIZE)
-    scene = Scene.from_vector(scene_v)
+    scene = NumericScene.from_vector(scene_v)
     theta = ca.MX.sym("theta", path_size(feature_set))
     comps = [(p[3 * i], p[3 * i + 1], p[3 * i + 2]) for i in range(m)]
     points = spline_points_multi(CasadiOps, scene, comps, ca.DM(np.linspace(0, 1, N_SAMPLES)))

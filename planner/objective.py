@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 
 from planner._ops import CasadiOps, NumpyOps, safe_norm, soft_min
-from planner._scene import SCENE_SIZE, Scene, numeric_scene
+from planner._scene import SCENE_SIZE, NumericScene, numeric_scene
 from planner._validate import as_array
 from planner.arm import ARM
 from planner.context import Context
@@ -91,7 +91,7 @@ def chomp_slope(d: np.ndarray, eps: float) -> np.ndarray:
     return np.where(d < 0, -1.0, np.where(d < eps, (d - eps) / eps, 0.0))
 
 
-def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], human: Any) -> Any:
+def path_value(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any], human: Any) -> Any:
     """J from the spline samples and the human reward R_P = θ_HP·Φ_P (computed by the caller)."""
     w = arc_weights(ops, points)
     length = ops.sum(w)
@@ -103,7 +103,7 @@ def path_value(ops: Any, scene: Scene, points: tuple[Any, Any, Any], human: Any)
     return human + robot
 
 
-def exact_reward(ops: Any, scene: Scene, feature_set: str, theta: Any, points: tuple[Any, Any, Any]) -> Any:
+def exact_reward(ops: Any, scene: NumericScene, feature_set: str, theta: Any, points: tuple[Any, Any, Any]) -> Any:
     """R_P = Σ_i θ_i Φ_i, with every count evaluated exactly."""
     reward = 0.0
     for i, phi in enumerate(path_counts(ops, scene, feature_set, points, DEFAULT_PARAMS)):
@@ -111,7 +111,7 @@ def exact_reward(ops: Any, scene: Scene, feature_set: str, theta: Any, points: t
     return reward
 
 
-def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, Any]], np.ndarray]:
+def table_reward(scene: NumericScene, weights: Weights) -> Callable[[tuple[Any, Any, Any]], np.ndarray]:
     """R_P through 1-D lookup tables (numpy): fast screening of many candidates.
 
     Every arc-length-averaged feature depends on the height, the obstacle distance or the side
@@ -141,7 +141,7 @@ def table_reward(scene: Scene, weights: Weights) -> Callable[[tuple[Any, Any, An
     return reward
 
 
-def body_clearance(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> Any:
+def body_clearance(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any]) -> Any:
     """Smooth clearance (m) from the obstacle surface of the tool's boxes and the arm's forearm and
     wrist boxes (:data:`planner.arm.ARM`), per TCP sample: one soft minimum over all of them."""
     tool = TOOL.part_distances(ops, points, scene.center)
@@ -149,7 +149,7 @@ def body_clearance(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> Any:
     return soft_min(ops, [d - scene.radius for d in tool + arm], TOOL.softness)
 
 
-def clearance_margin(ops: Any, scene: Scene) -> Any:
+def clearance_margin(ops: Any, scene: NumericScene) -> Any:
     """The hard clearance margin: ROBOT.margin, or half the clearance at the start or goal if smaller
     (a context may put the tool closer than the margin; the path must still be able to leave). A
     negative end clearance (only the conservative forearm box can overlap there: the tool is refused
@@ -161,7 +161,7 @@ def clearance_margin(ops: Any, scene: Scene) -> Any:
     return margin
 
 
-def reach_slack(ops: Any, scene: Scene) -> Any:
+def reach_slack(ops: Any, scene: NumericScene) -> Any:
     """How far (m, ≥ 0) the path may leave the gripper-down reach model: 0, or as far as the start
     or goal already lies outside it (a context may start there; the path must still be able to leave)."""
     slack = 0.0
@@ -170,7 +170,7 @@ def reach_slack(ops: Any, scene: Scene) -> Any:
     return slack
 
 
-def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+def constraint_values(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
     """(the tool and forearm boxes' smooth clearance − margin, the TCP's height above its floor,
     the gripper-down reach margin) per sample; feasible when all three are ≥ 0.
 
@@ -187,7 +187,7 @@ def constraint_values(ops: Any, scene: Scene, points: tuple[Any, Any, Any]) -> t
     return q - clearance_margin(ops, scene), points[2] - (scene.table + lift), reach
 
 
-def feasible_samples(ops: Any, scene: Scene, points: tuple[Any, Any, Any], tol: float = 0.0) -> Any:
+def feasible_samples(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any], tol: float = 0.0) -> Any:
     """Whether every sample of each candidate meets all constraints (numpy: bool per candidate)."""
     return np.all([g.min(axis=-1) >= -tol for g in constraint_values(ops, scene, points)], axis=0)
 
@@ -251,13 +251,13 @@ def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:
 def casadi_functions(feature_set: str) -> tuple[ca.Function, ca.Function]:
     """(objective with gradient, constraints with Jacobian) over p_m, for any scene and θ_HP.
 
-    Inputs: p (3), scene (14), theta (P). Built once per feature set: the scene and weights are
-    parameters, so moving the obstacle needs no rebuild.
+    Inputs: p (3), scene (SCENE_SIZE numbers in scene_vector order), theta (P). Built once per
+    feature set: the scene and weights are parameters, so moving the obstacle needs no rebuild.
     """
     # MX (vector ops on the 80 samples) evaluates about twice as fast as the scalar SX graph here
     p = ca.MX.sym("p", 3)
     scene_v = ca.MX.sym("scene", SCENE_SIZE)
-    scene = Scene.from_vector(scene_v)
+    scene = NumericScene.from_vector(scene_v)
     theta = ca.MX.sym("theta", path_size(feature_set))
     s = ca.DM(np.linspace(0, 1, N_SAMPLES))
     points = spline_points(CasadiOps, scene, (p[0], p[1], p[2]), s)

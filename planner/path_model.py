@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from planner._ops import NumpyOps, safe_norm
-from planner._scene import Scene, numeric_scene
+from planner._scene import NumericScene, numeric_scene
 from planner.context import Context
 
 N_SAMPLES = 80  # the paper re-samples every trajectory to N states
@@ -24,7 +24,7 @@ TAU_MIN, TAU_MAX = 0.1, 0.9  # keeps both spline pieces at least 10 % of the dur
 TAU_BAND = 0.05  # half-width of the rounded corners of the clip
 
 
-def time_fraction(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any]) -> Any:
+def time_fraction(ops: Any, scene: NumericScene, waypoint: tuple[Any, Any, Any]) -> Any:
     """τ = clip(‖p_m − start‖ / ‖goal − start‖, TAU_MIN, TAU_MAX), with C¹-rounded corners.
 
     A hard clip puts a concave kink into J along the sphere where it starts to bind, and
@@ -40,7 +40,7 @@ def time_fraction(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any]) -> Any
     )
 
 
-def spline_points(ops: Any, scene: Scene, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any, Any]:
+def spline_points(ops: Any, scene: NumericScene, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any, Any]:
     """Positions (x, y, z components) of the model at normalised times ``s`` ∈ [0, 1].
 
     ``waypoint`` holds the three coordinates of p_m (numpy arrays of shape (K, 1) for K candidates,

@@ -6,7 +6,7 @@ from scipy.interpolate import CubicSpline
 
 from planner import Weights, load_scenario, path_objective
 from planner._ops import NumpyOps
-from planner._scene import Scene, scene_vector
+from planner._scene import NumericScene, scene_vector
 from planner.features import path_size
 from planner.objective import casadi_functions
 from planner.path_model import TAU_MAX, TAU_MIN, sample_path, time_fraction
@@ -24,7 +24,7 @@ def test_model_is_the_clamped_cubic_spline_with_the_papers_time_vector():
 
 
 def test_time_fraction_is_clipped_and_continuous():
-    scene = Scene((0, 0, 0), (1, 0, 0), (0, 0, 0), 0.1, 0.0, (1.0, 0.0), 1.0)
+    scene = NumericScene((0, 0, 0), (1, 0, 0), (0, 0, 0), 0.1, 0.0, (1.0, 0.0), 1.0)
     r = np.linspace(0, 1.5, 3001)
     tau = time_fraction(NumpyOps, scene, (r, 0 * r, 0 * r))
     assert tau.min() == pytest.approx(TAU_MIN) and tau.max() == pytest.approx(TAU_MAX)

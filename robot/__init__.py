@@ -3,9 +3,10 @@
 Public API (a contract the app uses; never imports ``app``):
 
 - ``robot.model``: ``panda_description_dir()``, ``panda_urdf_path()``, ``load_panda_urdf()``
-  (yourdfpy URDF for ``viser.extras.ViserUrdf``), ``build_model(context) -> MjModel``, ``HOME_Q``,
+  (yourdfpy URDF for ``viser.extras.ViserUrdf``), ``panda_spec()`` (the arm alone), ``HOME_Q``,
   ``TORQUE_LIMITS``, ``JOINT_NAMES``, ``GRIPPER_ENVELOPE`` (the gripper's boxes around the TCP).
-- ``robot.scene``: ``build_scene(context) -> Scene`` (compiled MjModel + ids), ``apply_context``.
+- ``robot.scene``: ``build_scene(context) -> Scene`` (compiled MjModel + ids), ``build_model(context)
+  -> MjModel`` (also ``robot.build_model``), ``apply_context``.
 - ``PandaSim(context, gains=None)``: ``reset(position=None)``, ``set_mode("hold" | "kinesthetic" |
   "velocity" | "execute", trajectory=None)``, ``set_hand_target(xyz | None)``, ``step(seconds)``,
   ``check_trajectory(trajectory)`` (raises if it cannot run), ``start_execution(trajectory)``,
@@ -47,7 +48,7 @@ from robot.exceptions import (
 from robot.execute import execute_plan, trajectory_from_plan_document
 from robot.ik import IKResult, PandaIK
 from robot.model import HOME_Q, JOINT_NAMES, TORQUE_LIMITS, load_panda_urdf, panda_description_dir, panda_urdf_path
-from robot.scene import Scene, build_scene
+from robot.scene import Scene, build_model, build_scene
 from robot.sim import MODES, PandaSim
 from robot.tracking import ExecutionResult
 
@@ -64,6 +65,7 @@ __all__ = [
     "IKResult",
     "Scene",
     "build_scene",
+    "build_model",
     "load_panda_urdf",
     "panda_description_dir",
     "panda_urdf_path",

@@ -26,8 +26,6 @@ from robot.exceptions import ModelError
 if TYPE_CHECKING:
     import yourdfpy
 
-    from planner import Context
-
 JOINT_NAMES: tuple[str, ...] = tuple(f"panda_joint{i}" for i in range(1, 8))
 FINGER_JOINT = "panda_finger_joint1"
 TCP_BODY = "panda_hand_tcp"
@@ -150,10 +148,3 @@ def panda_spec() -> mujoco.MjSpec:
     site.size = [0.005, 0.005, 0.005]
     site.rgba = [1.0, 0.6, 0.0, 1.0]
     return spec
-
-
-def build_model(context: Context) -> mujoco.MjModel:
-    """The compiled MuJoCo model of the Panda in ``context``'s scene (see :func:`robot.scene.build_scene`)."""
-    from robot.scene import build_scene  # local: the scene module builds on this one
-
-    return build_scene(context).model

@@ -96,6 +96,11 @@ def build_scene(context: Context) -> Scene:
     return scene
 
 
+def build_model(context: Context) -> mujoco.MjModel:
+    """The compiled MuJoCo model of the Panda in ``context``'s world (:func:`build_scene` without the ids)."""
+    return build_scene(context).model
+
+
 def _mocap(world: mujoco.MjsBody, name: str) -> mujoco.MjsBody:
     body = world.add_body()
     body.name = name

@@ -12,12 +12,11 @@ from robot.model import (
     HOME_Q,
     JOINT_NAMES,
     TORQUE_LIMITS,
-    build_model,
     load_panda_urdf,
     panda_description_dir,
     panda_urdf_path,
 )
-from robot.scene import build_scene
+from robot.scene import build_model, build_scene
 
 
 def test_assets_come_from_the_installed_distribution():

@@ -1,7 +1,8 @@
 """prefteach's planner: pure maths for learning and planning carrying preferences.
 
 Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights``, ``plan`` /
-``Plan``, ``learn``, ``coactive_update``, ``path_objective``, ``feature_counts``,
+``Plan``, ``learn``, ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
+``"velocity"`` or ``"both"``), ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``optimize_path``, ``optimize_velocity``,
 ``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` /
 ``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear), ``ReachModel`` /
@@ -23,7 +24,7 @@ from planner.exceptions import (
     PlannerError,
 )
 from planner.features import FEATURE_SETS, FeatureParams, feature_counts, path_features, velocity_features
-from planner.learning import coactive_update, learn
+from planner.learning import PARTS, coactive_update, learn
 from planner.multi_waypoint import optimize_path_multi
 from planner.objective import path_objective
 from planner.path_optimizer import SearchRegion, optimize_path
@@ -43,6 +44,7 @@ __all__ = [
     "plan",
     "learn",
     "coactive_update",
+    "PARTS",
     "path_objective",
     "feature_counts",
     "path_features",

@@ -15,6 +15,7 @@ from planner.preprocess import validate_demonstration
 from planner.trajectory import Trajectory
 from planner.weights import Weights
 
+# which weights one demonstration teaches: θ_HP alone, θ_HV alone, or both (``part`` of learn())
 PARTS = ("path", "velocity", "both")
 # α = 1: counts are normalised means (planner.features), so a unit step moves each weight by at
 # most the demonstrated-minus-planned share of the path, the same order as the length weight.

@@ -33,7 +33,7 @@ from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.preprocess import resample_arclength
 from planner.tool import TOOL
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory
 
 NEAR_ZONE = 0.10  # m from the obstacle surface where a person counts as "near" it
 ACCELERATION = 0.4  # m/s² of the start and stop ramps
@@ -148,7 +148,7 @@ def _deflect(context: Context, curve: np.ndarray) -> np.ndarray:
     return curve + smooth[:, None] * away
 
 
-def mean_demonstration(trajectories: list[Trajectory], n: int = 80) -> Trajectory:
+def mean_demonstration(trajectories: list[Trajectory], n: int = N_SAMPLES) -> Trajectory:
     """Arc-length-resampled mean: filter and resample each to n states, then average x, t and v."""
     if not trajectories:
         raise InvalidTrajectoryError("trajectories", "mean_demonstration needs at least one trajectory")

@@ -29,10 +29,10 @@ from planner._scene import side_normal
 from planner.arm import ARM
 from planner.context import Context
 from planner.exceptions import InvalidInputError, OptimizationError
-from planner.path_model import N_SAMPLES, sample_path
+from planner.path_model import sample_path
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory
 
 PREFERENCES = ("close_side", "far_from_obstacle", "high")
 # dummy kind -> the one preference it breaks (the paper's two are "low" and "far_side")
@@ -108,7 +108,7 @@ def dummy_trajectory(
 
     ``reference`` (e.g. the mean of the participant's ground-truth demonstrations) supplies the
     kept preferences' values where it meets them; ``duration`` (s) defaults to length / 0.15 m/s.
-    Samples are uniform in time (N = 80) with velocities, at rest at both ends.
+    Samples are uniform in time (N = N_SAMPLES) with velocities, at rest at both ends.
     """
     if kind not in DUMMY_KINDS:
         raise InvalidInputError("kind", f"unknown dummy {kind!r} (known: {', '.join(DUMMY_KINDS)})")

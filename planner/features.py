@@ -71,7 +71,7 @@ class FeatureParams:
     speed_centers: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.45, 9), 3))
     speed_width: float = 0.05
     near_distance: float = 0.225  # d_c in m from the obstacle centre
-    n_segments: int = 16  # M: five of the N = 80 samples per segment
+    n_segments: int = 16  # M: N_SAMPLES / M = 5 samples per segment
 
     @property
     def n_velocity(self) -> int:

@@ -1,7 +1,7 @@
 """Evaluation metrics shared by the tests, the benchmark, the session and the study.
 
 All take trajectories in the world frame (metres, seconds). Paths are compared after re-sampling
-80 states evenly in arc length, as the paper does.
+N (:data:`planner.trajectory.N_SAMPLES`) states evenly in arc length, as the paper does.
 """
 
 from __future__ import annotations
@@ -13,12 +13,10 @@ import numpy as np
 from planner._scene import side_normal
 from planner.context import Context
 from planner.features import DEFAULT_FEATURE_SET, DEFAULT_PARAMS, FeatureParams, feature_vectors, segments
-from planner.trajectory import Trajectory
-
-N_COMPARE = 80
+from planner.trajectory import N_SAMPLES, Trajectory
 
 
-def arclength_points(trajectory: Trajectory, n: int = N_COMPARE) -> np.ndarray:
+def arclength_points(trajectory: Trajectory, n: int = N_SAMPLES) -> np.ndarray:
     """n positions evenly spaced in arc length along the polyline (no filtering)."""
     x = trajectory.x
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
@@ -27,7 +25,7 @@ def arclength_points(trajectory: Trajectory, n: int = N_COMPARE) -> np.ndarray:
 
 
 def distance_error(context: Context, trajectory: Trajectory, ground_truth_mean: Trajectory) -> float:
-    """The paper's normalised distance error: mean ‖a_k − b_k‖ over 80 arc-length samples / ‖goal − start‖."""
+    """The paper's normalised distance error: mean ‖a_k − b_k‖ over N arc-length samples / ‖goal − start‖."""
     a, b = arclength_points(trajectory), arclength_points(ground_truth_mean)
     return float(np.mean(np.linalg.norm(a - b, axis=1)) / context.start_goal_distance)
 

@@ -35,9 +35,9 @@ from planner.exceptions import InvalidInputError
 from planner.features import path_size
 from planner.metrics import arclength_points
 from planner.objective import FEASIBILITY_TOL, constraint_values, exact_reward, feasible_samples, path_value
-from planner.path_model import N_SAMPLES, _h00, _h01, _h10, _h11, sample_path
+from planner.path_model import _h00, _h01, _h10, _h11, sample_path
 from planner.path_optimizer import DEFAULT_REGION, PathSolution, SearchRegion, optimize_path
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory
 from planner.weights import Weights
 
 KNOT_FLOOR = 0.01  # m added to every chord length (ε above)

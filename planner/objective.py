@@ -48,9 +48,10 @@ from planner.features import (
     side_term,
     term_groups,
 )
-from planner.path_model import N_SAMPLES, spline_points
+from planner.path_model import spline_points
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
+from planner.trajectory import N_SAMPLES
 from planner.weights import Weights
 
 
@@ -254,7 +255,7 @@ def casadi_functions(feature_set: str) -> tuple[ca.Function, ca.Function]:
     Inputs: p (3), scene (SCENE_SIZE numbers in scene_vector order), theta (P). Built once per
     feature set: the scene and weights are parameters, so moving the obstacle needs no rebuild.
     """
-    # MX (vector ops on the 80 samples) evaluates about twice as fast as the scalar SX graph here
+    # MX (vector ops on the N samples) evaluates about twice as fast as the scalar SX graph here
     p = ca.MX.sym("p", 3)
     scene_v = ca.MX.sym("scene", SCENE_SIZE)
     scene = NumericScene.from_vector(scene_v)

@@ -18,8 +18,8 @@ import numpy as np
 from planner._ops import NumpyOps, safe_norm
 from planner._scene import NumericScene, numeric_scene
 from planner.context import Context
+from planner.trajectory import N_SAMPLES
 
-N_SAMPLES = 80  # the paper re-samples every trajectory to N states
 TAU_MIN, TAU_MAX = 0.1, 0.9  # keeps both spline pieces at least 10 % of the duration
 TAU_BAND = 0.05  # half-width of the rounded corners of the clip
 

@@ -4,7 +4,7 @@ A kinesthetic demonstration arrives as timestamped, noisy positions at any (irre
 pipeline: reject what cannot be used (a clear :class:`InvalidTrajectoryError` naming the field);
 interpolate onto a uniform 100 Hz clock; low-pass it with a Gaussian (σ = 40 ms: removes hand
 tremor and sensor noise, keeps the motion, whose content is below ≈ 2 Hz); trim the rest at both
-ends; differentiate; re-sample N = 80 states evenly in arc length, carrying the time at which each
+ends; differentiate; re-sample N = N_SAMPLES states evenly in arc length, carrying the time at which each
 was reached (so velocity features know where in space each speed was observed).
 """
 
@@ -18,8 +18,7 @@ from scipy.ndimage import gaussian_filter1d
 
 from planner.context import Context
 from planner.exceptions import InvalidTrajectoryError
-from planner.path_model import N_SAMPLES
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory
 
 MIN_SAMPLES = 5
 END_TOLERANCE = 0.05  # m: a demonstration must start and end within 5 cm of the context's start/goal

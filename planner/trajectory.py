@@ -10,6 +10,9 @@ import numpy as np
 from planner._validate import as_array, check_keys
 from planner.exceptions import InvalidTrajectoryError
 
+# N: the paper re-samples every trajectory (plan, demonstration, comparison) to N states
+N_SAMPLES = 80
+
 
 @dataclass(frozen=True)
 class Trajectory:

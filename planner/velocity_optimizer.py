@@ -24,8 +24,7 @@ from scipy.interpolate import CubicSpline
 
 from planner.context import Context
 from planner.features import DEFAULT_PARAMS, FeatureParams, speed_rbf
-from planner.path_model import N_SAMPLES
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory
 
 
 @dataclass(frozen=True)

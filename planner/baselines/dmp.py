@@ -14,7 +14,7 @@ import numpy as np
 
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory
 
 # Integration step of the transformation system (s); 2 ms keeps Euler stable for K = 150.
 _DT = 0.002
@@ -154,7 +154,7 @@ class DMP:
         self.tau = tau
         return self
 
-    def rollout(self, context: Context, n: int = 80, avoid_obstacle: bool = True) -> Trajectory:
+    def rollout(self, context: Context, n: int = N_SAMPLES, avoid_obstacle: bool = True) -> Trajectory:
         """Integrate from ``context.start`` to ``context.goal``; ``n`` equally timed samples."""
         if self.weights is None or self.tau is None:
             raise InvalidInputError("dmp", "not fitted: call fit(demonstration) before rollout")
@@ -188,6 +188,6 @@ class DMP:
         return Trajectory(t=t, x=x_out, v=v_out)
 
 
-def dmp_plan(context: Context, demonstration: Trajectory, n: int = 80) -> Trajectory:
+def dmp_plan(context: Context, demonstration: Trajectory, n: int = N_SAMPLES) -> Trajectory:
     """Fit a DMP to ``demonstration`` and roll it out in ``context`` (the comparison's entry point)."""
     return DMP().fit(demonstration).rollout(context, n=n)

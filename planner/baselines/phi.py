@@ -20,7 +20,7 @@ from planner.baselines.phi_features import FeatureSet
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.objective import chomp_cost, chomp_slope
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,7 @@ class PhiConfig:
     """
 
     n_waypoints: int = 6
-    n_samples: int = 80
+    n_samples: int = N_SAMPLES  # the same N as every other trajectory of the comparison
     efficiency_weight: float = 1.0
     collision_weight: float = 200.0
     collision_margin: float = 0.02

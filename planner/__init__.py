@@ -3,7 +3,8 @@
 Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights``, ``plan`` /
 ``Plan``, ``learn``, ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
 ``"velocity"`` or ``"both"``), ``path_objective``, ``feature_counts``,
-``path_features``, ``velocity_features``, ``optimize_path``, ``optimize_velocity``,
+``path_features``, ``velocity_features``, ``NEAR_DISTANCE_M`` (d_c: the near/far split of the
+velocity features, m), ``optimize_path``, ``optimize_velocity``,
 ``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` /
 ``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear), ``ReachModel`` /
 ``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan sample stays there),
@@ -23,7 +24,14 @@ from planner.exceptions import (
     OptimizationError,
     PlannerError,
 )
-from planner.features import FEATURE_SETS, FeatureParams, feature_counts, path_features, velocity_features
+from planner.features import (
+    FEATURE_SETS,
+    NEAR_DISTANCE_M,
+    FeatureParams,
+    feature_counts,
+    path_features,
+    velocity_features,
+)
 from planner.learning import PARTS, coactive_update, learn
 from planner.multi_waypoint import optimize_path_multi
 from planner.objective import path_objective
@@ -55,6 +63,7 @@ __all__ = [
     "validate_demonstration",
     "FeatureParams",
     "FEATURE_SETS",
+    "NEAR_DISTANCE_M",
     "SearchRegion",
     "VelocityLimits",
     "ToolEnvelope",

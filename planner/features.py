@@ -45,6 +45,8 @@ from planner.trajectory import Trajectory
 FEATURE_SETS = ("rbf", "paper")
 SCALAR_FEATURES = ("height", "obstacle_distance", "obstacle_side", "passing_side")
 DEFAULT_FEATURE_SET = "rbf"  # the paper's monotone sigmoid cannot say "about 25 cm" (see module doc)
+# d_c (m): a velocity segment whose mid-point lies closer than this to the obstacle centre is "near"
+NEAR_DISTANCE_M = 0.225
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,7 @@ class FeatureParams:
     pass_side_shape: float = 100.0  # 1/m: saturated 3 cm off the plane, so it says which side, not how far
     speed_centers: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.45, 9), 3))
     speed_width: float = 0.05
-    near_distance: float = 0.225  # d_c in m from the obstacle centre
+    near_distance: float = NEAR_DISTANCE_M  # d_c in m from the obstacle centre
     n_segments: int = 16  # M: N_SAMPLES / M = 5 samples per segment
 
     @property

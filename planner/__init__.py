@@ -1,6 +1,7 @@
 """prefteach's planner: pure maths for learning and planning carrying preferences.
 
-Public API (a contract other tools use): ``Context``, ``Trajectory``, ``Weights``, ``plan`` /
+Public API (a contract other tools use): ``Context``, ``Trajectory`` (``N_SAMPLES`` states per plan,
+``cumulative_arc_length(x)``), ``Weights``, ``plan`` /
 ``Plan``, ``learn``, ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
 ``"velocity"`` or ``"both"``), ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``NEAR_DISTANCE_M`` (d_c: the near/far split of the
@@ -9,12 +10,14 @@ velocity features, m), ``optimize_path``, ``optimize_velocity``,
 ``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear), ``ReachModel`` /
 ``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan sample stays there),
 ``ArmEnvelope`` / ``ARM`` (forearm and wrist boxes the plans also keep clear); modules
-``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation).
+``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation); array type
+aliases ``FloatArray`` / ``BoolArray`` / ``IntArray`` (also used by ``robot``).
 No UI and no simulator imports here.
 """
 
 from planner import demonstrators, metrics
 from planner.arm import ARM, ArmEnvelope
+from planner.arrays import BoolArray, FloatArray, IntArray
 from planner.context import Context, load_scenario, scenario_names
 from planner.exceptions import (
     InvalidContextError,
@@ -40,13 +43,15 @@ from planner.planning import Plan, plan
 from planner.preprocess import validate_demonstration
 from planner.reach import GRIPPER_DOWN_REACH, ReachModel
 from planner.tool import TOOL, ToolEnvelope, ToolPart
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 from planner.velocity_optimizer import VelocityLimits, optimize_velocity
 from planner.weights import Weights
 
 __all__ = [
     "Context",
     "Trajectory",
+    "cumulative_arc_length",
+    "N_SAMPLES",
     "Weights",
     "Plan",
     "plan",
@@ -73,6 +78,9 @@ __all__ = [
     "GRIPPER_DOWN_REACH",
     "ArmEnvelope",
     "ARM",
+    "FloatArray",
+    "BoolArray",
+    "IntArray",
     "demonstrators",
     "metrics",
     "load_scenario",

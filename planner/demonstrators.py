@@ -33,7 +33,7 @@ from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.preprocess import resample_arclength
 from planner.tool import TOOL
-from planner.trajectory import N_SAMPLES, Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 NEAR_ZONE = 0.10  # m from the obstacle surface where a person counts as "near" it
 ACCELERATION = 0.4  # m/s² of the start and stop ramps
@@ -93,7 +93,7 @@ class Demonstrator:
     def demonstrate(self, context: Context, rng: np.random.Generator) -> Trajectory:
         """One noisy, irregularly timestamped demonstration in ``context``."""
         dense = _deflect(context, _curve(self.via_points(context, rng)))
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+        s = cumulative_arc_length(dense)
         clearance = np.linalg.norm(dense - context.obstacle_center, axis=1) - context.obstacle_radius
         blend = 1.0 / (1.0 + np.exp((clearance - NEAR_ZONE) / 0.015))
         scale = 1.0 + rng.normal(0.0, 0.05)  # a person never repeats a speed exactly
@@ -120,7 +120,7 @@ class Demonstrator:
 
 def _curve(via: np.ndarray, n: int = 1500) -> np.ndarray:
     """The demonstrated curve: a clamped cubic spline through the via points over chord length (n×3)."""
-    chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(via, axis=0), axis=1))])
+    chord = cumulative_arc_length(via)
     return CubicSpline(chord, via, bc_type="clamped")(np.linspace(0.0, chord[-1], n))
 
 

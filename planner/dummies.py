@@ -32,7 +32,7 @@ from planner.exceptions import InvalidInputError, OptimizationError
 from planner.path_model import sample_path
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
-from planner.trajectory import N_SAMPLES, Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 PREFERENCES = ("close_side", "far_from_obstacle", "high")
 # dummy kind -> the one preference it breaks (the paper's two are "low" and "far_side")
@@ -188,7 +188,7 @@ def _tool_clear(context: Context, x: np.ndarray) -> bool:
 
 
 def _timed(x: np.ndarray, duration: float | None) -> Trajectory:
-    length = float(np.linalg.norm(np.diff(x, axis=0), axis=1).sum())
+    length = float(cumulative_arc_length(x)[-1])
     total = float(duration) if duration is not None else length / DEFAULT_SPEED
     t = np.linspace(0.0, total, x.shape[0])
     v = np.gradient(x, t, axis=0)

@@ -40,7 +40,7 @@ from planner._ops import NumpyOps, safe_norm
 from planner._scene import NumericScene, numeric_scene
 from planner.context import Context
 from planner.exceptions import InvalidWeightsError
-from planner.trajectory import Trajectory
+from planner.trajectory import Trajectory, cumulative_arc_length
 
 FEATURE_SETS = ("rbf", "paper")
 SCALAR_FEATURES = ("height", "obstacle_distance", "obstacle_side", "passing_side")
@@ -229,14 +229,27 @@ def segments(
     context: Context, trajectory: Trajectory, params: FeatureParams = DEFAULT_PARAMS
 ) -> tuple[np.ndarray, np.ndarray]:
     """(mean speed in m/s, near-bin flag) of the M equal-arc-length segments of a trajectory."""
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(trajectory.x, axis=0), axis=1))])
-    bounds = np.linspace(0.0, s[-1], params.n_segments + 1)
+    s = cumulative_arc_length(trajectory.x)
+    bounds, near = segment_bins(context, trajectory.x, s, params)
     t_bounds = np.interp(bounds, s, trajectory.t)
     speeds = np.diff(bounds) / np.maximum(np.diff(t_bounds), 1e-9)
-    mids = 0.5 * (bounds[1:] + bounds[:-1])
-    centre = np.stack([np.interp(mids, s, trajectory.x[:, i]) for i in range(3)], axis=-1)
-    near = np.linalg.norm(centre - context.obstacle_center, axis=1) < params.near_distance
     return speeds, near
+
+
+def segment_bins(
+    context: Context, x: np.ndarray, s: np.ndarray, params: FeatureParams = DEFAULT_PARAMS
+) -> tuple[np.ndarray, np.ndarray]:
+    """(M + 1 segment boundaries as arc lengths in m, M near-bin flags) of the polyline ``x`` (N×3, m).
+
+    ``s`` is :func:`cumulative_arc_length` of ``x``. The M = ``params.n_segments`` segments have
+    equal arc length; a segment is *near* when its mid-point lies within d_c =
+    ``params.near_distance`` of the obstacle centre.
+    """
+    bounds = np.linspace(0.0, s[-1], params.n_segments + 1)
+    mids = 0.5 * (bounds[1:] + bounds[:-1])
+    centre = np.stack([np.interp(mids, s, x[:, i]) for i in range(3)], axis=-1)
+    near = np.linalg.norm(centre - context.obstacle_center, axis=1) < params.near_distance
+    return bounds, near
 
 
 def feature_vectors(

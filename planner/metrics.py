@@ -13,13 +13,13 @@ import numpy as np
 from planner._scene import side_normal
 from planner.context import Context
 from planner.features import DEFAULT_FEATURE_SET, DEFAULT_PARAMS, FeatureParams, feature_vectors, segments
-from planner.trajectory import N_SAMPLES, Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 
 def arclength_points(trajectory: Trajectory, n: int = N_SAMPLES) -> np.ndarray:
     """n positions evenly spaced in arc length along the polyline (no filtering)."""
     x = trajectory.x
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    s = cumulative_arc_length(x)
     grid = np.linspace(0.0, s[-1], n)
     return np.stack([np.interp(grid, s, x[:, i]) for i in range(3)], axis=-1)
 

@@ -18,7 +18,7 @@ from scipy.ndimage import gaussian_filter1d
 
 from planner.context import Context
 from planner.exceptions import InvalidTrajectoryError
-from planner.trajectory import N_SAMPLES, Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 MIN_SAMPLES = 5
 END_TOLERANCE = 0.05  # m: a demonstration must start and end within 5 cm of the context's start/goal
@@ -96,7 +96,7 @@ def _filtered(traj: Trajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _resample(t: np.ndarray, x: np.ndarray, v: np.ndarray, n: int) -> Trajectory:
     """N states evenly spaced in arc length, with the time and velocity at each."""
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    s = cumulative_arc_length(x)
     s = s + np.arange(s.size) * 1e-12  # strictly increasing even where the hand paused
     if s[-1] < MIN_LENGTH:
         raise InvalidTrajectoryError("x", f"the demonstration does not move once filtered (length {s[-1]:.4f} m)")

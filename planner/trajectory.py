@@ -6,8 +6,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from planner._validate import as_array, check_keys
+from planner.arrays import FloatArray
 from planner.exceptions import InvalidTrajectoryError
 
 # N: the paper re-samples every trajectory (plan, demonstration, comparison) to N states
@@ -57,7 +59,7 @@ class Trajectory:
     @property
     def length(self) -> float:
         """Polyline length Σ‖x[k+1] − x[k]‖ in metres."""
-        return float(np.linalg.norm(np.diff(self.x, axis=0), axis=1).sum())
+        return float(cumulative_arc_length(self.x)[-1])
 
     @classmethod
     def from_dict(cls, doc: Any) -> Trajectory:
@@ -71,3 +73,21 @@ class Trajectory:
         if self.v is not None:
             out["v"] = self.v.tolist()
         return out
+
+
+def cumulative_arc_length(x: ArrayLike) -> FloatArray:
+    """Arc length from the first sample to each sample along the polyline through ``x`` (metres).
+
+    For N positions x_0 … x_{N−1} (an N×D array, usually N×3 in metres):
+
+        s_0 = 0,   s_k = Σ_{j<k} ‖x_{j+1} − x_j‖,
+
+    so s has N values, never decreases, and s_{N−1} is the polyline length. Resampling "evenly in
+    arc length" interpolates each coordinate over s.
+
+    Example:
+        >>> cumulative_arc_length([[0, 0, 0], [3, 4, 0], [3, 4, 1]]).tolist()
+        [0.0, 5.0, 6.0]
+    """
+    points = np.asarray(x, dtype=float)
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])

@@ -23,8 +23,8 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from planner.context import Context
-from planner.features import DEFAULT_PARAMS, FeatureParams, speed_rbf
-from planner.trajectory import N_SAMPLES, Trajectory
+from planner.features import DEFAULT_PARAMS, FeatureParams, segment_bins, speed_rbf
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 
 @dataclass(frozen=True)
@@ -68,12 +68,9 @@ def optimize_velocity(
 ) -> VelocitySolution:
     """Time a dense path (K×3 positions, K ≫ M) to maximise R_V + θ_RV·φ_RV; returns N samples."""
     path = np.asarray(path, dtype=float)
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    s = cumulative_arc_length(path)
     m = params.n_segments
-    bounds = np.linspace(0.0, s[-1], m + 1)
-    mids = 0.5 * (bounds[1:] + bounds[:-1])
-    centre = np.stack([np.interp(mids, s, path[:, i]) for i in range(3)], axis=-1)
-    near = np.linalg.norm(centre - context.obstacle_center, axis=1) < params.near_distance
+    bounds, near = segment_bins(context, path, s, params)
     speeds = _best_speeds(np.asarray(theta_v, dtype=float), near, s[-1] / m, limits, params)
     timestamps = np.concatenate([[0.0], np.cumsum((s[-1] / m) / speeds)])
     return VelocitySolution(_timed(path, s, bounds, timestamps, n), timestamps, speeds, near)

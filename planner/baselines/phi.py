@@ -20,7 +20,7 @@ from planner.baselines.phi_features import FeatureSet
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.objective import chomp_cost, chomp_slope
-from planner.trajectory import N_SAMPLES, Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 
 @dataclass(frozen=True)
@@ -162,7 +162,7 @@ class PhiPlanner:
         bunching samples where a feature pays (an artefact, not a learned preference).
         """
         x = self.samples(context, free)
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+        s = cumulative_arc_length(x)
         grid = np.linspace(0.0, s[-1], x.shape[0])
         x = np.column_stack([np.interp(grid, s, x[:, i]) for i in range(3)])
         t = np.linspace(0.0, duration, x.shape[0])

@@ -36,6 +36,10 @@ from planner.weights import Weights
 
 TARGET_MS = 50.0
 TARGET_GAP = 0.005
+# acceptance: worst normalised distance error, closest-approach height and clearance errors (m)
+TARGET_DISTANCE_ERROR = 0.12
+TARGET_HEIGHT_ERROR_M = 0.06
+TARGET_CLEARANCE_ERROR_M = 0.05
 
 
 def run_benchmarks(quick: bool = False) -> dict[str, Any]:
@@ -150,9 +154,9 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
     }
     result["ok"] = (
         result["side_kept"]
-        and result["worst_error"] <= 0.12
-        and result["worst_height_error"] <= 0.06
-        and result["worst_clearance_error"] <= 0.05
+        and result["worst_error"] <= TARGET_DISTANCE_ERROR
+        and result["worst_height_error"] <= TARGET_HEIGHT_ERROR_M
+        and result["worst_clearance_error"] <= TARGET_CLEARANCE_ERROR_M
     )
     return result
 

@@ -64,7 +64,7 @@ class RobotPathObjective:
         1.0
     """
 
-    length_weight: float = 1.0  # same order as α = 1 times a normalised count (issue note)
+    length_weight: float = 1.0  # same order as one learning step: α = 1 times a count in [0, 1]
     obstacle_weight: float = 2.0  # makes grazing the obstacle cost about as much as a 10 % detour
     chomp_epsilon: float = 0.05  # CHOMP starts to push 5 cm from the surface
     margin: float = 0.01  # hard tool clearance from the surface (m): covers the gaps between samples

@@ -52,10 +52,9 @@ FRICTION_SMOOTHING_RAD_S = 0.01
 class ImpedanceGains:
     """Stiffness (N/m, Nm/rad) and damping ratio of the TCP spring, and the null-space posture gain (Nm/rad).
 
-    Defaults: K = 2000 N/m (the issue's prototype value) tracks scenario 1's default plan within
-    0.2 mm (with the feed-forward terms) while a 10 N push still visibly yields 5 mm, as a
-    compliant arm near people should; K_r = 150 Nm/rad keeps the gripper within 0.1° of vertical
-    during that plan.
+    Defaults: K = 2000 N/m tracks scenario 1's default plan within 0.2 mm (with the feed-forward
+    terms) while a 10 N push still visibly yields 5 mm, as a compliant arm near people should;
+    K_r = 150 Nm/rad keeps the gripper within 0.1° of vertical during that plan.
 
     Example:
         >>> ImpedanceGains(stiffness=1500.0).translational_damping   # 2·1·√(1500·3)

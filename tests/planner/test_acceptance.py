@@ -1,5 +1,9 @@
-"""The issue's acceptance targets: learn in scenario 1 from one (mean) demonstration, plan in all three.
+"""Acceptance targets: learn in scenario 1 from one (mean) demonstration, plan in all three scenarios.
 
+In every scenario the plan must keep the person's side of the obstacle, stay within a normalised
+distance error of ``TARGET_DISTANCE_ERROR`` of their path, pass the obstacle within
+``TARGET_HEIGHT_ERROR_M`` of their height and ``TARGET_CLEARANCE_ERROR_M`` of their clearance, and
+show a clear speed preference (near < 0.7 × far, or > 1.4 × far) in its near/far speed ratio.
 Ground truth in each scenario = mean of four noisy demonstrations of the same synthetic person
 (planner.demonstrators: five-via-point splines, not the planner's model). Both feature sets are
 run; the targets are asserted for the default ("rbf") set, and the paper's set is reported and
@@ -10,6 +14,7 @@ import numpy as np
 import pytest
 
 from planner import Weights, learn, load_scenario, metrics, plan
+from planner.bench import TARGET_CLEARANCE_ERROR_M, TARGET_DISTANCE_ERROR, TARGET_HEIGHT_ERROR_M
 from planner.demonstrators import PRESETS, mean_demonstration
 
 SCENARIOS = [load_scenario(f"scenario-{i}") for i in (1, 2, 3)]
@@ -42,9 +47,9 @@ def test_preferences_carry_over_to_new_scenarios(name):
     person, rows = _outcome(name, "rbf")
     for row in rows:
         assert row["side"] == person.side, row
-        assert row["error"] <= 0.12, row
-        assert abs(row["dh"]) <= 0.06, row
-        assert abs(row["dq"]) <= 0.05, row
+        assert row["error"] <= TARGET_DISTANCE_ERROR, row
+        assert abs(row["dh"]) <= TARGET_HEIGHT_ERROR_M, row
+        assert abs(row["dq"]) <= TARGET_CLEARANCE_ERROR_M, row
         if person.speed_near < 0.7 * person.speed_far:
             assert row["ratio"] is not None and row["ratio"] < 1, row
         if person.speed_near > 1.4 * person.speed_far:
@@ -67,7 +72,7 @@ def test_paper_features_keep_the_side_but_lose_height_where_the_default_holds_it
             errs += [abs(r["dh"]) for r in rows]
         worst[feature_set] = max(errs)
     print("worst closest-approach height error:", worst)
-    assert worst["rbf"] <= 0.06 < worst["paper"]
+    assert worst["rbf"] <= TARGET_HEIGHT_ERROR_M < worst["paper"]
 
 
 @pytest.mark.parametrize("name", ["far-low-near", "fast-near"])

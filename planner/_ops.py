@@ -24,7 +24,11 @@ class NumpyOps:
     tanh = staticmethod(np.tanh)
     minimum = staticmethod(np.minimum)
     maximum = staticmethod(np.maximum)
-    where = staticmethod(np.where)
+
+    @staticmethod
+    def where(condition: Any, a: Any, b: Any) -> Any:
+        """``a`` where ``condition`` holds, else ``b`` (elementwise)."""
+        return np.where(condition, a, b)
 
     @staticmethod
     def sum(a: Any) -> Any:
@@ -51,7 +55,10 @@ class CasadiOps:
     tanh = staticmethod(ca.tanh)
     minimum = staticmethod(ca.fmin)
     maximum = staticmethod(ca.fmax)
-    where = staticmethod(ca.if_else)
+
+    @staticmethod
+    def where(condition: Any, a: Any, b: Any) -> Any:
+        return ca.if_else(condition, a, b)
 
     @staticmethod
     def sum(a: Any) -> Any:
@@ -66,7 +73,12 @@ class CasadiOps:
         return ca.vertcat(0, a), ca.vertcat(a, 0)
 
 
-def safe_norm(ops: Any, *components: Any) -> Any:
+# The backend a function of the shared maths is evaluated with. Its quantities are typed Any: a float or
+# numpy array with NumpyOps, a casadi expression with CasadiOps, one duck type no library's typing names.
+Ops = type[NumpyOps] | type[CasadiOps]
+
+
+def safe_norm(ops: Ops, *components: Any) -> Any:
     """√(Σ c² + 1e-12): a Euclidean norm whose gradient stays finite at zero (e.g. at rest)."""
     total = 1e-12
     for c in components:
@@ -74,7 +86,7 @@ def safe_norm(ops: Any, *components: Any) -> Any:
     return ops.sqrt(total)
 
 
-def soft_min(ops: Any, values: list[Any], k: float) -> Any:
+def soft_min(ops: Ops, values: list[Any], k: float) -> Any:
     """v₀ − (1/k) log Σ e^{−k (v_i − v₀)}: never above min_i v_i, at most log(n)/k below it (smooth)."""
     total = 0.0
     for v in values:

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from planner.context import Context
 
 SCENE_SIZE = 17  # start 3, goal 3, centre 3, radius, table, side normal 2, start–goal distance, base 3
@@ -58,7 +59,7 @@ class NumericScene:
         )
 
 
-def side_normal(context: Context) -> np.ndarray:
+def side_normal(context: Context) -> FloatArray:
     """Unit horizontal normal of the side plane, pointing to the side far from the robot base.
 
     The plane is vertical, through the obstacle centre, parallel to start→goal (the paper's
@@ -75,7 +76,7 @@ def side_normal(context: Context) -> np.ndarray:
     return n / np.linalg.norm(n)
 
 
-def scene_vector(context: Context) -> np.ndarray:
+def scene_vector(context: Context) -> FloatArray:
     """The SCENE_SIZE numbers of :class:`NumericScene` for a context."""
     return np.concatenate(
         [

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from planner.exceptions import InvalidInputError
 
 
@@ -40,7 +41,7 @@ def as_array(
     field: str,
     shape: tuple[int | None, ...],
     error: type[InvalidInputError] = InvalidInputError,
-) -> np.ndarray:
+) -> FloatArray:
     """Convert ``value`` to a finite float array of ``shape`` (``None`` = any length)."""
     try:
         arr = np.asarray(value, dtype=float)

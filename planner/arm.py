@@ -39,8 +39,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from planner._ops import NumpyOps, safe_norm
+from planner._ops import NumpyOps, Ops, safe_norm
+from planner.arrays import FloatArray
 
 SHOULDER_Z = 0.333  # m: joint 2 above the base
 UPPER_ARM = float(np.hypot(0.316, 0.0825))  # m: joint 2 → joint 4 (URDF offsets)
@@ -48,7 +50,7 @@ FOREARM = float(np.hypot(0.384, 0.0825))  # m: joint 4 → joint 6
 WRIST_BACK, WRIST_UP = 0.088, 0.21  # m: joint 6 from the TCP, toward the base and up (gripper down)
 
 
-def elbow_and_wrist(ops: Any, points: tuple[Any, Any, Any]) -> tuple[tuple[Any, Any, Any], tuple[Any, Any, Any]]:
+def elbow_and_wrist(ops: Ops, points: tuple[Any, Any, Any]) -> tuple[tuple[Any, Any, Any], tuple[Any, Any, Any]]:
     """Wrist W and elbow E (base-relative x, y, z components) for base-relative TCP points."""
     rho = safe_norm(ops, points[0], points[1])
     ux, uy = points[0] / rho, points[1] / rho  # outward horizontal unit
@@ -71,7 +73,7 @@ class LinkBox:
     low: tuple[float, float, float]
     high: tuple[float, float, float]
 
-    def distance(self, ops: Any, rel: tuple[Any, Any, Any]) -> Any:
+    def distance(self, ops: Ops, rel: tuple[Any, Any, Any]) -> Any:
         """Distance (m) from a point given in the frame (three components) to the box (≥ 0)."""
         gaps = []
         for r, lo, hi in zip(rel, self.low, self.high, strict=True):
@@ -94,7 +96,7 @@ class ArmEnvelope:
     wrist: LinkBox
 
     def frames(
-        self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]
+        self, ops: Ops, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]
     ) -> list[tuple[LinkBox, tuple[Any, Any, Any]]]:
         """Each box with the obstacle centre in its frame (base-relative points and centre)."""
         (wx, wy, wz), (ex, ey, ez) = elbow_and_wrist(ops, points)
@@ -115,18 +117,20 @@ class ArmEnvelope:
         in_wrist = (-(ux * ct[0] + uy * ct[1]), lx * ct[0] + ly * ct[1], ct[2])
         return [(self.forearm, in_forearm), (self.wrist, in_wrist)]
 
-    def distances(self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]) -> list[Any]:
+    def distances(self, ops: Ops, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]) -> list[Any]:
         """Per box, the distance (m) from the obstacle centre at each base-relative TCP sample."""
         return [box.distance(ops, rel) for box, rel in self.frames(ops, points, center)]
 
     def clearance(
-        self, x: np.ndarray, center: np.ndarray, radius: float, robot_base: Any = (0.0, 0.0, 0.0)
-    ) -> np.ndarray:
+        self, x: ArrayLike, center: ArrayLike, radius: float, robot_base: ArrayLike = (0.0, 0.0, 0.0)
+    ) -> FloatArray:
         """Per world TCP point of an N×3 array: the least distance (m) from the sphere to the boxes."""
-        rel = np.asarray(x, dtype=float) - np.asarray(robot_base, dtype=float)
-        c = tuple(float(v) for v in np.asarray(center, dtype=float) - np.asarray(robot_base, dtype=float))
-        d = self.distances(NumpyOps, (rel[..., 0], rel[..., 1], rel[..., 2]), c)
-        return np.min(np.stack(d), axis=0) - float(radius)
+        base = np.asarray(robot_base, dtype=float)
+        rel = np.asarray(x, dtype=float) - base
+        c = np.asarray(center, dtype=float) - base
+        d = self.distances(NumpyOps, (rel[..., 0], rel[..., 1], rel[..., 2]), (c[0], c[1], c[2]))
+        out: FloatArray = np.min(np.stack(d), axis=0) - float(radius)
+        return out
 
 
 # Extents (m) of the links' collision meshes in their frames over 300 gripper-down IK poses spread

@@ -24,7 +24,7 @@ import numpy as np
 
 from planner import metrics
 from planner.arm import ARM
-from planner.context import load_scenario, scenario_names
+from planner.context import Context, load_scenario, scenario_names
 from planner.demonstrators import PRESETS, mean_demonstration
 from planner.learning import learn
 from planner.objective import casadi_functions, evaluate_candidates
@@ -32,6 +32,7 @@ from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.planning import plan
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
+from planner.trajectory import Trajectory
 from planner.weights import Weights
 
 TARGET_MS = 50.0
@@ -70,9 +71,11 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
     return out
 
 
-def _latency(contexts: list, weights: list[Weights], repeats: int) -> dict[str, Any]:
-    per: dict[str, list[float]] = {}
-    cpu, path, vel = [], [], []
+def _latency(contexts: list[Context], weights: list[Weights], repeats: int) -> dict[str, Any]:
+    per: dict[str | None, list[float]] = {}  # by scenario name
+    cpu: list[float] = []
+    path: list[float] = []
+    vel: list[float] = []
     for ctx in contexts:
         for w in weights:
             for _ in range(repeats):
@@ -94,8 +97,8 @@ def _latency(contexts: list, weights: list[Weights], repeats: int) -> dict[str, 
     }
 
 
-def _optimality(contexts: list, weights: list[Weights], spacing: float) -> dict[str, Any]:
-    rows = []
+def _optimality(contexts: list[Context], weights: list[Weights], spacing: float) -> dict[str, Any]:
+    rows: list[dict[str, Any]] = []
     for ctx in contexts:
         grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, spacing)
         for w in weights:
@@ -122,9 +125,9 @@ def _optimality(contexts: list, weights: list[Weights], spacing: float) -> dict[
     }
 
 
-def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> dict[str, Any]:
+def _acceptance(contexts: list[Context], weights: Weights, truths: list[Trajectory], name: str) -> dict[str, Any]:
     person = PRESETS[name]
-    rows = []
+    rows: list[dict[str, Any]] = []
     for ctx, gt in zip(contexts, truths, strict=True):
         tr = plan(ctx, weights).trajectory
         got, want = metrics.closest_approach(ctx, tr), metrics.closest_approach(ctx, gt)

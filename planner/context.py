@@ -3,20 +3,22 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from planner._validate import as_array, as_float, check_keys
+from planner.arrays import FloatArray
 from planner.exceptions import InvalidContextError
 
 _KEYS = ("start", "goal", "obstacle", "table_height", "robot_base")
 _OPTIONAL = ("name",)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Context:
     """Start, goal and obstacle of one carrying task, in the world frame (metres).
 
@@ -33,23 +35,34 @@ class Context:
         1.08
     """
 
-    start: np.ndarray
-    goal: np.ndarray
-    obstacle_center: np.ndarray
+    start: FloatArray
+    goal: FloatArray
+    obstacle_center: FloatArray
     obstacle_radius: float
-    table_height: float = 0.0
-    robot_base: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    name: str | None = None
+    table_height: float
+    robot_base: FloatArray
+    name: str | None
 
-    def __post_init__(self) -> None:
-        for attr in ("start", "goal", "obstacle_center", "robot_base"):
-            arr = as_array(getattr(self, attr), _FIELD[attr], (3,), InvalidContextError)
+    def __init__(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        obstacle_center: ArrayLike,
+        obstacle_radius: float,
+        table_height: float = 0.0,
+        robot_base: ArrayLike = (0.0, 0.0, 0.0),
+        name: str | None = None,
+    ) -> None:
+        points = {"start": start, "goal": goal, "obstacle_center": obstacle_center, "robot_base": robot_base}
+        for attr, value in points.items():
+            arr = as_array(value, _FIELD[attr], (3,), InvalidContextError)
             arr.setflags(write=False)
             object.__setattr__(self, attr, arr)
-        r = as_float(self.obstacle_radius, "obstacle.radius", InvalidContextError)
-        h = as_float(self.table_height, "table_height", InvalidContextError)
+        r = as_float(obstacle_radius, "obstacle.radius", InvalidContextError)
+        h = as_float(table_height, "table_height", InvalidContextError)
         object.__setattr__(self, "obstacle_radius", r)
         object.__setattr__(self, "table_height", h)
+        object.__setattr__(self, "name", name)
         if r <= 0:
             raise InvalidContextError("obstacle.radius", f"must be positive, got {r}")
         if np.linalg.norm(self.goal - self.start) < 1e-3:
@@ -122,4 +135,5 @@ def load_scenario(name: str) -> Context:
 
 def _scenarios() -> dict[str, Any]:
     text = resources.files("planner").joinpath("scenarios.json").read_text()
-    return json.loads(text)
+    table: dict[str, Any] = json.loads(text)
+    return table

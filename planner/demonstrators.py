@@ -29,6 +29,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from planner._scene import side_normal
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.preprocess import resample_arclength
@@ -74,9 +75,12 @@ class Demonstrator:
                 kind = "positive" if name.startswith("speed") else "non-negative"
                 raise InvalidInputError(name, f"must be a finite {kind} number, got {value!r}")
 
-    def via_points(self, context: Context, rng: np.random.Generator | None = None) -> np.ndarray:
+    def via_points(self, context: Context, rng: np.random.Generator | None = None) -> FloatArray:
         """The five via points (5×3) for one demonstration in ``context``."""
-        jitter = (lambda: rng.normal(0.0, self.variation_m)) if rng is not None else (lambda: 0.0)
+
+        def jitter() -> float:
+            return float(rng.normal(0.0, self.variation_m)) if rng is not None else 0.0
+
         start, goal, c = context.start, context.goal, context.obstacle_center
         height = context.table_height + self.height_m + jitter()
         reach = context.obstacle_radius + max(self.clearance_m + jitter(), 0.005)
@@ -102,10 +106,10 @@ class Demonstrator:
         speed = np.minimum(cruise, ramp)
         t_of_s = np.concatenate([[0.0], np.cumsum(np.diff(s) / (0.5 * (speed[1:] + speed[:-1])))])
         duration = t_of_s[-1] + 2 * REST_S
-        t = [0.0]
-        while t[-1] < duration:
-            t.append(t[-1] + rng.uniform(0.01, 0.05))  # an irregular 20–100 Hz stream
-        t = np.array(t[:-1] + [duration])
+        stamps = [0.0]
+        while stamps[-1] < duration:
+            stamps.append(stamps[-1] + rng.uniform(0.01, 0.05))  # an irregular 20–100 Hz stream
+        t = np.array(stamps[:-1] + [duration])
         moving = np.clip(t - REST_S, 0.0, t_of_s[-1])
         idx = np.interp(moving, t_of_s, np.arange(s.size))
         x = np.stack([np.interp(idx, np.arange(s.size), dense[:, i]) for i in range(3)], axis=-1)
@@ -118,13 +122,14 @@ class Demonstrator:
         return [self.demonstrate(context, rng) for _ in range(n)]
 
 
-def _curve(via: np.ndarray, n: int = 1500) -> np.ndarray:
+def _curve(via: FloatArray, n: int = 1500) -> FloatArray:
     """The demonstrated curve: a clamped cubic spline through the via points over chord length (n×3)."""
     chord = cumulative_arc_length(via)
-    return CubicSpline(chord, via, bc_type="clamped")(np.linspace(0.0, chord[-1], n))
+    curve: FloatArray = CubicSpline(chord, via, bc_type="clamped")(np.linspace(0.0, chord[-1], n))
+    return curve
 
 
-def _deflect(context: Context, curve: np.ndarray) -> np.ndarray:
+def _deflect(context: Context, curve: FloatArray) -> FloatArray:
     """The curve (n×3) pushed away from the obstacle centre (never downward) until the tool keeps TOOL_GAP.
 
     Each point moves the least distance (2 mm steps) that clears the tool; the pushes are then
@@ -157,7 +162,7 @@ def mean_demonstration(trajectories: list[Trajectory], n: int = N_SAMPLES) -> Tr
     return Trajectory(
         t=t,
         x=np.mean([r.x for r in resampled], axis=0),
-        v=np.mean([r.v for r in resampled], axis=0),
+        v=np.mean([r.v for r in resampled if r.v is not None], axis=0),  # resampling always sets v
     )
 
 

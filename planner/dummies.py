@@ -27,6 +27,7 @@ import numpy as np
 
 from planner._scene import side_normal
 from planner.arm import ARM
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidInputError, OptimizationError
 from planner.path_model import sample_path
@@ -68,13 +69,13 @@ class Passing:
     clearance: float
 
 
-def obstacle_frame(context: Context) -> tuple[np.ndarray, np.ndarray]:
+def obstacle_frame(context: Context) -> tuple[FloatArray, FloatArray]:
     """(u, l): horizontal unit vectors along start → goal and toward the obstacle's far side."""
     far = np.array([*side_normal(context), 0.0])
     return np.array([far[1], -far[0], 0.0]), far
 
 
-def passing(context: Context, x: np.ndarray) -> Passing:
+def passing(context: Context, x: FloatArray) -> Passing:
     """The :class:`Passing` of positions ``x`` (N×3, metres)."""
     x = np.asarray(x, dtype=float)
     u, far = obstacle_frame(context)
@@ -89,7 +90,7 @@ def preferences_met(context: Context, trajectory: Trajectory) -> dict[str, bool]
     return _met(context, trajectory.x)
 
 
-def _met(context: Context, x: np.ndarray) -> dict[str, bool]:
+def _met(context: Context, x: FloatArray) -> dict[str, bool]:
     p = passing(context, x)
     return {
         "close_side": p.lateral < 0.0,
@@ -146,7 +147,7 @@ def _lateral_for(current: float, distance: float, dz: float) -> float:
     return float(max(current, need))
 
 
-def _feasible_path(context: Context, kind: str, lateral: float, height: float) -> np.ndarray:
+def _feasible_path(context: Context, kind: str, lateral: float, height: float) -> FloatArray:
     """The model through the obstacle-frame passing point, pulled into the gripper-down workspace.
 
     Close-side passes near the base and high far-side passes at the edge of reach are out of it,
@@ -172,14 +173,14 @@ def _feasible_path(context: Context, kind: str, lateral: float, height: float) -
     raise OptimizationError(f"no reachable {kind!r} dummy in this scene: the arm cannot pass there gripper-down")
 
 
-def _in_workspace(context: Context, x: np.ndarray) -> bool:
+def _in_workspace(context: Context, x: FloatArray) -> bool:
     """Every sample where the arm reaches gripper-down (the planner's own reach model) and lifted."""
     return bool(
         GRIPPER_DOWN_REACH.contains(x, context.robot_base).all() and np.all(x[:, 2] >= context.table_height + MIN_LIFT)
     )
 
 
-def _tool_clear(context: Context, x: np.ndarray) -> bool:
+def _tool_clear(context: Context, x: FloatArray) -> bool:
     """Whether the whole tool and the forearm at the TCP samples ``x`` keep TOOL_GAP from the obstacle
     and the tool from the table."""
     c, r = context.obstacle_center, context.obstacle_radius
@@ -187,7 +188,7 @@ def _tool_clear(context: Context, x: np.ndarray) -> bool:
     return bool(gap >= TOOL_GAP and x[:, 2].min() - TOOL.depth >= context.table_height + TOOL_GAP)
 
 
-def _timed(x: np.ndarray, duration: float | None) -> Trajectory:
+def _timed(x: FloatArray, duration: float | None) -> Trajectory:
     length = float(cumulative_arc_length(x)[-1])
     total = float(duration) if duration is not None else length / DEFAULT_SPEED
     t = np.linspace(0.0, total, x.shape[0])

@@ -31,13 +31,16 @@ over all segments of that trajectory (the paper's mean imputation).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from planner._ops import NumpyOps, safe_norm
+from planner._ops import NumpyOps, Ops, safe_norm
 from planner._scene import NumericScene, numeric_scene
+from planner.arrays import BoolArray, FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidWeightsError
 from planner.trajectory import Trajectory, cumulative_arc_length
@@ -101,7 +104,7 @@ def path_size(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> int:
     return sum(n for _, n in path_layout(feature_set, params))
 
 
-def height_terms(ops: Any, h: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> list[Any]:
+def height_terms(ops: Ops, h: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> list[Any]:
     """Features of the height above the table h (m): the sigmoid, then the RBFs ("rbf" set)."""
     out = [1.0 / (1.0 + ops.exp(-params.height_slope * (h - params.height_center)))]
     if feature_set == "rbf":
@@ -110,7 +113,7 @@ def height_terms(ops: Any, h: Any, feature_set: str, params: FeatureParams = DEF
 
 
 def distance_terms(
-    ops: Any, d: Any, radius: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS
+    ops: Ops, d: Any, radius: Any, feature_set: str, params: FeatureParams = DEFAULT_PARAMS
 ) -> list[Any]:
     """Features of the distance d (m) to the obstacle centre: e^{−βd²}, then clearance RBFs."""
     out = [ops.exp(-params.distance_shape * d * d)]
@@ -120,13 +123,13 @@ def distance_terms(
     return out
 
 
-def side_term(ops: Any, lateral: Any, params: FeatureParams = DEFAULT_PARAMS, shape: float | None = None) -> Any:
+def side_term(ops: Ops, lateral: Any, params: FeatureParams = DEFAULT_PARAMS, shape: float | None = None) -> Any:
     """The obstacle-side feature 2/(1 + e^{γS}) − 1 of the signed lateral distance S (m, + far side)."""
     return 2.0 / (1.0 + ops.exp((params.side_shape if shape is None else shape) * lateral)) - 1.0
 
 
 def pass_weights(
-    ops: Any, scene: NumericScene, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
+    ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
 ) -> Any:
     """Arc-length weights × e^{−q/κ} (q = clearance): they concentrate where the path passes the obstacle.
 
@@ -149,7 +152,7 @@ def term_groups(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tup
     return height, distance, 2
 
 
-def sample_geometry(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+def sample_geometry(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
     """(height above the table, distance to the obstacle centre, signed lateral distance S)."""
     px, py, pz = points
     c, n = scene.center, scene.normal
@@ -158,7 +161,7 @@ def sample_geometry(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any])
 
 
 def sample_features(
-    ops: Any,
+    ops: Ops,
     scene: NumericScene,
     feature_set: str,
     points: tuple[Any, Any, Any],
@@ -176,7 +179,7 @@ def sample_features(
     return out + [side_term(ops, lateral, params, params.pass_side_shape)]
 
 
-def arc_weights(ops: Any, points: tuple[Any, Any, Any]) -> Any:
+def arc_weights(ops: Ops, points: tuple[Any, Any, Any]) -> Any:
     """Trapezoid arc-length weights: half the length of the polyline segments on either side."""
     seg = safe_norm(ops, *(ops.diff(p) for p in points))
     before, after = ops.pad(seg)
@@ -184,7 +187,7 @@ def arc_weights(ops: Any, points: tuple[Any, Any, Any]) -> Any:
 
 
 def path_counts(
-    ops: Any,
+    ops: Ops,
     scene: NumericScene,
     feature_set: str,
     points: tuple[Any, Any, Any],
@@ -201,33 +204,33 @@ def path_counts(
 
 
 def path_features(
-    context: Context, x: np.ndarray, feature_set: str = DEFAULT_FEATURE_SET, params: FeatureParams = DEFAULT_PARAMS
-) -> np.ndarray:
-    """Per-sample path features of an N×3 position array: an N×P matrix (P = :func:`path_size`)."""
-    x = np.asarray(x, dtype=float)
-    return np.stack(
-        sample_features(NumpyOps, numeric_scene(context), feature_set, (x[:, 0], x[:, 1], x[:, 2]), params), axis=-1
-    )
+    context: Context, x: ArrayLike, feature_set: str = DEFAULT_FEATURE_SET, params: FeatureParams = DEFAULT_PARAMS
+) -> FloatArray:
+    """Per-sample path features of an N×3 position array (m): an N×P matrix (P = :func:`path_size`)."""
+    p = np.asarray(x, dtype=float)
+    phis = sample_features(NumpyOps, numeric_scene(context), feature_set, (p[:, 0], p[:, 1], p[:, 2]), params)
+    return np.stack(phis, axis=-1)
 
 
-def speed_rbf(speed: np.ndarray, params: FeatureParams = DEFAULT_PARAMS) -> np.ndarray:
-    """ψ_j(v̄) for each speed: an array of shape speed.shape + (n,)."""
-    c = np.asarray(params.speed_centers)
-    return np.exp(-(((np.asarray(speed)[..., None] - c) / params.speed_width) ** 2))
+def speed_rbf(speed: ArrayLike, params: FeatureParams = DEFAULT_PARAMS) -> FloatArray:
+    """ψ_j(v̄) for each speed (m/s): an array of shape speed.shape + (n,)."""
+    c = np.asarray(params.speed_centers, dtype=float)
+    psi: FloatArray = np.exp(-(((np.asarray(speed, dtype=float)[..., None] - c) / params.speed_width) ** 2))
+    return psi
 
 
-def velocity_features(speeds: np.ndarray, near: np.ndarray, params: FeatureParams = DEFAULT_PARAMS) -> np.ndarray:
-    """Φ_V as a 2×n array (row 0 ``near``, row 1 ``far``) from segment mean speeds and bin flags."""
+def velocity_features(speeds: ArrayLike, near: ArrayLike, params: FeatureParams = DEFAULT_PARAMS) -> FloatArray:
+    """Φ_V as a 2×n array (row 0 ``near``, row 1 ``far``) from segment mean speeds (m/s) and bin flags."""
     psi = speed_rbf(speeds, params)
-    near = np.asarray(near, dtype=bool)
+    is_near = np.asarray(near, dtype=bool)
     overall = psi.mean(axis=0)  # imputation value for an empty bin
-    rows = [psi[mask].mean(axis=0) if mask.any() else overall for mask in (near, ~near)]
+    rows = [psi[mask].mean(axis=0) if mask.any() else overall for mask in (is_near, ~is_near)]
     return np.stack(rows)
 
 
 def segments(
     context: Context, trajectory: Trajectory, params: FeatureParams = DEFAULT_PARAMS
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[FloatArray, BoolArray]:
     """(mean speed in m/s, near-bin flag) of the M equal-arc-length segments of a trajectory."""
     s = cumulative_arc_length(trajectory.x)
     bounds, near = segment_bins(context, trajectory.x, s, params)
@@ -237,8 +240,8 @@ def segments(
 
 
 def segment_bins(
-    context: Context, x: np.ndarray, s: np.ndarray, params: FeatureParams = DEFAULT_PARAMS
-) -> tuple[np.ndarray, np.ndarray]:
+    context: Context, x: FloatArray, s: FloatArray, params: FeatureParams = DEFAULT_PARAMS
+) -> tuple[FloatArray, BoolArray]:
     """(M + 1 segment boundaries as arc lengths in m, M near-bin flags) of the polyline ``x`` (N×3, m).
 
     ``s`` is :func:`cumulative_arc_length` of ``x``. The M = ``params.n_segments`` segments have
@@ -257,7 +260,7 @@ def feature_vectors(
     trajectory: Trajectory,
     feature_set: str = DEFAULT_FEATURE_SET,
     params: FeatureParams = DEFAULT_PARAMS,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[FloatArray, FloatArray]:
     """(Φ_P as a flat vector, Φ_V as a 2×n array) of a trajectory, normalised as described above."""
     x = trajectory.x
     phi_p = path_counts(NumpyOps, numeric_scene(context), feature_set, (x[:, 0], x[:, 1], x[:, 2]), params)
@@ -268,7 +271,7 @@ def feature_vectors(
 
 def feature_counts(
     context: Context,
-    trajectory: Trajectory | dict,
+    trajectory: Trajectory | Mapping[str, Any],
     feature_set: str = DEFAULT_FEATURE_SET,
     params: FeatureParams = DEFAULT_PARAMS,
 ) -> dict[str, Any]:
@@ -290,12 +293,13 @@ def feature_counts(
     }
 
 
-def unflatten_path(flat: np.ndarray, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> dict[str, Any]:
+def unflatten_path(flat: ArrayLike, feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> dict[str, Any]:
     """Split a flat path vector into the named JSON blocks (scalars stay scalars)."""
+    values = np.asarray(flat, dtype=float)
     out: dict[str, Any] = {}
     i = 0
     for name, n in path_layout(feature_set, params):
-        block = np.asarray(flat[i : i + n], dtype=float)
+        block = values[i : i + n]
         out[name] = float(block[0]) if name in SCALAR_FEATURES else block.tolist()
         i += n
     return out

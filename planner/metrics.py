@@ -11,12 +11,13 @@ from typing import Any
 import numpy as np
 
 from planner._scene import side_normal
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.features import DEFAULT_FEATURE_SET, DEFAULT_PARAMS, FeatureParams, feature_vectors, segments
 from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 
-def arclength_points(trajectory: Trajectory, n: int = N_SAMPLES) -> np.ndarray:
+def arclength_points(trajectory: Trajectory, n: int = N_SAMPLES) -> FloatArray:
     """n positions evenly spaced in arc length along the polyline (no filtering)."""
     x = trajectory.x
     s = cumulative_arc_length(x)

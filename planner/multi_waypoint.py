@@ -28,8 +28,9 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import minimize
 
-from planner._ops import CasadiOps, NumpyOps, safe_norm
+from planner._ops import CasadiOps, NumpyOps, Ops, safe_norm
 from planner._scene import SCENE_SIZE, NumericScene, numeric_scene, scene_vector
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import path_size
@@ -45,7 +46,7 @@ MAX_WAYPOINTS = 6
 
 
 def spline_points_multi(
-    ops: Any, scene: NumericScene, waypoints: list[tuple[Any, Any, Any]], s: Any
+    ops: Ops, scene: NumericScene, waypoints: list[tuple[Any, Any, Any]], s: Any
 ) -> tuple[Any, Any, Any]:
     """Positions (x, y, z components) at normalised times ``s`` for m middle waypoints."""
     pts = [tuple(scene.start), *waypoints, tuple(scene.goal)]
@@ -62,7 +63,8 @@ def spline_points_multi(
         knots.append(knots[-1] + hi)
     m = len(waypoints)
     # Thomas algorithm for h_i v_{i-1} + 2(h_{i-1} + h_i) v_i + h_{i-1} v_{i+1} = rhs_i, v_0 = v_{m+1} = 0
-    cp, denoms = [], []
+    cp: list[Any] = []
+    denoms: list[Any] = []
     for i in range(1, m + 1):
         denom = 2 * (h[i - 1] + h[i]) - (h[i] * cp[-1] if cp else 0.0)
         denoms.append(denom)
@@ -70,7 +72,7 @@ def spline_points_multi(
     out = []
     for axis in range(3):
         p = [q[axis] for q in pts]
-        dp = []
+        dp: list[Any] = []
         for i in range(1, m + 1):
             rhs = 3 * (h[i] * (p[i] - p[i - 1]) / h[i - 1] + h[i - 1] * (p[i + 1] - p[i]) / h[i])
             dp.append((rhs - (h[i] * dp[-1] if dp else 0.0)) / denoms[i - 1])
@@ -86,15 +88,15 @@ def spline_points_multi(
     return out[0], out[1], out[2]
 
 
-def sample_path_multi(context: Context, waypoints: np.ndarray, n: int = N_SAMPLES) -> np.ndarray:
+def sample_path_multi(context: Context, waypoints: FloatArray, n: int = N_SAMPLES) -> FloatArray:
     """The model's n×3 positions at uniform normalised time for an m×3 array of middle waypoints."""
     w = _as_waypoints(waypoints)
-    comps = [tuple(np.array([[v]]) for v in row) for row in w]
+    comps = [(np.array([[x]]), np.array([[y]]), np.array([[z]])) for x, y, z in w]
     px, py, pz = spline_points_multi(NumpyOps, numeric_scene(context), comps, np.linspace(0, 1, n))
     return np.stack([np.ravel(px), np.ravel(py), np.ravel(pz)], axis=-1)
 
 
-def evaluate_multi(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[float, bool]:
+def evaluate_multi(context: Context, weights: Weights, waypoints: FloatArray) -> tuple[float, bool]:
     """Exact J and feasibility (collision, table, reach) of one set of m middle waypoints."""
     scene = numeric_scene(context)
     x = sample_path_multi(context, waypoints)
@@ -143,7 +145,7 @@ def optimize_path_multi(
     scene, theta = scene_vector(context), weights.path
     centre = context.robot_base + np.asarray(region.shoulder)
 
-    def neg(p: np.ndarray) -> tuple[float, np.ndarray]:
+    def neg(p: FloatArray) -> tuple[float, FloatArray]:
         value, grad = f(p, scene, theta)
         return -float(value), -np.asarray(grad).ravel()
 
@@ -179,14 +181,14 @@ def optimize_path_multi(
     return PathSolution(best, best_v, single.grid_value, single.local_solves + 1)
 
 
-def _ball_jacobian(p: np.ndarray, centre: np.ndarray, m: int) -> np.ndarray:
+def _ball_jacobian(p: FloatArray, centre: FloatArray, m: int) -> FloatArray:
     jac = np.zeros((m, 3 * m))
     for i, row in enumerate(p.reshape(m, 3)):
         jac[i, 3 * i : 3 * i + 3] = -2 * (row - centre)
     return jac
 
 
-def _as_waypoints(waypoints: Any) -> np.ndarray:
+def _as_waypoints(waypoints: Any) -> FloatArray:
     w = np.asarray(waypoints, dtype=float)
     if w.ndim != 2 or w.shape[1] != 3 or w.shape[0] < 1 or not np.all(np.isfinite(w)):
         raise InvalidInputError("waypoints", f"expected an m×3 array of finite numbers, got shape {w.shape}")

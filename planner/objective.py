@@ -29,11 +29,13 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
-from planner._ops import CasadiOps, NumpyOps, safe_norm, soft_min
+from planner._ops import CasadiOps, NumpyOps, Ops, safe_norm, soft_min
 from planner._scene import SCENE_SIZE, NumericScene, numeric_scene
 from planner._validate import as_array
 from planner.arm import ARM
+from planner.arrays import BoolArray, FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import (
@@ -79,7 +81,7 @@ SCREEN_MARGIN = 0.01  # m of extra clearance demanded while screening with fewer
 FEASIBILITY_TOL = 1e-6
 
 
-def chomp_cost(ops: Any, d: Any, eps: float) -> Any:
+def chomp_cost(ops: Ops, d: Any, eps: float) -> Any:
     """CHOMP's obstacle cost c(d) (Zucker et al. 2013) for signed clearance ``d`` and influence ``eps`` (m).
 
     c = eps/2 − d inside (d < 0), (d − eps)²/(2 eps) within eps of the surface, 0 beyond.
@@ -87,12 +89,12 @@ def chomp_cost(ops: Any, d: Any, eps: float) -> Any:
     return ops.where(d < 0, -d + 0.5 * eps, ops.where(d < eps, (d - eps) ** 2 / (2 * eps), 0.0 * d))
 
 
-def chomp_slope(d: np.ndarray, eps: float) -> np.ndarray:
+def chomp_slope(d: FloatArray, eps: float) -> FloatArray:
     """dc/dd of :func:`chomp_cost` (numpy), for callers that write their own gradients."""
     return np.where(d < 0, -1.0, np.where(d < eps, (d - eps) / eps, 0.0))
 
 
-def path_value(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any], human: Any) -> Any:
+def path_value(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any], human: Any) -> Any:
     """J from the spline samples and the human reward R_P = θ_HP·Φ_P (computed by the caller)."""
     w = arc_weights(ops, points)
     length = ops.sum(w)
@@ -104,7 +106,7 @@ def path_value(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any], huma
     return human + robot
 
 
-def exact_reward(ops: Any, scene: NumericScene, feature_set: str, theta: Any, points: tuple[Any, Any, Any]) -> Any:
+def exact_reward(ops: Ops, scene: NumericScene, feature_set: str, theta: Any, points: tuple[Any, Any, Any]) -> Any:
     """R_P = Σ_i θ_i Φ_i, with every count evaluated exactly."""
     reward = 0.0
     for i, phi in enumerate(path_counts(ops, scene, feature_set, points, DEFAULT_PARAMS)):
@@ -112,7 +114,7 @@ def exact_reward(ops: Any, scene: NumericScene, feature_set: str, theta: Any, po
     return reward
 
 
-def table_reward(scene: NumericScene, weights: Weights) -> Callable[[tuple[Any, Any, Any]], np.ndarray]:
+def table_reward(scene: NumericScene, weights: Weights) -> Callable[[tuple[Any, Any, Any]], FloatArray]:
     """R_P through 1-D lookup tables (numpy): fast screening of many candidates.
 
     Every arc-length-averaged feature depends on the height, the obstacle distance or the side
@@ -127,12 +129,12 @@ def table_reward(scene: NumericScene, weights: Weights) -> Callable[[tuple[Any, 
     g_h = theta[height_idx] @ np.stack(height_terms(NumpyOps, h_grid, weights.feature_set))
     g_d = theta[distance_idx] @ np.stack(distance_terms(NumpyOps, d_grid, float(scene.radius), weights.feature_set))
 
-    def reward(points: tuple[Any, Any, Any]) -> np.ndarray:
+    def reward(points: tuple[Any, Any, Any]) -> FloatArray:
         h, d, lateral = sample_geometry(NumpyOps, scene, points)
         side = side_term(NumpyOps, lateral)
         r = np.interp(h, h_grid, g_h) + np.interp(d, d_grid, g_d) + theta[side_idx] * side
         w = arc_weights(NumpyOps, points)
-        out = np.sum(w * r, axis=-1) / np.sum(w, axis=-1)
+        out: FloatArray = np.sum(w * r, axis=-1) / np.sum(w, axis=-1)
         if weights.feature_set == "rbf":
             wp = pass_weights(NumpyOps, scene, points)
             steep = side_term(NumpyOps, lateral, shape=DEFAULT_PARAMS.pass_side_shape)
@@ -142,7 +144,7 @@ def table_reward(scene: NumericScene, weights: Weights) -> Callable[[tuple[Any, 
     return reward
 
 
-def body_clearance(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any]) -> Any:
+def body_clearance(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any]) -> Any:
     """Smooth clearance (m) from the obstacle surface of the tool's boxes and the arm's forearm and
     wrist boxes (:data:`planner.arm.ARM`), per TCP sample: one soft minimum over all of them."""
     tool = TOOL.part_distances(ops, points, scene.center)
@@ -150,7 +152,7 @@ def body_clearance(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any]) 
     return soft_min(ops, [d - scene.radius for d in tool + arm], TOOL.softness)
 
 
-def clearance_margin(ops: Any, scene: NumericScene) -> Any:
+def clearance_margin(ops: Ops, scene: NumericScene) -> Any:
     """The hard clearance margin: ROBOT.margin, or half the clearance at the start or goal if smaller
     (a context may put the tool closer than the margin; the path must still be able to leave). A
     negative end clearance (only the conservative forearm box can overlap there: the tool is refused
@@ -162,7 +164,7 @@ def clearance_margin(ops: Any, scene: NumericScene) -> Any:
     return margin
 
 
-def reach_slack(ops: Any, scene: NumericScene) -> Any:
+def reach_slack(ops: Ops, scene: NumericScene) -> Any:
     """How far (m, ≥ 0) the path may leave the gripper-down reach model: 0, or as far as the start
     or goal already lies outside it (a context may start there; the path must still be able to leave)."""
     slack = 0.0
@@ -171,7 +173,7 @@ def reach_slack(ops: Any, scene: NumericScene) -> Any:
     return slack
 
 
-def constraint_values(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+def constraint_values(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
     """(the tool and forearm boxes' smooth clearance − margin, the TCP's height above its floor,
     the gripper-down reach margin) per sample; feasible when all three are ≥ 0.
 
@@ -188,7 +190,7 @@ def constraint_values(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any
     return q - clearance_margin(ops, scene), points[2] - (scene.table + lift), reach
 
 
-def feasible_samples(ops: Any, scene: NumericScene, points: tuple[Any, Any, Any], tol: float = 0.0) -> Any:
+def feasible_samples(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any], tol: float = 0.0) -> Any:
     """Whether every sample of each candidate meets all constraints (numpy: bool per candidate)."""
     return np.all([g.min(axis=-1) >= -tol for g in constraint_values(ops, scene, points)], axis=0)
 
@@ -197,19 +199,20 @@ def _relative(points: tuple[Any, Any, Any], base: tuple[Any, Any, Any]) -> tuple
     return points[0] - base[0], points[1] - base[1], points[2] - base[2]
 
 
-def evaluate_candidates(context: Context, weights: Weights, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def evaluate_candidates(context: Context, weights: Weights, waypoints: ArrayLike) -> tuple[FloatArray, BoolArray]:
     """Exact J and feasibility of K candidate waypoints (K×3): arrays (K,) and bool (K,)."""
     scene = numeric_scene(context)
     w = np.asarray(waypoints, dtype=float)
     points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, N_SAMPLES))
     reward = exact_reward(NumpyOps, scene, weights.feature_set, weights.path, points)
-    feasible = feasible_samples(NumpyOps, scene, points, FEASIBILITY_TOL)
-    return path_value(NumpyOps, scene, points, reward), feasible
+    feasible: BoolArray = feasible_samples(NumpyOps, scene, points, FEASIBILITY_TOL)
+    value: FloatArray = path_value(NumpyOps, scene, points, reward)
+    return value, feasible
 
 
 def screen_candidates(
-    context: Context, weights: Weights, waypoints: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    context: Context, weights: Weights, waypoints: ArrayLike
+) -> tuple[FloatArray, BoolArray, FloatArray]:
     """Approximate J, feasibility and worst constraint margin (m, < 0 violated) for ranking a grid:
     :func:`table_reward`, SCREEN_SAMPLES samples.
 
@@ -225,9 +228,9 @@ def screen_candidates(
     g_obs, g_table, g_reach = constraint_values(NumpyOps, scene, points)
     extra = min(SCREEN_MARGIN, float(clearance_margin(NumpyOps, scene)))
     closest, above = g_obs.min(axis=-1), (g_table.min(axis=-1) >= 0) & (g_reach.min(axis=-1) >= 0)
-    margin = np.minimum(closest, np.minimum(g_table.min(axis=-1), g_reach.min(axis=-1)))
-    feasible = (closest >= extra) & above
-    values = path_value(NumpyOps, scene, points, table_reward(scene, weights)(points))
+    margin: FloatArray = np.minimum(closest, np.minimum(g_table.min(axis=-1), g_reach.min(axis=-1)))
+    feasible: BoolArray = (closest >= extra) & above
+    values: FloatArray = path_value(NumpyOps, scene, points, table_reward(scene, weights)(points))
     band = np.flatnonzero((closest >= 0) & (closest < extra) & above)
     if band.size:
         values[band], feasible[band] = evaluate_candidates(context, weights, w[band])

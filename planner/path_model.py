@@ -15,8 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from planner._ops import NumpyOps, safe_norm
+from planner._ops import NumpyOps, Ops, safe_norm
 from planner._scene import NumericScene, numeric_scene
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.trajectory import N_SAMPLES
 
@@ -24,7 +25,7 @@ TAU_MIN, TAU_MAX = 0.1, 0.9  # keeps both spline pieces at least 10 % of the dur
 TAU_BAND = 0.05  # half-width of the rounded corners of the clip
 
 
-def time_fraction(ops: Any, scene: NumericScene, waypoint: tuple[Any, Any, Any]) -> Any:
+def time_fraction(ops: Ops, scene: NumericScene, waypoint: tuple[Any, Any, Any]) -> Any:
     """τ = clip(‖p_m − start‖ / ‖goal − start‖, TAU_MIN, TAU_MAX), with C¹-rounded corners.
 
     A hard clip puts a concave kink into J along the sphere where it starts to bind, and
@@ -40,7 +41,7 @@ def time_fraction(ops: Any, scene: NumericScene, waypoint: tuple[Any, Any, Any])
     )
 
 
-def spline_points(ops: Any, scene: NumericScene, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any, Any]:
+def spline_points(ops: Ops, scene: NumericScene, waypoint: tuple[Any, Any, Any], s: Any) -> tuple[Any, Any, Any]:
     """Positions (x, y, z components) of the model at normalised times ``s`` ∈ [0, 1].
 
     ``waypoint`` holds the three coordinates of p_m (numpy arrays of shape (K, 1) for K candidates,
@@ -53,7 +54,7 @@ def spline_points(ops: Any, scene: NumericScene, waypoint: tuple[Any, Any, Any],
     return tuple(c0 * p0 + c1 * p1 + c2 * p2 for p0, p1, p2 in zip(scene.start, waypoint, scene.goal, strict=True))
 
 
-def spline_basis(ops: Any, tau: Any, s: Any) -> tuple[Any, Any, Any]:
+def spline_basis(ops: Ops, tau: Any, s: Any) -> tuple[Any, Any, Any]:
     """Blend weights (c₀, c₁, c₂) of start, p_m and goal at times ``s`` for knot fraction τ."""
     a0 = -1.5 * (1.0 - tau) / tau  # v₁ = a0·p₀ + a1·p₁ + a2·p₂
     a2 = 1.5 * tau / (1.0 - tau)
@@ -69,7 +70,7 @@ def spline_basis(ops: Any, tau: Any, s: Any) -> tuple[Any, Any, Any]:
     return c0, c1, c2
 
 
-def sample_path(context: Context, waypoint: np.ndarray, n: int = N_SAMPLES) -> np.ndarray:
+def sample_path(context: Context, waypoint: FloatArray, n: int = N_SAMPLES) -> FloatArray:
     """The model's N×3 positions at uniform normalised time, for one middle waypoint (metres).
 
     Example:

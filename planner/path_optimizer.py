@@ -16,6 +16,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from planner._scene import scene_vector
+from planner.arrays import BoolArray, FloatArray, IntArray
 from planner.context import Context
 from planner.exceptions import OptimizationError
 from planner.objective import casadi_functions, evaluate_candidates, screen_candidates
@@ -43,28 +44,32 @@ class SearchRegion:
     shoulder: tuple[float, float, float] = (0.0, 0.0, 0.333)
     reach: float = 0.8
 
-    def bounds(self, table_height: float) -> tuple[np.ndarray, np.ndarray]:
+    def bounds(self, table_height: float) -> tuple[FloatArray, FloatArray]:
+        """(lower, upper) corners of the box (m) for a table at ``table_height``."""
         lo = np.array([self.x[0], self.y[0], table_height + self.z_above_table])
         hi = np.array([self.x[1], self.y[1], self.z_max])
         return lo, hi
 
-    def contains(self, points: np.ndarray, table_height: float, robot_base: np.ndarray) -> np.ndarray:
+    def contains(self, points: FloatArray, table_height: float, robot_base: FloatArray) -> BoolArray:
         """Boolean mask of the K×3 points inside the region (base-relative ball)."""
         lo, hi = self.bounds(table_height)
         inside = np.all((points >= lo - 1e-9) & (points <= hi + 1e-9), axis=-1)
-        return inside & (np.linalg.norm(points - (robot_base + self.shoulder), axis=-1) <= self.reach + 1e-9)
+        in_reach = np.linalg.norm(points - (robot_base + self.shoulder), axis=-1) <= self.reach + 1e-9
+        mask: BoolArray = inside & in_reach
+        return mask
 
-    def lattice(self, table_height: float, robot_base: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    def lattice(self, table_height: float, robot_base: FloatArray, spacing: float) -> tuple[FloatArray, BoolArray]:
         """The box's regular lattice at roughly ``spacing`` metres (A×B×C×3) and which points are inside."""
         lo, hi = self.bounds(table_height)
         axes = [np.linspace(a, b, max(2, int(round((b - a) / spacing)) + 1)) for a, b in zip(lo, hi, strict=True)]
         pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
         return pts, self.contains(pts, table_height, robot_base)
 
-    def grid(self, table_height: float, robot_base: np.ndarray, spacing: float) -> np.ndarray:
+    def grid(self, table_height: float, robot_base: FloatArray, spacing: float) -> FloatArray:
         """Grid points of the region at roughly ``spacing`` metres (K×3)."""
         pts, inside = self.lattice(table_height, robot_base, spacing)
-        return pts[inside]
+        inner: FloatArray = pts[inside]
+        return inner
 
 
 DEFAULT_REGION = SearchRegion()
@@ -80,7 +85,7 @@ LOCAL_FTOL = 1e-7  # J is O(1): far below the 0.5 % optimality budget
 class PathSolution:
     """The optimal middle waypoint (m), its objective value and the number of local solves."""
 
-    waypoint: np.ndarray
+    waypoint: FloatArray
     value: float
     grid_value: float
     local_solves: int
@@ -134,15 +139,16 @@ def _check_ends_clear(context: Context) -> None:
             )
 
 
-def _seeds(inside: np.ndarray, values: np.ndarray) -> np.ndarray:
+def _seeds(inside: BoolArray, values: FloatArray) -> IntArray:
     """Indices (into the grid) of the N_SEEDS best local maxima of ``values`` (−inf: excluded)."""
     field = np.full(inside.shape, -np.inf)
     field[inside] = values
     peaks = np.flatnonzero(_local_maxima(field)[inside])
-    return peaks[np.argsort(-values[peaks])][:N_SEEDS]
+    best: IntArray = peaks[np.argsort(-values[peaks])][:N_SEEDS]
+    return best
 
 
-def _local_maxima(field: np.ndarray) -> np.ndarray:
+def _local_maxima(field: FloatArray) -> BoolArray:
     """Finite lattice points at least as high as all 26 neighbours (one per basin, ties aside)."""
     padded = np.pad(field, 1, constant_values=-np.inf)
     a, b, c = field.shape
@@ -156,8 +162,8 @@ def _local_maxima(field: np.ndarray) -> np.ndarray:
 
 
 def _refine(
-    context: Context, weights: Weights, region: SearchRegion, seed: np.ndarray, box_first: bool = True
-) -> tuple[np.ndarray, float]:
+    context: Context, weights: Weights, region: SearchRegion, seed: FloatArray, box_first: bool = True
+) -> tuple[FloatArray, float]:
     """Exact-derivative local ascent from ``seed``; returns the seed itself if that stays better
     (an infeasible seed never: its value is −inf).
 
@@ -171,11 +177,11 @@ def _refine(
     centre = context.robot_base + np.asarray(region.shoulder)
     lo, hi = region.bounds(context.table_height)
 
-    def neg(p: np.ndarray) -> tuple[float, np.ndarray]:
+    def neg(p: FloatArray) -> tuple[float, FloatArray]:
         value, grad = f(p, scene, theta)
         return -float(value), -np.asarray(grad).ravel()
 
-    def pick(candidate: np.ndarray) -> tuple[np.ndarray, float, bool]:
+    def pick(candidate: FloatArray) -> tuple[FloatArray, float, bool]:
         points = np.stack([seed, np.clip(candidate, lo, hi)])
         values, feasible = evaluate_candidates(context, weights, points)
         feasible &= region.contains(points, context.table_height, context.robot_base)

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidContextError, InvalidInputError, InvalidWeightsError
 from planner.multi_waypoint import MAX_WAYPOINTS, optimize_path_multi, sample_path_multi
@@ -38,9 +39,9 @@ class Plan:
     """
 
     trajectory: Trajectory
-    waypoints: np.ndarray
-    segment_times: np.ndarray
-    segment_speeds: np.ndarray
+    waypoints: FloatArray
+    segment_times: FloatArray
+    segment_speeds: FloatArray
     path_value: float
     feature_set: str
     timings: dict[str, float]
@@ -75,7 +76,7 @@ def as_inputs(context: Any, weights: Any) -> tuple[Context, Weights]:
 
 def plan(
     context: Context,
-    weights: Weights | dict | None = None,
+    weights: Weights | Mapping[str, Any] | None = None,
     region: SearchRegion = DEFAULT_REGION,
     limits: VelocityLimits = LIMITS,
     n_waypoints: int = 1,

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidTrajectoryError
 from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
@@ -76,7 +77,7 @@ def resample_arclength(trajectory: Trajectory, n: int = N_SAMPLES) -> Trajectory
     return _resample(*_filtered(trajectory), n)
 
 
-def _filtered(traj: Trajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _filtered(traj: Trajectory) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(t, x, v) on a uniform clock after low-pass filtering and trimming the rest at both ends."""
     k = max(int(np.ceil(traj.duration * RATE)) + 1, MIN_SAMPLES)
     t = np.linspace(traj.t[0], traj.t[-1], k)
@@ -94,7 +95,7 @@ def _filtered(traj: Trajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return t, x, v
 
 
-def _resample(t: np.ndarray, x: np.ndarray, v: np.ndarray, n: int) -> Trajectory:
+def _resample(t: FloatArray, x: FloatArray, v: FloatArray, n: int) -> Trajectory:
     """N states evenly spaced in arc length, with the time and velocity at each."""
     s = cumulative_arc_length(x)
     s = s + np.arange(s.size) * 1e-12  # strictly increasing even where the hand paused

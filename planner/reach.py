@@ -41,8 +41,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from planner._ops import NumpyOps, safe_norm, soft_min
+from planner._ops import NumpyOps, Ops, safe_norm, soft_min
+from planner.arrays import BoolArray, FloatArray
 
 
 @dataclass(frozen=True)
@@ -67,7 +69,7 @@ class ReachModel:
     z_max: float = 0.74  # m: TCP ceiling, 1 cm under the calibrated range (module doc)
     softness: float = 500.0  # k (1/m) of the soft minimum, as for the tool clearance
 
-    def terms(self, ops: Any, points: tuple[Any, Any, Any]) -> list[Any]:
+    def terms(self, ops: Ops, points: tuple[Any, Any, Any]) -> list[Any]:
         """The five bounds' margins (m) per sample, for base-relative TCP components."""
         s = self.shoulder
         r = safe_norm(ops, points[0] - s[0], points[1] - s[1], points[2] + self.wrist_above_tcp - s[2])
@@ -76,16 +78,17 @@ class ReachModel:
         wedge = radial * np.cos(self.blocked_half_width) - along
         return [self.r_max - r, r - self.r_min, radial - self.min_radial, wedge, self.z_max - points[2]]
 
-    def smooth_margin(self, ops: Any, points: tuple[Any, Any, Any]) -> Any:
+    def smooth_margin(self, ops: Ops, points: tuple[Any, Any, Any]) -> Any:
         """The soft-minimum margin g (m) per sample, for base-relative TCP components (either backend)."""
         return soft_min(ops, self.terms(ops, points), self.softness)
 
-    def margin(self, x: np.ndarray, robot_base: Any = (0.0, 0.0, 0.0)) -> np.ndarray:
+    def margin(self, x: ArrayLike, robot_base: ArrayLike = (0.0, 0.0, 0.0)) -> FloatArray:
         """Exact margin (m, the least of the five bounds) per world TCP point of an N×3 array."""
         rel = np.asarray(x, dtype=float) - np.asarray(robot_base, dtype=float)
-        return np.min(np.stack(self.terms(NumpyOps, (rel[..., 0], rel[..., 1], rel[..., 2]))), axis=0)
+        out: FloatArray = np.min(np.stack(self.terms(NumpyOps, (rel[..., 0], rel[..., 1], rel[..., 2]))), axis=0)
+        return out
 
-    def contains(self, x: np.ndarray, robot_base: Any = (0.0, 0.0, 0.0)) -> np.ndarray:
+    def contains(self, x: ArrayLike, robot_base: ArrayLike = (0.0, 0.0, 0.0)) -> BoolArray:
         """Boolean mask: which world TCP points of an N×3 array the model calls reachable gripper-down."""
         return self.margin(x, robot_base) >= 0.0
 

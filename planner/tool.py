@@ -34,8 +34,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from planner._ops import NumpyOps, safe_norm, soft_min
+from planner._ops import NumpyOps, Ops, safe_norm, soft_min
+from planner.arrays import FloatArray
 
 
 @dataclass(frozen=True)
@@ -80,7 +82,7 @@ class ToolEnvelope:
         """How far the tool's lowest point lies below the TCP (m, ≥ 0)."""
         return max(0.0, -min(p.z_low for p in self.parts))
 
-    def part_distances(self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]) -> list[Any]:
+    def part_distances(self, ops: Ops, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]) -> list[Any]:
         """Per part, the distance (m) from the sphere centre to the box at each TCP sample (≥ 0)."""
         out = []
         for part in self.parts:
@@ -90,17 +92,18 @@ class ToolEnvelope:
         return out
 
     def smooth_clearance(
-        self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any], radius: Any
+        self, ops: Ops, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any], radius: Any
     ) -> Any:
         """The soft minimum q̃ (m) over the parts' clearances from the sphere, per sample (module doc)."""
         return soft_min(ops, [d - radius for d in self.part_distances(ops, points, center)], self.softness)
 
-    def clearance(self, x: np.ndarray, center: np.ndarray, radius: float) -> np.ndarray:
+    def clearance(self, x: ArrayLike, center: ArrayLike, radius: float) -> FloatArray:
         """Per TCP point of an N×3 array: the smallest distance (m) from the sphere's surface to the tool."""
-        x = np.asarray(x, dtype=float)
-        pts = (x[..., 0], x[..., 1], x[..., 2])
-        c = tuple(float(v) for v in np.asarray(center, dtype=float))
-        return np.min(np.stack(self.part_distances(NumpyOps, pts, c)), axis=0) - float(radius)
+        p = np.asarray(x, dtype=float)
+        c = np.asarray(center, dtype=float)
+        distances = self.part_distances(NumpyOps, (p[..., 0], p[..., 1], p[..., 2]), (c[0], c[1], c[2]))
+        out: FloatArray = np.min(np.stack(distances), axis=0) - float(radius)
+        return out
 
 
 # Dimensions, m, with the gripper pointing down and the fingers opening along world y. The hand,

@@ -16,12 +16,14 @@ from planner.exceptions import InvalidTrajectoryError
 N_SAMPLES = 80
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Trajectory:
     """Samples ``x[k]`` (metres, world frame) at times ``t[k]`` (seconds), optional velocities ``v[k]``.
 
-    Times are strictly increasing; every value is finite. This is the plain data type that
-    crosses process and package boundaries; the planner's trajectory *model* builds these.
+    ``t`` has shape (N,), ``x`` and ``v`` (m/s) shape (N, 3); N ≥ 2, times are strictly increasing
+    and every value is finite (anything array-like is accepted and stored as read-only float
+    arrays). This is the plain data type that crosses process and package boundaries; the
+    planner's trajectory *model* builds these.
 
     Example:
         >>> traj = Trajectory.from_dict({"t": [0, 1, 2], "x": [[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0]]})
@@ -29,24 +31,25 @@ class Trajectory:
         2.0
     """
 
-    t: np.ndarray
-    x: np.ndarray
-    v: np.ndarray | None = None
+    t: FloatArray
+    x: FloatArray
+    v: FloatArray | None
 
-    def __post_init__(self) -> None:
-        t = as_array(self.t, "t", (None,), InvalidTrajectoryError)
-        x = as_array(self.x, "x", (t.shape[0], 3), InvalidTrajectoryError)
-        if t.shape[0] < 2:
-            raise InvalidTrajectoryError("t", f"needs at least 2 samples, got {t.shape[0]}")
-        bad = np.flatnonzero(np.diff(t) <= 0)
+    def __init__(self, t: ArrayLike, x: ArrayLike, v: ArrayLike | None = None) -> None:
+        times = as_array(t, "t", (None,), InvalidTrajectoryError)
+        n = times.shape[0]
+        arrays = {"t": times, "x": as_array(x, "x", (n, 3), InvalidTrajectoryError)}
+        if n < 2:
+            raise InvalidTrajectoryError("t", f"needs at least 2 samples, got {n}")
+        bad = np.flatnonzero(np.diff(times) <= 0)
         if bad.size:
             i = int(bad[0]) + 1
             raise InvalidTrajectoryError(
-                "t", f"must be strictly increasing (t[{i}] = {t[i]} after t[{i - 1}] = {t[i - 1]})"
+                "t", f"must be strictly increasing (t[{i}] = {times[i]} after t[{i - 1}] = {times[i - 1]})"
             )
-        arrays = {"t": t, "x": x}
-        if self.v is not None:
-            arrays["v"] = as_array(self.v, "v", (t.shape[0], 3), InvalidTrajectoryError)
+        if v is not None:
+            arrays["v"] = as_array(v, "v", (n, 3), InvalidTrajectoryError)
+        object.__setattr__(self, "v", None)
         for name, arr in arrays.items():
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)

@@ -20,8 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
+from planner.arrays import BoolArray, FloatArray
 from planner.context import Context
 from planner.features import DEFAULT_PARAMS, FeatureParams, segment_bins, speed_rbf
 from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
@@ -53,15 +55,15 @@ class VelocitySolution:
     """The timed trajectory, its segment timestamps t (s) and mean speeds (m/s), and near flags."""
 
     trajectory: Trajectory
-    timestamps: np.ndarray
-    speeds: np.ndarray
-    near: np.ndarray
+    timestamps: FloatArray
+    speeds: FloatArray
+    near: BoolArray
 
 
 def optimize_velocity(
     context: Context,
-    path: np.ndarray,
-    theta_v: np.ndarray,
+    path: ArrayLike,
+    theta_v: ArrayLike,
     limits: VelocityLimits = LIMITS,
     params: FeatureParams = DEFAULT_PARAMS,
     n: int = N_SAMPLES,
@@ -77,8 +79,8 @@ def optimize_velocity(
 
 
 def _best_speeds(
-    theta_v: np.ndarray, near: np.ndarray, seg_len: float, limits: VelocityLimits, params: FeatureParams
-) -> np.ndarray:
+    theta_v: FloatArray, near: BoolArray, seg_len: float, limits: VelocityLimits, params: FeatureParams
+) -> FloatArray:
     m = near.size
     coef = np.zeros((m, theta_v.shape[1]))
     for row, mask in ((0, near), (1, ~near)):
@@ -93,8 +95,9 @@ def _best_speeds(
     # (capping inside the argmax instead would let a negative weight just below the cap pick a crawl)
     caps = ramp_caps(m, seg_len, limits)
 
-    def pick(lam: float) -> np.ndarray:
-        return np.minimum(v[np.argmax(gain - lam * seg_len / v, axis=1)], caps)
+    def pick(lam: float) -> FloatArray:
+        chosen: FloatArray = np.minimum(v[np.argmax(gain - lam * seg_len / v, axis=1)], caps)
+        return chosen
 
     speeds = pick(0.0)
     if np.sum(seg_len / speeds) <= limits.max_duration:
@@ -117,7 +120,7 @@ def _best_speeds(
     return speeds
 
 
-def ramp_caps(m: int, seg_len: float, limits: VelocityLimits) -> np.ndarray:
+def ramp_caps(m: int, seg_len: float, limits: VelocityLimits) -> FloatArray:
     """Upper bounds on the M segment speeds so the object can start and stop at ≤ max_acceleration.
 
     From rest at constant acceleration A the arc position s is reached at t = √(2s/A), so segment
@@ -127,11 +130,11 @@ def ramp_caps(m: int, seg_len: float, limits: VelocityLimits) -> np.ndarray:
     ends = seg_len * np.arange(m + 1)
     t = np.sqrt(2 * ends / limits.max_acceleration)
     from_start = seg_len / np.diff(t)
-    caps = np.minimum(from_start, from_start[::-1])
-    return np.maximum(caps, limits.v_min)
+    caps: FloatArray = np.maximum(np.minimum(from_start, from_start[::-1]), limits.v_min)
+    return caps
 
 
-def _timed(path: np.ndarray, s: np.ndarray, bounds: np.ndarray, timestamps: np.ndarray, n: int) -> Trajectory:
+def _timed(path: FloatArray, s: FloatArray, bounds: FloatArray, timestamps: FloatArray, n: int) -> Trajectory:
     """Sample the path at N uniform times along the clamped spline s(t) through (t_r, s_r)."""
     law = CubicSpline(timestamps, bounds, bc_type=((1, 0.0), (1, 0.0)))
     t = np.linspace(0.0, timestamps[-1], n)

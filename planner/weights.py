@@ -6,8 +6,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from planner._validate import as_array, as_float, check_keys
+from planner.arrays import FloatArray
 from planner.exceptions import InvalidWeightsError
 from planner.features import (
     DEFAULT_FEATURE_SET,
@@ -20,7 +22,7 @@ from planner.features import (
 )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Weights:
     """θ_HP (one weight per path feature) and θ_HV (2×9: ``near`` and ``far`` speed RBFs).
 
@@ -36,22 +38,25 @@ class Weights:
         ('paper', 1.0)
     """
 
-    feature_set: str = DEFAULT_FEATURE_SET
-    path: np.ndarray | None = None
-    velocity: np.ndarray | None = None
+    feature_set: str
+    path: FloatArray
+    velocity: FloatArray
 
-    def __post_init__(self) -> None:
-        if self.feature_set not in FEATURE_SETS:
-            raise InvalidWeightsError("feature_set", f"unknown {self.feature_set!r} (known: {', '.join(FEATURE_SETS)})")
-        n_path, n_vel = path_size(self.feature_set), DEFAULT_PARAMS.n_velocity
-        path = np.zeros(n_path) if self.path is None else as_array(self.path, "path", (n_path,), InvalidWeightsError)
-        vel = (
+    def __init__(
+        self, feature_set: str = DEFAULT_FEATURE_SET, path: ArrayLike | None = None, velocity: ArrayLike | None = None
+    ) -> None:
+        if feature_set not in FEATURE_SETS:
+            raise InvalidWeightsError("feature_set", f"unknown {feature_set!r} (known: {', '.join(FEATURE_SETS)})")
+        n_path, n_vel = path_size(feature_set), DEFAULT_PARAMS.n_velocity
+        theta_p = np.zeros(n_path) if path is None else as_array(path, "path", (n_path,), InvalidWeightsError)
+        theta_v = (
             np.zeros((2, n_vel))
-            if self.velocity is None
-            else as_array(self.velocity, "velocity", (2, n_vel), InvalidWeightsError)
+            if velocity is None
+            else as_array(velocity, "velocity", (2, n_vel), InvalidWeightsError)
         )
-        for name, arr in (("path", path), ("velocity", vel)):
-            arr = np.array(arr, dtype=float)
+        object.__setattr__(self, "feature_set", feature_set)
+        for name, value in (("path", theta_p), ("velocity", theta_v)):
+            arr = np.array(value, dtype=float)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
 
@@ -60,7 +65,7 @@ class Weights:
         """The untrained weights (zeros) of a feature set."""
         return cls(feature_set=feature_set)
 
-    def replace(self, path: np.ndarray | None = None, velocity: np.ndarray | None = None) -> Weights:
+    def replace(self, path: ArrayLike | None = None, velocity: ArrayLike | None = None) -> Weights:
         """A copy with the path and/or velocity part replaced."""
         return Weights(
             self.feature_set, self.path if path is None else path, self.velocity if velocity is None else velocity
@@ -83,11 +88,11 @@ class Weights:
             raise InvalidWeightsError("feature_set", f"unknown {feature_set!r} (known: {', '.join(FEATURE_SETS)})")
         layout = path_layout(feature_set)
         check_keys(path_doc, "path", [name for name, _ in layout], (), InvalidWeightsError)
-        blocks = []
+        blocks: list[FloatArray] = []
         for name, n in layout:
             where = f"path.{name}"
             if name in SCALAR_FEATURES:
-                blocks.append([as_float(path_doc[name], where, InvalidWeightsError)])
+                blocks.append(np.array([as_float(path_doc[name], where, InvalidWeightsError)]))
             else:
                 blocks.append(as_array(path_doc[name], where, (n,), InvalidWeightsError))
         vel_doc = check_keys(doc["velocity"], "velocity", ("near", "far"), (), InvalidWeightsError)

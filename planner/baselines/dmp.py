@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.trajectory import N_SAMPLES, Trajectory
@@ -48,7 +49,7 @@ class DynamicPotentialField:
     # Closest surface distance used in 1/p (m): keeps the field finite if a sample touches the sphere.
     min_distance: float = 0.005
 
-    def potential(self, x: np.ndarray, v: np.ndarray, center: np.ndarray, radius: float) -> float:
+    def potential(self, x: FloatArray, v: FloatArray, center: FloatArray, radius: float) -> float:
         """U(x, v) in m²/s² (per unit mass)."""
         r = x - center
         nr, nv = float(np.linalg.norm(r)), float(np.linalg.norm(v))
@@ -58,9 +59,9 @@ class DynamicPotentialField:
         if cos >= 0.0:
             return 0.0
         p = max(nr - radius, self.min_distance)
-        return self.gain * (-cos) ** self.beta * nv / p
+        return float(self.gain * (-cos) ** self.beta * nv / p)
 
-    def acceleration(self, x: np.ndarray, v: np.ndarray, center: np.ndarray, radius: float) -> np.ndarray:
+    def acceleration(self, x: FloatArray, v: FloatArray, center: FloatArray, radius: float) -> FloatArray:
         """The coupling term −∇ₓU(x, v) in m/s² (zero when moving away or at rest)."""
         r = x - center
         nr, nv = float(np.linalg.norm(r)), float(np.linalg.norm(v))
@@ -79,7 +80,8 @@ class DynamicPotentialField:
             * nv
             * (-self.beta * (-cos) ** (self.beta - 1.0) * grad_cos / p - (-cos) ** self.beta * grad_p / p**2)
         )
-        return -grad
+        coupling: FloatArray = -grad
+        return coupling
 
 
 @dataclass
@@ -112,16 +114,17 @@ class DMP:
     stiffness: float = 150.0
     alpha_s: float = 4.0
     potential: DynamicPotentialField | None = field(default_factory=DynamicPotentialField)
-    weights: np.ndarray | None = None
+    weights: FloatArray | None = None
     tau: float | None = None
 
-    def _basis(self, s: np.ndarray, normalise: bool = True) -> np.ndarray:
+    def _basis(self, s: FloatArray, normalise: bool = True) -> FloatArray:
         centres = np.exp(-self.alpha_s * np.linspace(0.0, 1.0, self.n_basis))
         widths = 1.0 / np.maximum(np.diff(centres, append=centres[-1] / 2.0) ** 2, 1e-8)
-        psi = np.exp(-widths * (s[:, None] - centres) ** 2)
+        psi: FloatArray = np.exp(-widths * (s[:, None] - centres) ** 2)
         if not normalise:
             return psi
-        return psi / np.maximum(psi.sum(axis=1, keepdims=True), 1e-12)
+        normalised: FloatArray = psi / np.maximum(psi.sum(axis=1, keepdims=True), 1e-12)
+        return normalised
 
     def fit(self, demonstration: Trajectory) -> DMP:
         """Learn the forcing term from one timed demonstration; returns ``self``."""

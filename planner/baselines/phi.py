@@ -16,9 +16,10 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 
 from planner._ops import NumpyOps
+from planner.arrays import FloatArray
 from planner.baselines.phi_features import FeatureSet
 from planner.context import Context
-from planner.exceptions import InvalidInputError, InvalidTrajectoryError
+from planner.exceptions import InvalidInputError, InvalidTrajectoryError, OptimizationError
 from planner.objective import chomp_cost, chomp_slope
 from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
@@ -48,14 +49,15 @@ class PhiConfig:
     window: int = 21
 
 
-def _basis(n_free: int, n_samples: int) -> np.ndarray:
+def _basis(n_free: int, n_samples: int) -> FloatArray:
     """(N, n_free + 2) matrix of a clamped cubic spline through waypoints at uniform times."""
     knots = np.linspace(0.0, 1.0, n_free + 2)
     spline = CubicSpline(knots, np.eye(n_free + 2), bc_type="clamped")  # linear in the waypoints
-    return spline(np.linspace(0.0, 1.0, n_samples))
+    basis: FloatArray = spline(np.linspace(0.0, 1.0, n_samples))
+    return basis
 
 
-def _chomp(d: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
+def _chomp(d: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
     """CHOMP obstacle cost c(d) and dc/dd for signed clearance ``d`` (m): the planner's own."""
     return chomp_cost(NumpyOps, d, eps), chomp_slope(d, eps)
 
@@ -89,17 +91,17 @@ class PhiPlanner:
             raise InvalidInputError("config", "needs n_waypoints ≥ 1 and n_samples ≥ n_waypoints + 2")
         self._B = _basis(self.config.n_waypoints, self.config.n_samples)
 
-    def samples(self, context: Context, free: np.ndarray) -> np.ndarray:
+    def samples(self, context: Context, free: FloatArray) -> FloatArray:
         """The N sampled positions for interior waypoints ``free`` (shape (n_waypoints, 3))."""
         points = np.vstack([context.start, free, context.goal])
         return self._B @ points
 
-    def cost(self, context: Context, theta: np.ndarray, x: np.ndarray) -> tuple[float, np.ndarray]:
+    def cost(self, context: Context, theta: FloatArray, x: FloatArray) -> tuple[float, FloatArray]:
         """Cost of samples ``x`` (N, 3) and its gradient with respect to them."""
         with np.errstate(over="ignore"):  # sigmoids saturate harmlessly at far line-search probes
             return self._cost(context, theta, x)
 
-    def _cost(self, context: Context, theta: np.ndarray, x: np.ndarray) -> tuple[float, np.ndarray]:
+    def _cost(self, context: Context, theta: FloatArray, x: FloatArray) -> tuple[float, FloatArray]:
         cfg, n = self.config, x.shape[0]
         scale = cfg.efficiency_weight * (n - 1) / context.start_goal_distance**2
         dx = np.diff(x, axis=0)
@@ -120,20 +122,21 @@ class PhiPlanner:
         grad += np.einsum("nfd,f->nd", self.features.jacobian(context, x), weights)
         return total, grad
 
-    def optimize(self, context: Context, theta: np.ndarray, free0: np.ndarray) -> np.ndarray:
+    def optimize(self, context: Context, theta: FloatArray, free0: FloatArray) -> FloatArray:
         """Locally optimal interior waypoints from the initial guess ``free0``."""
         shape = free0.shape
         inner = self._B[:, 1:-1]
 
-        def fun(z: np.ndarray) -> tuple[float, np.ndarray]:
+        def fun(z: FloatArray) -> tuple[float, FloatArray]:
             x = self.samples(context, z.reshape(shape))
             value, grad_x = self.cost(context, theta, x)
             return value, (inner.T @ grad_x).ravel()
 
         result = minimize(fun, free0.ravel(), jac=True, method="L-BFGS-B", options={"maxiter": 200})
-        return result.x.reshape(shape)
+        free: FloatArray = result.x.reshape(shape)
+        return free
 
-    def initial_guesses(self, context: Context) -> list[np.ndarray]:
+    def initial_guesses(self, context: Context) -> list[FloatArray]:
         """Straight line, and straight line bent around either side of the obstacle and over it."""
         u = np.linspace(0.0, 1.0, self.config.n_waypoints + 2)[1:-1, None]
         line = context.start + u * (context.goal - context.start)
@@ -144,17 +147,20 @@ class PhiPlanner:
         offsets = [np.zeros(3), lateral, -lateral, np.array([0.0, 0.0, 1.0])]
         return [line + bump * o for o in offsets]
 
-    def plan_free(self, context: Context, theta: np.ndarray) -> np.ndarray:
+    def plan_free(self, context: Context, theta: FloatArray) -> FloatArray:
         """Interior waypoints of the best local optimum over :meth:`initial_guesses`."""
-        best, best_cost = None, np.inf
+        best: FloatArray | None = None
+        best_cost = np.inf
         for guess in self.initial_guesses(context):
             free = self.optimize(context, theta, guess)
             value, _ = self.cost(context, theta, self.samples(context, free))
             if value < best_cost:
                 best, best_cost = free, value
+        if best is None:
+            raise OptimizationError("PHI's cost is not finite at any local optimum; check theta and the scene")
         return best
 
-    def trajectory(self, context: Context, free: np.ndarray, duration: float) -> Trajectory:
+    def trajectory(self, context: Context, free: FloatArray, duration: float) -> Trajectory:
         """The plan as executed: its path at constant speed, samples equally spaced along it.
 
         PHI has no velocity model: the paper shows its waypoints "spaced equally along the
@@ -168,7 +174,7 @@ class PhiPlanner:
         t = np.linspace(0.0, duration, x.shape[0])
         return Trajectory(t=t, x=x, v=np.gradient(x, t, axis=0))
 
-    def plan(self, context: Context, theta: np.ndarray, duration: float) -> Trajectory:
+    def plan(self, context: Context, theta: FloatArray, duration: float) -> Trajectory:
         """The trajectory PHI executes in ``context`` with cost weights ``theta``."""
         if not np.isfinite(duration) or duration <= 0:
             raise InvalidInputError("duration", f"must be a positive number of seconds, got {duration}")
@@ -178,7 +184,7 @@ class PhiPlanner:
         return self.trajectory(context, self.plan_free(context, theta), duration)
 
 
-def _deformation_shape(n: int, centre: int, width: int) -> np.ndarray:
+def _deformation_shape(n: int, centre: int, width: int) -> FloatArray:
     """Smooth bump over a window of samples (peak 1 at ``centre``, 0 at start and goal).
 
     Bajcsy et al. propagate a correction with ``A⁻¹`` of a finite-difference (smoothness) matrix;
@@ -210,24 +216,25 @@ class PhiResult:
         [0.0, 0.0, 0.0]
     """
 
-    theta: np.ndarray
-    history: np.ndarray
+    theta: FloatArray
+    history: FloatArray
     duration: float
 
-    def weights_at(self, fraction: float) -> np.ndarray:
+    def weights_at(self, fraction: float) -> FloatArray:
         """θ after ``fraction`` ∈ [0, 1] of the demonstration had been observed."""
         if not 0.0 <= fraction <= 1.0:
             raise InvalidInputError("fraction", f"must lie in [0, 1], got {fraction}")
-        return self.history[int(round(fraction * (len(self.history) - 1)))]
+        theta: FloatArray = self.history[int(round(fraction * (len(self.history) - 1)))]
+        return theta
 
 
-def _resample_in_time(traj: Trajectory, n: int) -> np.ndarray:
+def _resample_in_time(traj: Trajectory, n: int) -> FloatArray:
     t = np.linspace(traj.t[0], traj.t[-1], n)
     return np.column_stack([np.interp(t, traj.t, traj.x[:, i]) for i in range(3)])
 
 
 def phi_learn(
-    planner: PhiPlanner, context: Context, demonstration: Trajectory, theta0: np.ndarray | None = None
+    planner: PhiPlanner, context: Context, demonstration: Trajectory, theta0: FloatArray | None = None
 ) -> PhiResult:
     """Learn PHI's cost weights online while the demonstration "corrects" the running plan.
 

@@ -11,13 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.features import path_features, path_layout
 
 # per-sample features: (context, x of shape (N, 3)) -> values of shape (N, F)
-SampleFeatures = Callable[[Context, np.ndarray], np.ndarray]
+SampleFeatures = Callable[[Context, FloatArray], FloatArray]
 # their gradients: (context, x) -> d values / d x of shape (N, F, 3)
-SampleGradients = Callable[[Context, np.ndarray], np.ndarray]
+SampleGradients = Callable[[Context, FloatArray], FloatArray]
 
 
 @dataclass(frozen=True)
@@ -42,7 +43,7 @@ class FeatureSet:
     learning_rate: float
     gradients: SampleGradients | None = None  # None: central differences
 
-    def jacobian(self, context: Context, x: np.ndarray) -> np.ndarray:
+    def jacobian(self, context: Context, x: FloatArray) -> FloatArray:
         """dφ/dx per sample, shape (N, F, 3): analytic when given, else central differences."""
         if self.gradients is not None:
             return self.gradients(context, x)
@@ -54,11 +55,12 @@ class FeatureSet:
             cols.append((self.values(context, x + step) - self.values(context, x - step)) / (2 * eps))
         return np.stack(cols, axis=-1)
 
-    def counts(self, context: Context, x: np.ndarray) -> np.ndarray:
+    def counts(self, context: Context, x: FloatArray) -> FloatArray:
         """Φ(ξ): the scaled mean of each feature over the samples ``x`` (shape (N, 3))."""
-        return self.values(context, x).mean(axis=0) / np.asarray(self.scale)
+        phi: FloatArray = self.values(context, x).mean(axis=0) / np.asarray(self.scale, dtype=float)
+        return phi
 
-    def clip(self, theta: np.ndarray) -> np.ndarray:
+    def clip(self, theta: FloatArray) -> FloatArray:
         """Weights limited to the hand-tuned range."""
         return np.clip(theta, self.lower, self.upper)
 
@@ -70,7 +72,7 @@ _HUMAN_REACH = 0.40
 _HUMAN_BEHIND = 0.35
 
 
-def human_position(context: Context) -> np.ndarray:
+def human_position(context: Context) -> FloatArray:
     """The person PHI_φorig needs to prefer the close side: behind the obstacle, on the table top.
 
     The paper obtained the close-side choice "by assuming a person standing on the other side of
@@ -84,7 +86,7 @@ def human_position(context: Context) -> np.ndarray:
     return np.array([xy[0], xy[1], context.table_height])
 
 
-def _original_values(context: Context, x: np.ndarray) -> np.ndarray:
+def _original_values(context: Context, x: FloatArray) -> FloatArray:
     height = x[:, 2] - context.table_height
     surface = np.linalg.norm(x - context.obstacle_center, axis=1) - context.obstacle_radius
     near_obstacle = np.maximum(0.0, _OBSTACLE_REACH - surface)
@@ -93,7 +95,7 @@ def _original_values(context: Context, x: np.ndarray) -> np.ndarray:
     return np.column_stack([height, near_obstacle, near_human])
 
 
-def _original_gradients(context: Context, x: np.ndarray) -> np.ndarray:
+def _original_gradients(context: Context, x: FloatArray) -> FloatArray:
     grad = np.zeros((x.shape[0], 3, 3))
     grad[:, 0, 2] = 1.0
     rel = x - context.obstacle_center
@@ -127,7 +129,7 @@ def original_features() -> FeatureSet:
     )
 
 
-def _our_values(context: Context, x: np.ndarray) -> np.ndarray:
+def _our_values(context: Context, x: FloatArray) -> FloatArray:
     return path_features(context, x, feature_set="paper")
 
 

@@ -48,8 +48,9 @@ from robot.exceptions import (
 from robot.execute import execute_plan, trajectory_from_plan_document
 from robot.ik import IKResult, PandaIK
 from robot.model import HOME_Q, JOINT_NAMES, TORQUE_LIMITS, load_panda_urdf, panda_description_dir, panda_urdf_path
+from robot.modes import MODES
 from robot.scene import Scene, build_model, build_scene
-from robot.sim import MODES, PandaSim
+from robot.sim import PandaSim
 from robot.tracking import ExecutionResult
 
 __all__ = [

@@ -7,10 +7,11 @@ from typing import Any
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from robot.exceptions import InvalidRobotInputError
 
 
-def as_point(value: Any, field: str) -> np.ndarray:
+def as_point(value: Any, field: str) -> FloatArray:
     """A finite 3-vector (x, y, z in metres), or :class:`InvalidRobotInputError` naming ``field``."""
     try:
         arr = np.asarray(value, dtype=float)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from planner.arrays import FloatArray
 from robot.exceptions import InvalidRobotInputError
 from robot.model import GRIPPER_ENVELOPE
 
@@ -28,7 +29,7 @@ _OFFSETS = np.array([[0.0, 0.0, (lo + hi) / 2] for _, lo, hi, _, _ in GRIPPER_EN
 _HALF = np.array([[hx, hy, (hi - lo) / 2] for _, lo, hi, hx, hy in GRIPPER_ENVELOPE])
 
 
-def gripper_clearance(points: ArrayLike, center: ArrayLike, radius: float) -> np.ndarray:
+def gripper_clearance(points: ArrayLike, center: ArrayLike, radius: float) -> FloatArray:
     """Per TCP point (N, 3): the smallest distance (m) from the sphere's surface to any gripper box."""
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):
@@ -36,4 +37,5 @@ def gripper_clearance(points: ArrayLike, center: ArrayLike, radius: float) -> np
     c = np.asarray(center, dtype=float)
     boxes = pts[:, None, :] + _OFFSETS[None, :, :]  # N × parts × 3
     outside = np.maximum(np.abs(c - boxes) - _HALF[None, :, :], 0.0)
-    return np.linalg.norm(outside, axis=2).min(axis=1) - float(radius)
+    clearance: FloatArray = np.linalg.norm(outside, axis=2).min(axis=1) - float(radius)
+    return clearance

@@ -56,9 +56,11 @@ def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float
         a, b = scene.classify(int(c.geom1)), scene.classify(int(c.geom2))
         if a == "robot" and b == "robot":
             kind = "self"
-        elif "robot" in (a, b):
-            kind = b if a == "robot" else a
-        else:
+        elif a == "robot" and b is not None:
+            kind = b
+        elif b == "robot" and a is not None:
+            kind = a
+        else:  # not the arm's, or with a geom that is neither table nor obstacle (the scene has none)
             continue
         links = [
             model.body(int(model.geom_bodyid[g])).name

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from planner.arrays import FloatArray
 from robot._validate import as_number
 from robot.exceptions import InvalidGainsError
 from robot.model import HOME_Q, JOINT_DAMPING, JOINT_FRICTION, TORQUE_LIMITS
@@ -101,7 +102,7 @@ def posture_yaw(dx: float, dy: float, previous: float) -> float:
     return min(max(math.atan2(dy, dx), -MAX_POSTURE_YAW), MAX_POSTURE_YAW)
 
 
-def _rotation_error_map() -> np.ndarray:
+def _rotation_error_map() -> FloatArray:
     # e(R) = ½ vee(R_d Rᵀ − R R_dᵀ) for the row-major 9-vector of R: a constant 3×9 matrix
     out = np.zeros((3, 9))
     for k in range(9):
@@ -158,13 +159,13 @@ class ImpedanceController:
 
     def apply(
         self,
-        x_ref: np.ndarray,
-        v_ref: np.ndarray,
-        a_ref: np.ndarray | None,
-        stiffness: np.ndarray,
-        damping: np.ndarray,
+        x_ref: FloatArray,
+        v_ref: FloatArray,
+        a_ref: FloatArray | None,
+        stiffness: FloatArray,
+        damping: FloatArray,
         compensate_friction: bool = False,
-        line_force: tuple[np.ndarray, float] | None = None,
+        line_force: tuple[FloatArray, float] | None = None,
     ) -> float:
         """Compute and saturate τ for this step; returns max |τ_unsaturated| / τ_max over the 7 joints.
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from planner.arrays import FloatArray
 from robot._validate import as_point
 from robot.controller import GRIPPER_DOWN, posture_yaw
 from robot.exceptions import UnreachableTargetError
@@ -39,14 +40,14 @@ _DAMPING = 0.05  # λ: keeps steps bounded near singular stretched poses
 class IKResult:
     """Joint vector (7, rad) and how well it reaches the target (m, rad)."""
 
-    q: np.ndarray
+    q: FloatArray
     reached: bool
     position_error_m: float
     orientation_error_rad: float
     iterations: int
 
 
-def comfortable_posture(target: np.ndarray, base: np.ndarray) -> np.ndarray:
+def comfortable_posture(target: FloatArray, base: FloatArray) -> FloatArray:
     """HOME_Q turned to face ``target``: joint 1 points the arm at it, joint 7 keeps the hand's yaw."""
     yaw = posture_yaw(target[0] - base[0], target[1] - base[1], 0.0)
     q = np.array(HOME_Q, dtype=float)
@@ -68,7 +69,7 @@ class PandaIK:
         self._high = m.jnt_range[joint_ids, 1] - LIMIT_MARGIN_RAD
         self._jac = np.zeros((6, m.nv))
 
-    def tcp_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def tcp_pose(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Forward kinematics: TCP position (3,) and rotation matrix (3, 3) for joints ``q``."""
         d, s = self._data, self.scene
         d.qpos[s.arm_qpos] = q
@@ -76,7 +77,7 @@ class PandaIK:
         mujoco.mj_kinematics(s.model, d)
         return d.site_xpos[s.tcp_site].copy(), d.site_xmat[s.tcp_site].reshape(3, 3).copy()
 
-    def solve(self, target: Sequence[float] | np.ndarray, q_init: np.ndarray | None = None) -> IKResult:
+    def solve(self, target: Sequence[float] | FloatArray, q_init: FloatArray | None = None) -> IKResult:
         """Joints that put the TCP at ``target`` (world, m) with the gripper down, starting from ``q_init``."""
         target = as_point(target, "target")
         m, d, s = self.scene.model, self._data, self.scene
@@ -121,7 +122,7 @@ class PandaIK:
         )
 
     def require_reachable(
-        self, target: Sequence[float] | np.ndarray, q_init: np.ndarray | None = None, what: str = "target"
+        self, target: Sequence[float] | FloatArray, q_init: FloatArray | None = None, what: str = "target"
     ) -> IKResult:
         """Like :meth:`solve` but raise :class:`UnreachableTargetError` if the target is not reached."""
         result = self.solve(target, q_init)

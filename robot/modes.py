@@ -19,10 +19,12 @@ from typing import Literal
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from robot.controller import ImpedanceGains
+from robot.exceptions import InvalidRobotInputError
 
 Mode = Literal["hold", "kinesthetic", "velocity", "execute"]
-MODES: tuple[str, ...] = ("hold", "kinesthetic", "velocity", "execute")
+MODES: tuple[Mode, ...] = ("hold", "kinesthetic", "velocity", "execute")
 HAND_STIFFNESS = 300.0  # N/m: a firm but yielding grip (20 cm lag → 60 N, clipped at 30 N)
 HAND_DAMPING = 60.0  # N s/m: ≈ critical for the arm's ~3 kg TCP mass
 MAX_HAND_FORCE = 30.0  # N: what a person comfortably applies to guide an arm
@@ -32,12 +34,20 @@ MAX_LINE_PULL_M = 0.02
 FREE_DAMPING = 5.0  # N s/m Cartesian damping in the compliant modes: a released arm settles, drags stay light
 
 
-def _saturate(force: np.ndarray) -> np.ndarray:
+def as_mode(value: object) -> Mode:
+    """``value`` as one of :data:`MODES`, or :class:`InvalidRobotInputError` naming the known ones."""
+    for mode in MODES:
+        if value == mode:
+            return mode
+    raise InvalidRobotInputError("mode", f"unknown mode {value!r} (known: {', '.join(MODES)})")
+
+
+def _saturate(force: FloatArray) -> FloatArray:
     norm = math.sqrt(float(force @ force))
     return force * (MAX_HAND_FORCE / norm) if norm > MAX_HAND_FORCE else force
 
 
-def hand_force(target: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+def hand_force(target: FloatArray, x: FloatArray, v: FloatArray) -> FloatArray:
     """Kinesthetic hand: spring-damper force (N) on the TCP at ``x`` moving at ``v`` toward ``target``."""
     return _saturate(HAND_STIFFNESS * (target - x) - HAND_DAMPING * v)
 
@@ -45,7 +55,7 @@ def hand_force(target: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
 class LineGuide:
     """The velocity-demonstration constraint along the segment start→goal (metres, N/m, N s/m)."""
 
-    def __init__(self, start: np.ndarray, goal: np.ndarray, gains: ImpedanceGains) -> None:
+    def __init__(self, start: FloatArray, goal: FloatArray, gains: ImpedanceGains) -> None:
         self.start = np.array(start, dtype=float)
         self.length = float(np.linalg.norm(goal - start))
         self.direction = (goal - start) / self.length
@@ -54,16 +64,17 @@ class LineGuide:
         self.stiffness = gains.stiffness * across  # free along the line: no spring pulls it back
         self.damping = gains.translational_damping * across + FREE_DAMPING * along
 
-    def anchor(self, x: np.ndarray) -> np.ndarray:
+    def anchor(self, x: FloatArray) -> FloatArray:
         """The spring's set point for a TCP at ``x``: toward the line, at most :data:`MAX_LINE_PULL_M` away."""
         rel = x - self.start
         off = rel - float(rel @ self.direction) * self.direction  # ⊥ offset from the line
         dist = math.sqrt(float(off @ off))
         if dist <= MAX_LINE_PULL_M:
             return self.start  # K·(I − uuᵀ) sees only the ⊥ part: any point on the line will do
-        return x - off * (MAX_LINE_PULL_M / dist)
+        pulled: FloatArray = x - off * (MAX_LINE_PULL_M / dist)
+        return pulled
 
-    def hand_force(self, target: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    def hand_force(self, target: FloatArray, x: FloatArray, v: FloatArray) -> FloatArray:
         """The hand's pull along the line only, toward ``target``'s projection kept on the segment."""
         u = self.direction
         s_target = min(max(float((target - self.start) @ u), 0.0), self.length)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from planner import Trajectory
+from planner.arrays import FloatArray
 from robot.exceptions import ModeError
 
 
@@ -26,8 +27,8 @@ class TcpRecorder:
         self.active = False
         self._t0 = 0.0
         self._t: list[float] = []
-        self._x: list[np.ndarray] = []
-        self._v: list[np.ndarray] = []
+        self._x: list[FloatArray] = []
+        self._v: list[FloatArray] = []
 
     def start(self, sim_time: float) -> None:
         """Drop any previous samples and record from ``sim_time`` on."""
@@ -35,7 +36,7 @@ class TcpRecorder:
         self._t0 = sim_time
         self._t, self._x, self._v = [], [], []
 
-    def sample(self, sim_time: float, x: np.ndarray, v: np.ndarray) -> None:
+    def sample(self, sim_time: float, x: FloatArray, v: FloatArray) -> None:
         """Append one sample (copies ``x`` and ``v``)."""
         self._t.append(sim_time - self._t0)
         self._x.append(np.array(x, dtype=float))

@@ -16,6 +16,7 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from planner import Trajectory
+from planner.arrays import FloatArray
 
 
 class TrajectoryReference:
@@ -32,15 +33,15 @@ class TrajectoryReference:
         self.trajectory = trajectory
         self.dt = dt
         self.duration = float(t[-1])
-        self.x = spline(times)
-        self.v = spline(times, 1)
-        self.a = spline(times, 2)
+        self.x: FloatArray = spline(times)  # m
+        self.v: FloatArray = spline(times, 1)  # m/s
+        self.a: FloatArray = spline(times, 2)  # m/s²
         self.v[-1] = 0.0  # after the last sample the arm holds the goal at rest
         self.a[-1] = 0.0
 
     def __len__(self) -> int:
-        return self.x.shape[0]
+        return len(self.x)
 
     def index(self, elapsed: float) -> int:
         """The tick for ``elapsed`` seconds since the start (the last tick once the plan is over)."""
-        return min(int(round(elapsed / self.dt)), self.x.shape[0] - 1)
+        return min(int(round(elapsed / self.dt)), len(self.x) - 1)

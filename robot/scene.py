@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from planner import Context
+from planner.arrays import BoolArray, IntArray
 from robot.model import FINGER_OPENING_M, HOME_Q, JOINT_NAMES, TCP_SITE, panda_spec
 
 TABLE_HALF_SIZE = np.array([0.8, 1.0, 0.02])  # m: x from -0.5 to 1.1, y ±1.0 around the base
@@ -43,10 +44,10 @@ class Scene:
     goal_site: int
     base_body: int
     mocap: dict[str, int]  # "table" / "obstacle" / "start" / "goal" -> mocap index
-    arm_qpos: np.ndarray  # qpos addresses of the 7 arm joints
-    arm_dof: np.ndarray  # dof addresses of the 7 arm joints
+    arm_qpos: IntArray  # qpos addresses of the 7 arm joints
+    arm_dof: IntArray  # dof addresses of the 7 arm joints
     finger_qpos: int
-    robot_geoms: np.ndarray  # bool per geom: belongs to a robot link
+    robot_geoms: BoolArray  # per geom: belongs to a robot link
 
     def classify(self, geom: int) -> str | None:
         """``"table"``, ``"obstacle"``, ``"robot"`` or None for a geom id."""

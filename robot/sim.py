@@ -32,6 +32,7 @@ import mujoco
 import numpy as np
 
 from planner import Context, Trajectory
+from planner.arrays import FloatArray
 from robot._validate import as_number, as_point
 from robot.clearance import gripper_clearance
 from robot.contacts import ContactMonitor, current_contacts
@@ -39,7 +40,7 @@ from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
 from robot.ik import PandaIK
 from robot.model import FINGER_OPENING_M, TIMESTEP_S
-from robot.modes import FREE_DAMPING, MODES, LineGuide, Mode, hand_force
+from robot.modes import FREE_DAMPING, LineGuide, Mode, as_mode, hand_force
 from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
 from robot.rollback import StateGuard
@@ -47,7 +48,7 @@ from robot.scene import apply_context, build_scene, set_obstacle_solid
 from robot.tracking import ExecutionResult, ExecutionTracker
 from robot.workspace import check_plan
 
-Point = Sequence[float] | np.ndarray  # x, y, z (m or N)
+Point = Sequence[float] | FloatArray  # x, y, z (m or N)
 SETTLE_S = 0.5  # s held at the goal after a plan before the final error is measured
 MAX_STEP_S = 60.0  # a single step() call; longer means a unit mistake
 
@@ -64,7 +65,7 @@ class PandaSim:
         self._zero3 = np.zeros(3)
         self._zero_k = np.zeros((3, 3))
         self._free_d = FREE_DAMPING * np.eye(3)
-        self._hand_target: np.ndarray | None = None
+        self._hand_target: FloatArray | None = None
         self._external = np.zeros(3)
         self._pushing = False
         self._applied = False
@@ -120,7 +121,7 @@ class PandaSim:
         self._place(result.q)
         self.set_mode("hold")
 
-    def _place(self, q: np.ndarray) -> None:
+    def _place(self, q: FloatArray) -> None:
         d, s = self.data, self.scene
         mujoco.mj_resetData(self.model, d)
         d.qpos[s.arm_qpos] = q
@@ -149,21 +150,20 @@ class PandaSim:
 
     def set_mode(self, mode: str, trajectory: Trajectory | None = None) -> None:
         """Switch mode; ``"execute"`` needs ``trajectory`` (same as :meth:`start_execution`)."""
-        if mode not in MODES:
-            raise InvalidRobotInputError("mode", f"unknown mode {mode!r} (known: {', '.join(MODES)})")
-        if mode == "execute":
+        new_mode = as_mode(mode)
+        if new_mode == "execute":
             if trajectory is None:
                 raise InvalidRobotInputError("trajectory", "mode 'execute' needs a planner.Trajectory")
             self.start_execution(trajectory)
             return
         self._hold_point = self.tcp_position.copy()
         self._hand_target = None
-        self._mode = mode  # type: ignore[assignment]
+        self._mode = new_mode
         # the velocity demonstration's path is the straight line by construction, and in some scenes
         # (scenario 1) that line crosses the obstacle: there the arm passes through it
-        set_obstacle_solid(self.scene, mode != "velocity")
+        set_obstacle_solid(self.scene, new_mode != "velocity")
         mujoco.mj_forward(self.model, self.data)  # contacts() reflects the change at once
-        if mode == "velocity":
+        if new_mode == "velocity":
             self._guide = LineGuide(self.context.start, self.context.goal, self.controller.gains)
 
     def set_hand_target(self, xyz: Point | None) -> None:
@@ -178,7 +178,7 @@ class PandaSim:
         self._pushing = bool(self._external.any())
 
     # ---- execution ---------------------------------------------------------------------------
-    def check_trajectory(self, trajectory: Trajectory) -> tuple[TrajectoryReference, np.ndarray]:
+    def check_trajectory(self, trajectory: Trajectory) -> tuple[TrajectoryReference, FloatArray]:
         """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` if the plan cannot run; nothing moves.
 
         Returns the 1 kHz reference and the start joints (what :meth:`start_execution` uses).
@@ -283,9 +283,13 @@ class PandaSim:
                 else self._guide.hand_force(self._hand_target, x, v)
             )
         accounting = False
+        started = 0.0  # the execution's start time (s) while accounting
         if mode == "execute":
             ref, tracker = self._ref, self._tracker
-            elapsed = d.time - tracker.start_time
+            if ref is None or tracker is None:  # start_execution sets both before it switches the mode
+                raise ModeError("mode 'execute' has no plan; call start_execution(trajectory)")
+            started = tracker.start_time
+            elapsed = d.time - started
             k = ref.index(elapsed)
             x_ref = ref.x[k]
             ratio = ctl.apply(x_ref, ref.v[k], ref.a[k], ctl.stiffness_matrix, ctl.damping_matrix, True)
@@ -311,7 +315,7 @@ class PandaSim:
         mujoco.mj_step2(m, d)
         self._steps += 1
         if accounting:
-            self._monitor.update(d, d.time - self._tracker.start_time)
+            self._monitor.update(d, d.time - started)
         if self._steps % self.recorder.period_steps == 0:
             if self.recorder.active:
                 self.recorder.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
@@ -332,23 +336,26 @@ class PandaSim:
         return float(self.data.time)
 
     @property
-    def tcp_position(self) -> np.ndarray:
+    def tcp_position(self) -> FloatArray:
         """TCP position (3,) in the world frame (m)."""
-        return self.data.site_xpos[self.scene.tcp_site].copy()
+        x: FloatArray = self.data.site_xpos[self.scene.tcp_site].copy()
+        return x
 
     @property
-    def tcp_velocity(self) -> np.ndarray:
+    def tcp_velocity(self) -> FloatArray:
         """TCP linear velocity (3,) in m/s."""
         jacp = np.zeros((3, self.model.nv))
         mujoco.mj_jacSite(self.model, self.data, jacp, None, self.scene.tcp_site)
-        return jacp @ self.data.qvel
+        v: FloatArray = jacp @ self.data.qvel
+        return v
 
     @property
-    def joint_positions(self) -> np.ndarray:
+    def joint_positions(self) -> FloatArray:
         """The 7 arm joint angles (rad)."""
-        return self.data.qpos[self.scene.arm_qpos].copy()
+        q: FloatArray = self.data.qpos[self.scene.arm_qpos].copy()
+        return q
 
-    def viewer_configuration(self) -> np.ndarray:
+    def viewer_configuration(self) -> FloatArray:
         """8 values for ``ViserUrdf.update_cfg``: the 7 joints and finger 1's opening (m)."""
         return np.append(self.joint_positions, self.data.qpos[self.scene.finger_qpos])
 

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from planner import Trajectory
+from planner.arrays import FloatArray
 from robot.contacts import ContactEvent
 from robot.reference import TrajectoryReference
 
@@ -64,8 +65,8 @@ class ExecutionTracker:
         ref: TrajectoryReference,
         start_time: float,
         settle_s: float,
-        joint_low: np.ndarray,
-        joint_high: np.ndarray,
+        joint_low: FloatArray,
+        joint_high: FloatArray,
     ) -> None:
         self.ref = ref
         self.start_time = start_time
@@ -79,7 +80,7 @@ class ExecutionTracker:
         self.joint_limit_violations = 0
         self.final_error = math.nan
 
-    def tick(self, elapsed: float, error: float, torque_ratio: float, q: np.ndarray, limits_active: bool) -> None:
+    def tick(self, elapsed: float, error: float, torque_ratio: float, q: FloatArray, limits_active: bool) -> None:
         """Account for one control tick ``elapsed`` seconds after the start.
 
         ``limits_active``: MuJoCo has joint-limit constraints active (``data.nl > 0``); only then are

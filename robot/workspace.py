@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from robot.exceptions import UnreachableTargetError, WorkspaceError
 from robot.ik import PandaIK
 from robot.reference import TrajectoryReference
@@ -24,7 +25,7 @@ MAX_DURATION_S = 300.0  # a study carry takes seconds; minutes means a unit mist
 IK_CHECK_PERIOD_S = 0.05
 
 
-def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height: float) -> np.ndarray:
+def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height: float) -> FloatArray:
     """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` or return the start joints (7,)."""
     traj = ref.trajectory
     if ref.duration > MAX_DURATION_S:
@@ -56,18 +57,21 @@ def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height
     ticks = list(range(0, len(ref), stride))
     if ticks[-1] != len(ref) - 1:
         ticks.append(len(ref) - 1)
-    q = None
-    q_start = None
-    for tick in ticks:
-        result = ik.solve(ref.x[tick], q)
-        if not result.reached:
-            p = ref.x[tick]
-            raise UnreachableTargetError(
-                f"the plan's point ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) at t = {tick * ref.dt:.2f} s",
-                result.position_error_m,
-                index=tick,
-            )
-        q = result.q
-        if q_start is None:
-            q_start = q
+    q_start = _reach(ik, ref, ticks[0], None)
+    q = q_start
+    for tick in ticks[1:]:
+        q = _reach(ik, ref, tick, q)  # warm-started from the previous point, as the controller moves
     return q_start
+
+
+def _reach(ik: PandaIK, ref: TrajectoryReference, tick: int, q: FloatArray | None) -> FloatArray:
+    """The gripper-down joints (7, rad) reaching the plan at ``tick``, or :class:`UnreachableTargetError`."""
+    result = ik.solve(ref.x[tick], q)
+    if not result.reached:
+        p = ref.x[tick]
+        raise UnreachableTargetError(
+            f"the plan's point ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) at t = {tick * ref.dt:.2f} s",
+            result.position_error_m,
+            index=tick,
+        )
+    return result.q

@@ -11,10 +11,10 @@
 - ``gravity_compensation``: drift of a released arm over 10 s (goal < 1 mm) and the time a 10 N,
   0.2 s push needs to come to rest (goal < 2 s).
 
-Example:
+Example (a few seconds; the figures themselves depend on the machine and its load):
     >>> figures = run_benchmarks(quick=True)
-    >>> figures["realtime_factor"]["execute"] >= 10
-    True
+    >>> sorted(figures["realtime_factor"])
+    ['execute', 'hold', 'kinesthetic', 'velocity']
 """
 
 from __future__ import annotations

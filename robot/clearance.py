@@ -11,7 +11,9 @@ The forearm and wrist housing (panda_link5/6) are planned against ``planner.arm.
 ``tests/robot/test_arm_envelope.py``; a contact of any link is named in the execution report.
 
 Example:
-    >>> clearance = gripper_clearance(plan.trajectory.x, ctx.obstacle_center, ctx.obstacle_radius)
+    >>> from planner import load_scenario, plan
+    >>> ctx = load_scenario("scenario-1")
+    >>> clearance = gripper_clearance(plan(ctx).trajectory.x, ctx.obstacle_center, ctx.obstacle_radius)
     >>> float(clearance.min()) > 0        # the hand never touches the obstacle
     True
 """

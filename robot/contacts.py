@@ -7,11 +7,20 @@ reported once, at the time it began, with its deepest penetration and the arm's 
 strong "stay close to the obstacle" preference can plan a brief graze: the episode list is what
 tells the user.
 
-Example:
+Example (the TCP placed 5 mm above the table: the fingertips, 1 cm below the TCP, dig in):
+    >>> from planner import load_scenario
+    >>> from robot.ik import PandaIK
+    >>> from robot.model import FINGER_OPENING_M
+    >>> from robot.scene import build_scene
+    >>> scene = build_scene(load_scenario("scenario-1"))
+    >>> data = mujoco.MjData(scene.model)
+    >>> data.qpos[scene.arm_qpos] = PandaIK(scene).solve([0.45, 0.45, 0.005]).q
+    >>> data.qpos[scene.finger_qpos] = FINGER_OPENING_M
+    >>> mujoco.mj_forward(scene.model, data)
     >>> monitor = ContactMonitor(scene)
     >>> monitor.update(data, t=0.5)        # every physics step
-    >>> [e.to_dict() for e in monitor.events]
-    [{'with': 'obstacle', 't': 0.5, 'depth_m': 0.0021, 'links': ['panda_hand']}]
+    >>> [(e.kind, e.t, sorted(e.links)) for e in monitor.events]
+    [('table', 0.5, ['panda_leftfinger', 'panda_rightfinger'])]
 """
 
 from __future__ import annotations

@@ -10,11 +10,21 @@ Panda's limits; the unsaturated peak ratio |τ|/τ_max is reported so a run can 
 
 K and D are 3×3 matrices so the velocity-demonstration mode can be stiff across a line and free along it.
 
-Example:
+Example (hold the home TCP for 0.5 s; :class:`robot.PandaSim` runs this loop for you):
+    >>> from planner import load_scenario
+    >>> from robot.scene import build_scene
+    >>> scene = build_scene(load_scenario("scenario-1"))
+    >>> data = mujoco.MjData(scene.model)
+    >>> data.qpos[scene.arm_qpos] = HOME_Q
+    >>> mujoco.mj_forward(scene.model, data)
     >>> ctl = ImpedanceController(scene, data, ImpedanceGains(stiffness=2000.0))
-    >>> mujoco.mj_step1(scene.model, data)
-    >>> ratio = ctl.apply(x_ref, v_ref, a_ref, ctl.stiffness_matrix, ctl.damping_matrix)
-    >>> mujoco.mj_step2(scene.model, data)
+    >>> x_ref = data.site_xpos[scene.tcp_site].copy()
+    >>> for _ in range(500):
+    ...     mujoco.mj_step1(scene.model, data)
+    ...     ratio = ctl.apply(x_ref, np.zeros(3), None, ctl.stiffness_matrix, ctl.damping_matrix)
+    ...     mujoco.mj_step2(scene.model, data)
+    >>> bool(np.linalg.norm(data.site_xpos[scene.tcp_site] - x_ref) < 1e-4), ratio < 1   # held, unsaturated
+    (True, True)
 """
 
 from __future__ import annotations
@@ -58,8 +68,8 @@ class ImpedanceGains:
     K_r = 150 Nm/rad keeps the gripper within 0.1° of vertical during that plan.
 
     Example:
-        >>> ImpedanceGains(stiffness=1500.0).translational_damping   # 2·1·√(1500·3)
-        134.16...
+        >>> round(ImpedanceGains(stiffness=1500.0).translational_damping, 2)   # N s/m: 2·1·√(1500·3)
+        134.16
     """
 
     stiffness: float = 2000.0

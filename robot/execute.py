@@ -4,10 +4,12 @@ As fast as possible by default (the CLI, the study pipeline); with ``pace`` = 1.
 to keep simulated time in step with the wall clock (2.0 = twice as fast), calling ``on_frame`` at
 ``frame_hz`` of simulated time so an app can push joint angles to the browser.
 
-Example:
-    >>> result = execute_plan(load_scenario("scenario-1"), plan(load_scenario("scenario-1")).trajectory)
-    >>> result.rms_error_m < 0.005, result.contacts
-    (True, [])
+Example (a 1 s, 20 cm move beside the obstacle; ``robot``'s package example runs a full plan):
+    >>> from planner import load_scenario
+    >>> move = Trajectory(t=[0, 1], x=[[0.45, 0.5, 0.1], [0.45, 0.3, 0.1]])
+    >>> result = execute_plan(load_scenario("scenario-1"), move)
+    >>> result.rms_error_m < 0.005, result.contacts, round(result.duration_s, 3)   # plan + 0.5 s settle
+    (True, [], 1.5)
 """
 
 from __future__ import annotations

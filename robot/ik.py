@@ -7,10 +7,12 @@ margin). Iterations are capped; an unreachable target returns the closest pose f
 the closest pose. :func:`require_reachable` turns that into :class:`UnreachableTargetError`.
 
 Example:
-    >>> ik = PandaIK(scene)
+    >>> from planner import load_scenario
+    >>> from robot.scene import build_scene
+    >>> ik = PandaIK(build_scene(load_scenario("scenario-1")))
     >>> result = ik.solve([0.5, 0.2, 0.15])
-    >>> result.reached, round(result.position_error_m, 4)
-    (True, 0.0)
+    >>> result.reached, result.position_error_m < 1e-3, result.q.shape
+    (True, True, (7,))
 """
 
 from __future__ import annotations

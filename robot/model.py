@@ -7,8 +7,12 @@ frictionless arm in gravity compensation would coast on forever after a push).
 
 Example:
     >>> spec = panda_spec()                     # an MjSpec without scene; see robot.scene for the world
+    >>> spec.compile().nu                       # 7 torque motors and the finger servo
+    8
     >>> urdf = load_panda_urdf()                # yourdfpy.URDF with meshes, for ViserUrdf
     >>> urdf.update_cfg(list(HOME_Q) + [FINGER_OPENING_M])
+    >>> len(urdf.actuated_joint_names)          # the 7 arm joints and finger 1 (finger 2 mimics it)
+    8
 """
 
 from __future__ import annotations

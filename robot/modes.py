@@ -8,8 +8,12 @@
   projection clamped to the segment, so the user demonstrates speed while the path stays the line.
 
 Example:
+    >>> from planner import load_scenario
+    >>> ctx = load_scenario("scenario-1")
     >>> guide = LineGuide(ctx.start, ctx.goal, ImpedanceGains())
-    >>> f = guide.hand_force(ctx.goal, x=ctx.start, v=np.zeros(3))   # 30 N along u, toward the goal
+    >>> f = guide.hand_force(ctx.goal, x=ctx.start, v=np.zeros(3))
+    >>> round(float(np.linalg.norm(f)), 1), bool(np.allclose(f / 30.0, guide.direction))   # 30 N along u
+    (30.0, True)
 """
 
 from __future__ import annotations

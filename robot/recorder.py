@@ -6,8 +6,11 @@ a few Hz and it keeps a 30 s demonstration at 3000 samples). Times start at 0 at
 Example:
     >>> rec = TcpRecorder(period_steps=10)
     >>> rec.start(sim_time=4.2)
-    >>> rec.sample(4.21, x, v)          # called by the simulator every 10th step
+    >>> rec.sample(4.2, np.array([0.4, 0.0, 0.2]), np.zeros(3))       # the simulator samples every 10th step
+    >>> rec.sample(4.21, np.array([0.401, 0.0, 0.2]), np.array([0.1, 0.0, 0.0]))
     >>> demo = rec.stop()               # planner.Trajectory with t, x, v
+    >>> np.round(demo.t, 3).tolist(), demo.v[1].tolist()
+    ([0.0, 0.01], [0.1, 0.0, 0.0])
 """
 
 from __future__ import annotations

@@ -4,12 +4,19 @@ MuJoCo answers a non-finite state by resetting the data to the model's default p
 a warning; :class:`StateGuard` notices either sign (non-finite numbers, a new instability warning)
 and restores the integration state saved after the last good step.
 
-Example:
-    >>> guard = StateGuard(model, data)
+Example (the simulator saves after every good step and restores after a diverged one):
+    >>> from planner import load_scenario
+    >>> from robot.scene import build_scene
+    >>> model = build_scene(load_scenario("scenario-1")).model
+    >>> data = mujoco.MjData(model)
+    >>> guard = StateGuard(model, data)        # saves the current state
     >>> before = guard.warnings()
-    >>> ...                                    # step the physics
-    >>> if guard.diverged(before): guard.restore()
-    ... else: guard.save()
+    >>> data.qvel[:] = np.nan                  # as a diverged step leaves it
+    >>> guard.diverged(before)
+    True
+    >>> guard.restore()
+    >>> bool(np.isfinite(data.qvel).all())
+    True
 """
 
 from __future__ import annotations

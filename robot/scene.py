@@ -10,8 +10,9 @@ A context edit (dragged obstacle, new start) changes the compiled model's number
 (:func:`apply_context`) instead of recompiling: positions and sizes of existing geoms and sites.
 
 Example:
+    >>> from planner import load_scenario
     >>> scene = build_scene(load_scenario("scenario-1"))
-    >>> scene.model.geom_size[scene.obstacle_geom][0]
+    >>> float(scene.model.geom_size[scene.obstacle_geom][0])   # the obstacle's radius (m)
     0.12
 """
 

@@ -16,10 +16,13 @@ pushes a real arm, so it is not limited by the motors' torques. One ``PandaSim``
 client; use it from one thread at a time.
 
 Example:
-    >>> sim = PandaSim(load_scenario("scenario-1"))      # arm at the start, mode "hold"
+    >>> from planner import load_scenario
+    >>> sim = PandaSim(load_scenario("scenario-1"))      # arm at the start (0.45, 0.5, 0.1), mode "hold"
     >>> sim.set_mode("kinesthetic"); sim.start_recording()
     >>> sim.set_hand_target([0.45, 0.3, 0.15]); sim.step(1.0)
-    >>> demo = sim.stop_recording()                      # planner.Trajectory (t, x, v)
+    >>> demo = sim.stop_recording()                      # planner.Trajectory (t, x, v) at 100 Hz
+    >>> demo.x.shape, bool(abs(demo.x[-1, 1] - 0.3) < 0.01)   # the hand pulled it 20 cm along y
+    ((101, 3), True)
 """
 
 from __future__ import annotations

@@ -5,9 +5,15 @@ the final error is measured after the settle time at the plan's end. ``joint_lim
 counts the control ticks at which some joint was past its limit; ``max_torque_ratio`` is the peak
 |τ_commanded| / τ_max before saturation (≤ 1 means the limits were never hit).
 
-Example:
-    >>> result.to_dict()["rms_error_m"] <= 0.005
-    True
+Example (the simulator ticks the tracker at 1 kHz; two ticks here):
+    >>> from planner import Trajectory
+    >>> ref = TrajectoryReference(Trajectory(t=[0, 1], x=[[0.4, 0, 0.2], [0.5, 0, 0.2]]), dt=0.001)
+    >>> tracker = ExecutionTracker(ref, start_time=0.0, settle_s=0.0, joint_low=-np.ones(7), joint_high=np.ones(7))
+    >>> tracker.tick(0.0, error=0.002, torque_ratio=0.3, q=np.zeros(7), limits_active=False)
+    >>> tracker.tick(0.001, error=0.001, torque_ratio=0.2, q=np.zeros(7), limits_active=False)
+    >>> result = tracker.result(now=1.0, wall_s=0.1, contacts=[], executed=ref.trajectory)
+    >>> round(result.to_dict()["rms_error_m"], 5), result.max_error_m, result.realtime_factor
+    (0.00158, 0.002, 10.0)
 """
 
 from __future__ import annotations

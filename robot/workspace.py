@@ -6,7 +6,18 @@ datasheet), or passes a point no gripper-down pose reaches. Reachability is chec
 IK every :data:`IK_CHECK_PERIOD_S` of the plan (and at its end), which also yields the start pose.
 
 Example:
-    >>> q_start = check_plan(scene, ik, reference, table_height=0.0)
+    >>> from planner import Trajectory, load_scenario
+    >>> from robot.model import TIMESTEP_S
+    >>> from robot.scene import build_scene
+    >>> scene = build_scene(load_scenario("scenario-1"))
+    >>> move = Trajectory(t=[0, 2], x=[[0.45, 0.3, 0.15], [0.45, 0.1, 0.15]])   # 20 cm in 2 s
+    >>> check_plan(scene, PandaIK(scene), TrajectoryReference(move, TIMESTEP_S), table_height=0.0).shape
+    (7,)
+    >>> dig = Trajectory(t=[0, 2], x=[[0.45, 0.3, 0.15], [0.45, 0.1, -0.05]])
+    >>> check_plan(scene, PandaIK(scene), TrajectoryReference(dig, TIMESTEP_S), table_height=0.0)
+    Traceback (most recent call last):
+    ...
+    robot.exceptions.WorkspaceError: x[1]: z = -0.050 m is below the table top (0.000 m); raise the path
 """
 
 from __future__ import annotations

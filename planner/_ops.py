@@ -15,7 +15,12 @@ import numpy as np
 
 
 class NumpyOps:
-    """Elementwise maths over numpy arrays; the sample axis is the last one."""
+    """Elementwise maths over numpy arrays; the sample axis is the last one.
+
+    Example:
+        >>> NumpyOps.sum(np.array([[1.0, 2.0], [3.0, 4.0]])).tolist()   # one sum per candidate row
+        [3.0, 7.0]
+    """
 
     abs = staticmethod(np.abs)
     exp = staticmethod(np.exp)
@@ -46,7 +51,14 @@ class NumpyOps:
 
 
 class CasadiOps:
-    """The same interface over casadi SX columns (N×1)."""
+    """The same interface over casadi SX/MX columns (N×1): expressions casadi can differentiate.
+
+    Example:
+        >>> x = ca.MX.sym("x", 3)
+        >>> span = ca.Function("span", [x], [CasadiOps.sum(CasadiOps.diff(x))])   # Σ (x[k+1] − x[k])
+        >>> float(span([1.0, 4.0, 9.0]))
+        8.0
+    """
 
     abs = staticmethod(ca.fabs)
     exp = staticmethod(ca.exp)

@@ -67,7 +67,16 @@ def elbow_and_wrist(ops: Ops, points: tuple[Any, Any, Any]) -> tuple[tuple[Any, 
 
 @dataclass(frozen=True)
 class LinkBox:
-    """A link as a box in its frame: ``low``/``high`` along the frame's three axes (m)."""
+    """A link as a box in its frame: ``low``/``high`` along the frame's three axes (m).
+
+    Its distance to a point r (in the frame) is ‖max(|r − m| − h, 0)‖ with centre m = (low + high)/2
+    and half extents h = (high − low)/2, 0 inside the box.
+
+    Example:
+        >>> cube = LinkBox("cube", (-0.1, -0.1, -0.1), (0.1, 0.1, 0.1))
+        >>> [round(float(d), 3) for d in cube.distance(NumpyOps, (np.array([0.4]), np.zeros(1), np.zeros(1)))]
+        [0.3]
+    """
 
     name: str
     low: tuple[float, float, float]

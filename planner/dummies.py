@@ -62,7 +62,15 @@ MIN_LIFT = 0.02  # m: a dummy's TCP stays this far above the table (the search r
 class Passing:
     """Where a path passes the obstacle, relative to its centre: ``lateral`` along l (m, > 0 on
     the far side), ``height`` above the table (m), ``clearance`` = min distance to the sphere
-    surface over the whole path (m)."""
+    surface over the whole path (m).
+
+    Example:
+        >>> from planner import load_scenario
+        >>> ctx = load_scenario("scenario-1")
+        >>> p = passing(ctx, dummy_trajectory(ctx, "low").x)
+        >>> p.lateral < 0, p.height < HIGH_HEIGHT   # close side, low
+        (True, True)
+    """
 
     lateral: float
     height: float

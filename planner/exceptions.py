@@ -10,7 +10,13 @@ class PlannerError(Exception):
 class InvalidInputError(PlannerError, ValueError):
     """A JSON document or array did not have the expected shape or values.
 
-    ``field`` names the offending field (dotted path, e.g. ``"obstacle.radius"``).
+    ``field`` names the offending field (dotted path, e.g. ``"obstacle.radius"``), ``problem``
+    says what is wrong with it.
+
+    Example:
+        >>> error = InvalidInputError("obstacle.radius", "must be positive, got -1.0")
+        >>> error.field, str(error)
+        ('obstacle.radius', 'obstacle.radius: must be positive, got -1.0')
     """
 
     def __init__(self, field: str, problem: str) -> None:

@@ -83,7 +83,17 @@ LOCAL_FTOL = 1e-7  # J is O(1): far below the 0.5 % optimality budget
 
 @dataclass(frozen=True)
 class PathSolution:
-    """The optimal middle waypoint (m), its objective value and the number of local solves."""
+    """The optimal middle waypoint (m), its objective value J, the best screened grid value and the local solves.
+
+    J is dimensionless (:mod:`planner.objective`); ``waypoint`` is (3,) here and m×3 from
+    :func:`planner.optimize_path_multi`.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> sol = optimize_path(load_scenario("scenario-1"), Weights())
+        >>> sol.waypoint.shape, sol.value >= sol.grid_value   # refined past the best screened grid point
+        ((3,), True)
+    """
 
     waypoint: FloatArray
     value: float

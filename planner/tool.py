@@ -46,6 +46,11 @@ class ToolPart:
 
     ``z_low``/``z_high``: bottom and top above the TCP (negative: below it); ``half_x``/``half_y``:
     half extents along world x and y.
+
+    Example:
+        >>> held = TOOL.parts[0]   # the carried object, centred on the TCP
+        >>> held.name, held.offset, held.half
+        ('object', 0.0, (0.02, 0.02, 0.02))
     """
 
     name: str

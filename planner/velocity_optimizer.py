@@ -52,7 +52,16 @@ _SPEED_GRID = 400  # speeds searched per segment: 1.2 mm/s resolution over the d
 
 @dataclass(frozen=True)
 class VelocitySolution:
-    """The timed trajectory, its segment timestamps t (s) and mean speeds (m/s), and near flags."""
+    """The timed trajectory, its M + 1 segment timestamps t (s), M mean speeds (m/s) and near flags.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> from planner.path_model import sample_path
+        >>> ctx = load_scenario("scenario-1")
+        >>> sol = optimize_velocity(ctx, sample_path(ctx, np.array([0.3, 0.0, 0.25]), 801), np.zeros((2, 9)))
+        >>> sol.timestamps.shape, sol.speeds.shape, sol.near.dtype.name, sol.trajectory.x.shape
+        ((17,), (16,), 'bool', (80, 3))
+    """
 
     trajectory: Trajectory
     timestamps: FloatArray

@@ -6,21 +6,6 @@ reported once, at the time it began, with its deepest penetration and the arm's 
 (e.g. ``panda_link5``, the forearm: the planner keeps the gripper clear, not the whole arm). A
 strong "stay close to the obstacle" preference can plan a brief graze: the episode list is what
 tells the user.
-
-Example (the TCP placed 5 mm above the table: the fingertips, 1 cm below the TCP, dig in):
-    >>> from planner import load_scenario
-    >>> from robot.ik import PandaIK
-    >>> from robot.model import FINGER_OPENING_M
-    >>> from robot.scene import build_scene
-    >>> scene = build_scene(load_scenario("scenario-1"))
-    >>> data = mujoco.MjData(scene.model)
-    >>> data.qpos[scene.arm_qpos] = PandaIK(scene).solve([0.45, 0.45, 0.005]).q
-    >>> data.qpos[scene.finger_qpos] = FINGER_OPENING_M
-    >>> mujoco.mj_forward(scene.model, data)
-    >>> monitor = ContactMonitor(scene)
-    >>> monitor.update(data, t=0.5)        # every physics step
-    >>> [(e.kind, e.t, sorted(e.links)) for e in monitor.events]
-    [('table', 0.5, ['panda_leftfinger', 'panda_rightfinger'])]
 """
 
 from __future__ import annotations
@@ -37,7 +22,12 @@ EPISODE_GAP_S = 0.05
 
 @dataclass
 class ContactEvent:
-    """One contact episode: with what, when it started (s), deepest penetration (m), the arm's links."""
+    """One contact episode: with what, when it started (s), deepest penetration (m), the arm's links.
+
+    Example:
+        >>> ContactEvent("table", 0.5, 0.0021, links={"panda_rightfinger", "panda_leftfinger"}).to_dict()
+        {'with': 'table', 't': 0.5, 'depth_m': 0.0021, 'links': ['panda_leftfinger', 'panda_rightfinger']}
+    """
 
     kind: str
     t: float
@@ -81,7 +71,23 @@ def current_contacts(scene: Scene, data: mujoco.MjData) -> list[tuple[str, float
 
 
 class ContactMonitor:
-    """Turns per-step contacts into :class:`ContactEvent` episodes (one open episode per kind)."""
+    """Turns per-step contacts into :class:`ContactEvent` episodes (one open episode per kind).
+
+    Example (the TCP placed 5 mm above the table: the fingertips, 1 cm below the TCP, dig in):
+        >>> from planner import load_scenario
+        >>> from robot.ik import PandaIK
+        >>> from robot.model import FINGER_OPENING_M
+        >>> from robot.scene import build_scene
+        >>> scene = build_scene(load_scenario("scenario-1"))
+        >>> data = mujoco.MjData(scene.model)
+        >>> data.qpos[scene.arm_qpos] = PandaIK(scene).solve([0.45, 0.45, 0.005]).q
+        >>> data.qpos[scene.finger_qpos] = FINGER_OPENING_M
+        >>> mujoco.mj_forward(scene.model, data)
+        >>> monitor = ContactMonitor(scene)
+        >>> monitor.update(data, t=0.5)        # every physics step
+        >>> [(e.kind, e.t, sorted(e.links)) for e in monitor.events]
+        [('table', 0.5, ['panda_leftfinger', 'panda_rightfinger'])]
+    """
 
     def __init__(self, scene: Scene) -> None:
         self.scene = scene

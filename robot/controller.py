@@ -9,22 +9,6 @@ posture, and b = ``qfrc_bias`` gravity + Coriolis compensation. Torques are satu
 Panda's limits; the unsaturated peak ratio |τ|/τ_max is reported so a run can tell it stayed inside.
 
 K and D are 3×3 matrices so the velocity-demonstration mode can be stiff across a line and free along it.
-
-Example (hold the home TCP for 0.5 s; :class:`robot.PandaSim` runs this loop for you):
-    >>> from planner import load_scenario
-    >>> from robot.scene import build_scene
-    >>> scene = build_scene(load_scenario("scenario-1"))
-    >>> data = mujoco.MjData(scene.model)
-    >>> data.qpos[scene.arm_qpos] = HOME_Q
-    >>> mujoco.mj_forward(scene.model, data)
-    >>> ctl = ImpedanceController(scene, data, ImpedanceGains(stiffness=2000.0))
-    >>> x_ref = data.site_xpos[scene.tcp_site].copy()
-    >>> for _ in range(500):
-    ...     mujoco.mj_step1(scene.model, data)
-    ...     ratio = ctl.apply(x_ref, np.zeros(3), None, ctl.stiffness_matrix, ctl.damping_matrix)
-    ...     mujoco.mj_step2(scene.model, data)
-    >>> bool(np.linalg.norm(data.site_xpos[scene.tcp_site] - x_ref) < 1e-4), ratio < 1   # held, unsaturated
-    (True, True)
 """
 
 from __future__ import annotations
@@ -127,10 +111,28 @@ _ROTATION_ERROR_MAP = _rotation_error_map()
 
 
 class ImpedanceController:
-    """Writes the impedance torques into ``data.ctrl`` after ``mj_step1`` (kinematics and bias are fresh).
+    """Writes the impedance torques τ (Nm, module docstring) into ``data.ctrl`` after ``mj_step1``.
+
+    ``mj_step1`` leaves the kinematics and the bias forces fresh; ``mj_step2`` then integrates.
 
     All buffers are allocated once and Λ is never formed: one Cholesky solve of J M⁻¹ Jᵀ serves both
     the acceleration feed-forward and the null-space projection. One :meth:`apply` ≈ 25 µs here.
+
+    Example (hold the home TCP for 0.5 s; :class:`robot.PandaSim` runs this loop for you):
+        >>> from planner import load_scenario
+        >>> from robot.scene import build_scene
+        >>> scene = build_scene(load_scenario("scenario-1"))
+        >>> data = mujoco.MjData(scene.model)
+        >>> data.qpos[scene.arm_qpos] = HOME_Q
+        >>> mujoco.mj_forward(scene.model, data)
+        >>> ctl = ImpedanceController(scene, data, ImpedanceGains(stiffness=2000.0))
+        >>> x_ref = data.site_xpos[scene.tcp_site].copy()
+        >>> for _ in range(500):
+        ...     mujoco.mj_step1(scene.model, data)
+        ...     ratio = ctl.apply(x_ref, np.zeros(3), None, ctl.stiffness_matrix, ctl.damping_matrix)
+        ...     mujoco.mj_step2(scene.model, data)
+        >>> bool(np.linalg.norm(data.site_xpos[scene.tcp_site] - x_ref) < 1e-4), ratio < 1   # held, unsaturated
+        (True, True)
     """
 
     def __init__(self, scene: Scene, data: mujoco.MjData, gains: ImpedanceGains) -> None:

@@ -14,7 +14,13 @@ class RobotError(Exception):
 class InvalidRobotInputError(RobotError, ValueError):
     """An argument had the wrong shape, type or a non-finite value.
 
-    ``field`` names the offending argument (dotted path, e.g. ``"gains.stiffness"``).
+    ``field`` names the offending argument (dotted path, e.g. ``"gains.stiffness"``), ``problem``
+    says what is wrong with it.
+
+    Example:
+        >>> error = InvalidRobotInputError("gains.stiffness", "1e+06 is outside [100, 5000]")
+        >>> error.field, str(error)
+        ('gains.stiffness', 'gains.stiffness: 1e+06 is outside [100, 5000]')
     """
 
     def __init__(self, field: str, problem: str) -> None:

@@ -5,14 +5,6 @@ null-space step toward a comfortable posture, and clips q to the joint limits (l
 margin). Iterations are capped; an unreachable target returns the closest pose found with
 ``reached = False`` and the remaining distance — never an exception, so a drag gizmo can follow
 the closest pose. :func:`require_reachable` turns that into :class:`UnreachableTargetError`.
-
-Example:
-    >>> from planner import load_scenario
-    >>> from robot.scene import build_scene
-    >>> ik = PandaIK(build_scene(load_scenario("scenario-1")))
-    >>> result = ik.solve([0.5, 0.2, 0.15])
-    >>> result.reached, result.position_error_m < 1e-3, result.q.shape
-    (True, True, (7,))
 """
 
 from __future__ import annotations
@@ -40,7 +32,10 @@ _DAMPING = 0.05  # λ: keeps steps bounded near singular stretched poses
 
 @dataclass(frozen=True)
 class IKResult:
-    """Joint vector (7, rad) and how well it reaches the target (m, rad)."""
+    """Joint vector (7, rad) and how well it reaches the target (m, rad): what :meth:`PandaIK.solve` returns.
+
+    ``reached``: position error < REACHED_POSITION_M and orientation error < 10 × ORIENTATION_TOLERANCE_RAD.
+    """
 
     q: FloatArray
     reached: bool
@@ -59,7 +54,19 @@ def comfortable_posture(target: FloatArray, base: FloatArray) -> FloatArray:
 
 
 class PandaIK:
-    """IK solver with its own ``MjData`` (never disturbs a running simulation)."""
+    """IK solver with its own ``MjData`` (never disturbs a running simulation).
+
+    Targets are TCP positions in the world frame (m); the orientation is always gripper-down. Each
+    iteration takes the damped least-squares step Δq = Jᵀ(J Jᵀ + λ²I)⁻¹e of the module docstring.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> from robot.scene import build_scene
+        >>> ik = PandaIK(build_scene(load_scenario("scenario-1")))
+        >>> result = ik.solve([0.5, 0.2, 0.15])
+        >>> result.reached, result.position_error_m < 1e-3, result.q.shape
+        (True, True, (7,))
+    """
 
     def __init__(self, scene: Scene, max_iterations: int = 200) -> None:
         self.scene = scene

@@ -6,14 +6,6 @@
 - velocity: :class:`LineGuide` keeps the arm stiff across the straight start→goal line (an
   impedance with K·(I − uuᵀ)) and lets the hand push only along u, toward the target's
   projection clamped to the segment, so the user demonstrates speed while the path stays the line.
-
-Example:
-    >>> from planner import load_scenario
-    >>> ctx = load_scenario("scenario-1")
-    >>> guide = LineGuide(ctx.start, ctx.goal, ImpedanceGains())
-    >>> f = guide.hand_force(ctx.goal, x=ctx.start, v=np.zeros(3))
-    >>> round(float(np.linalg.norm(f)), 1), bool(np.allclose(f / 30.0, guide.direction))   # 30 N along u
-    (30.0, True)
 """
 
 from __future__ import annotations
@@ -57,7 +49,16 @@ def hand_force(target: FloatArray, x: FloatArray, v: FloatArray) -> FloatArray:
 
 
 class LineGuide:
-    """The velocity-demonstration constraint along the segment start→goal (metres, N/m, N s/m)."""
+    """The velocity-demonstration constraint along the segment start→goal (metres, N/m, N s/m).
+
+    Example:
+        >>> from planner import load_scenario
+        >>> ctx = load_scenario("scenario-1")
+        >>> guide = LineGuide(ctx.start, ctx.goal, ImpedanceGains())
+        >>> f = guide.hand_force(ctx.goal, x=ctx.start, v=np.zeros(3))
+        >>> round(float(np.linalg.norm(f)), 1), bool(np.allclose(f / 30.0, guide.direction))   # 30 N along u
+        (30.0, True)
+    """
 
     def __init__(self, start: FloatArray, goal: FloatArray, gains: ImpedanceGains) -> None:
         self.start = np.array(start, dtype=float)

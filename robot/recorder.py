@@ -2,15 +2,6 @@
 
 Samples are taken every ``period_steps`` physics steps (default 10 → 100 Hz, ample for motions of
 a few Hz and it keeps a 30 s demonstration at 3000 samples). Times start at 0 at :meth:`start`.
-
-Example:
-    >>> rec = TcpRecorder(period_steps=10)
-    >>> rec.start(sim_time=4.2)
-    >>> rec.sample(4.2, np.array([0.4, 0.0, 0.2]), np.zeros(3))       # the simulator samples every 10th step
-    >>> rec.sample(4.21, np.array([0.401, 0.0, 0.2]), np.array([0.1, 0.0, 0.0]))
-    >>> demo = rec.stop()               # planner.Trajectory with t, x, v
-    >>> np.round(demo.t, 3).tolist(), demo.v[1].tolist()
-    ([0.0, 0.01], [0.1, 0.0, 0.0])
 """
 
 from __future__ import annotations
@@ -23,7 +14,17 @@ from robot.exceptions import ModeError
 
 
 class TcpRecorder:
-    """Accumulates (t, x, v) samples between :meth:`start` and :meth:`stop`."""
+    """Accumulates (t, x, v) samples between :meth:`start` and :meth:`stop` (s from the start, m, m/s).
+
+    Example:
+        >>> rec = TcpRecorder(period_steps=10)
+        >>> rec.start(sim_time=4.2)
+        >>> rec.sample(4.2, np.array([0.4, 0.0, 0.2]), np.zeros(3))   # the simulator samples every 10th step
+        >>> rec.sample(4.21, np.array([0.401, 0.0, 0.2]), np.array([0.1, 0.0, 0.0]))
+        >>> demo = rec.stop()               # planner.Trajectory with t, x, v
+        >>> np.round(demo.t, 3).tolist(), demo.v[1].tolist()
+        ([0.0, 0.01], [0.1, 0.0, 0.0])
+    """
 
     def __init__(self, period_steps: int = 10) -> None:
         self.period_steps = period_steps

@@ -3,11 +3,6 @@
 Between samples the path is a C¹ cubic: Hermite on the plan's own velocities when it has them,
 otherwise a spline with zero velocity at both ends (the arm starts and stops at rest). Sampling
 once up front keeps the 1 kHz loop to an array lookup.
-
-Example:
-    >>> ref = TrajectoryReference(Trajectory.from_dict({"t": [0, 2], "x": [[0.4, 0, 0.2], [0.5, 0, 0.2]]}), dt=0.001)
-    >>> ref.x.shape, ref.duration
-    ((2001, 3), 2.0)
 """
 
 from __future__ import annotations
@@ -20,7 +15,16 @@ from planner.arrays import FloatArray
 
 
 class TrajectoryReference:
-    """Reference arrays ``x``, ``v``, ``a`` of shape (n, 3) at times ``k·dt`` after the plan's start."""
+    """Reference arrays ``x`` (m), ``v`` (m/s), ``a`` (m/s²) of shape (n, 3) at times ``k·dt`` (s) after the start.
+
+    n = round(duration / dt) + 1 ticks; the last tick holds the goal at rest (v = a = 0).
+
+    Example:
+        >>> move = Trajectory.from_dict({"t": [0, 2], "x": [[0.4, 0, 0.2], [0.5, 0, 0.2]]})
+        >>> ref = TrajectoryReference(move, dt=0.001)
+        >>> ref.x.shape, ref.duration, ref.index(0.5)
+        ((2001, 3), 2.0, 500)
+    """
 
     def __init__(self, trajectory: Trajectory, dt: float) -> None:
         t = trajectory.t - trajectory.t[0]

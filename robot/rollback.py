@@ -3,20 +3,6 @@
 MuJoCo answers a non-finite state by resetting the data to the model's default pose and counting
 a warning; :class:`StateGuard` notices either sign (non-finite numbers, a new instability warning)
 and restores the integration state saved after the last good step.
-
-Example (the simulator saves after every good step and restores after a diverged one):
-    >>> from planner import load_scenario
-    >>> from robot.scene import build_scene
-    >>> model = build_scene(load_scenario("scenario-1")).model
-    >>> data = mujoco.MjData(model)
-    >>> guard = StateGuard(model, data)        # saves the current state
-    >>> before = guard.warnings()
-    >>> data.qvel[:] = np.nan                  # as a diverged step leaves it
-    >>> guard.diverged(before)
-    True
-    >>> guard.restore()
-    >>> bool(np.isfinite(data.qvel).all())
-    True
 """
 
 from __future__ import annotations
@@ -29,7 +15,22 @@ _STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # qpos, qvel, act, ctrl, applied f
 
 
 class StateGuard:
-    """The last good integration state of one ``MjData``."""
+    """The last good integration state of one ``MjData``.
+
+    Example (the simulator saves after every good step and restores after a diverged one):
+        >>> from planner import load_scenario
+        >>> from robot.scene import build_scene
+        >>> model = build_scene(load_scenario("scenario-1")).model
+        >>> data = mujoco.MjData(model)
+        >>> guard = StateGuard(model, data)        # saves the current state
+        >>> before = guard.warnings()
+        >>> data.qvel[:] = np.nan                  # as a diverged step leaves it
+        >>> guard.diverged(before)
+        True
+        >>> guard.restore()
+        >>> bool(np.isfinite(data.qvel).all())
+        True
+    """
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self.model = model

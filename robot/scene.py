@@ -8,12 +8,6 @@ touch by construction (adjacent links, and those in contact at the home posture)
 
 A context edit (dragged obstacle, new start) changes the compiled model's numbers in place
 (:func:`apply_context`) instead of recompiling: positions and sizes of existing geoms and sites.
-
-Example:
-    >>> from planner import load_scenario
-    >>> scene = build_scene(load_scenario("scenario-1"))
-    >>> float(scene.model.geom_size[scene.obstacle_geom][0])   # the obstacle's radius (m)
-    0.12
 """
 
 from __future__ import annotations
@@ -35,7 +29,14 @@ _ROBOT_BIT, _SELF_BIT = 1, 2
 
 @dataclass(frozen=True)
 class Scene:
-    """A compiled MuJoCo model of the Panda in one context, with the ids the controller needs."""
+    """A compiled MuJoCo model of the Panda in one context, with the ids the controller needs.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> scene = build_scene(load_scenario("scenario-1"))
+        >>> float(scene.model.geom_size[scene.obstacle_geom][0])   # the obstacle's radius (m)
+        0.12
+    """
 
     model: mujoco.MjModel
     tcp_site: int

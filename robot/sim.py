@@ -14,15 +14,6 @@ Modes (what the 1 kHz controller does each tick):
 The hand force is applied as a physical external force (``qfrc_applied = Jᵀ F``), the way a person
 pushes a real arm, so it is not limited by the motors' torques. One ``PandaSim`` per browser
 client; use it from one thread at a time.
-
-Example:
-    >>> from planner import load_scenario
-    >>> sim = PandaSim(load_scenario("scenario-1"))      # arm at the start (0.45, 0.5, 0.1), mode "hold"
-    >>> sim.set_mode("kinesthetic"); sim.start_recording()
-    >>> sim.set_hand_target([0.45, 0.3, 0.15]); sim.step(1.0)
-    >>> demo = sim.stop_recording()                      # planner.Trajectory (t, x, v) at 100 Hz
-    >>> demo.x.shape, bool(abs(demo.x[-1, 1] - 0.3) < 0.01)   # the hand pulled it 20 cm along y
-    ((101, 3), True)
 """
 
 from __future__ import annotations
@@ -57,7 +48,17 @@ MAX_STEP_S = 60.0  # a single step() call; longer means a unit mistake
 
 
 class PandaSim:
-    """A MuJoCo Panda with table, obstacle and markers of ``context``; starts in ``"hold"`` at the start."""
+    """A MuJoCo Panda with table, obstacle and markers of ``context``; starts in ``"hold"`` at the start.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> sim = PandaSim(load_scenario("scenario-1"))      # arm at the start (0.45, 0.5, 0.1), mode "hold"
+        >>> sim.set_mode("kinesthetic"); sim.start_recording()
+        >>> sim.set_hand_target([0.45, 0.3, 0.15]); sim.step(1.0)
+        >>> demo = sim.stop_recording()                      # planner.Trajectory (t, x, v) at 100 Hz
+        >>> demo.x.shape, bool(abs(demo.x[-1, 1] - 0.3) < 0.01)   # the hand pulled it 20 cm along y
+        ((101, 3), True)
+    """
 
     def __init__(self, context: Context, gains: ImpedanceGains | None = None, record_period_steps: int = 10) -> None:
         if not isinstance(context, Context):

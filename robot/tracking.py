@@ -4,16 +4,6 @@ Errors are ‖x_ref(t) − x(t)‖ at every 1 ms control tick while the plan run
 the final error is measured after the settle time at the plan's end. ``joint_limit_violations``
 counts the control ticks at which some joint was past its limit; ``max_torque_ratio`` is the peak
 |τ_commanded| / τ_max before saturation (≤ 1 means the limits were never hit).
-
-Example (the simulator ticks the tracker at 1 kHz; two ticks here):
-    >>> from planner import Trajectory
-    >>> ref = TrajectoryReference(Trajectory(t=[0, 1], x=[[0.4, 0, 0.2], [0.5, 0, 0.2]]), dt=0.001)
-    >>> tracker = ExecutionTracker(ref, start_time=0.0, settle_s=0.0, joint_low=-np.ones(7), joint_high=np.ones(7))
-    >>> tracker.tick(0.0, error=0.002, torque_ratio=0.3, q=np.zeros(7), limits_active=False)
-    >>> tracker.tick(0.001, error=0.001, torque_ratio=0.2, q=np.zeros(7), limits_active=False)
-    >>> result = tracker.result(now=1.0, wall_s=0.1, contacts=[], executed=ref.trajectory)
-    >>> round(result.to_dict()["rms_error_m"], 5), result.max_error_m, result.realtime_factor
-    (0.00158, 0.002, 10.0)
 """
 
 from __future__ import annotations
@@ -32,7 +22,10 @@ from robot.reference import TrajectoryReference
 
 @dataclass
 class ExecutionResult:
-    """What one execution did (metres, seconds; JSON shape in :meth:`to_dict` is a contract)."""
+    """What one execution did (metres, seconds; JSON shape in :meth:`to_dict` is a contract).
+
+    Made by :meth:`ExecutionTracker.result` (its example builds one) or :func:`robot.execute_plan`.
+    """
 
     rms_error_m: float
     max_error_m: float
@@ -64,7 +57,18 @@ class ExecutionResult:
 
 
 class ExecutionTracker:
-    """Accumulates per-tick statistics of one execution (scalars only: no allocation per tick)."""
+    """Accumulates per-tick statistics of one execution (scalars only: no allocation per tick).
+
+    Example (the simulator ticks the tracker at 1 kHz; two ticks here):
+        >>> from planner import Trajectory
+        >>> ref = TrajectoryReference(Trajectory(t=[0, 1], x=[[0.4, 0, 0.2], [0.5, 0, 0.2]]), dt=0.001)
+        >>> tracker = ExecutionTracker(ref, start_time=0.0, settle_s=0.0, joint_low=-np.ones(7), joint_high=np.ones(7))
+        >>> tracker.tick(0.0, error=0.002, torque_ratio=0.3, q=np.zeros(7), limits_active=False)
+        >>> tracker.tick(0.001, error=0.001, torque_ratio=0.2, q=np.zeros(7), limits_active=False)
+        >>> result = tracker.result(now=1.0, wall_s=0.1, contacts=[], executed=ref.trajectory)
+        >>> round(result.to_dict()["rms_error_m"], 5), result.max_error_m, result.realtime_factor
+        (0.00158, 0.002, 10.0)
+    """
 
     def __init__(
         self,

@@ -3,12 +3,12 @@
 Modes (what the 1 kHz controller does each tick):
 
 - ``"hold"``: stiff impedance (K = gains.stiffness) at a fixed point, gripper down.
-- ``"kinesthetic"``: gravity compensation only; the user's hand is a virtual spring-damper force
-  F = k_h (target − x) − d_h ẋ on the TCP (|F| ≤ 30 N) toward :meth:`set_hand_target`'s target.
-  The orientation is held gripper-down. No target: the arm floats where it was released.
-- ``"velocity"``: stiff across the straight start→goal line, free along it; the hand force acts
-  along the line only, so the user shows *speed* while the path stays the line. The obstacle is
-  not solid in this mode: where the line crosses it (scenario 1) the arm passes through.
+- ``"kinesthetic"``: gravity compensation only; the user's hand (:func:`robot.modes.hand_force`)
+  pulls the TCP toward :meth:`set_hand_target`'s target, gripper held down. No target: the arm
+  floats where it was released.
+- ``"velocity"``: :class:`robot.modes.LineGuide`: the user shows *speed* along the straight
+  start→goal line. The obstacle is not solid in this mode: where the line crosses it (scenario 1)
+  the arm passes through.
 - ``"execute"``: impedance tracking of a timed plan (:meth:`start_execution`), statistics kept.
 
 The hand force is applied as a physical external force (``qfrc_applied = Jᵀ F``), the way a person
@@ -28,8 +28,7 @@ import numpy as np
 from planner import Context, Trajectory
 from planner.arrays import FloatArray
 from robot._validate import as_number, as_point
-from robot.clearance import gripper_clearance
-from robot.contacts import ContactMonitor, current_contacts
+from robot.contacts import current_contacts
 from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
 from robot.ik import PandaIK
@@ -39,7 +38,7 @@ from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
 from robot.rollback import StateGuard
 from robot.scene import apply_context, build_scene, set_obstacle_solid
-from robot.tracking import ExecutionResult, ExecutionTracker
+from robot.tracking import ExecutionResult, ExecutionRun, ExecutionTracker
 from robot.workspace import check_plan
 
 Point = Sequence[float] | FloatArray  # x, y, z (m or N)
@@ -77,10 +76,7 @@ class PandaSim:
         self._steps = 0
         self._mode: Mode = "hold"
         self._hold_point = np.zeros(3)
-        self._ref: TrajectoryReference | None = None
-        self._tracker: ExecutionTracker | None = None
-        self._executed = TcpRecorder(record_period_steps)
-        self._wall_s = self._cpu_s = 0.0
+        self._run: ExecutionRun | None = None  # the current or last plan execution
         self.reset()
 
     # ---- scene and state -------------------------------------------------------------------
@@ -106,7 +102,6 @@ class PandaSim:
         self.data = mujoco.MjData(self.model)
         self.ik = PandaIK(self.scene)
         self.controller = ImpedanceController(self.scene, self.data, gains)
-        self._monitor = ContactMonitor(self.scene)
         joint_ids = self.model.dof_jntid[self.scene.arm_dof]
         self.joint_low = self.model.jnt_range[joint_ids, 0].copy()
         self.joint_high = self.model.jnt_range[joint_ids, 1].copy()
@@ -134,7 +129,7 @@ class PandaSim:
         d.ctrl[7] = FINGER_OPENING_M
         self._steps = 0
         self._time_debt = 0.0
-        self._ref = self._tracker = None
+        self._run = None
         mujoco.mj_forward(self.model, d)
         self._guard = StateGuard(self.model, d)
 
@@ -201,42 +196,27 @@ class PandaSim:
         self._place(q_start)
         self._mode = "execute"
         set_obstacle_solid(self.scene, True)
-        self._ref = ref
-        self._tracker = ExecutionTracker(ref, self.time, settle_s, self.joint_low, self.joint_high)
-        self._monitor = ContactMonitor(self.scene)
-        self._executed.start(self.time)
-        self._executed.sample(self.time, self.tcp_position, self._zero3)  # t = 0: the arm placed at rest
-        self._wall_s = self._cpu_s = 0.0
+        tracker = ExecutionTracker(ref, self.time, settle_s, self.joint_low, self.joint_high)
+        self._run = ExecutionRun(self.scene, tracker, self.recorder.period_steps, self.tcp_position)
 
     @property
     def execution_finished(self) -> bool:
         """True once the plan and its settle time are over (the arm then holds the last point)."""
-        return self._tracker is not None and self.time >= self._tracker.end_time - 0.5 * TIMESTEP_S
+        return self._run is not None and self._run.finished(self.time)
 
     @property
     def execution_remaining_s(self) -> float:
         """Simulated seconds left of the plan and its settle time (0 when finished or not executing)."""
-        if self._tracker is None:
-            return 0.0
-        return max(0.0, self._tracker.end_time - self.time)
+        return 0.0 if self._run is None else self._run.remaining_s(self.time)
 
     def execution_result(self, wall_seconds: float | None = None) -> ExecutionResult:
         """Statistics of the current/last execution.
 
         ``wall_seconds`` (default: the time spent in :meth:`step`) sets the realtime factor.
         """
-        if self._tracker is None or self._ref is None:
+        if self._run is None:
             raise ModeError("no plan has been executed; call start_execution(trajectory) first")
-        executed = self._executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([self.tcp_position] * 2))
-        wall = self._wall_s if wall_seconds is None else wall_seconds
-        result = self._tracker.result(self.time, wall, self._monitor.events, executed)
-        ctx = self.context
-        # CPU seconds tell what an idle machine reaches when other processes share the cores
-        result.extras["cpu_realtime_factor"] = result.duration_s / self._cpu_s if self._cpu_s > 0 else 0.0
-        result.extras["min_gripper_clearance_m"] = float(
-            gripper_clearance(executed.x, ctx.obstacle_center, ctx.obstacle_radius).min()
-        )
-        return result
+        return self._run.result(self.time, self.context, self.tcp_position, wall_seconds)
 
     # ---- recording ---------------------------------------------------------------------------
     def start_recording(self) -> None:
@@ -264,8 +244,9 @@ class PandaSim:
         wall0, cpu0 = _time.perf_counter(), _time.process_time()
         for _ in range(n):
             self._tick()
-        self._wall_s += _time.perf_counter() - wall0
-        self._cpu_s += _time.process_time() - cpu0
+        if self._run is not None:
+            self._run.wall_s += _time.perf_counter() - wall0
+            self._run.cpu_s += _time.process_time() - cpu0
         if self._guard.diverged(warnings):  # MuJoCo itself resets the data and only counts a warning
             self._roll_back()
             raise SimulationError("the physics diverged (non-finite state); rolled back and switched to 'hold'")
@@ -287,18 +268,17 @@ class PandaSim:
                 else self._guide.hand_force(self._hand_target, x, v)
             )
         accounting = False
-        started = 0.0  # the execution's start time (s) while accounting
+        run = self._run
         if mode == "execute":
-            ref, tracker = self._ref, self._tracker
-            if ref is None or tracker is None:  # start_execution sets both before it switches the mode
+            if run is None:  # start_execution makes the run before it switches the mode
                 raise ModeError("mode 'execute' has no plan; call start_execution(trajectory)")
-            started = tracker.start_time
-            elapsed = d.time - started
+            ref, tracker = run.ref, run.tracker
+            elapsed = d.time - tracker.start_time
             k = ref.index(elapsed)
             x_ref = ref.x[k]
             ratio = ctl.apply(x_ref, ref.v[k], ref.a[k], ctl.stiffness_matrix, ctl.damping_matrix, True)
             # statistics cover the plan and its settle time only: stepping past the end changes nothing
-            accounting = d.time < tracker.end_time - 0.5 * TIMESTEP_S
+            accounting = not run.finished(d.time)
             if accounting:
                 tracker.tick(elapsed, math.dist(x_ref, x), ratio, d.qpos[s.arm_qpos], d.nl > 0)
         elif mode == "hold":
@@ -318,19 +298,19 @@ class PandaSim:
             self._applied = False
         mujoco.mj_step2(m, d)
         self._steps += 1
-        if accounting:
-            self._monitor.update(d, d.time - started)
+        if accounting and run is not None:
+            run.contacts.update(d, d.time - run.tracker.start_time)
         if self._steps % self.recorder.period_steps == 0:
             if self.recorder.active:
                 self.recorder.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
-            if accounting:
-                self._executed.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
+            if accounting and run is not None:
+                run.executed.sample(d.time, d.site_xpos[s.tcp_site], ctl.tcp_velocity[:3])
 
     def _roll_back(self) -> None:
         self._guard.restore()
         self._external = np.zeros(3)
         self._pushing = self._applied = False
-        self._ref = self._tracker = None
+        self._run = None
         self.set_mode("hold")
 
     # ---- read-outs ---------------------------------------------------------------------------

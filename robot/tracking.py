@@ -14,10 +14,14 @@ from typing import Any
 
 import numpy as np
 
-from planner import Trajectory
+from planner import Context, Trajectory
 from planner.arrays import FloatArray
-from robot.contacts import ContactEvent
+from robot.clearance import gripper_clearance
+from robot.contacts import ContactEvent, ContactMonitor
+from robot.model import TIMESTEP_S
+from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
+from robot.scene import Scene
 
 
 @dataclass
@@ -126,3 +130,57 @@ class ExecutionTracker:
     def rms_error(self) -> float:
         """RMS of the per-tick error while the plan ran (m)."""
         return math.sqrt(self._sum_sq / self._count) if self._count else 0.0
+
+
+class ExecutionRun:
+    """One execution of a plan in a simulator: its 1 kHz reference, the per-tick statistics, the
+    contact episodes and the executed TCP path (sampled every ``period_steps`` ticks), and the wall
+    and CPU seconds spent stepping it. :class:`robot.PandaSim` makes one per
+    :meth:`~robot.PandaSim.start_execution`.
+
+    Example:
+        >>> from planner import Trajectory, load_scenario
+        >>> from robot.scene import build_scene
+        >>> ctx = load_scenario("scenario-1")
+        >>> ref = TrajectoryReference(Trajectory(t=[0, 1], x=[ctx.start, ctx.start + [0, -0.1, 0]]), TIMESTEP_S)
+        >>> tracker = ExecutionTracker(ref, start_time=0.0, settle_s=0.5, joint_low=-np.ones(7), joint_high=np.ones(7))
+        >>> run = ExecutionRun(build_scene(ctx), tracker, period_steps=10, x_start=ctx.start)
+        >>> run.finished(1.0), run.remaining_s(1.0)   # the plan is over; 0.5 s of settling is left
+        (False, 0.5)
+    """
+
+    def __init__(self, scene: Scene, tracker: ExecutionTracker, period_steps: int, x_start: FloatArray) -> None:
+        self.ref = tracker.ref
+        self.tracker = tracker
+        self.contacts = ContactMonitor(scene)
+        self.executed = TcpRecorder(period_steps)
+        self.executed.start(tracker.start_time)
+        self.executed.sample(tracker.start_time, x_start, np.zeros(3))  # t = 0: the arm placed at rest
+        self.wall_s = 0.0  # seconds spent stepping this run (wall clock, CPU)
+        self.cpu_s = 0.0
+
+    def finished(self, now: float) -> bool:
+        """Whether the plan and its settle time are over at sim time ``now`` (s)."""
+        return now >= self.tracker.end_time - 0.5 * TIMESTEP_S
+
+    def remaining_s(self, now: float) -> float:
+        """Simulated seconds left of the plan and its settle time at ``now`` (0 when over)."""
+        return max(0.0, self.tracker.end_time - now)
+
+    def result(
+        self, now: float, context: Context, x_now: FloatArray, wall_seconds: float | None = None
+    ) -> ExecutionResult:
+        """The :class:`ExecutionResult` at sim time ``now``, TCP at ``x_now`` (m).
+
+        ``wall_seconds`` (default: the time spent stepping) sets the realtime factor; the extras add
+        the CPU realtime factor and the gripper's least clearance from ``context``'s obstacle (m).
+        """
+        executed = self.executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([x_now] * 2))
+        wall = self.wall_s if wall_seconds is None else wall_seconds
+        result = self.tracker.result(now, wall, self.contacts.events, executed)
+        # CPU seconds tell what an idle machine reaches when other processes share the cores
+        result.extras["cpu_realtime_factor"] = result.duration_s / self.cpu_s if self.cpu_s > 0 else 0.0
+        result.extras["min_gripper_clearance_m"] = float(
+            gripper_clearance(executed.x, context.obstacle_center, context.obstacle_radius).min()
+        )
+        return result

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
-from planner import InvalidInputError, Trajectory, load_scenario
+from planner import N_SAMPLES, InvalidInputError, Trajectory, cumulative_arc_length, load_scenario
 from planner.baselines.phi import PhiPlanner, _deformation_shape, phi_learn, phi_plan
 from planner.baselines.phi_features import human_position, original_features, our_features
 
@@ -108,11 +108,11 @@ def test_bad_inputs_name_the_field():
 
 
 def _error(ctx, a, b):
-    """Mean distance of 80 arc-length samples, over the start-goal distance."""
+    """Mean distance of N_SAMPLES arc-length samples, over the start-goal distance."""
 
     def arc(x):
-        s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))]
-        u = np.linspace(0.0, s[-1], 80)
+        s = cumulative_arc_length(x)
+        u = np.linspace(0.0, s[-1], N_SAMPLES)
         return np.column_stack([np.interp(u, s, x[:, i]) for i in range(3)])
 
     return np.linalg.norm(arc(a) - arc(b), axis=1).mean() / ctx.start_goal_distance

@@ -6,6 +6,7 @@ import pytest
 from planner import OptimizationError, Weights, load_scenario, optimize_path_multi, plan, scenario_names
 from planner._ops import NumpyOps
 from planner.demonstrators import PRESETS
+from planner.metrics import arclength_points
 from planner.objective import ROBOT
 from planner.path_model import sample_path
 from planner.tool import TOOL, ToolEnvelope, ToolPart
@@ -41,18 +42,12 @@ def test_the_tool_reaches_below_the_tcp_and_its_hand_is_wider_than_the_object():
     assert hand.half_y > 0.1 and hand.z_low > 0.03  # 21 cm across, starting above the fingers
 
 
-def _dense(ctx, traj, n=800):
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(traj.x, axis=0), axis=1))])
-    u = np.linspace(0.0, s[-1], n)
-    return np.stack([np.interp(u, s, traj.x[:, i]) for i in range(3)], axis=-1)
-
-
 @pytest.mark.parametrize("name", scenario_names())
 def test_a_stay_close_and_low_plan_keeps_the_whole_tool_off_the_obstacle_and_the_table(name):
     ctx = load_scenario(name)
     hug = Weights("paper", path=np.array([-3.0, 10.0, 0.0]))  # low, and as close to the bag as allowed
     for p in (plan(ctx, hug), plan(ctx, hug, n_waypoints=2)):
-        x = _dense(ctx, p.trajectory)
+        x = arclength_points(p.trajectory, 800)
         tool = TOOL.clearance(x, ctx.obstacle_center, ctx.obstacle_radius)
         tcp = np.linalg.norm(x - ctx.obstacle_center, axis=1) - ctx.obstacle_radius
         assert tool.min() >= ROBOT.margin - 0.003  # the margin holds between the 80 samples too

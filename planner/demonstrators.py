@@ -4,7 +4,7 @@ A :class:`Demonstrator` carries the object along a cubic spline through five han
 points — start, a lift point, a pass point beside the obstacle, a lowering point, goal — so it
 lifts early to a cruising height and holds it, unlike the planner's three-point model. The pass
 point sits on the chosen side, ``height_m`` above the table and ``clearance_m`` from the obstacle
-surface (TCP). Where the gripper itself (planner.tool.TOOL) would come within ``TOOL_GAP`` of the
+surface (TCP). Where the gripper itself (planner.tool.TOOL) would come within ``DEMO_TOOL_GAP`` of the
 obstacle, the curve is pushed away from it, as the bag pushes a dragged hand: no demonstrator
 shows a path the gripper cannot take, and its "close" means as close as the hand allows.
 
@@ -39,7 +39,7 @@ from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 NEAR_ZONE = 0.10  # m from the obstacle surface where a person counts as "near" it
 ACCELERATION = 0.4  # m/s² of the start and stop ramps
 REST_S = 0.3  # s held still before moving and after arriving
-TOOL_GAP = 0.02  # m a person keeps the hand (planner.tool.TOOL) off the obstacle: never touching it
+DEMO_TOOL_GAP = 0.02  # m a person keeps the hand (planner.tool.TOOL) off the obstacle: never touching it
 
 
 @dataclass(frozen=True)
@@ -130,7 +130,7 @@ def _curve(via: FloatArray, n: int = 1500) -> FloatArray:
 
 
 def _deflect(context: Context, curve: FloatArray) -> FloatArray:
-    """The curve (n×3) pushed away from the obstacle centre (never downward) until the tool keeps TOOL_GAP.
+    """The curve (n×3) pushed away from the obstacle centre (never downward) until the tool keeps DEMO_TOOL_GAP.
 
     Each point moves the least distance (2 mm steps) that clears the tool; the pushes are then
     widened (running max) and smoothed (running mean of a narrower window), which keeps every push
@@ -144,7 +144,7 @@ def _deflect(context: Context, curve: FloatArray) -> FloatArray:
     gap = TOOL.clearance(moved.reshape(-1, 3), context.obstacle_center, context.obstacle_radius).reshape(
         moved.shape[:2]
     )
-    push = steps[np.argmax(gap >= TOOL_GAP, axis=1)]
+    push = steps[np.argmax(gap >= DEMO_TOOL_GAP, axis=1)]
     if not push.any():
         return curve
     padded = np.pad(push, 60, mode="edge")

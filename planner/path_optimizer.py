@@ -16,6 +16,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from planner._scene import scene_vector
+from planner.arm import SHOULDER_Z
 from planner.arrays import BoolArray, FloatArray, IntArray
 from planner.context import Context
 from planner.exceptions import OptimizationError
@@ -41,7 +42,7 @@ class SearchRegion:
     y: tuple[float, float] = (-0.7, 0.7)
     z_above_table: float = 0.02
     z_max: float = 0.7
-    shoulder: tuple[float, float, float] = (0.0, 0.0, 0.333)
+    shoulder: tuple[float, float, float] = (0.0, 0.0, SHOULDER_Z)
     reach: float = 0.8
 
     def bounds(self, table_height: float) -> tuple[FloatArray, FloatArray]:

@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from planner._ops import NumpyOps, Ops, safe_norm, soft_min
+from planner.arm import SHOULDER_Z
 from planner.arrays import BoolArray, FloatArray
 
 
@@ -58,7 +59,7 @@ class ReachModel:
         0.193
     """
 
-    shoulder: tuple[float, float, float] = (0.0, 0.0, 0.333)  # joint 2's axis above the base (URDF)
+    shoulder: tuple[float, float, float] = (0.0, 0.0, SHOULDER_Z)  # joint 2's axis above the base (URDF)
     wrist_above_tcp: float = 0.24  # h: best separation of reached / unreached IK targets (module doc)
     r_min: float = 0.31  # raw IK boundary 0.30 m (wrist folded onto the shoulder) + 1 cm margin
     r_max: float = 0.79  # raw IK boundary 0.80 m (arm stretched) − 1 cm margin

@@ -15,7 +15,12 @@ import numpy as np
 
 
 class NumpyOps:
-    """Elementwise maths over numpy arrays; the sample axis is the last one."""
+    """Elementwise maths over numpy arrays; the sample axis is the last one.
+
+    Example:
+        >>> NumpyOps.sum(np.array([[1.0, 2.0], [3.0, 4.0]])).tolist()   # one sum per candidate row
+        [3.0, 7.0]
+    """
 
     abs = staticmethod(np.abs)
     exp = staticmethod(np.exp)
@@ -24,7 +29,11 @@ class NumpyOps:
     tanh = staticmethod(np.tanh)
     minimum = staticmethod(np.minimum)
     maximum = staticmethod(np.maximum)
-    where = staticmethod(np.where)
+
+    @staticmethod
+    def where(condition: Any, a: Any, b: Any) -> Any:
+        """``a`` where ``condition`` holds, else ``b`` (elementwise)."""
+        return np.where(condition, a, b)
 
     @staticmethod
     def sum(a: Any) -> Any:
@@ -42,7 +51,14 @@ class NumpyOps:
 
 
 class CasadiOps:
-    """The same interface over casadi SX columns (N×1)."""
+    """The same interface over casadi SX/MX columns (N×1): expressions casadi can differentiate.
+
+    Example:
+        >>> x = ca.MX.sym("x", 3)
+        >>> span = ca.Function("span", [x], [CasadiOps.sum(CasadiOps.diff(x))])   # Σ (x[k+1] − x[k])
+        >>> float(span([1.0, 4.0, 9.0]))
+        8.0
+    """
 
     abs = staticmethod(ca.fabs)
     exp = staticmethod(ca.exp)
@@ -51,7 +67,10 @@ class CasadiOps:
     tanh = staticmethod(ca.tanh)
     minimum = staticmethod(ca.fmin)
     maximum = staticmethod(ca.fmax)
-    where = staticmethod(ca.if_else)
+
+    @staticmethod
+    def where(condition: Any, a: Any, b: Any) -> Any:
+        return ca.if_else(condition, a, b)
 
     @staticmethod
     def sum(a: Any) -> Any:
@@ -66,7 +85,12 @@ class CasadiOps:
         return ca.vertcat(0, a), ca.vertcat(a, 0)
 
 
-def safe_norm(ops: Any, *components: Any) -> Any:
+# The backend a function of the shared maths is evaluated with. Its quantities are typed Any: a float or
+# numpy array with NumpyOps, a casadi expression with CasadiOps, one duck type no library's typing names.
+Ops = type[NumpyOps] | type[CasadiOps]
+
+
+def safe_norm(ops: Ops, *components: Any) -> Any:
     """√(Σ c² + 1e-12): a Euclidean norm whose gradient stays finite at zero (e.g. at rest)."""
     total = 1e-12
     for c in components:
@@ -74,7 +98,7 @@ def safe_norm(ops: Any, *components: Any) -> Any:
     return ops.sqrt(total)
 
 
-def soft_min(ops: Any, values: list[Any], k: float) -> Any:
+def soft_min(ops: Ops, values: list[Any], k: float) -> Any:
     """v₀ − (1/k) log Σ e^{−k (v_i − v₀)}: never above min_i v_i, at most log(n)/k below it (smooth)."""
     total = 0.0
     for v in values:

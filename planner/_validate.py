@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from planner.exceptions import InvalidInputError
 
 
@@ -40,13 +41,13 @@ def as_array(
     field: str,
     shape: tuple[int | None, ...],
     error: type[InvalidInputError] = InvalidInputError,
-) -> np.ndarray:
+) -> FloatArray:
     """Convert ``value`` to a finite float array of ``shape`` (``None`` = any length)."""
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise error(field, f"expected numbers, got {_short(value)}") from None
-    if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
+    if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape, strict=True)):
         want = "×".join("N" if s is None else str(s) for s in shape) or "a number"
         raise error(field, f"expected shape {want}, got {arr.shape if arr.ndim else 'a scalar'}")
     if not np.all(np.isfinite(arr)):

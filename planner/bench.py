@@ -23,19 +23,24 @@ from typing import Any
 import numpy as np
 
 from planner import metrics
-from planner.context import load_scenario, scenario_names
+from planner.arm import ARM
+from planner.context import Context, load_scenario, scenario_names
 from planner.demonstrators import PRESETS, mean_demonstration
 from planner.learning import learn
 from planner.objective import casadi_functions, evaluate_candidates
 from planner.path_optimizer import DEFAULT_REGION, optimize_path
 from planner.planning import plan
-from planner.arm import ARM
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
+from planner.trajectory import Trajectory
 from planner.weights import Weights
 
 TARGET_MS = 50.0
 TARGET_GAP = 0.005
+# acceptance: worst normalised distance error, closest-approach height and clearance errors (m)
+TARGET_DISTANCE_ERROR = 0.12
+TARGET_HEIGHT_ERROR_M = 0.06
+TARGET_CLEARANCE_ERROR_M = 0.05
 
 
 def run_benchmarks(quick: bool = False) -> dict[str, Any]:
@@ -66,9 +71,11 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
     return out
 
 
-def _latency(contexts: list, weights: list[Weights], repeats: int) -> dict[str, Any]:
-    per: dict[str, list[float]] = {}
-    cpu, path, vel = [], [], []
+def _latency(contexts: list[Context], weights: list[Weights], repeats: int) -> dict[str, Any]:
+    per: dict[str | None, list[float]] = {}  # by scenario name
+    cpu: list[float] = []
+    path: list[float] = []
+    vel: list[float] = []
     for ctx in contexts:
         for w in weights:
             for _ in range(repeats):
@@ -90,8 +97,8 @@ def _latency(contexts: list, weights: list[Weights], repeats: int) -> dict[str, 
     }
 
 
-def _optimality(contexts: list, weights: list[Weights], spacing: float) -> dict[str, Any]:
-    rows = []
+def _optimality(contexts: list[Context], weights: list[Weights], spacing: float) -> dict[str, Any]:
+    rows: list[dict[str, Any]] = []
     for ctx in contexts:
         grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, spacing)
         for w in weights:
@@ -118,10 +125,10 @@ def _optimality(contexts: list, weights: list[Weights], spacing: float) -> dict[
     }
 
 
-def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> dict[str, Any]:
+def _acceptance(contexts: list[Context], weights: Weights, truths: list[Trajectory], name: str) -> dict[str, Any]:
     person = PRESETS[name]
-    rows = []
-    for ctx, gt in zip(contexts, truths):
+    rows: list[dict[str, Any]] = []
+    for ctx, gt in zip(contexts, truths, strict=True):
         tr = plan(ctx, weights).trajectory
         got, want = metrics.closest_approach(ctx, tr), metrics.closest_approach(ctx, gt)
         rows.append(
@@ -150,9 +157,9 @@ def _acceptance(contexts: list, weights: Weights, truths: list, name: str) -> di
     }
     result["ok"] = (
         result["side_kept"]
-        and result["worst_error"] <= 0.12
-        and result["worst_height_error"] <= 0.06
-        and result["worst_clearance_error"] <= 0.05
+        and result["worst_error"] <= TARGET_DISTANCE_ERROR
+        and result["worst_height_error"] <= TARGET_HEIGHT_ERROR_M
+        and result["worst_clearance_error"] <= TARGET_CLEARANCE_ERROR_M
     )
     return result
 

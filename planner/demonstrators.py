@@ -4,11 +4,13 @@ A :class:`Demonstrator` carries the object along a cubic spline through five han
 points — start, a lift point, a pass point beside the obstacle, a lowering point, goal — so it
 lifts early to a cruising height and holds it, unlike the planner's three-point model. The pass
 point sits on the chosen side, ``height_m`` above the table and ``clearance_m`` from the obstacle
-surface (TCP). Where the gripper itself (planner.tool.TOOL) would come within ``TOOL_GAP`` of the
+surface (TCP). Where the gripper itself (planner.tool.TOOL) would come within ``DEMO_TOOL_GAP`` of the
 obstacle, the curve is pushed away from it, as the bag pushes a dragged hand: no demonstrator
-shows a path the gripper cannot take, and its "close" means as close as the hand allows. Speed follows a human-like profile over arc length: ``speed_near`` within 10 cm of the
-obstacle surface, ``speed_far`` elsewhere (smooth blend), with constant-acceleration ramps at
-both ends and a short rest before and after. Samples arrive at an irregular 20–100 Hz with
+shows a path the gripper cannot take, and its "close" means as close as the hand allows.
+
+Speed follows a human-like profile over arc length: ``speed_near`` within 10 cm of the obstacle
+surface, ``speed_far`` elsewhere (smooth blend), with constant-acceleration ramps at both ends
+and a short rest before and after. Samples arrive at an irregular 20–100 Hz with
 Gaussian position noise, and each demonstration jitters the via points by ``variation_m``.
 
 Example:
@@ -27,16 +29,17 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from planner._scene import side_normal
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
 from planner.preprocess import resample_arclength
 from planner.tool import TOOL
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 NEAR_ZONE = 0.10  # m from the obstacle surface where a person counts as "near" it
 ACCELERATION = 0.4  # m/s² of the start and stop ramps
 REST_S = 0.3  # s held still before moving and after arriving
-TOOL_GAP = 0.02  # m a person keeps the hand (planner.tool.TOOL) off the obstacle: never touching it
+DEMO_TOOL_GAP = 0.02  # m a person keeps the hand (planner.tool.TOOL) off the obstacle: never touching it
 
 
 @dataclass(frozen=True)
@@ -69,14 +72,15 @@ class Demonstrator:
         for name in ("height_m", "clearance_m", "speed_near", "speed_far", "noise_m", "variation_m"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0) or (name.startswith("speed") and value <= 0):
-                raise InvalidInputError(
-                    name,
-                    f"must be a finite {'positive' if name.startswith('speed') else 'non-negative'} number, got {value!r}",
-                )
+                kind = "positive" if name.startswith("speed") else "non-negative"
+                raise InvalidInputError(name, f"must be a finite {kind} number, got {value!r}")
 
-    def via_points(self, context: Context, rng: np.random.Generator | None = None) -> np.ndarray:
+    def via_points(self, context: Context, rng: np.random.Generator | None = None) -> FloatArray:
         """The five via points (5×3) for one demonstration in ``context``."""
-        jitter = (lambda: rng.normal(0.0, self.variation_m)) if rng is not None else (lambda: 0.0)
+
+        def jitter() -> float:
+            return float(rng.normal(0.0, self.variation_m)) if rng is not None else 0.0
+
         start, goal, c = context.start, context.goal, context.obstacle_center
         height = context.table_height + self.height_m + jitter()
         reach = context.obstacle_radius + max(self.clearance_m + jitter(), 0.005)
@@ -93,7 +97,7 @@ class Demonstrator:
     def demonstrate(self, context: Context, rng: np.random.Generator) -> Trajectory:
         """One noisy, irregularly timestamped demonstration in ``context``."""
         dense = _deflect(context, _curve(self.via_points(context, rng)))
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+        s = cumulative_arc_length(dense)
         clearance = np.linalg.norm(dense - context.obstacle_center, axis=1) - context.obstacle_radius
         blend = 1.0 / (1.0 + np.exp((clearance - NEAR_ZONE) / 0.015))
         scale = 1.0 + rng.normal(0.0, 0.05)  # a person never repeats a speed exactly
@@ -102,10 +106,10 @@ class Demonstrator:
         speed = np.minimum(cruise, ramp)
         t_of_s = np.concatenate([[0.0], np.cumsum(np.diff(s) / (0.5 * (speed[1:] + speed[:-1])))])
         duration = t_of_s[-1] + 2 * REST_S
-        t = [0.0]
-        while t[-1] < duration:
-            t.append(t[-1] + rng.uniform(0.01, 0.05))  # an irregular 20–100 Hz stream
-        t = np.array(t[:-1] + [duration])
+        stamps = [0.0]
+        while stamps[-1] < duration:
+            stamps.append(stamps[-1] + rng.uniform(0.01, 0.05))  # an irregular 20–100 Hz stream
+        t = np.array(stamps[:-1] + [duration])
         moving = np.clip(t - REST_S, 0.0, t_of_s[-1])
         idx = np.interp(moving, t_of_s, np.arange(s.size))
         x = np.stack([np.interp(idx, np.arange(s.size), dense[:, i]) for i in range(3)], axis=-1)
@@ -118,14 +122,15 @@ class Demonstrator:
         return [self.demonstrate(context, rng) for _ in range(n)]
 
 
-def _curve(via: np.ndarray, n: int = 1500) -> np.ndarray:
+def _curve(via: FloatArray, n: int = 1500) -> FloatArray:
     """The demonstrated curve: a clamped cubic spline through the via points over chord length (n×3)."""
-    chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(via, axis=0), axis=1))])
-    return CubicSpline(chord, via, bc_type="clamped")(np.linspace(0.0, chord[-1], n))
+    chord = cumulative_arc_length(via)
+    curve: FloatArray = CubicSpline(chord, via, bc_type="clamped")(np.linspace(0.0, chord[-1], n))
+    return curve
 
 
-def _deflect(context: Context, curve: np.ndarray) -> np.ndarray:
-    """The curve (n×3) pushed away from the obstacle centre (never downward) until the tool keeps TOOL_GAP.
+def _deflect(context: Context, curve: FloatArray) -> FloatArray:
+    """The curve (n×3) pushed away from the obstacle centre (never downward) until the tool keeps DEMO_TOOL_GAP.
 
     Each point moves the least distance (2 mm steps) that clears the tool; the pushes are then
     widened (running max) and smoothed (running mean of a narrower window), which keeps every push
@@ -139,7 +144,7 @@ def _deflect(context: Context, curve: np.ndarray) -> np.ndarray:
     gap = TOOL.clearance(moved.reshape(-1, 3), context.obstacle_center, context.obstacle_radius).reshape(
         moved.shape[:2]
     )
-    push = steps[np.argmax(gap >= TOOL_GAP, axis=1)]
+    push = steps[np.argmax(gap >= DEMO_TOOL_GAP, axis=1)]
     if not push.any():
         return curve
     padded = np.pad(push, 60, mode="edge")
@@ -148,7 +153,7 @@ def _deflect(context: Context, curve: np.ndarray) -> np.ndarray:
     return curve + smooth[:, None] * away
 
 
-def mean_demonstration(trajectories: list[Trajectory], n: int = 80) -> Trajectory:
+def mean_demonstration(trajectories: list[Trajectory], n: int = N_SAMPLES) -> Trajectory:
     """Arc-length-resampled mean: filter and resample each to n states, then average x, t and v."""
     if not trajectories:
         raise InvalidTrajectoryError("trajectories", "mean_demonstration needs at least one trajectory")
@@ -157,7 +162,7 @@ def mean_demonstration(trajectories: list[Trajectory], n: int = 80) -> Trajector
     return Trajectory(
         t=t,
         x=np.mean([r.x for r in resampled], axis=0),
-        v=np.mean([r.v for r in resampled], axis=0),
+        v=np.mean([r.v for r in resampled if r.v is not None], axis=0),  # resampling always sets v
     )
 
 

@@ -26,13 +26,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner._scene import side_normal
-from planner.context import Context
 from planner.arm import ARM
+from planner.arrays import FloatArray
+from planner.context import Context
 from planner.exceptions import InvalidInputError, OptimizationError
-from planner.path_model import N_SAMPLES, sample_path
+from planner.path_model import sample_path
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 PREFERENCES = ("close_side", "far_from_obstacle", "high")
 # dummy kind -> the one preference it breaks (the paper's two are "low" and "far_side")
@@ -61,27 +62,35 @@ MIN_LIFT = 0.02  # m: a dummy's TCP stays this far above the table (the search r
 class Passing:
     """Where a path passes the obstacle, relative to its centre: ``lateral`` along l (m, > 0 on
     the far side), ``height`` above the table (m), ``clearance`` = min distance to the sphere
-    surface over the whole path (m)."""
+    surface over the whole path (m).
+
+    Example:
+        >>> from planner import load_scenario
+        >>> ctx = load_scenario("scenario-1")
+        >>> p = passing(ctx, dummy_trajectory(ctx, "low").x)
+        >>> p.lateral < 0, p.height < HIGH_HEIGHT   # close side, low
+        (True, True)
+    """
 
     lateral: float
     height: float
     clearance: float
 
 
-def obstacle_frame(context: Context) -> tuple[np.ndarray, np.ndarray]:
+def obstacle_frame(context: Context) -> tuple[FloatArray, FloatArray]:
     """(u, l): horizontal unit vectors along start → goal and toward the obstacle's far side."""
-    l = np.array([*side_normal(context), 0.0])
-    return np.array([l[1], -l[0], 0.0]), l
+    far = np.array([*side_normal(context), 0.0])
+    return np.array([far[1], -far[0], 0.0]), far
 
 
-def passing(context: Context, x: np.ndarray) -> Passing:
+def passing(context: Context, x: FloatArray) -> Passing:
     """The :class:`Passing` of positions ``x`` (N×3, metres)."""
     x = np.asarray(x, dtype=float)
-    u, l = obstacle_frame(context)
+    u, far = obstacle_frame(context)
     rel = x - context.obstacle_center
     k = int(np.argmin(np.abs(rel @ u)))
     clearance = float(np.min(np.linalg.norm(rel, axis=1)) - context.obstacle_radius)
-    return Passing(float(rel[k] @ l), float(x[k, 2] - context.table_height), clearance)
+    return Passing(float(rel[k] @ far), float(x[k, 2] - context.table_height), clearance)
 
 
 def preferences_met(context: Context, trajectory: Trajectory) -> dict[str, bool]:
@@ -89,7 +98,7 @@ def preferences_met(context: Context, trajectory: Trajectory) -> dict[str, bool]
     return _met(context, trajectory.x)
 
 
-def _met(context: Context, x: np.ndarray) -> dict[str, bool]:
+def _met(context: Context, x: FloatArray) -> dict[str, bool]:
     p = passing(context, x)
     return {
         "close_side": p.lateral < 0.0,
@@ -108,7 +117,7 @@ def dummy_trajectory(
 
     ``reference`` (e.g. the mean of the participant's ground-truth demonstrations) supplies the
     kept preferences' values where it meets them; ``duration`` (s) defaults to length / 0.15 m/s.
-    Samples are uniform in time (N = 80) with velocities, at rest at both ends.
+    Samples are uniform in time (N = N_SAMPLES) with velocities, at rest at both ends.
     """
     if kind not in DUMMY_KINDS:
         raise InvalidInputError("kind", f"unknown dummy {kind!r} (known: {', '.join(DUMMY_KINDS)})")
@@ -146,7 +155,7 @@ def _lateral_for(current: float, distance: float, dz: float) -> float:
     return float(max(current, need))
 
 
-def _feasible_path(context: Context, kind: str, lateral: float, height: float) -> np.ndarray:
+def _feasible_path(context: Context, kind: str, lateral: float, height: float) -> FloatArray:
     """The model through the obstacle-frame passing point, pulled into the gripper-down workspace.
 
     Close-side passes near the base and high far-side passes at the edge of reach are out of it,
@@ -156,7 +165,7 @@ def _feasible_path(context: Context, kind: str, lateral: float, height: float) -
     every sample is reachable, the whole tool keeps TOOL_GAP from the obstacle and the table, and
     the dummy still meets exactly its two preferences.
     """
-    _, l = obstacle_frame(context)
+    _, far = obstacle_frame(context)
     want = {p: p != DUMMY_KINDS[kind] for p in PREFERENCES}
     last = min(height, max(HIGH_HEIGHT + MARGIN, height - 0.25)) if kind != "low" else height
     if kind == "near_obstacle":
@@ -166,20 +175,20 @@ def _feasible_path(context: Context, kind: str, lateral: float, height: float) -
     for h in np.linspace(height, last, 7):
         above = np.array([*context.obstacle_center[:2], context.table_height + h])
         for scale in scales:
-            x = sample_path(context, above + scale * lateral * l, N_SAMPLES)
+            x = sample_path(context, above + scale * lateral * far, N_SAMPLES)
             if _in_workspace(context, x) and _tool_clear(context, x) and _met(context, x) == want:
                 return x
     raise OptimizationError(f"no reachable {kind!r} dummy in this scene: the arm cannot pass there gripper-down")
 
 
-def _in_workspace(context: Context, x: np.ndarray) -> bool:
+def _in_workspace(context: Context, x: FloatArray) -> bool:
     """Every sample where the arm reaches gripper-down (the planner's own reach model) and lifted."""
     return bool(
         GRIPPER_DOWN_REACH.contains(x, context.robot_base).all() and np.all(x[:, 2] >= context.table_height + MIN_LIFT)
     )
 
 
-def _tool_clear(context: Context, x: np.ndarray) -> bool:
+def _tool_clear(context: Context, x: FloatArray) -> bool:
     """Whether the whole tool and the forearm at the TCP samples ``x`` keep TOOL_GAP from the obstacle
     and the tool from the table."""
     c, r = context.obstacle_center, context.obstacle_radius
@@ -187,8 +196,8 @@ def _tool_clear(context: Context, x: np.ndarray) -> bool:
     return bool(gap >= TOOL_GAP and x[:, 2].min() - TOOL.depth >= context.table_height + TOOL_GAP)
 
 
-def _timed(x: np.ndarray, duration: float | None) -> Trajectory:
-    length = float(np.linalg.norm(np.diff(x, axis=0), axis=1).sum())
+def _timed(x: FloatArray, duration: float | None) -> Trajectory:
+    length = float(cumulative_arc_length(x)[-1])
     total = float(duration) if duration is not None else length / DEFAULT_SPEED
     t = np.linspace(0.0, total, x.shape[0])
     v = np.gradient(x, t, axis=0)

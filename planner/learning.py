@@ -15,6 +15,7 @@ from planner.preprocess import validate_demonstration
 from planner.trajectory import Trajectory
 from planner.weights import Weights
 
+# which weights one demonstration teaches: θ_HP alone, θ_HV alone, or both (``part`` of learn())
 PARTS = ("path", "velocity", "both")
 # α = 1: counts are normalised means (planner.features), so a unit step moves each weight by at
 # most the demonstrated-minus-planned share of the path, the same order as the length weight.
@@ -32,8 +33,9 @@ def coactive_update(
 
     Example:
         >>> w = Weights("paper")
-        >>> h = {"path": {"height": 0.2, "obstacle_distance": 0.1, "obstacle_side": -0.5}, "velocity": {"near": [0] * 9, "far": [0] * 9}}
-        >>> r = {"path": {"height": 0.6, "obstacle_distance": 0.1, "obstacle_side": 0.5}, "velocity": {"near": [0] * 9, "far": [0] * 9}}
+        >>> still = {"near": [0] * 9, "far": [0] * 9}
+        >>> h = {"path": {"height": 0.2, "obstacle_distance": 0.1, "obstacle_side": -0.5}, "velocity": still}
+        >>> r = {"path": {"height": 0.6, "obstacle_distance": 0.1, "obstacle_side": 0.5}, "velocity": still}
         >>> coactive_update(w, h, r).to_dict()["path"]["obstacle_side"]
         -1.0
     """

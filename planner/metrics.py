@@ -1,7 +1,7 @@
 """Evaluation metrics shared by the tests, the benchmark, the session and the study.
 
 All take trajectories in the world frame (metres, seconds). Paths are compared after re-sampling
-80 states evenly in arc length, as the paper does.
+N (:data:`planner.trajectory.N_SAMPLES`) states evenly in arc length, as the paper does.
 """
 
 from __future__ import annotations
@@ -11,23 +11,22 @@ from typing import Any
 import numpy as np
 
 from planner._scene import side_normal
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.features import DEFAULT_FEATURE_SET, DEFAULT_PARAMS, FeatureParams, feature_vectors, segments
-from planner.trajectory import Trajectory
-
-N_COMPARE = 80
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 
-def arclength_points(trajectory: Trajectory, n: int = N_COMPARE) -> np.ndarray:
+def arclength_points(trajectory: Trajectory, n: int = N_SAMPLES) -> FloatArray:
     """n positions evenly spaced in arc length along the polyline (no filtering)."""
     x = trajectory.x
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    s = cumulative_arc_length(x)
     grid = np.linspace(0.0, s[-1], n)
     return np.stack([np.interp(grid, s, x[:, i]) for i in range(3)], axis=-1)
 
 
 def distance_error(context: Context, trajectory: Trajectory, ground_truth_mean: Trajectory) -> float:
-    """The paper's normalised distance error: mean ‖a_k − b_k‖ over 80 arc-length samples / ‖goal − start‖."""
+    """The paper's normalised distance error: mean ‖a_k − b_k‖ over N arc-length samples / ‖goal − start‖."""
     a, b = arclength_points(trajectory), arclength_points(ground_truth_mean)
     return float(np.mean(np.linalg.norm(a - b, axis=1)) / context.start_goal_distance)
 

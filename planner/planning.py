@@ -3,16 +3,17 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidContextError, InvalidInputError, InvalidWeightsError
-from planner.path_model import sample_path
 from planner.multi_waypoint import MAX_WAYPOINTS, optimize_path_multi, sample_path_multi
+from planner.path_model import sample_path
 from planner.path_optimizer import DEFAULT_REGION, SearchRegion, optimize_path
 from planner.trajectory import Trajectory
 from planner.velocity_optimizer import LIMITS, VelocityLimits, optimize_velocity
@@ -25,8 +26,9 @@ _DENSE = 801  # path samples used for timing: 1–2 mm apart on a one-metre path
 class Plan:
     """A planned trajectory ξ_R = f(p*, t*) with what produced it.
 
-    ``trajectory``: N = 80 samples (t in s, x in m, v in m/s), at rest at both ends.
-    ``waypoints``: (m+2)×3 [start, p_m*, goal] (m = 1 in the paper's model). ``segment_times``: the M + 1 optimised timestamps t*.
+    ``trajectory``: N = N_SAMPLES samples (t in s, x in m, v in m/s), at rest at both ends.
+    ``waypoints``: (m+2)×3 [start, p_m*, goal] (m = 1 in the paper's model).
+    ``segment_times``: the M + 1 optimised timestamps t* (s); ``segment_speeds``: the M mean speeds (m/s).
     ``timings``: wall-clock seconds of the two stages, ``{"path": …, "velocity": …}``.
 
     Example:
@@ -37,9 +39,9 @@ class Plan:
     """
 
     trajectory: Trajectory
-    waypoints: np.ndarray
-    segment_times: np.ndarray
-    segment_speeds: np.ndarray
+    waypoints: FloatArray
+    segment_times: FloatArray
+    segment_speeds: FloatArray
     path_value: float
     feature_set: str
     timings: dict[str, float]
@@ -74,7 +76,7 @@ def as_inputs(context: Any, weights: Any) -> tuple[Context, Weights]:
 
 def plan(
     context: Context,
-    weights: Weights | dict | None = None,
+    weights: Weights | Mapping[str, Any] | None = None,
     region: SearchRegion = DEFAULT_REGION,
     limits: VelocityLimits = LIMITS,
     n_waypoints: int = 1,

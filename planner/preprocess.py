@@ -4,7 +4,7 @@ A kinesthetic demonstration arrives as timestamped, noisy positions at any (irre
 pipeline: reject what cannot be used (a clear :class:`InvalidTrajectoryError` naming the field);
 interpolate onto a uniform 100 Hz clock; low-pass it with a Gaussian (σ = 40 ms: removes hand
 tremor and sensor noise, keeps the motion, whose content is below ≈ 2 Hz); trim the rest at both
-ends; differentiate; re-sample N = 80 states evenly in arc length, carrying the time at which each
+ends; differentiate; re-sample N = N_SAMPLES states evenly in arc length, carrying the time at which each
 was reached (so velocity features know where in space each speed was observed).
 """
 
@@ -16,10 +16,10 @@ from typing import Any
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
+from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidTrajectoryError
-from planner.path_model import N_SAMPLES
-from planner.trajectory import Trajectory
+from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
 
 MIN_SAMPLES = 5
 END_TOLERANCE = 0.05  # m: a demonstration must start and end within 5 cm of the context's start/goal
@@ -66,7 +66,8 @@ def validate_demonstration(
             which = "first" if index == 0 else "last"
             raise InvalidTrajectoryError(
                 "x",
-                f"its {which} sample is {gap * 100:.1f} cm from the context's {where} (allowed: {END_TOLERANCE * 100:.0f} cm)",
+                f"its {which} sample is {gap * 100:.1f} cm from the context's {where} "
+                f"(allowed: {END_TOLERANCE * 100:.0f} cm)",
             )
     return resample_arclength(traj, n)
 
@@ -76,7 +77,7 @@ def resample_arclength(trajectory: Trajectory, n: int = N_SAMPLES) -> Trajectory
     return _resample(*_filtered(trajectory), n)
 
 
-def _filtered(traj: Trajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _filtered(traj: Trajectory) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(t, x, v) on a uniform clock after low-pass filtering and trimming the rest at both ends."""
     k = max(int(np.ceil(traj.duration * RATE)) + 1, MIN_SAMPLES)
     t = np.linspace(traj.t[0], traj.t[-1], k)
@@ -94,9 +95,9 @@ def _filtered(traj: Trajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return t, x, v
 
 
-def _resample(t: np.ndarray, x: np.ndarray, v: np.ndarray, n: int) -> Trajectory:
+def _resample(t: FloatArray, x: FloatArray, v: FloatArray, n: int) -> Trajectory:
     """N states evenly spaced in arc length, with the time and velocity at each."""
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    s = cumulative_arc_length(x)
     s = s + np.arange(s.size) * 1e-12  # strictly increasing even where the hand paused
     if s[-1] < MIN_LENGTH:
         raise InvalidTrajectoryError("x", f"the demonstration does not move once filtered (length {s[-1]:.4f} m)")

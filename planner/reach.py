@@ -16,7 +16,8 @@ this convex-cone term (d: the wedge's mid-direction, β: its half-width; ≈ ρ 
 its edge). The fifth is a ceiling: the model is calibrated up to z = 0.75 m, and higher the
 stretched reach shrinks (cold IK failed all round at z = 0.80 m, warm-started IK along a path
 2.3 mm short at z = 0.78 m). The soft minimum never exceeds the exact minimum and undercuts it by
-at most log(5)/k (3.2 mm at k = 500 /m, ≈ 0 where one bound is clearly nearest). Positions are relative to the robot base.
+at most log(5)/k (3.2 mm at k = 500 /m, ≈ 0 where one bound is clearly nearest). Positions are
+relative to the robot base.
 
 The numbers were calibrated from ``robot``'s own gripper-down IK (5500 cold-start solves at random
 points of x ∈ [0, 0.9], y ∈ [−0.85, 0.85], z ∈ [0, 0.75]): h = 0.24 m separates reached from
@@ -40,8 +41,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from planner._ops import NumpyOps, safe_norm, soft_min
+from planner._ops import NumpyOps, Ops, safe_norm, soft_min
+from planner.arm import SHOULDER_Z
+from planner.arrays import BoolArray, FloatArray
 
 
 @dataclass(frozen=True)
@@ -50,11 +54,12 @@ class ReachModel:
 
     Example:
         >>> m = ReachModel()
-        >>> round(float(m.margin(np.array([[0.5, 0.0, 0.15]]))[0]), 3)   # ‖(0.5, 0, 0.057)‖ − 0.31: nearer folded than stretched
+        >>> # ‖(0.5, 0, 0.057)‖ − 0.31: nearer folded than stretched
+        >>> round(float(m.margin(np.array([[0.5, 0.0, 0.15]]))[0]), 3)
         0.193
     """
 
-    shoulder: tuple[float, float, float] = (0.0, 0.0, 0.333)  # joint 2's axis above the base (URDF)
+    shoulder: tuple[float, float, float] = (0.0, 0.0, SHOULDER_Z)  # joint 2's axis above the base (URDF)
     wrist_above_tcp: float = 0.24  # h: best separation of reached / unreached IK targets (module doc)
     r_min: float = 0.31  # raw IK boundary 0.30 m (wrist folded onto the shoulder) + 1 cm margin
     r_max: float = 0.79  # raw IK boundary 0.80 m (arm stretched) − 1 cm margin
@@ -65,7 +70,7 @@ class ReachModel:
     z_max: float = 0.74  # m: TCP ceiling, 1 cm under the calibrated range (module doc)
     softness: float = 500.0  # k (1/m) of the soft minimum, as for the tool clearance
 
-    def terms(self, ops: Any, points: tuple[Any, Any, Any]) -> list[Any]:
+    def terms(self, ops: Ops, points: tuple[Any, Any, Any]) -> list[Any]:
         """The five bounds' margins (m) per sample, for base-relative TCP components."""
         s = self.shoulder
         r = safe_norm(ops, points[0] - s[0], points[1] - s[1], points[2] + self.wrist_above_tcp - s[2])
@@ -74,16 +79,17 @@ class ReachModel:
         wedge = radial * np.cos(self.blocked_half_width) - along
         return [self.r_max - r, r - self.r_min, radial - self.min_radial, wedge, self.z_max - points[2]]
 
-    def smooth_margin(self, ops: Any, points: tuple[Any, Any, Any]) -> Any:
+    def smooth_margin(self, ops: Ops, points: tuple[Any, Any, Any]) -> Any:
         """The soft-minimum margin g (m) per sample, for base-relative TCP components (either backend)."""
         return soft_min(ops, self.terms(ops, points), self.softness)
 
-    def margin(self, x: np.ndarray, robot_base: Any = (0.0, 0.0, 0.0)) -> np.ndarray:
+    def margin(self, x: ArrayLike, robot_base: ArrayLike = (0.0, 0.0, 0.0)) -> FloatArray:
         """Exact margin (m, the least of the five bounds) per world TCP point of an N×3 array."""
         rel = np.asarray(x, dtype=float) - np.asarray(robot_base, dtype=float)
-        return np.min(np.stack(self.terms(NumpyOps, (rel[..., 0], rel[..., 1], rel[..., 2]))), axis=0)
+        out: FloatArray = np.min(np.stack(self.terms(NumpyOps, (rel[..., 0], rel[..., 1], rel[..., 2]))), axis=0)
+        return out
 
-    def contains(self, x: np.ndarray, robot_base: Any = (0.0, 0.0, 0.0)) -> np.ndarray:
+    def contains(self, x: ArrayLike, robot_base: ArrayLike = (0.0, 0.0, 0.0)) -> BoolArray:
         """Boolean mask: which world TCP points of an N×3 array the model calls reachable gripper-down."""
         return self.margin(x, robot_base) >= 0.0
 

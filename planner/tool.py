@@ -34,8 +34,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from planner._ops import NumpyOps, safe_norm, soft_min
+from planner._ops import NumpyOps, Ops, safe_norm, soft_min
+from planner.arrays import FloatArray
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,11 @@ class ToolPart:
 
     ``z_low``/``z_high``: bottom and top above the TCP (negative: below it); ``half_x``/``half_y``:
     half extents along world x and y.
+
+    Example:
+        >>> held = TOOL.parts[0]   # the carried object, centred on the TCP
+        >>> held.name, held.offset, held.half
+        ('object', 0.0, (0.02, 0.02, 0.02))
     """
 
     name: str
@@ -80,27 +87,28 @@ class ToolEnvelope:
         """How far the tool's lowest point lies below the TCP (m, ≥ 0)."""
         return max(0.0, -min(p.z_low for p in self.parts))
 
-    def part_distances(self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]) -> list[Any]:
+    def part_distances(self, ops: Ops, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any]) -> list[Any]:
         """Per part, the distance (m) from the sphere centre to the box at each TCP sample (≥ 0)."""
         out = []
         for part in self.parts:
             m = (points[0], points[1], points[2] + part.offset)
-            gaps = [ops.maximum(ops.abs(c - mi) - h, 0.0 * mi) for c, mi, h in zip(center, m, part.half)]
+            gaps = [ops.maximum(ops.abs(c - mi) - h, 0.0 * mi) for c, mi, h in zip(center, m, part.half, strict=True)]
             out.append(safe_norm(ops, *gaps))
         return out
 
     def smooth_clearance(
-        self, ops: Any, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any], radius: Any
+        self, ops: Ops, points: tuple[Any, Any, Any], center: tuple[Any, Any, Any], radius: Any
     ) -> Any:
         """The soft minimum q̃ (m) over the parts' clearances from the sphere, per sample (module doc)."""
         return soft_min(ops, [d - radius for d in self.part_distances(ops, points, center)], self.softness)
 
-    def clearance(self, x: np.ndarray, center: np.ndarray, radius: float) -> np.ndarray:
+    def clearance(self, x: ArrayLike, center: ArrayLike, radius: float) -> FloatArray:
         """Per TCP point of an N×3 array: the smallest distance (m) from the sphere's surface to the tool."""
-        x = np.asarray(x, dtype=float)
-        pts = (x[..., 0], x[..., 1], x[..., 2])
-        c = tuple(float(v) for v in np.asarray(center, dtype=float))
-        return np.min(np.stack(self.part_distances(NumpyOps, pts, c)), axis=0) - float(radius)
+        p = np.asarray(x, dtype=float)
+        c = np.asarray(center, dtype=float)
+        distances = self.part_distances(NumpyOps, (p[..., 0], p[..., 1], p[..., 2]), (c[0], c[1], c[2]))
+        out: FloatArray = np.min(np.stack(distances), axis=0) - float(radius)
+        return out
 
 
 # Dimensions, m, with the gripper pointing down and the fingers opening along world y. The hand,

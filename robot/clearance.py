@@ -11,7 +11,9 @@ The forearm and wrist housing (panda_link5/6) are planned against ``planner.arm.
 ``tests/robot/test_arm_envelope.py``; a contact of any link is named in the execution report.
 
 Example:
-    >>> clearance = gripper_clearance(plan.trajectory.x, ctx.obstacle_center, ctx.obstacle_radius)
+    >>> from planner import load_scenario, plan
+    >>> ctx = load_scenario("scenario-1")
+    >>> clearance = gripper_clearance(plan(ctx).trajectory.x, ctx.obstacle_center, ctx.obstacle_radius)
     >>> float(clearance.min()) > 0        # the hand never touches the obstacle
     True
 """
@@ -21,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from planner.arrays import FloatArray
 from robot.exceptions import InvalidRobotInputError
 from robot.model import GRIPPER_ENVELOPE
 
@@ -28,7 +31,7 @@ _OFFSETS = np.array([[0.0, 0.0, (lo + hi) / 2] for _, lo, hi, _, _ in GRIPPER_EN
 _HALF = np.array([[hx, hy, (hi - lo) / 2] for _, lo, hi, hx, hy in GRIPPER_ENVELOPE])
 
 
-def gripper_clearance(points: ArrayLike, center: ArrayLike, radius: float) -> np.ndarray:
+def gripper_clearance(points: ArrayLike, center: ArrayLike, radius: float) -> FloatArray:
     """Per TCP point (N, 3): the smallest distance (m) from the sphere's surface to any gripper box."""
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):
@@ -36,4 +39,5 @@ def gripper_clearance(points: ArrayLike, center: ArrayLike, radius: float) -> np
     c = np.asarray(center, dtype=float)
     boxes = pts[:, None, :] + _OFFSETS[None, :, :]  # N × parts × 3
     outside = np.maximum(np.abs(c - boxes) - _HALF[None, :, :], 0.0)
-    return np.linalg.norm(outside, axis=2).min(axis=1) - float(radius)
+    clearance: FloatArray = np.linalg.norm(outside, axis=2).min(axis=1) - float(radius)
+    return clearance

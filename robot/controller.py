@@ -9,12 +9,6 @@ posture, and b = ``qfrc_bias`` gravity + Coriolis compensation. Torques are satu
 Panda's limits; the unsaturated peak ratio |τ|/τ_max is reported so a run can tell it stayed inside.
 
 K and D are 3×3 matrices so the velocity-demonstration mode can be stiff across a line and free along it.
-
-Example:
-    >>> ctl = ImpedanceController(scene, data, ImpedanceGains(stiffness=2000.0))
-    >>> mujoco.mj_step1(scene.model, data)
-    >>> ratio = ctl.apply(x_ref, v_ref, a_ref, ctl.stiffness_matrix, ctl.damping_matrix)
-    >>> mujoco.mj_step2(scene.model, data)
 """
 
 from __future__ import annotations
@@ -25,6 +19,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from planner.arrays import FloatArray
 from robot._validate import as_number
 from robot.exceptions import InvalidGainsError
 from robot.model import HOME_Q, JOINT_DAMPING, JOINT_FRICTION, TORQUE_LIMITS
@@ -52,14 +47,13 @@ FRICTION_SMOOTHING_RAD_S = 0.01
 class ImpedanceGains:
     """Stiffness (N/m, Nm/rad) and damping ratio of the TCP spring, and the null-space posture gain (Nm/rad).
 
-    Defaults: K = 2000 N/m (the issue's prototype value) tracks scenario 1's default plan within
-    0.2 mm (with the feed-forward terms) while a 10 N push still visibly yields 5 mm, as a
-    compliant arm near people should; K_r = 150 Nm/rad keeps the gripper within 0.1° of vertical
-    during that plan.
+    Defaults: K = 2000 N/m tracks scenario 1's default plan within 0.2 mm (with the feed-forward
+    terms) while a 10 N push still visibly yields 5 mm, as a compliant arm near people should;
+    K_r = 150 Nm/rad keeps the gripper within 0.1° of vertical during that plan.
 
     Example:
-        >>> ImpedanceGains(stiffness=1500.0).translational_damping   # 2·1·√(1500·3)
-        134.16...
+        >>> round(ImpedanceGains(stiffness=1500.0).translational_damping, 2)   # N s/m: 2·1·√(1500·3)
+        134.16
     """
 
     stiffness: float = 2000.0
@@ -102,7 +96,7 @@ def posture_yaw(dx: float, dy: float, previous: float) -> float:
     return min(max(math.atan2(dy, dx), -MAX_POSTURE_YAW), MAX_POSTURE_YAW)
 
 
-def _rotation_error_map() -> np.ndarray:
+def _rotation_error_map() -> FloatArray:
     # e(R) = ½ vee(R_d Rᵀ − R R_dᵀ) for the row-major 9-vector of R: a constant 3×9 matrix
     out = np.zeros((3, 9))
     for k in range(9):
@@ -117,10 +111,28 @@ _ROTATION_ERROR_MAP = _rotation_error_map()
 
 
 class ImpedanceController:
-    """Writes the impedance torques into ``data.ctrl`` after ``mj_step1`` (kinematics and bias are fresh).
+    """Writes the impedance torques τ (Nm, module docstring) into ``data.ctrl`` after ``mj_step1``.
+
+    ``mj_step1`` leaves the kinematics and the bias forces fresh; ``mj_step2`` then integrates.
 
     All buffers are allocated once and Λ is never formed: one Cholesky solve of J M⁻¹ Jᵀ serves both
     the acceleration feed-forward and the null-space projection. One :meth:`apply` ≈ 25 µs here.
+
+    Example (hold the home TCP for 0.5 s; :class:`robot.PandaSim` runs this loop for you):
+        >>> from planner import load_scenario
+        >>> from robot.scene import build_scene
+        >>> scene = build_scene(load_scenario("scenario-1"))
+        >>> data = mujoco.MjData(scene.model)
+        >>> data.qpos[scene.arm_qpos] = HOME_Q
+        >>> mujoco.mj_forward(scene.model, data)
+        >>> ctl = ImpedanceController(scene, data, ImpedanceGains(stiffness=2000.0))
+        >>> x_ref = data.site_xpos[scene.tcp_site].copy()
+        >>> for _ in range(500):
+        ...     mujoco.mj_step1(scene.model, data)
+        ...     ratio = ctl.apply(x_ref, np.zeros(3), None, ctl.stiffness_matrix, ctl.damping_matrix)
+        ...     mujoco.mj_step2(scene.model, data)
+        >>> bool(np.linalg.norm(data.site_xpos[scene.tcp_site] - x_ref) < 1e-4), ratio < 1   # held, unsaturated
+        (True, True)
     """
 
     def __init__(self, scene: Scene, data: mujoco.MjData, gains: ImpedanceGains) -> None:
@@ -159,13 +171,13 @@ class ImpedanceController:
 
     def apply(
         self,
-        x_ref: np.ndarray,
-        v_ref: np.ndarray,
-        a_ref: np.ndarray | None,
-        stiffness: np.ndarray,
-        damping: np.ndarray,
+        x_ref: FloatArray,
+        v_ref: FloatArray,
+        a_ref: FloatArray | None,
+        stiffness: FloatArray,
+        damping: FloatArray,
         compensate_friction: bool = False,
-        line_force: tuple[np.ndarray, float] | None = None,
+        line_force: tuple[FloatArray, float] | None = None,
     ) -> float:
         """Compute and saturate τ for this step; returns max |τ_unsaturated| / τ_max over the 7 joints.
 

@@ -5,12 +5,6 @@ null-space step toward a comfortable posture, and clips q to the joint limits (l
 margin). Iterations are capped; an unreachable target returns the closest pose found with
 ``reached = False`` and the remaining distance — never an exception, so a drag gizmo can follow
 the closest pose. :func:`require_reachable` turns that into :class:`UnreachableTargetError`.
-
-Example:
-    >>> ik = PandaIK(scene)
-    >>> result = ik.solve([0.5, 0.2, 0.15])
-    >>> result.reached, round(result.position_error_m, 4)
-    (True, 0.0)
 """
 
 from __future__ import annotations
@@ -22,8 +16,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from robot.controller import GRIPPER_DOWN, posture_yaw
+from planner.arrays import FloatArray
 from robot._validate import as_point
+from robot.controller import GRIPPER_DOWN, posture_yaw
 from robot.exceptions import UnreachableTargetError
 from robot.model import FINGER_OPENING_M, HOME_Q
 from robot.scene import Scene
@@ -37,16 +32,19 @@ _DAMPING = 0.05  # λ: keeps steps bounded near singular stretched poses
 
 @dataclass(frozen=True)
 class IKResult:
-    """Joint vector (7, rad) and how well it reaches the target (m, rad)."""
+    """Joint vector (7, rad) and how well it reaches the target (m, rad): what :meth:`PandaIK.solve` returns.
 
-    q: np.ndarray
+    ``reached``: position error < REACHED_POSITION_M and orientation error < 10 × ORIENTATION_TOLERANCE_RAD.
+    """
+
+    q: FloatArray
     reached: bool
     position_error_m: float
     orientation_error_rad: float
     iterations: int
 
 
-def comfortable_posture(target: np.ndarray, base: np.ndarray) -> np.ndarray:
+def comfortable_posture(target: FloatArray, base: FloatArray) -> FloatArray:
     """HOME_Q turned to face ``target``: joint 1 points the arm at it, joint 7 keeps the hand's yaw."""
     yaw = posture_yaw(target[0] - base[0], target[1] - base[1], 0.0)
     q = np.array(HOME_Q, dtype=float)
@@ -56,7 +54,19 @@ def comfortable_posture(target: np.ndarray, base: np.ndarray) -> np.ndarray:
 
 
 class PandaIK:
-    """IK solver with its own ``MjData`` (never disturbs a running simulation)."""
+    """IK solver with its own ``MjData`` (never disturbs a running simulation).
+
+    Targets are TCP positions in the world frame (m); the orientation is always gripper-down. Each
+    iteration takes the damped least-squares step Δq = Jᵀ(J Jᵀ + λ²I)⁻¹e of the module docstring.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> from robot.scene import build_scene
+        >>> ik = PandaIK(build_scene(load_scenario("scenario-1")))
+        >>> result = ik.solve([0.5, 0.2, 0.15])
+        >>> result.reached, result.position_error_m < 1e-3, result.q.shape
+        (True, True, (7,))
+    """
 
     def __init__(self, scene: Scene, max_iterations: int = 200) -> None:
         self.scene = scene
@@ -68,7 +78,7 @@ class PandaIK:
         self._high = m.jnt_range[joint_ids, 1] - LIMIT_MARGIN_RAD
         self._jac = np.zeros((6, m.nv))
 
-    def tcp_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def tcp_pose(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Forward kinematics: TCP position (3,) and rotation matrix (3, 3) for joints ``q``."""
         d, s = self._data, self.scene
         d.qpos[s.arm_qpos] = q
@@ -76,7 +86,7 @@ class PandaIK:
         mujoco.mj_kinematics(s.model, d)
         return d.site_xpos[s.tcp_site].copy(), d.site_xmat[s.tcp_site].reshape(3, 3).copy()
 
-    def solve(self, target: Sequence[float] | np.ndarray, q_init: np.ndarray | None = None) -> IKResult:
+    def solve(self, target: Sequence[float] | FloatArray, q_init: FloatArray | None = None) -> IKResult:
         """Joints that put the TCP at ``target`` (world, m) with the gripper down, starting from ``q_init``."""
         target = as_point(target, "target")
         m, d, s = self.scene.model, self._data, self.scene
@@ -85,7 +95,9 @@ class PandaIK:
         q = posture.copy() if q_init is None else np.clip(np.asarray(q_init, dtype=float), self._low, self._high)
         best = (math.inf, q.copy(), math.inf)
         jac = self._jac
-        for it in range(1, self.max_iterations + 1):
+        iterations = 0
+        while iterations < self.max_iterations:
+            iterations += 1
             d.qpos[s.arm_qpos] = q
             d.qpos[s.finger_qpos] = FINGER_OPENING_M
             mujoco.mj_kinematics(m, d)
@@ -115,11 +127,11 @@ class PandaIK:
             reached=pos_err < REACHED_POSITION_M and rot_err < 10 * ORIENTATION_TOLERANCE_RAD,
             position_error_m=pos_err,
             orientation_error_rad=rot_err,
-            iterations=it,
+            iterations=iterations,
         )
 
     def require_reachable(
-        self, target: Sequence[float] | np.ndarray, q_init: np.ndarray | None = None, what: str = "target"
+        self, target: Sequence[float] | FloatArray, q_init: FloatArray | None = None, what: str = "target"
     ) -> IKResult:
         """Like :meth:`solve` but raise :class:`UnreachableTargetError` if the target is not reached."""
         result = self.solve(target, q_init)

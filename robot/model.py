@@ -7,8 +7,12 @@ frictionless arm in gravity compensation would coast on forever after a push).
 
 Example:
     >>> spec = panda_spec()                     # an MjSpec without scene; see robot.scene for the world
+    >>> spec.compile().nu                       # 7 torque motors and the finger servo
+    8
     >>> urdf = load_panda_urdf()                # yourdfpy.URDF with meshes, for ViserUrdf
     >>> urdf.update_cfg(list(HOME_Q) + [FINGER_OPENING_M])
+    >>> len(urdf.actuated_joint_names)          # the 7 arm joints and finger 1 (finger 2 mimics it)
+    8
 """
 
 from __future__ import annotations
@@ -25,8 +29,6 @@ from robot.exceptions import ModelError
 
 if TYPE_CHECKING:
     import yourdfpy
-
-    from planner import Context
 
 JOINT_NAMES: tuple[str, ...] = tuple(f"panda_joint{i}" for i in range(1, 8))
 FINGER_JOINT = "panda_finger_joint1"
@@ -96,7 +98,7 @@ def resolve_package_uri(fname: str) -> str:
     return fname
 
 
-def load_panda_urdf(load_meshes: bool = True) -> "yourdfpy.URDF":  # import kept local: trimesh is slow to import
+def load_panda_urdf(load_meshes: bool = True) -> yourdfpy.URDF:  # import kept local: trimesh is slow to import
     """The Panda as a ``yourdfpy.URDF`` with visual meshes, for ``viser.extras.ViserUrdf``.
 
     Each call returns a fresh object (ViserUrdf mutates its URDF; do kinematics on your own copy).
@@ -150,10 +152,3 @@ def panda_spec() -> mujoco.MjSpec:
     site.size = [0.005, 0.005, 0.005]
     site.rgba = [1.0, 0.6, 0.0, 1.0]
     return spec
-
-
-def build_model(context: "Context") -> mujoco.MjModel:
-    """The compiled MuJoCo model of the Panda in ``context``'s scene (see :func:`robot.scene.build_scene`)."""
-    from robot.scene import build_scene  # local: the scene module builds on this one
-
-    return build_scene(context).model

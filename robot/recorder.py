@@ -2,12 +2,6 @@
 
 Samples are taken every ``period_steps`` physics steps (default 10 → 100 Hz, ample for motions of
 a few Hz and it keeps a 30 s demonstration at 3000 samples). Times start at 0 at :meth:`start`.
-
-Example:
-    >>> rec = TcpRecorder(period_steps=10)
-    >>> rec.start(sim_time=4.2)
-    >>> rec.sample(4.21, x, v)          # called by the simulator every 10th step
-    >>> demo = rec.stop()               # planner.Trajectory with t, x, v
 """
 
 from __future__ import annotations
@@ -15,19 +9,30 @@ from __future__ import annotations
 import numpy as np
 
 from planner import Trajectory
+from planner.arrays import FloatArray
 from robot.exceptions import ModeError
 
 
 class TcpRecorder:
-    """Accumulates (t, x, v) samples between :meth:`start` and :meth:`stop`."""
+    """Accumulates (t, x, v) samples between :meth:`start` and :meth:`stop` (s from the start, m, m/s).
+
+    Example:
+        >>> rec = TcpRecorder(period_steps=10)
+        >>> rec.start(sim_time=4.2)
+        >>> rec.sample(4.2, np.array([0.4, 0.0, 0.2]), np.zeros(3))   # the simulator samples every 10th step
+        >>> rec.sample(4.21, np.array([0.401, 0.0, 0.2]), np.array([0.1, 0.0, 0.0]))
+        >>> demo = rec.stop()               # planner.Trajectory with t, x, v
+        >>> np.round(demo.t, 3).tolist(), demo.v[1].tolist()
+        ([0.0, 0.01], [0.1, 0.0, 0.0])
+    """
 
     def __init__(self, period_steps: int = 10) -> None:
         self.period_steps = period_steps
         self.active = False
         self._t0 = 0.0
         self._t: list[float] = []
-        self._x: list[np.ndarray] = []
-        self._v: list[np.ndarray] = []
+        self._x: list[FloatArray] = []
+        self._v: list[FloatArray] = []
 
     def start(self, sim_time: float) -> None:
         """Drop any previous samples and record from ``sim_time`` on."""
@@ -35,7 +40,7 @@ class TcpRecorder:
         self._t0 = sim_time
         self._t, self._x, self._v = [], [], []
 
-    def sample(self, sim_time: float, x: np.ndarray, v: np.ndarray) -> None:
+    def sample(self, sim_time: float, x: FloatArray, v: FloatArray) -> None:
         """Append one sample (copies ``x`` and ``v``)."""
         self._t.append(sim_time - self._t0)
         self._x.append(np.array(x, dtype=float))

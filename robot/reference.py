@@ -3,11 +3,6 @@
 Between samples the path is a C¹ cubic: Hermite on the plan's own velocities when it has them,
 otherwise a spline with zero velocity at both ends (the arm starts and stops at rest). Sampling
 once up front keeps the 1 kHz loop to an array lookup.
-
-Example:
-    >>> ref = TrajectoryReference(Trajectory.from_dict({"t": [0, 2], "x": [[0.4, 0, 0.2], [0.5, 0, 0.2]]}), dt=0.001)
-    >>> ref.x.shape, ref.duration
-    ((2001, 3), 2.0)
 """
 
 from __future__ import annotations
@@ -16,10 +11,20 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from planner import Trajectory
+from planner.arrays import FloatArray
 
 
 class TrajectoryReference:
-    """Reference arrays ``x``, ``v``, ``a`` of shape (n, 3) at times ``k·dt`` after the plan's start."""
+    """Reference arrays ``x`` (m), ``v`` (m/s), ``a`` (m/s²) of shape (n, 3) at times ``k·dt`` (s) after the start.
+
+    n = round(duration / dt) + 1 ticks; the last tick holds the goal at rest (v = a = 0).
+
+    Example:
+        >>> move = Trajectory.from_dict({"t": [0, 2], "x": [[0.4, 0, 0.2], [0.5, 0, 0.2]]})
+        >>> ref = TrajectoryReference(move, dt=0.001)
+        >>> ref.x.shape, ref.duration, ref.index(0.5)
+        ((2001, 3), 2.0, 500)
+    """
 
     def __init__(self, trajectory: Trajectory, dt: float) -> None:
         t = trajectory.t - trajectory.t[0]
@@ -32,15 +37,15 @@ class TrajectoryReference:
         self.trajectory = trajectory
         self.dt = dt
         self.duration = float(t[-1])
-        self.x = spline(times)
-        self.v = spline(times, 1)
-        self.a = spline(times, 2)
+        self.x: FloatArray = spline(times)  # m
+        self.v: FloatArray = spline(times, 1)  # m/s
+        self.a: FloatArray = spline(times, 2)  # m/s²
         self.v[-1] = 0.0  # after the last sample the arm holds the goal at rest
         self.a[-1] = 0.0
 
     def __len__(self) -> int:
-        return self.x.shape[0]
+        return len(self.x)
 
     def index(self, elapsed: float) -> int:
         """The tick for ``elapsed`` seconds since the start (the last tick once the plan is over)."""
-        return min(int(round(elapsed / self.dt)), self.x.shape[0] - 1)
+        return min(int(round(elapsed / self.dt)), len(self.x) - 1)

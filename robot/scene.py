@@ -8,11 +8,6 @@ touch by construction (adjacent links, and those in contact at the home posture)
 
 A context edit (dragged obstacle, new start) changes the compiled model's numbers in place
 (:func:`apply_context`) instead of recompiling: positions and sizes of existing geoms and sites.
-
-Example:
-    >>> scene = build_scene(load_scenario("scenario-1"))
-    >>> scene.model.geom_size[scene.obstacle_geom][0]
-    0.12
 """
 
 from __future__ import annotations
@@ -23,6 +18,7 @@ import mujoco
 import numpy as np
 
 from planner import Context
+from planner.arrays import BoolArray, IntArray
 from robot.model import FINGER_OPENING_M, HOME_Q, JOINT_NAMES, TCP_SITE, panda_spec
 
 TABLE_HALF_SIZE = np.array([0.8, 1.0, 0.02])  # m: x from -0.5 to 1.1, y ±1.0 around the base
@@ -33,7 +29,14 @@ _ROBOT_BIT, _SELF_BIT = 1, 2
 
 @dataclass(frozen=True)
 class Scene:
-    """A compiled MuJoCo model of the Panda in one context, with the ids the controller needs."""
+    """A compiled MuJoCo model of the Panda in one context, with the ids the controller needs.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> scene = build_scene(load_scenario("scenario-1"))
+        >>> float(scene.model.geom_size[scene.obstacle_geom][0])   # the obstacle's radius (m)
+        0.12
+    """
 
     model: mujoco.MjModel
     tcp_site: int
@@ -43,10 +46,10 @@ class Scene:
     goal_site: int
     base_body: int
     mocap: dict[str, int]  # "table" / "obstacle" / "start" / "goal" -> mocap index
-    arm_qpos: np.ndarray  # qpos addresses of the 7 arm joints
-    arm_dof: np.ndarray  # dof addresses of the 7 arm joints
+    arm_qpos: IntArray  # qpos addresses of the 7 arm joints
+    arm_dof: IntArray  # dof addresses of the 7 arm joints
     finger_qpos: int
-    robot_geoms: np.ndarray  # bool per geom: belongs to a robot link
+    robot_geoms: BoolArray  # per geom: belongs to a robot link
 
     def classify(self, geom: int) -> str | None:
         """``"table"``, ``"obstacle"``, ``"robot"`` or None for a geom id."""
@@ -94,6 +97,11 @@ def build_scene(context: Context) -> Scene:
     scene = _index(spec.compile())
     apply_context(scene, context)
     return scene
+
+
+def build_model(context: Context) -> mujoco.MjModel:
+    """The compiled MuJoCo model of the Panda in ``context``'s world (:func:`build_scene` without the ids)."""
+    return build_scene(context).model
 
 
 def _mocap(world: mujoco.MjsBody, name: str) -> mujoco.MjsBody:

@@ -4,10 +4,6 @@ Errors are ‖x_ref(t) − x(t)‖ at every 1 ms control tick while the plan run
 the final error is measured after the settle time at the plan's end. ``joint_limit_violations``
 counts the control ticks at which some joint was past its limit; ``max_torque_ratio`` is the peak
 |τ_commanded| / τ_max before saturation (≤ 1 means the limits were never hit).
-
-Example:
-    >>> result.to_dict()["rms_error_m"] <= 0.005
-    True
 """
 
 from __future__ import annotations
@@ -18,14 +14,22 @@ from typing import Any
 
 import numpy as np
 
-from planner import Trajectory
-from robot.contacts import ContactEvent
+from planner import Context, Trajectory
+from planner.arrays import FloatArray
+from robot.clearance import gripper_clearance
+from robot.contacts import ContactEvent, ContactMonitor
+from robot.model import TIMESTEP_S
+from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
+from robot.scene import Scene
 
 
 @dataclass
 class ExecutionResult:
-    """What one execution did (metres, seconds; JSON shape in :meth:`to_dict` is a contract)."""
+    """What one execution did (metres, seconds; JSON shape in :meth:`to_dict` is a contract).
+
+    Made by :meth:`ExecutionTracker.result` (its example builds one) or :func:`robot.execute_plan`.
+    """
 
     rms_error_m: float
     max_error_m: float
@@ -57,15 +61,26 @@ class ExecutionResult:
 
 
 class ExecutionTracker:
-    """Accumulates per-tick statistics of one execution (scalars only: no allocation per tick)."""
+    """Accumulates per-tick statistics of one execution (scalars only: no allocation per tick).
+
+    Example (the simulator ticks the tracker at 1 kHz; two ticks here):
+        >>> from planner import Trajectory
+        >>> ref = TrajectoryReference(Trajectory(t=[0, 1], x=[[0.4, 0, 0.2], [0.5, 0, 0.2]]), dt=0.001)
+        >>> tracker = ExecutionTracker(ref, start_time=0.0, settle_s=0.0, joint_low=-np.ones(7), joint_high=np.ones(7))
+        >>> tracker.tick(0.0, error=0.002, torque_ratio=0.3, q=np.zeros(7), limits_active=False)
+        >>> tracker.tick(0.001, error=0.001, torque_ratio=0.2, q=np.zeros(7), limits_active=False)
+        >>> result = tracker.result(now=1.0, wall_s=0.1, contacts=[], executed=ref.trajectory)
+        >>> round(result.to_dict()["rms_error_m"], 5), result.max_error_m, result.realtime_factor
+        (0.00158, 0.002, 10.0)
+    """
 
     def __init__(
         self,
         ref: TrajectoryReference,
         start_time: float,
         settle_s: float,
-        joint_low: np.ndarray,
-        joint_high: np.ndarray,
+        joint_low: FloatArray,
+        joint_high: FloatArray,
     ) -> None:
         self.ref = ref
         self.start_time = start_time
@@ -79,7 +94,7 @@ class ExecutionTracker:
         self.joint_limit_violations = 0
         self.final_error = math.nan
 
-    def tick(self, elapsed: float, error: float, torque_ratio: float, q: np.ndarray, limits_active: bool) -> None:
+    def tick(self, elapsed: float, error: float, torque_ratio: float, q: FloatArray, limits_active: bool) -> None:
         """Account for one control tick ``elapsed`` seconds after the start.
 
         ``limits_active``: MuJoCo has joint-limit constraints active (``data.nl > 0``); only then are
@@ -115,3 +130,57 @@ class ExecutionTracker:
     def rms_error(self) -> float:
         """RMS of the per-tick error while the plan ran (m)."""
         return math.sqrt(self._sum_sq / self._count) if self._count else 0.0
+
+
+class ExecutionRun:
+    """One execution of a plan in a simulator: its 1 kHz reference, the per-tick statistics, the
+    contact episodes and the executed TCP path (sampled every ``period_steps`` ticks), and the wall
+    and CPU seconds spent stepping it. :class:`robot.PandaSim` makes one per
+    :meth:`~robot.PandaSim.start_execution`.
+
+    Example:
+        >>> from planner import Trajectory, load_scenario
+        >>> from robot.scene import build_scene
+        >>> ctx = load_scenario("scenario-1")
+        >>> ref = TrajectoryReference(Trajectory(t=[0, 1], x=[ctx.start, ctx.start + [0, -0.1, 0]]), TIMESTEP_S)
+        >>> tracker = ExecutionTracker(ref, start_time=0.0, settle_s=0.5, joint_low=-np.ones(7), joint_high=np.ones(7))
+        >>> run = ExecutionRun(build_scene(ctx), tracker, period_steps=10, x_start=ctx.start)
+        >>> run.finished(1.0), run.remaining_s(1.0)   # the plan is over; 0.5 s of settling is left
+        (False, 0.5)
+    """
+
+    def __init__(self, scene: Scene, tracker: ExecutionTracker, period_steps: int, x_start: FloatArray) -> None:
+        self.ref = tracker.ref
+        self.tracker = tracker
+        self.contacts = ContactMonitor(scene)
+        self.executed = TcpRecorder(period_steps)
+        self.executed.start(tracker.start_time)
+        self.executed.sample(tracker.start_time, x_start, np.zeros(3))  # t = 0: the arm placed at rest
+        self.wall_s = 0.0  # seconds spent stepping this run (wall clock, CPU)
+        self.cpu_s = 0.0
+
+    def finished(self, now: float) -> bool:
+        """Whether the plan and its settle time are over at sim time ``now`` (s)."""
+        return now >= self.tracker.end_time - 0.5 * TIMESTEP_S
+
+    def remaining_s(self, now: float) -> float:
+        """Simulated seconds left of the plan and its settle time at ``now`` (0 when over)."""
+        return max(0.0, self.tracker.end_time - now)
+
+    def result(
+        self, now: float, context: Context, x_now: FloatArray, wall_seconds: float | None = None
+    ) -> ExecutionResult:
+        """The :class:`ExecutionResult` at sim time ``now``, TCP at ``x_now`` (m).
+
+        ``wall_seconds`` (default: the time spent stepping) sets the realtime factor; the extras add
+        the CPU realtime factor and the gripper's least clearance from ``context``'s obstacle (m).
+        """
+        executed = self.executed.snapshot() or Trajectory(t=np.array([0.0, 1e-3]), x=np.array([x_now] * 2))
+        wall = self.wall_s if wall_seconds is None else wall_seconds
+        result = self.tracker.result(now, wall, self.contacts.events, executed)
+        # CPU seconds tell what an idle machine reaches when other processes share the cores
+        result.extras["cpu_realtime_factor"] = result.duration_s / self.cpu_s if self.cpu_s > 0 else 0.0
+        result.extras["min_gripper_clearance_m"] = float(
+            gripper_clearance(executed.x, context.obstacle_center, context.obstacle_radius).min()
+        )
+        return result

@@ -6,13 +6,25 @@ datasheet), or passes a point no gripper-down pose reaches. Reachability is chec
 IK every :data:`IK_CHECK_PERIOD_S` of the plan (and at its end), which also yields the start pose.
 
 Example:
-    >>> q_start = check_plan(scene, ik, reference, table_height=0.0)
+    >>> from planner import Trajectory, load_scenario
+    >>> from robot.model import TIMESTEP_S
+    >>> from robot.scene import build_scene
+    >>> scene = build_scene(load_scenario("scenario-1"))
+    >>> move = Trajectory(t=[0, 2], x=[[0.45, 0.3, 0.15], [0.45, 0.1, 0.15]])   # 20 cm in 2 s
+    >>> check_plan(scene, PandaIK(scene), TrajectoryReference(move, TIMESTEP_S), table_height=0.0).shape
+    (7,)
+    >>> dig = Trajectory(t=[0, 2], x=[[0.45, 0.3, 0.15], [0.45, 0.1, -0.05]])
+    >>> check_plan(scene, PandaIK(scene), TrajectoryReference(dig, TIMESTEP_S), table_height=0.0)
+    Traceback (most recent call last):
+    ...
+    robot.exceptions.WorkspaceError: x[1]: z = -0.050 m is below the table top (0.000 m); raise the path
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from planner.arrays import FloatArray
 from robot.exceptions import UnreachableTargetError, WorkspaceError
 from robot.ik import PandaIK
 from robot.reference import TrajectoryReference
@@ -24,7 +36,7 @@ MAX_DURATION_S = 300.0  # a study carry takes seconds; minutes means a unit mist
 IK_CHECK_PERIOD_S = 0.05
 
 
-def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height: float) -> np.ndarray:
+def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height: float) -> FloatArray:
     """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` or return the start joints (7,)."""
     traj = ref.trajectory
     if ref.duration > MAX_DURATION_S:
@@ -41,7 +53,8 @@ def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height
     if speed[k] > MAX_SPEED_M_S:
         raise WorkspaceError(
             "t",
-            f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s (Panda limit {MAX_SPEED_M_S} m/s); slow it down",
+            f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s "
+            f"(Panda limit {MAX_SPEED_M_S} m/s); slow it down",
         )
     accel = np.linalg.norm(ref.a, axis=1)
     k = int(np.argmax(accel))
@@ -55,18 +68,21 @@ def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height
     ticks = list(range(0, len(ref), stride))
     if ticks[-1] != len(ref) - 1:
         ticks.append(len(ref) - 1)
-    q = None
-    q_start = None
-    for tick in ticks:
-        result = ik.solve(ref.x[tick], q)
-        if not result.reached:
-            p = ref.x[tick]
-            raise UnreachableTargetError(
-                f"the plan's point ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) at t = {tick * ref.dt:.2f} s",
-                result.position_error_m,
-                index=tick,
-            )
-        q = result.q
-        if q_start is None:
-            q_start = q
+    q_start = _reach(ik, ref, ticks[0], None)
+    q = q_start
+    for tick in ticks[1:]:
+        q = _reach(ik, ref, tick, q)  # warm-started from the previous point, as the controller moves
     return q_start
+
+
+def _reach(ik: PandaIK, ref: TrajectoryReference, tick: int, q: FloatArray | None) -> FloatArray:
+    """The gripper-down joints (7, rad) reaching the plan at ``tick``, or :class:`UnreachableTargetError`."""
+    result = ik.solve(ref.x[tick], q)
+    if not result.reached:
+        p = ref.x[tick]
+        raise UnreachableTargetError(
+            f"the plan's point ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) at t = {tick * ref.dt:.2f} s",
+            result.position_error_m,
+            index=tick,
+        )
+    return result.q

@@ -8,10 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from planner import Context
+from planner import NEAR_DISTANCE_M, Context  # the velocity features' near/far split (the paper's d_c)
 
-# The planner's near/far split of the velocity features (paper: d_c = 22.5 cm from the obstacle centre).
-NEAR_DISTANCE_M = 0.225
 # Start and end at rest: speed ramps with this acceleration (m/s²), as a person's hand would.
 RAMP_ACCEL = 0.6
 # Where near meets far, speeds blend over this distance (m) instead of jumping.

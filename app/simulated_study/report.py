@@ -7,12 +7,13 @@ import os
 from typing import Any
 
 from app.domain.protocol import SCENARIOS
-from app.simulated_study import figures
+from app.simulated_study import figures, markdown
 from app.simulated_study.exceptions import StudyConfigError
 from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PREFERENCES
 from app.simulated_study.report_comparison import LABELS as METHOD_LABELS
 from app.simulated_study.report_comparison import comparison_markdown, draw_comparison_figures
 from planner import Trajectory, load_scenario
+from planner.bench import TARGET_DISTANCE_ERROR  # the optimised plan's mean error bar, per scenario
 
 DUMMY_1, DUMMY_2 = DUMMIES
 # The paper's Table (real participants): mean [min, max] normalised distance error.
@@ -21,7 +22,6 @@ PAPER_TABLE = {
     DUMMY_1: ("0.24 [0.13, 0.34]", "0.26 [0.16, 0.38]", "0.30 [0.21, 0.41]"),
     DUMMY_2: ("0.27 [0.18, 0.33]", "0.39 [0.28, 0.47]", "0.23 [0.18, 0.28]"),
 }
-TARGET_ERROR = 0.12  # required of the optimised trajectory's mean distance error, per scenario
 LABELS = {
     **METHOD_LABELS,
     "optimized": "Optimized",
@@ -55,7 +55,9 @@ def targets(result: dict[str, Any]) -> dict[str, bool]:
         "ours_beats_both_dummies_everywhere": all(
             row["optimized"]["mean"] < min(row[d]["mean"] for d in DUMMIES) for row in exp2.values()
         ),
-        "ours_error_at_most_0.12_everywhere": all(row["optimized"]["mean"] <= TARGET_ERROR for row in exp2.values()),
+        "ours_error_at_most_0.12_everywhere": all(
+            row["optimized"]["mean"] <= TARGET_DISTANCE_ERROR for row in exp2.values()
+        ),
         "only_ours_keeps_velocity": cmp["ours"]["velocity_kept"] > 0
         and all(cmp[m]["velocity_kept"] == 0 for m in others),
         "ours_keeps_side_in_all_scenes": cmp["ours"]["side_kept"] == cmp["ours"]["scenes"],
@@ -156,13 +158,16 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "divided by the start–goal distance), mean [min, max] over participants; training on scenario 1 "
         "for half of them and scenario 3 for the others. The paper's values (real people) in parentheses.",
         "",
-        "| | " + " | ".join(SCENARIOS) + " |",
+        "| | " + " | ".join(SCENARIOS) + " |",  # an empty corner cell
         "|---|" + "---|" * len(SCENARIOS),
     ]
     for kind in KINDS:
-        cells = [f"{_fmt(exp2[s][kind])} ({PAPER_TABLE[kind][i]})" for i, s in enumerate(SCENARIOS)]
-        lines.append(f"| {LABELS[kind]} | " + " | ".join(cells) + " |")
-    lines.append(f"| {LABELS[PAPER_KIND]} | " + " | ".join(_fmt(exp2[s][PAPER_KIND]) for s in SCENARIOS) + " |")
+        lines.append(
+            markdown.row(
+                LABELS[kind], *(f"{_fmt(exp2[s][kind])} ({PAPER_TABLE[kind][i]})" for i, s in enumerate(SCENARIOS))
+            )
+        )
+    lines.append(markdown.row(LABELS[PAPER_KIND], *(_fmt(exp2[s][PAPER_KIND]) for s in SCENARIOS)))
     lines += [
         "",
         f"{LABELS[PAPER_KIND]}: the same learner restricted to the paper's three path features; its monotone "
@@ -172,15 +177,12 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "",
         "Mean feature-count error |ΔΦ| per preference (the spider plot; smaller is better):",
         "",
-        "| scenario | trajectory | " + " | ".join(PREFERENCES) + " |",
-        "|---|---|" + "---|" * len(PREFERENCES),
+        *markdown.header(["scenario", "trajectory", *PREFERENCES]),
     ]
     for s in SCENARIOS:
         for kind in KINDS:
             lines.append(
-                f"| {s} | {LABELS[kind]} | "
-                + " | ".join(f"{exp2[s][kind]['feature_errors'][f]:.3f}" for f in PREFERENCES)
-                + " |"
+                markdown.row(s, LABELS[kind], *(f"{exp2[s][kind]['feature_errors'][f]:.3f}" for f in PREFERENCES))
             )
     lines += [
         "",

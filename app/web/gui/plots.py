@@ -15,7 +15,7 @@ import viser
 import viser.uplot as uplot
 
 from app.web.traces import speeds
-from planner import Trajectory
+from planner import Trajectory, cumulative_arc_length
 
 PROFILE_SAMPLES = 60
 _COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f")
@@ -23,8 +23,7 @@ _COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e
 
 def profile(traj: Trajectory, table_height: float, n: int = PROFILE_SAMPLES) -> tuple[np.ndarray, np.ndarray]:
     """Height above the table (m) and speed (m/s) at ``n`` equal steps of normalised arc length."""
-    step = np.linalg.norm(np.diff(traj.x, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(step)])
+    s = cumulative_arc_length(traj.x)
     if s[-1] <= 0:
         s = np.linspace(0.0, 1.0, len(s))
     s = s / s[-1]
@@ -77,27 +76,15 @@ class LearningPlots:
 
     def __post_init__(self) -> None:
         with self.gui.add_folder("Learning"):
-            zero = (np.zeros(1), np.zeros(1))
-            self.history = self.gui.add_uplot(
-                zero, _series(["-"], "update"), title="Path weights per update", aspect=1.6, scales=_PLAIN_X
-            )
-            self.velocity = self.gui.add_uplot(
-                zero, _series(["-"], "speed bin"), title="Velocity weights (latest)", aspect=1.6, scales=_PLAIN_X
-            )
-            self.height = self.gui.add_uplot(
-                zero,
-                _series(["-"], "progress"),
-                title="Height above table (m): plan vs demonstration",
-                aspect=1.6,
-                scales=_PLAIN_X,
-            )
-            self.speed = self.gui.add_uplot(
-                zero,
-                _series(["-"], "progress"),
-                title="Speed (m/s): plan vs demonstration",
-                aspect=1.6,
-                scales=_PLAIN_X,
-            )
+            self.history = self._chart("Path weights per update", "update")
+            self.velocity = self._chart("Velocity weights (latest)", "speed bin")
+            self.height = self._chart("Height above table (m): plan vs demonstration", "progress")
+            self.speed = self._chart("Speed (m/s): plan vs demonstration", "progress")
+
+    def _chart(self, title: str, x_label: str) -> viser.GuiUplotHandle:
+        """An empty chart (one placeholder series) that :func:`_set` fills later."""
+        zero = (np.zeros(1), np.zeros(1))
+        return self.gui.add_uplot(zero, _series(["-"], x_label), title=title, aspect=1.6, scales=_PLAIN_X)
 
     def show_weights(self, history: Sequence[dict[str, Any]]) -> None:
         """Plot each path weight over the updates so far, and the latest velocity weights per bin."""

@@ -10,13 +10,13 @@ import pytest
 
 from app import ui_labels
 from app.domain.snapshot import trajectory_of
-from app.domain.speed_sliders import NEAR_DISTANCE_M, slider_demonstration
+from app.domain.speed_sliders import slider_demonstration
 from app.web.browser_arm import clamp_to_workspace
 from app.web.gui.plots import flatten_weights, profile
 from app.web.live import MIN_PERIOD_S, LiveLoop
 from app.web.task_scene import camera_pose
 from app.web.traces import MARKER_INTERVAL_S, line_segments, speed_colors, speeds, time_markers
-from planner import Trajectory, load_scenario, validate_demonstration
+from planner import NEAR_DISTANCE_M, Trajectory, load_scenario, validate_demonstration
 
 
 def test_slider_demonstration_is_slow_near_the_obstacle_and_valid():

@@ -52,6 +52,15 @@ class ViserConnection:
     """A browser-equivalent viser connection: connect, mirror, send GUI and gizmo messages.
 
     ``timeout`` (s) bounds the handshake and is the default for every wait.
+
+    Example (``viser_server``: a plain viser server; an input edited here reaches its handle):
+        >>> with ViserConnection(f"http://127.0.0.1:{viser_server.get_port()}") as conn:
+        ...     gain = viser_server.gui.add_slider("Gain", min=0.0, max=1.0, step=0.1, initial_value=0.2)
+        ...     slider = conn.wait_for(lambda m: m.candidates("Gain", "Slider"), "the slider")[0]
+        ...     conn.set_value(slider, 0.7)   # as a browser does when the participant moves it
+        ...     conn.wait_for(lambda m: gain.value == 0.7, "the server to see 0.7")   # re-checked every 0.2 s
+        ...     gain.remove()
+        True
     """
 
     def __init__(self, url: str, timeout: float = 30.0) -> None:

@@ -47,6 +47,11 @@ class HeadlessClient:
 
     ``speed`` scales demonstration time (5 plays a 10 s demonstration in 2 s);
     ``timeout`` (s) bounds each wait for the server; ``free_play`` signs in without the protocol.
+
+    Example (``server_url``: a running ``prefteach serve``):
+        >>> with HeadlessClient(server_url, "HC01") as client:   # a study participant: familiarisation first
+        ...     client.state()["step"], client.set_scenario("scenario-2")["scenario"], client.status()
+        ('familiarisation', 'scenario-2', 'Scenario scenario-2.')
     """
 
     def __init__(

@@ -31,7 +31,13 @@ _IDENTITY_WXYZ = (1.0, 0.0, 0.0, 0.0)
 
 @dataclasses.dataclass
 class GuiElement:
-    """One GUI input or container: ``kind`` is viser's class name without ``Gui``/``Message``."""
+    """One GUI input or container: ``kind`` is viser's class name without ``Gui``/``Message``.
+
+    Example (``props`` as viser sent them; one it never sent takes viser's default):
+        >>> plan = GuiElement("b1", "Button", "root", {"label": "Plan", "disabled": True}, value=False)
+        >>> plan.label, plan.visible, plan.disabled
+        ('Plan', True, True)
+    """
 
     uuid: str
     kind: str
@@ -55,7 +61,17 @@ class GuiElement:
 
 @dataclasses.dataclass
 class SceneNode:
-    """One scope's variant of a scene node; pose is ``T_parent_local`` (wxyz quaternion, metres)."""
+    """One scope's variant of a scene node; pose is ``T_parent_local`` (wxyz quaternion, metres).
+
+    ``owner`` is ``""`` (shared scene) or a client id; ``T_world_node = T_world_parent · T_parent_node``.
+
+    Example (a hand 0.2 m along an arm at x = 1 m that is turned a quarter turn about z):
+        >>> mirror, turn_z = Mirror(), (0.5**0.5, 0.0, 0.0, 0.5**0.5)
+        >>> mirror.nodes[("/arm", "")] = SceneNode("/arm", "", "Frame", {}, position=(1.0, 0.0, 0.0), wxyz=turn_z)
+        >>> mirror.nodes[("/arm/hand", "")] = SceneNode("/arm/hand", "", "Frame", {}, position=(0.2, 0.0, 0.0))
+        >>> mirror.world_pose("/arm/hand")[1].round(3).tolist()   # the arm's turn carries the hand's x onto y
+        [1.0, 0.2, 0.0]
+    """
 
     name: str
     owner: str
@@ -69,7 +85,14 @@ class SceneNode:
 
 @dataclasses.dataclass
 class TextLog:
-    """Every value a text element took, in order; ``seq`` counts changes so waiters notice repeats."""
+    """Every value a text element took, in order; ``seq`` counts changes so waiters notice repeats.
+
+    Example:
+        >>> status = TextLog(["Scenario scenario-2."])
+        >>> status.values.append("Scenario scenario-2.")   # the same answer again
+        >>> status.latest, status.seq   # the text alone would hide the second answer
+        ('Scenario scenario-2.', 2)
+    """
 
     values: list[str] = dataclasses.field(default_factory=list)
 
@@ -83,7 +106,19 @@ class TextLog:
 
 
 class Mirror:
-    """Applies server messages in arrival order; not thread-safe by itself (the connection locks)."""
+    """Applies server messages in arrival order; not thread-safe by itself (the connection locks).
+
+    Example (``viser_server``: a plain viser server, seen through a connection's mirror):
+        >>> from app.client.connection import ViserConnection
+        >>> with ViserConnection(f"http://127.0.0.1:{viser_server.get_port()}") as conn:
+        ...     ring = viser_server.gui.add_button("Ring", disabled=True)
+        ...     _ = conn.wait_for(lambda m: m.has("Ring", "Button"), "the button")
+        ...     ring.disabled = False   # an update of the element the mirror finds by its label
+        ...     enabled = conn.wait_for(lambda m: not m.find("Ring").disabled, "the button to be enabled")
+        ...     ring.remove()
+        ...     enabled, conn.wait_for(lambda m: not m.has("Ring"), "the button to go")
+        (True, True)
+    """
 
     def __init__(self) -> None:
         self.gui: dict[str, GuiElement] = {}

@@ -46,7 +46,19 @@ _KINDS = (
 
 @dataclass(frozen=True)
 class ScriptStep:
-    """One validated script step: ``kind`` and its argument (already type-checked)."""
+    """One validated script step: ``kind`` and its argument (already type-checked).
+
+    ``index`` is 1-based, as errors and results report it; a ``demonstrate`` step carries its
+    parsed trajectory (``t`` in s, ``x`` in m, world frame).
+
+    Example:
+        >>> moves = {"t": [0.0, 1.0, 2.0], "x": [[0.45, 0.5, 0.1], [0.5, 0.0, 0.3], [0.45, -0.5, 0.1]]}
+        >>> scenario, demo, run = parse_script(
+        ...     [{"scenario": "scenario-2"}, {"demonstrate": "path", "trajectory": moves}, {"execute": {"speed": 4}}]
+        ... )
+        >>> (demo.index, demo.kind, demo.arg, demo.trajectory.duration), (run.index, run.kind, run.arg)
+        ((2, 'demonstrate', 'path', 2.0), (3, 'execute', {'speed': 4}))
+    """
 
     index: int  # 1-based, as reported to the user
     kind: str

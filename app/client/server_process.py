@@ -2,11 +2,7 @@
 
 The server prints ``prefteach: serving http://HOST:PORT`` on stderr once it listens; the port is
 read from that line, so ``--port 0`` works and a restart can ask for the same port again.
-
-Example (``db_path``: where the server keeps its study database):
-    >>> with ServerProcess(db_path) as server:
-    ...     server.url.startswith("http://127.0.0.1:")
-    True
+See :class:`ServerProcess` for an example (one start: it takes about 2 s).
 """
 
 from __future__ import annotations
@@ -21,7 +17,17 @@ from app.client.exceptions import ClientError
 
 
 class ServerProcess:
-    """``prefteach serve --port 0 --db DB`` as a subprocess; ``url`` once it listens (tests, bench)."""
+    """``prefteach serve --port 0 --db DB`` as a subprocess; ``url`` once it listens (tests, bench).
+
+    ``startup_s`` (s) bounds the wait for the "serving" line; ``log`` keeps the server's stderr.
+
+    Example (``db_path``: where the server keeps its study database):
+        >>> with ServerProcess(db_path) as server:
+        ...     server.url == f"http://127.0.0.1:{server.port}", "serving" in "".join(server.log)
+        (True, True)
+        >>> server.proc.poll() is not None   # stopped on leaving the block
+        True
+    """
 
     def __init__(self, db: str, port: int = 0, startup_s: float = 90.0) -> None:
         self.db, self.port, self.startup_s = db, port, startup_s

@@ -41,7 +41,14 @@ _HEADER = 16  # raw length + compressed length
 
 @dataclasses.dataclass(frozen=True)
 class ServerFrame:
-    """One decoded server frame: viser message objects and the server's send time (perf_counter s)."""
+    """One decoded server frame: viser message objects and the server's send time (perf_counter s).
+
+    Example:
+        >>> sent = time.perf_counter()
+        >>> frame = decode_server_frame(encode_server_frame([_messages.GuiCloseModalMessage("m1")]))
+        >>> frame.messages, sent <= frame.timestamp <= time.perf_counter()
+        ([GuiCloseModalMessage(uuid='m1')], True)
+    """
 
     messages: list[_messages.Message]
     timestamp: float

@@ -26,7 +26,22 @@ ERROR_FEATURE_SET = "paper"
 @dataclass(frozen=True)
 class Composed:
     """A trajectory about to be shown: its plan ``document`` (JSON), where it came from, and
-    — in experiment 2 — its errors against the participant's ground truth."""
+    — in experiment 2 — its errors against the participant's ground truth.
+
+    ``source`` is ``optimized``, ``dummy-1`` or ``dummy-2``; ``position`` is its 0-based place in
+    the counterbalanced order; ``distance_error`` is the mean distance to the ground-truth mean
+    over the start–goal distance (unitless); ``feature_errors`` are |Φ(ξ) − Φ(ξ_GT)| per path
+    preference (feature counts, unitless).
+
+    Example:
+        >>> context, weights = planner.load_scenario("scenario-1"), Weights()
+        >>> truth = planner.plan(context, weights).trajectory   # someone who wants exactly the plan
+        >>> shown = [compose_shown(0, "scenario-1", k, context, weights, truth) for k in range(3)]
+        >>> [(c.source, c.document["label"], round(c.distance_error, 2)) for c in shown]
+        [('optimized', 'Trajectory 1 of 3', 0.0),
+         ('dummy-1', 'Trajectory 2 of 3', 0.13),
+         ('dummy-2', 'Trajectory 3 of 3', 0.19)]
+    """
 
     source: str
     document: dict[str, Any]

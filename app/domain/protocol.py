@@ -42,7 +42,15 @@ _SQUARES = tuple(
 
 @dataclass(frozen=True)
 class Step:
-    """One protocol step: ``kind`` selects its rules, ``scenario`` is fixed unless ``None``."""
+    """One protocol step: ``kind`` selects its rules, ``scenario`` is fixed unless ``None``.
+
+    Example:
+        >>> review = find_step("study", "e1-scenario-2-review")
+        >>> review.kind, review.experiment, review.fixed_scenario
+        ('review', 'experiment-1', 'scenario-2')
+        >>> find_step("study", "e1-tlx").scenario is None   # the questionnaire is about no one scenario
+        True
+    """
 
     id: str
     kind: str  # familiarisation | path | velocity | review | tlx | ground-truth | rate | done | free
@@ -60,7 +68,20 @@ class Step:
 
 @dataclass(frozen=True)
 class Progress:
-    """What has happened in the current step (read back from the store by the session)."""
+    """What has happened in the current step (read back from the store by the session).
+
+    ``rated`` are the statements answered for the current plan, ``statements`` those the step
+    asks; ``ground_truth`` and ``shown`` count the step's ground-truth demonstrations and plans.
+
+    Example:
+        >>> review = find_step("study", "e1-scenario-1-review")
+        >>> watched = Progress(has_plan=True, executed=True, statements=E1_STATEMENTS)
+        >>> allowed_actions(review, watched)
+        ['execute', 'rate']
+        >>> rated = Progress(has_plan=True, executed=True, statements=E1_STATEMENTS, rated=frozenset(E1_STATEMENTS))
+        >>> rated.ratings_complete, allowed_actions(review, rated)
+        (True, ['demonstrate', 'execute', 'advance'])
+    """
 
     has_plan: bool = False
     executed: bool = False

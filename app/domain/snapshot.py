@@ -29,7 +29,22 @@ from planner import Context, InvalidWeightsError, Trajectory, Weights
 
 @dataclass(frozen=True)
 class ParticipantRecord:
-    """One row of ``participants``, decoded: the protocol position and the learned weights."""
+    """One row of ``participants``, decoded: the protocol position and the learned weights.
+
+    ``step_started_at`` is a Unix time (s); ``revision`` grows with every change to the session,
+    so a reader can tell that what it read is out of date.
+
+    Example (``db_path``: a study database file):
+        >>> from app.domain.session import TeachingSession
+        >>> session = TeachingSession.open(db_path, "PR01")   # a new study participant
+        >>> store = Store.open(db_path)
+        >>> before = load_participant(store, "PR01")
+        >>> _ = session.set_scenario("scenario-2")
+        >>> after = load_participant(store, "PR01")   # read afresh: the record itself never changes
+        >>> before.step.id, (before.scenario, before.revision), (after.scenario, after.revision)
+        ('familiarisation', ('scenario-1', 1), ('scenario-2', 2))
+        >>> store.close(); session.close()
+    """
 
     participant: str
     number: int

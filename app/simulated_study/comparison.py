@@ -98,7 +98,15 @@ def scene_metrics(
 @dataclass(frozen=True)
 class Learned:
     """What a method learned: its planner for any context, and (PHI only) the planner with the
-    weights it had after 45 % of the demonstration (the paper's PHI_τ=0.45)."""
+    weights it had after 45 % of the demonstration (the paper's PHI_τ=0.45).
+
+    Example (the DMP, as ``_learn("dmp", ...)`` builds it; it replays the demonstration's shape):
+        >>> train, demo = training_scene(), demonstration(seed=0)
+        >>> dmp = Learned(DMP().fit(demo).rollout)
+        >>> replayed = dmp.plan(train)
+        >>> bool(distance_error(train, replayed, demo) < 0.05), obstacle_side(train, replayed), dmp.intermediate
+        (True, 'close', None)
+    """
 
     plan: Callable[[Context], Trajectory]
     intermediate: Callable[[Context], Trajectory] | None = None

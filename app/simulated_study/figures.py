@@ -45,7 +45,21 @@ WIDTH_RANGE = (0.8, 5.0)  # points: line width of the fastest and of the slowest
 
 @dataclass(frozen=True)
 class Panel:
-    """One top-view panel: a scene and the trajectories drawn in it (by method name)."""
+    """One top-view panel: a scene and the trajectories drawn in it (by method name).
+
+    A method name in :data:`STYLES` gives the trajectory its colour and marker; any other is grey.
+
+    Example:
+        >>> import os, tempfile
+        >>> from planner import Weights, load_scenario, plan
+        >>> context = load_scenario("scenario-1")
+        >>> panel = Panel("scenario-1", context, {"ours": plan(context, Weights()).trajectory})
+        >>> with tempfile.TemporaryDirectory() as out:
+        ...     top_view([panel], os.path.join(out, "top.png"))
+        ...     with open(os.path.join(out, "top.png"), "rb") as png:
+        ...         png.read(4)[1:]   # the PNG signature
+        b'PNG'
+    """
 
     title: str
     context: Context

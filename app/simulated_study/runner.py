@@ -40,7 +40,15 @@ TaskKey = str | tuple[str, int]
 @dataclass(frozen=True)
 class StudyConfig:
     """``participants`` simulated people, all randomness from ``seed``, ``processes`` workers,
-    ``repeats`` comparison demonstrations (the first is the contract's), ``random_scenes`` per repeat."""
+    ``repeats`` comparison demonstrations (the first is the contract's), ``random_scenes`` per repeat.
+
+    Example (the people :func:`run_study` would simulate; the study itself takes minutes):
+        >>> config = StudyConfig(participants=4, seed=7)
+        >>> config.repeats, config.random_scenes, StudyConfig().participants   # as many as the paper's
+        (5, 30, 14)
+        >>> [(p.id, p.speed_style) for p in make_participants(config.participants, config.seed)]   # seed 7's
+        [('P01', 'slow-near'), ('P02', 'fast-near'), ('P03', 'constant'), ('P04', 'fast-near')]
+    """
 
     participants: int = DEFAULT_PARTICIPANTS
     seed: int = DEFAULT_SEED

@@ -36,7 +36,20 @@ EXECUTION_GRACE_S = 30.0  # a real-time execution may lag its plan by this much 
 
 
 class TabParts(Protocol):
-    """What the actions use of a participant's tab: its page, its arm and its session."""
+    """What the actions use of a participant's tab: its page, its arm and its session.
+
+    A structural type: :class:`app.web.tab.ParticipantTab` satisfies it without naming it, so
+    :class:`Actions` can be checked (and tested) against this narrower view.
+
+    Example (``client``: a connected tab):
+        >>> from app.web.tab import ParticipantTab
+        >>> def where_the_arm_waits(tab: TabParts) -> str:   # reads only what TabParts declares
+        ...     return f"{tab.arm.mode} at {tab.context.start.round(2).tolist()} m, signed in: {bool(tab.session)}"
+        >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
+        >>> where_the_arm_waits(tab)
+        'hold at [0.45, 0.5, 0.1] m, signed in: False'
+        >>> tab.close()
+    """
 
     client: viser.ClientHandle
     db_path: str

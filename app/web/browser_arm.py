@@ -60,7 +60,20 @@ def _reachable(point: np.ndarray, base: np.ndarray) -> bool:
 
 @dataclass(frozen=True)
 class ArmSnapshot:
-    """What the browser shows of the arm after one tick: 8 viewer joints, TCP (m), sim time (s)."""
+    """What the browser shows of the arm after one tick: 8 viewer joints, TCP (m), sim time (s).
+
+    ``q`` are the viewer's joint values (7 arm joints in rad, the finger opening in m), ``tcp``
+    the tool centre point in the world frame, ``executing`` whether a plan is still playing.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> context = load_scenario("scenario-1")
+        >>> snap = BrowserArm(context).advance(1 / 30)   # one 30 Hz tick of a holding arm
+        >>> snap.q.shape, round(snap.time, 3), snap.executing
+        ((8,), 0.033, False)
+        >>> bool(np.linalg.norm(snap.tcp - context.start) < 0.001)   # held at the task's start
+        True
+    """
 
     q: np.ndarray
     tcp: np.ndarray

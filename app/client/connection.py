@@ -27,8 +27,9 @@ from viser import _messages
 from websockets.sync.client import ClientConnection, connect
 from websockets.typing import Subprotocol
 
+from app.client.elements import GuiElement
 from app.client.exceptions import ClientTimeoutError, ConnectionLostError, WireFormatError
-from app.client.mirror import GuiElement, Mirror
+from app.client.mirror import Mirror
 from app.client.wire import SUBPROTOCOL, decode_server_frame, encode_client_message
 
 T = TypeVar("T")

@@ -22,24 +22,20 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from viser import _messages
 
 from app import ui_labels
 from app.client.answers import await_answer
 from app.client.connection import ViserConnection
+from app.client.elements import GuiElement
 from app.client.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
-from app.client.lookups import button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
-from app.client.mirror import GuiElement, Mirror
+from app.client.gizmo import BROWSER_DRAG_RATE_HZ, drag_gizmo, settle
+from app.client.lookups import answered, button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
+from app.client.mirror import Mirror
 from planner.trajectory import Trajectory
 
-# A browser sends gizmo updates at most every 50 ms; sending denser samples would test a load no
-# participant produces, so the client sends samples at least 50 ms apart (as the browser does).
-BROWSER_DRAG_RATE_HZ = 20.0
 # actions end with their status, after the app refreshed the buttons: a button still disabled a
 # moment later is disabled at this step (the wait only absorbs a slow refresh under load)
 ENABLE_WAIT_S = 1.5
-SETTLE_TOLERANCE_M = 0.01  # before "Stop demonstration", wait until the arm is this close to the hand ...
-SETTLE_MAX_S = 3.0  # ... but no longer than this
 
 
 class HeadlessClient:
@@ -114,7 +110,11 @@ class HeadlessClient:
         field = conn.wait_for(lambda m: first_shown(m, ui_labels.PARTICIPANT_ID), "the sign-in page")
         conn.set_value(field, self.participant)
         if self.free_play:
-            conn.set_value(conn.read(lambda m: m.find(ui_labels.FREE_PLAY, "Checkbox")), True)
+            # the checkbox may come in a later frame than the ID field: wait for it, do not just look
+            checkbox = conn.wait_for(
+                lambda m: first_shown(m, ui_labels.FREE_PLAY, "Checkbox"), "the free-play checkbox"
+            )
+            conn.set_value(checkbox, True)
         # the sign-in's own Status must have arrived, or it would read as the answer to the next action
         signed_in = ui_labels.signed_in(self.participant)
         self._press_and_wait(
@@ -162,22 +162,10 @@ class HeadlessClient:
             "start demonstration", ui_labels.START_DEMO, lambda m: button_enabled(m, ui_labels.STOP_DEMO)
         )
         handle = conn.wait_for(lambda m: m.effective_node(ui_labels.HANDLE_NODE), f"the gizmo {ui_labels.HANDLE_NODE}")
-        sent = self._drag(traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner)
-        self._settle(traj.x[-1])
+        sent = drag_gizmo(conn, traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner, self.drag_rate_hz)
+        settle(conn, traj.x[-1])
         self._press_and_wait("stop demonstration", ui_labels.STOP_DEMO, lambda m: button_enabled(m, ui_labels.LEARN))
         return {"kind": kind, "samples_sent": sent, "duration_s": traj.duration / self.speed, "status": self.status()}
-
-    def _settle(self, target: np.ndarray) -> None:
-        """Let the compliant arm, which trails the hand, arrive before "Stop" (as a person waits)."""
-
-        def arrived(m: Mirror) -> bool:
-            return bool(np.linalg.norm(m.world_pose(ui_labels.HANDLE_NODE)[1] - target) <= SETTLE_TOLERANCE_M)
-
-        time.sleep(0.1)  # the handle follows the arm again once the drag ended
-        try:
-            self._conn().wait_for(arrived, "the arm to reach the last point", SETTLE_MAX_S)
-        except ClientTimeoutError:
-            pass  # the server judges the demonstration; a far end is its to reject
 
     def set_speeds(self, near: float, far: float) -> dict[str, Any]:
         """A velocity demonstration from the two speed sliders (m/s) and "Use slider speeds"."""
@@ -253,7 +241,7 @@ class HeadlessClient:
         conn.wait_for(
             lambda m: m.gui.get(group.uuid) is None or m.gui[group.uuid].label == chosen, f"the answer to {statement!r}"
         )
-        page_done = conn.read(lambda m: all(_answered(g) for g in likert_items(m)))
+        page_done = conn.read(lambda m: all(answered(g) for g in likert_items(m)))
         if page_done:
             self._submit_page("Likert page", ui_labels.LIKERT_NEXT)
         return {"statement": statement, "value": value, "page_submitted": page_done}
@@ -265,7 +253,7 @@ class HeadlessClient:
     def pending_statements(self) -> list[str]:
         """Statements on the open Likert page that are not answered yet."""
         items = self._conn().read(likert_items)
-        return [g.label for g in items if g.label and not _answered(g)]
+        return [g.label for g in items if g.label and not answered(g)]
 
     def submit_tlx(self, values: dict[str, int]) -> dict[str, Any]:
         """Set the six NASA-TLX sliders (0–100, step 5) and press "Submit"."""
@@ -293,34 +281,6 @@ class HeadlessClient:
         if self.conn is None or not self.conn.connected:
             raise ConnectionLostError(f"not connected to {self.url} (connect() or reconnect() first)")
         return self.conn
-
-    def _drag(self, points: np.ndarray, times: np.ndarray | float, owner: str) -> int:
-        """Drag the gizmo through ``points`` (world frame) at ``times`` (s from now); returns updates sent."""
-        conn = self._conn()
-        points = np.asarray(points, dtype=float)
-        times = (
-            np.linspace(0.0, float(times), len(points))
-            if isinstance(times, int | float)
-            else np.asarray(times, dtype=float)
-        )
-        times, points = _continuous(times, points, 1.0 / self.drag_rate_hz)
-        rotation, origin = conn.read(lambda m: m.world_pose(ui_labels.HANDLE_NODE.rsplit("/", 1)[0]))
-        wxyz = conn.wait_for(lambda m: m.effective_node(ui_labels.HANDLE_NODE), "the gizmo").wxyz
-        keep = _paced(times, 1.0 / self.drag_rate_hz)
-        conn.send(_messages.TransformControlsDragStartMessage(ui_labels.HANDLE_NODE, owner=owner))
-        t0 = time.perf_counter()
-        for k in keep:
-            delay = t0 + times[k] - time.perf_counter()
-            if delay > 0:
-                time.sleep(delay)
-            local = rotation.T @ (points[k] - origin)  # viser poses are T_parent_local
-            conn.send(
-                _messages.TransformControlsUpdateMessage(
-                    ui_labels.HANDLE_NODE, wxyz, (float(local[0]), float(local[1]), float(local[2])), owner=owner
-                )
-            )
-        conn.send(_messages.TransformControlsDragEndMessage(ui_labels.HANDLE_NODE, owner=owner))
-        return len(keep)
 
     def _select(self, label: str, value: str) -> None:
         conn = self._conn()
@@ -395,28 +355,3 @@ class HeadlessClient:
         self, action: str, done: Callable[[Mirror], bool], marks: tuple[int, int, int], timeout: float | None = None
     ) -> None:
         await_answer(self._conn(), action, done, marks, self.timeout if timeout is None else timeout)
-
-
-def _continuous(times: np.ndarray, points: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
-    """A hand moves between samples: fill gaps longer than ``period`` linearly, keeping every given sample."""
-    steps = np.maximum(1, np.ceil(np.diff(times) / period).astype(int))
-    if steps.max() == 1:
-        return times, points
-    t = np.concatenate(
-        [np.linspace(times[k], times[k + 1], n, endpoint=False) for k, n in enumerate(steps)] + [times[-1:]]
-    )
-    return t, np.stack([np.interp(t, times, points[:, i]) for i in range(3)], axis=-1)
-
-
-def _paced(times: np.ndarray, period: float) -> list[int]:
-    """Indices to send: samples at least ``period`` apart (browser throttling), always the first and the last."""
-    keep = [0]
-    for k in range(1, len(times)):
-        if times[k] - times[keep[-1]] >= period - 1e-9 or k == len(times) - 1:  # 1e-9: float-even spacing counts
-            keep.append(k)
-    return keep
-
-
-def _answered(item: GuiElement) -> bool:
-    """A Likert item's label carries its chosen answer once it has one."""
-    return ui_labels.likert_statement(item.label or "") != item.label

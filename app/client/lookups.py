@@ -15,7 +15,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from app import ui_labels
-from app.client.mirror import GuiElement, Mirror
+from app.client.elements import GuiElement
+from app.client.mirror import Mirror
 
 
 def first_shown(m: Mirror, label: str | Callable[[str], bool], kind: str | None = None) -> GuiElement | None:
@@ -60,3 +61,8 @@ def likert_items(m: Mirror) -> list[GuiElement]:
         and m.in_top_modal(e)
         and m.shown(e)
     ]
+
+
+def answered(item: GuiElement) -> bool:
+    """A Likert item's label carries its chosen answer once it has one."""
+    return ui_labels.likert_statement(item.label or "") != item.label

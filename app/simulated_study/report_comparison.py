@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from typing import Any
 
-from app.simulated_study import figures
+from app.simulated_study import figures, markdown
 from app.simulated_study.comparison import CLEARANCE_TOLERANCE, METHODS, first_runs
 from app.simulated_study.scenes import MIN_SHIFT
 from planner import Context, Trajectory
@@ -67,13 +67,10 @@ def _count_row(label: str, c: dict[str, Any], extra: str = "") -> str:
 
 
 def _per_scene(methods: dict[str, Any], set_name: str) -> list[str]:
-    lines = ["| scene | shift | " + " | ".join(LABELS[m] for m in methods) + " |", "|---|---|" + "---|" * len(methods)]
-    for scene, row in methods["ours"]["scene_sets"][set_name].items():
-        lines.append(
-            f"| {scene} | {row['phase_shift']:+.2f} | "
-            + " | ".join(_cell(methods[m]["scene_sets"][set_name][scene]) for m in methods)
-            + " |"
-        )
+    lines = markdown.header(["scene", "shift", *(LABELS[m] for m in methods)])
+    for scene, marks in methods["ours"]["scene_sets"][set_name].items():
+        cells = (_cell(methods[m]["scene_sets"][set_name][scene]) for m in methods)
+        lines.append(markdown.row(scene, f"{marks['phase_shift']:+.2f}", *cells))
     return lines
 
 
@@ -146,15 +143,11 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         "| method | side kept | clearance kept | velocity kept | collisions | no plan |",
         "|---|---|---|---|---|---|",
     ]
-    for m, row in cmp.items():
-        rep = row["repeats"]
+    for m, counts in cmp.items():
+        rep = counts["repeats"]
+        keys = ("side_kept", "clearance_kept", "velocity_kept", "collisions", "failed")
         lines.append(
-            f"| {LABELS[m]} | "
-            + " | ".join(
-                f"{rep[k]['mean']:.1f} [{rep[k]['min']}, {rep[k]['max']}]"
-                for k in ("side_kept", "clearance_kept", "velocity_kept", "collisions", "failed")
-            )
-            + " |"
+            markdown.row(LABELS[m], *(f"{rep[k]['mean']:.1f} [{rep[k]['min']}, {rep[k]['max']}]" for k in keys))
         )
     people = ", ".join(
         f"{100 * d['height_m']:.0f} cm high / {100 * d['clearance_m']:.1f} cm off / {100 * d['speed_near']:.0f} vs "

@@ -14,6 +14,7 @@ import pytest
 
 from app import ui_labels
 from app.client.exceptions import ActionRefusedError
+from app.client.gizmo import drag_gizmo
 from app.client.headless import HeadlessClient
 from app.web.server import TeachingServer
 from planner import Trajectory, demonstrators, load_scenario
@@ -93,10 +94,12 @@ def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
         conn = client.conn
         conn.set_value(conn.read(lambda m: m.find(ui_labels.START_DEMO, "Button")), True)
         conn.wait_for(lambda m: not m.find(ui_labels.STOP_DEMO, "Button").disabled, "recording to start", 30)
-        client._drag(
+        drag_gizmo(
+            conn,
             np.array([load_scenario("scenario-1").start + [0.02 * k, 0, 0.01 * k] for k in range(5)]),
             0.3,
             conn.read(lambda m: m.effective_node(ui_labels.HANDLE_NODE).owner),
+            client.drag_rate_hz,
         )
     # the tab is gone mid-recording; the server drops its arm and nothing was stored
     deadline = time.time() + 10
@@ -120,7 +123,8 @@ def test_each_tab_has_its_own_arm_and_scene(server):
         assert a.state()["step"] == "e1-scenario-1-path" and b.state()["step"] == "familiarisation"
         arms = {p.session.participant: p.arm for p in server.participants.values() if p.session is not None}
         start = load_scenario("scenario-1").start
-        a._drag(np.array([start + [0.0, -0.01 * k, 0.01 * k] for k in range(10)]), 0.5, owner_a)  # feel the arm
+        feel = np.array([start + [0.0, -0.01 * k, 0.01 * k] for k in range(10)])
+        drag_gizmo(a.connection, feel, 0.5, owner_a, a.drag_rate_hz)  # feel the arm
         deadline = time.time() + 10
         while arms["T-one"].mode != "hold" and time.time() < deadline:
             time.sleep(0.05)

@@ -8,21 +8,15 @@ and ``db_path`` (an empty study database file of its own).
 
 from __future__ import annotations
 
-import doctest
-import importlib
-import pkgutil
-from pathlib import Path
-
 import pytest
 import viser
 
 import app
 from app.client.connection import ViserConnection
 from app.web.server import TeachingServer
+from tests.doctests import has_examples, modules_of, run_examples, skips_an_example
 
-ROOT = Path(__file__).resolve().parents[2]
-MODULES = sorted(m.name for m in pkgutil.walk_packages(app.__path__, "app."))
-FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
+MODULES = modules_of(app)
 
 
 @pytest.fixture(scope="module")
@@ -46,25 +40,11 @@ def example_globals(tmp_path_factory):
 
 @pytest.mark.parametrize("name", MODULES)
 def test_docstring_examples_run(name, example_globals):
-    module = importlib.import_module(name)
-    globs = {**vars(module), **example_globals}
-    finder, runner = doctest.DocTestFinder(), doctest.DocTestRunner(optionflags=FLAGS)
-    for test in finder.find(module, name, globs=globs):
-        test.globs = {**globs}
-        runner.run(test)
-    result = runner.summarize(verbose=False)
+    result = run_examples(name, example_globals)
     assert result.failed == 0, f"{result.failed} example(s) failed in {name}"
-    has_examples = ">>>" in Path(module.__file__ or "").read_text(encoding="utf-8")
-    assert result.attempted > 0 or not has_examples, f"{name} has examples that were not run"
+    assert result.attempted > 0 or not has_examples(name), f"{name} has examples that were not run"
 
 
-def test_no_example_is_skipped():
-    # an example marked to be skipped shows nothing: it must run, or be a test instead
-    marker = "doctest: +" + "SKIP"
-    skipped = [
-        str(path.relative_to(ROOT))
-        for package in ("app", "planner", "robot")
-        for path in (ROOT / package).rglob("*.py")
-        if marker in path.read_text(encoding="utf-8")
-    ]
-    assert skipped == []
+@pytest.mark.parametrize("name", MODULES)
+def test_no_example_is_skipped(name):
+    assert not skips_an_example(name)

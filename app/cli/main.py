@@ -20,6 +20,7 @@ COMMANDS: dict[str, str] = {
     "bench": "bench",
     "execute": "execute",
     "export": "export",
+    "analyze": "analyze",
     "serve": "serve",
     "client": "client",
     "pilot": "pilot",

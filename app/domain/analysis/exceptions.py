@@ -27,6 +27,14 @@ class DatabaseMissingError(AnalysisError):
         super().__init__(f"study database {path!r} does not exist")
 
 
+class DatabaseUnreadableError(AnalysisError):
+    """SQLite cannot read the file (no permission, locked, a read-only folder without its WAL index)."""
+
+    def __init__(self, path: str, problem: str) -> None:
+        self.path, self.problem = path, problem
+        super().__init__(f"cannot read study database {path!r}: {problem}")
+
+
 class NotAStudyDatabaseError(AnalysisError):
     """The file is not SQLite, or SQLite without prefteach's study tables."""
 

@@ -25,12 +25,15 @@ from typing import Any
 
 from app.domain.analysis.exceptions import (
     DatabaseMissingError,
+    DatabaseUnreadableError,
     NewerDatabaseError,
     NotAStudyDatabaseError,
     OlderDatabaseError,
 )
 from app.domain.protocol import TLX_SCALES
 from app.domain.store import SCHEMA_VERSION, TABLES
+
+READ_TIMEOUT_S = 30.0  # how long a read waits for another process's exclusive lock, as the store's writers do
 
 
 @dataclass(frozen=True)
@@ -180,9 +183,9 @@ def load_study(path: str) -> StudyData:
     if not os.path.isfile(path):
         raise DatabaseMissingError(path)
     try:
-        conn = sqlite3.connect(f"{_uri(path)}?mode=ro", uri=True, isolation_level=None)
+        conn = sqlite3.connect(f"{_uri(path)}?mode=ro", uri=True, isolation_level=None, timeout=READ_TIMEOUT_S)
     except sqlite3.Error as exc:
-        raise NotAStudyDatabaseError(path, str(exc)) from None
+        raise DatabaseUnreadableError(path, str(exc)) from None
     conn.row_factory = sqlite3.Row
     try:
         conn.execute("BEGIN")  # one read snapshot of every table, even while a server writes
@@ -202,7 +205,9 @@ def load_study(path: str) -> StudyData:
             ),
             forced=tuple(_forced(conn)),
         )
-    except sqlite3.DatabaseError as exc:
+    except sqlite3.OperationalError as exc:  # SQLite could not read it: says nothing about what the file is
+        raise DatabaseUnreadableError(path, str(exc)) from None
+    except sqlite3.DatabaseError as exc:  # e.g. "file is not a database"
         raise NotAStudyDatabaseError(path, str(exc)) from None
     finally:
         conn.close()

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from app.cli.main import main
+from app.domain.analysis import source
 from app.domain.session import TeachingSession
 from app.domain.store import MIGRATIONS, SCHEMA_VERSION, Store
 
@@ -95,6 +96,19 @@ def test_an_older_database_is_refused_not_migrated(tmp_path, capsys):
     assert f"has schema version 1, older than this prefteach ({SCHEMA_VERSION})" in message
     assert _digest(db) == before and _version(db) == 1
     assert not list(tmp_path.glob("*.bak"))  # the store's migration backup was never made
+
+
+def test_a_database_another_process_holds_locked(tmp_path, capsys, monkeypatch):
+    db = tmp_path / "study.sqlite"
+    Store.open(str(db)).close()
+    holder = sqlite3.connect(db, isolation_level=None)
+    holder.execute("PRAGMA locking_mode = EXCLUSIVE")
+    holder.execute("BEGIN EXCLUSIVE")  # e.g. a maintenance tool: no reader gets in
+    monkeypatch.setattr(source, "READ_TIMEOUT_S", 0.1)
+    try:
+        assert _fails(capsys, db, tmp_path / "out") == f"cannot read study database {str(db)!r}: database is locked"
+    finally:
+        holder.close()
 
 
 def test_an_empty_study(tmp_path, capsys):

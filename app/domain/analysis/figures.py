@@ -34,6 +34,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from app.domain.analysis.experiment1 import Experiment1  # noqa: E402
 from app.domain.analysis.experiment2 import Experiment2  # noqa: E402
@@ -110,6 +111,7 @@ def feedback_figure(e1: Experiment1, out_dir: str) -> str:
     for i, s in enumerate(SCENARIOS):
         points_mean_sd(ax, i, [e.feedback for e in e1.effort if e.scenario == s], ONE_SERIES)
     ax.set_xticks(range(len(SCENARIOS)), [s.replace("scenario-", "Scenario ") for s in SCENARIOS])
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # counts: no half demonstrations on the axis
     ax.set_ylabel("feedback given (demonstrations)")
     ax.set_title("Experiment 1: feedback until satisfied")
     ax.set_ylim(bottom=-0.3)

@@ -134,7 +134,7 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
             "final_error_mm": result.final_error_m * 1e3,
             "max_torque_ratio": result.max_torque_ratio,
             "joint_limit_violations": result.joint_limit_violations,
-            "obstacle_contacts": sum(1 for c in result.contacts if c.kind == "obstacle"),
+            "obstacle_contacts": sum(1 for c in result.contacts or [] if c.kind == "obstacle"),
             "realtime_factor": result.realtime_factor,
         }
     _log("IK ...")

@@ -28,23 +28,29 @@ from robot.scene import Scene
 class ExecutionResult:
     """What one execution did (metres, seconds; JSON shape in :meth:`to_dict` is a contract).
 
-    Made by :meth:`ExecutionTracker.result` (its example builds one) or :func:`robot.execute_plan`.
+    Made by :meth:`ExecutionTracker.result` (its example builds one), :func:`robot.execute_plan` or a
+    real arm's :meth:`robot.franka.FrankaArm.execute`. ``robot`` names the backend (``"sim"`` or
+    ``"franka"``). What a real arm cannot know is ``None``, never a made-up constant: the simulated
+    ``realtime_factor`` and the ``contacts`` with the virtual obstacle (and, in ``extras``,
+    ``cpu_realtime_factor``).
     """
 
     rms_error_m: float
     max_error_m: float
     final_error_m: float
-    realtime_factor: float
+    realtime_factor: float | None
     max_torque_ratio: float
     joint_limit_violations: int
-    contacts: list[ContactEvent]
+    contacts: list[ContactEvent] | None
     executed: Trajectory
     duration_s: float
     extras: dict[str, Any] = field(default_factory=dict)
+    robot: str = "sim"
 
     def to_dict(self) -> dict[str, Any]:
         """``{"rms_error_m", "max_error_m", "final_error_m", "realtime_factor", "max_torque_ratio",
-        "joint_limit_violations", "contacts": [{"with", "t", "depth_m"}], "executed": {"t", "x"}, ...}``."""
+        "joint_limit_violations", "contacts": [{"with", "t", "depth_m"}] | None, "executed": {"t", "x"}, ...,
+        "robot"}``."""
         return {
             "rms_error_m": self.rms_error_m,
             "max_error_m": self.max_error_m,
@@ -52,11 +58,12 @@ class ExecutionResult:
             "realtime_factor": self.realtime_factor,
             "max_torque_ratio": self.max_torque_ratio,
             "joint_limit_violations": self.joint_limit_violations,
-            "contacts": [c.to_dict() for c in self.contacts],
+            "contacts": None if self.contacts is None else [c.to_dict() for c in self.contacts],
             # µm and 0.1 ms: far below the tracking error, and a third of the JSON of full floats
             "executed": {"t": np.round(self.executed.t, 4).tolist(), "x": np.round(self.executed.x, 6).tolist()},
             "duration_s": self.duration_s,
             **self.extras,
+            "robot": self.robot,
         }
 
 

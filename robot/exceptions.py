@@ -63,3 +63,48 @@ class SimulationError(RobotError):
 
 class ModelError(RobotError):
     """The Panda description files (package ``example-robot-data``) are missing or unreadable."""
+
+
+class RobotSpecError(InvalidRobotInputError):
+    """A ``--robot`` value that names no backend: ``"sim"`` or ``"franka:HOST"`` are the known forms.
+
+    Example:
+        >>> str(RobotSpecError("robot", "'ur5' is not a robot; use 'sim' or 'franka:HOST' (e.g. franka:172.16.0.2)"))
+        "robot: 'ur5' is not a robot; use 'sim' or 'franka:HOST' (e.g. franka:172.16.0.2)"
+    """
+
+
+class BackendUnavailableError(RobotError):
+    """The Franka backend needs the ``franky`` package (``pip install 'prefteach[franka]'``)."""
+
+
+class ArmConnectionError(RobotError):
+    """Connecting to a real arm failed (host unreachable, FCI off, or a libfranka the arm's firmware refuses)."""
+
+
+class ArmFaultError(RobotError):
+    """A motion on a real arm ended early; the arm was left in a safe hold (or stopped by its own reflex).
+
+    ``tcp`` is the TCP position (m, world) last measured, ``None`` if the arm could not be read.
+    Nothing half-done is ever returned as a result: each subclass says what happened.
+    """
+
+    def __init__(self, message: str, tcp: tuple[float, float, float] | None = None) -> None:
+        self.tcp = tcp
+        super().__init__(message)
+
+
+class ReflexError(ArmFaultError):
+    """The arm's controller stopped the motion: a reflex (collision, joint or torque limit; a ControlException)."""
+
+
+class ConnectionLostError(ArmFaultError):
+    """No state arrived from the arm: the network link or the robot's controller went away mid-motion."""
+
+
+class StopRequestedError(ArmFaultError):
+    """A user's ``stop()`` ended the motion; the arm holds where it stopped."""
+
+
+class WorkspaceExitError(ArmFaultError):
+    """The measured TCP left the allowed workspace (below the table, out of reach, or far off its path)."""

@@ -58,6 +58,8 @@ class PandaIK:
 
     Targets are TCP positions in the world frame (m); the orientation is always gripper-down. Each
     iteration takes the damped least-squares step Δq = Jᵀ(J Jᵀ + λ²I)⁻¹e of the module docstring.
+    ``joint_limits`` (low, high; 7 rad each) narrows the Panda's ranges, e.g. to an FR3's
+    (:data:`robot.franka.limits.FR3_JOINT_LIMITS`, same kinematics, other limits).
 
     Example:
         >>> from planner import load_scenario
@@ -68,14 +70,22 @@ class PandaIK:
         (True, True, (7,))
     """
 
-    def __init__(self, scene: Scene, max_iterations: int = 200) -> None:
+    def __init__(
+        self,
+        scene: Scene,
+        max_iterations: int = 200,
+        joint_limits: tuple[FloatArray, FloatArray] | None = None,
+    ) -> None:
         self.scene = scene
         self.max_iterations = max_iterations
         self._data = mujoco.MjData(scene.model)
         m = scene.model
         joint_ids = m.dof_jntid[scene.arm_dof]
-        self._low = m.jnt_range[joint_ids, 0] + LIMIT_MARGIN_RAD
-        self._high = m.jnt_range[joint_ids, 1] - LIMIT_MARGIN_RAD
+        low, high = m.jnt_range[joint_ids, 0], m.jnt_range[joint_ids, 1]
+        if joint_limits is not None:  # another arm on the same kinematics (the FR3): both ranges must hold
+            low, high = np.maximum(low, joint_limits[0]), np.minimum(high, joint_limits[1])
+        self._low = low + LIMIT_MARGIN_RAD
+        self._high = high - LIMIT_MARGIN_RAD
         self._jac = np.zeros((6, m.nv))
 
     def tcp_pose(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:

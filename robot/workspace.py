@@ -36,8 +36,26 @@ MAX_DURATION_S = 300.0  # a study carry takes seconds; minutes means a unit mist
 IK_CHECK_PERIOD_S = 0.05
 
 
-def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height: float) -> FloatArray:
-    """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` or return the start joints (7,)."""
+def check_plan_limits(
+    ref: TrajectoryReference,
+    table_height: float,
+    max_speed: float = MAX_SPEED_M_S,
+    max_acceleration: float = MAX_ACCELERATION_M_S2,
+    arm: str = "Panda",
+) -> None:
+    """The checks that need no kinematics: duration, table, Cartesian speed (m/s) and acceleration (m/s²).
+
+    Raises :class:`WorkspaceError` naming the sample and the limit; ``arm`` names whose limit it is.
+
+    Example:
+        >>> from planner import Trajectory
+        >>> from robot.model import TIMESTEP_S
+        >>> fast = Trajectory(t=[0, 0.5], x=[[0.45, 0.3, 0.15], [0.45, -0.3, 0.15]])
+        >>> check_plan_limits(TrajectoryReference(fast, TIMESTEP_S), 0.0, max_speed=0.55, arm="plan")
+        Traceback (most recent call last):
+        ...
+        robot.exceptions.WorkspaceError: t: the plan moves at 1.80 m/s at t = 0.25 s (plan limit 0.55 m/s); slow it down
+    """
     traj = ref.trajectory
     if ref.duration > MAX_DURATION_S:
         raise WorkspaceError(
@@ -50,20 +68,25 @@ def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height
         )
     speed = np.linalg.norm(ref.v, axis=1)
     k = int(np.argmax(speed))
-    if speed[k] > MAX_SPEED_M_S:
+    if speed[k] > max_speed:
         raise WorkspaceError(
             "t",
             f"the plan moves at {speed[k]:.2f} m/s at t = {k * ref.dt:.2f} s "
-            f"(Panda limit {MAX_SPEED_M_S} m/s); slow it down",
+            f"({arm} limit {max_speed:g} m/s); slow it down",
         )
     accel = np.linalg.norm(ref.a, axis=1)
     k = int(np.argmax(accel))
-    if accel[k] > MAX_ACCELERATION_M_S2:
+    if accel[k] > max_acceleration:
         raise WorkspaceError(
             "t",
             f"the plan accelerates at {accel[k]:.1f} m/s² at t = {k * ref.dt:.2f} s "
-            f"(Panda limit {MAX_ACCELERATION_M_S2} m/s²); smooth or slow it",
+            f"({arm} limit {max_acceleration:g} m/s²); smooth or slow it",
         )
+
+
+def check_plan(scene: Scene, ik: PandaIK, ref: TrajectoryReference, table_height: float) -> FloatArray:
+    """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` or return the start joints (7,)."""
+    check_plan_limits(ref, table_height)
     stride = max(1, int(round(IK_CHECK_PERIOD_S / ref.dt)))
     ticks = list(range(0, len(ref), stride))
     if ticks[-1] != len(ref) - 1:

@@ -104,7 +104,9 @@ class FrankaArm:
         if fault is not None:
             raise fault
         if not loop.thread.is_alive():
-            raise ModeError("the arm is closed or its connection is gone; open a new FrankaArm")
+            if loop.terminal is not None:
+                raise type(loop.terminal)(str(loop.terminal), loop.terminal.tcp)
+            raise ModeError("the arm is closed; open a new FrankaArm")
 
     def current_tcp(self) -> FloatArray:
         """The TCP (3,) in metres, base frame, as last measured."""

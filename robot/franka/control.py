@@ -81,7 +81,8 @@ class ControlLoop:
         self.phases: list[Phase] = []
         self.table_height = 0.0
         self.stop_requested = False
-        self.fault: ArmFaultError | None = None
+        self.fault: ArmFaultError | None = None  # raised once, by the arm's next call
+        self.terminal: ArmFaultError | None = None  # what ended the thread: every later call raises it
         self.done = threading.Event()
         self.recorder = TcpRecorder()
         self.last_record = -math.inf
@@ -139,6 +140,7 @@ class ControlLoop:
             self.fault, self.phases = fault, []
             self.done.set()
         if isinstance(fault, ConnectionLostError):
+            self.terminal = fault
             return False
         try:  # a reflex: clear the error and hold where the arm stopped (it does not move)
             self._robot.recover_from_errors()
@@ -151,7 +153,7 @@ class ControlLoop:
             return True
         except Exception as exc:
             with self.lock:
-                self.fault = fault_from(exc, self._tcp_tuple())
+                self.fault = self.terminal = fault_from(exc, self._tcp_tuple())
             return False
 
     def _tcp_pose(self, state: Any) -> tuple[FloatArray, Rotation]:

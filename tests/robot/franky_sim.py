@@ -1,0 +1,105 @@
+"""Starting franky-sim (the FR3 simulation server that speaks libfranka's protocol) for the franka tests.
+
+Either as a subprocess (``FrankySimProcess``: ``franky-sim --simulator mujoco --hostname 127.0.0.X``,
+what a separate process such as ``prefteach execute`` connects to, and what a test can kill), or
+embedded (``embedded_sim``: the MuJoCo model and data in this process, so a test can push the hand).
+Each test gets its own loopback address; the server is torn down afterwards.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import itertools
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+_HOSTS = itertools.count(2)
+READY = "Connect to the server using"
+
+
+def next_host() -> str:
+    """A loopback address no other franka test of this run uses (127.0.90.2, .3, ...; pid-salted)."""
+    return f"127.{90 + os.getpid() % 100}.{os.getpid() % 250}.{next(_HOSTS)}"
+
+
+def _executable() -> str:
+    here = Path(sys.executable).with_name("franky-sim")
+    return str(here) if here.exists() else (shutil.which("franky-sim") or "franky-sim")
+
+
+class FrankySimProcess:
+    """``franky-sim`` in its own process on ``host``; :meth:`start` waits until it serves."""
+
+    def __init__(self, host: str | None = None) -> None:
+        self.host = host or next_host()
+        self.proc: subprocess.Popen[str] | None = None
+
+    def start(self, timeout: float = 60.0) -> FrankySimProcess:
+        self.proc = subprocess.Popen(
+            [_executable(), "--simulator", "mujoco", "--hostname", self.host],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
+        lines: list[str] = []
+        done = threading.Event()
+
+        def read() -> None:
+            assert self.proc is not None and self.proc.stdout is not None
+            for line in self.proc.stdout:
+                lines.append(line)
+                if READY in line:
+                    done.set()
+            done.set()
+
+        threading.Thread(target=read, daemon=True).start()
+        if not done.wait(timeout) or not any(READY in line for line in lines):
+            self.kill()
+            raise RuntimeError(f"franky-sim did not start on {self.host}: {''.join(lines)[-2000:]}")
+        return self
+
+    def kill(self) -> None:
+        """SIGKILL: the server vanishes as a crashed controller or a pulled cable would."""
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait(10)
+
+    def stop(self) -> None:
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.kill()
+
+
+@contextlib.contextmanager
+def franky_sim_process(host: str | None = None) -> Iterator[FrankySimProcess]:
+    server = FrankySimProcess(host).start()
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+@contextlib.contextmanager
+def embedded_sim(host: str | None = None) -> Iterator[tuple[str, Any]]:
+    """(host, MujocoSimulator) with the server loop in a thread of this process."""
+    from franky_sim import SimulationServer
+    from franky_sim.mujoco_simulator import MujocoSimulator
+
+    host = host or next_host()
+    with MujocoSimulator(enable_visualization=False) as sim:
+        robot_model = sim.add_robot()
+        with SimulationServer(sim, hostname_candidates=[host]) as server:
+            server.run_async()
+            time.sleep(0.2)
+            yield robot_model.hostname, sim

@@ -14,6 +14,8 @@ Example (offline parts; ``tests/robot/test_franka_*.py`` connect to franky-sim):
     ('fr3', 'panda', 'unknown')
     >>> type(fault_from(RuntimeError("Net Exception"), (0.5, 0.0, 0.3))).__name__
     'ConnectionLostError'
+    >>> type(fault_from(ValueError("a bug of ours"), None)).__name__   # not the arm's reflex
+    'ArmFaultError'
 """
 
 from __future__ import annotations
@@ -109,4 +111,10 @@ def fault_from(exc: BaseException, tcp: tuple[float, float, float] | None) -> Ar
             "arriving. Check the network and the robot's controller, then connect again",
             tcp,
         )
-    return ReflexError(f"the arm's controller stopped the motion ({name}: {text}); {RECOVER_HINT}", tcp)
+    if type(exc).__module__.startswith("franky"):
+        return ReflexError(f"the arm's controller stopped the motion ({name}: {text}); {RECOVER_HINT}", tcp)
+    return ArmFaultError(
+        f"prefteach's control thread failed ({name}: {text}); the arm was stopped and is held again. "
+        "This is a bug: please report it with this message",
+        tcp,
+    )

@@ -33,6 +33,13 @@ from robot.controller import ImpedanceGains
 from robot.modes import FREE_DAMPING, HAND_DAMPING, HAND_STIFFNESS, Mode
 
 
+def _semidefinite(m: FloatArray) -> FloatArray:
+    """``m`` symmetrised with its eigenvalues clipped at 0 (and 1e-9 added): positive semidefinite for sure."""
+    w, v = np.linalg.eigh(0.5 * (m + m.T))
+    out: FloatArray = (v * (np.maximum(w, 0.0) + 1e-9)) @ v.T
+    return 0.5 * (out + out.T)
+
+
 def mode_impedance(
     mode: Mode, gains: ImpedanceGains, direction: FloatArray | None = None, hand: bool = False
 ) -> tuple[FloatArray, FloatArray]:
@@ -54,6 +61,8 @@ def mode_impedance(
         across = np.eye(3) - along
         k_t = gains.stiffness * across + (HAND_STIFFNESS if hand else 0.0) * along
         d_t = gains.translational_damping * across + (HAND_DAMPING if hand else FREE_DAMPING) * along
+        # I − uuᵀ in floating point has eigenvalues like −1e-13, which franky refuses as not semidefinite
+        k_t, d_t = _semidefinite(k_t), _semidefinite(d_t)
     k = np.zeros((6, 6))
     d = np.zeros((6, 6))
     k[:3, :3], d[:3, :3] = k_t, d_t

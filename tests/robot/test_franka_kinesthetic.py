@@ -9,7 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from planner import Context, Weights, learn, validate_demonstration
+from planner import Context, Trajectory, Weights, learn, validate_demonstration
+from robot import PandaSim
 from robot.franka import FrankaArm
 from tests.robot.franky_sim import embedded_sim
 
@@ -65,6 +66,26 @@ class Hand:
         self.data.xfrc_applied[self.body] = 0.0
 
 
+def _path_vector(weights: Weights) -> np.ndarray:
+    path = weights.to_dict()["path"]
+    return np.concatenate([np.atleast_1d(np.asarray(v, dtype=float)) for v in path.values()])
+
+
+def _simulated_drag(ctx: Context, path: np.ndarray) -> Trajectory:
+    """The same push on the MuJoCo Panda: its hand target moves along ``path`` in 4 s, then 1.5 s at rest."""
+    sim = PandaSim(ctx)
+    sim.set_mode("kinesthetic")
+    sim.start_recording()
+    knots = np.linspace(0.0, 1.0, len(path))
+    for k in range(1, 81):
+        s = k / 80
+        s = 3 * s**2 - 2 * s**3
+        sim.set_hand_target([np.interp(s, knots, path[:, i]) for i in range(3)])
+        sim.step(0.05)
+    sim.step(1.5)
+    return sim.stop_recording()
+
+
 def test_a_pushed_demonstration_is_recorded_and_teaches_the_planner():
     with embedded_sim() as (host, sim):
         arm = FrankaArm(host)
@@ -101,3 +122,37 @@ def test_a_pushed_demonstration_is_recorded_and_teaches_the_planner():
     after = learn(ctx, demo.to_dict(), before, part="path")
     assert after.to_dict()["path"] != before.to_dict()["path"]
     assert after.to_dict()["velocity"] == before.to_dict()["velocity"]
+    # the same arc dragged on the simulated Panda teaches (nearly) the same path weights
+    simulated = learn(ctx, _simulated_drag(ctx, path).to_dict(), before, part="path")
+    real_w, sim_w = _path_vector(after), _path_vector(simulated)
+    cosine = float(real_w @ sim_w / (np.linalg.norm(real_w) * np.linalg.norm(sim_w)))
+    print(f"path weights learned from franky-sim vs the simulated Panda: cosine {cosine:.3f}")
+    assert cosine > 0.9
+
+
+def test_the_velocity_mode_yields_along_the_line_only():
+    with embedded_sim() as (host, sim):
+        arm = FrankaArm(host)
+        try:
+            start = arm.current_tcp()
+            goal = start + np.array([-0.10, 0.30, -0.15])
+            u = (goal - start) / np.linalg.norm(goal - start)
+            across = np.cross(u, [0.0, 0.0, 1.0])
+            arm.begin_velocity(start, goal)
+            arm.start_recording()
+            body = sim.model.body("robot0_hand").id
+            t0 = sim.data.time
+            sim.data.xfrc_applied[body, :3] = 7.0 * u + 6.0 * across  # a clumsy push, half of it sideways
+            while sim.data.time - t0 < 1.5:
+                time.sleep(0.02)
+            sim.data.xfrc_applied[body] = 0.0
+            demo = arm.stop_recording()
+        finally:
+            arm.close()
+    rel = demo.x - start
+    along = rel @ u
+    off = np.linalg.norm(rel - np.outer(along, u), axis=1)
+    print(f"velocity mode: {along.max() * 100:.1f} cm along the line, at most {off.max() * 1e3:.1f} mm off it")
+    # 6 N across a 2000 N/m spring: 3 mm, plus a few mm that the simulated joints' Coulomb friction holds
+    # (franky-sim's fr3.xml: frictionloss 0.25-1.1 Nm, which no torque of ours compensates)
+    assert along.max() > 0.05 and off.max() < 0.01

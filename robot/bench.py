@@ -10,6 +10,8 @@
 - ``simulator``: resident MB per extra PandaSim (one per browser client) and its build time.
 - ``gravity_compensation``: drift of a released arm over 10 s (goal < 1 mm) and the time a 10 N,
   0.2 s push needs to come to rest (goal < 2 s).
+- ``franka``: the Franka backend against franky-sim (:func:`robot.franka.bench.franka_figures`):
+  its tracking of scenario 1 and its set-target → state-seen latency, or why it was skipped.
 
 Example (a few seconds; the figures themselves depend on the machine and its load):
     >>> figures = run_benchmarks(quick=True)
@@ -28,6 +30,7 @@ import numpy as np
 
 from planner import Trajectory, Weights, load_scenario, plan, scenario_names
 from robot.execute import execute_plan
+from robot.franka.bench import franka_figures
 from robot.ik import PandaIK
 from robot.sim import PandaSim
 
@@ -143,6 +146,8 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
     gravity = _gravity_compensation()
     _log("memory per simulator ...")
     memory = _memory_per_sim_mb()
+    _log("Franka backend against franky-sim ...")
+    franka = franka_figures(quick)
     return {
         "tick_us": {k: round(v[0], 2) for k, v in ticks.items()},
         "tick_cpu_us": {k: round(v[1], 2) for k, v in ticks.items()},
@@ -152,4 +157,5 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
         "ik_ms": ik,
         "gravity_compensation": gravity,
         "simulator": memory,
+        "franka": franka,
     }

@@ -27,10 +27,18 @@ def parse_robot(spec: str) -> tuple[RobotKind, str | None]:
     raise RobotSpecError("robot", f"{spec!r} is not a robot; use 'sim' or 'franka:HOST' (e.g. franka:172.16.0.2)")
 
 
-def open_arm(spec: str, context: Context, *, tcp_offset_m: float = 0.0, realtime: bool | None = None) -> Arm:
+def open_arm(
+    spec: str,
+    context: Context,
+    *,
+    tcp_offset_m: float = 0.0,
+    realtime: bool | None = None,
+    model: str | None = None,
+) -> Arm:
     """The arm ``spec`` names: a :class:`robot.SimArm` in ``context``, or a connected :class:`robot.franka.FrankaArm`.
 
-    A real arm is not moved by connecting; ``context`` is only used by the simulator's scene.
+    A real arm is not moved by connecting; ``context`` is only used by the simulator's scene. The
+    keywords are the real arm's (:class:`robot.franka.FrankaArm`): TCP offset (m), real-time check, model.
     """
     kind, host = parse_robot(spec)
     if kind == "sim":
@@ -40,4 +48,4 @@ def open_arm(spec: str, context: Context, *, tcp_offset_m: float = 0.0, realtime
     from robot.franka.arm import FrankaArm
 
     assert host is not None
-    return FrankaArm(host, tcp_offset_m=tcp_offset_m, realtime=realtime)
+    return FrankaArm(host, tcp_offset_m=tcp_offset_m, realtime=realtime, model=model)

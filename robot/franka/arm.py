@@ -32,7 +32,7 @@ from robot._validate import as_number, as_point
 from robot.arm import ArmInfo
 from robot.clearance import gripper_clearance
 from robot.controller import ImpedanceGains
-from robot.exceptions import ArmFaultError, ModeError, RobotSpecError
+from robot.exceptions import ArmConnectionError, ArmFaultError, InvalidRobotInputError, ModeError, RobotSpecError
 from robot.franka.approach import approach_path
 from robot.franka.connection import connect, import_franky
 from robot.franka.control import GRIPPER_DOWN_QUAT, ControlLoop, Phase
@@ -60,6 +60,8 @@ class FrankaArm:
     """A connected Franka arm, holding where it was found (module doc); one thread of franky control.
 
     ``realtime``: enforce libfranka's real-time check (default: when the kernel is PREEMPT_RT).
+    ``model``: ``"fr3"`` / ``"panda"`` for an arm whose libfranka (< 0.15) cannot say which it is;
+    when franky does tell, it must agree. Unknown, the tighter of both arms' joint ranges is used.
     """
 
     def __init__(
@@ -69,10 +71,17 @@ class FrankaArm:
         tcp_offset_m: float = 0.0,
         gains: ImpedanceGains | None = None,
         realtime: bool | None = None,
+        model: str | None = None,
     ) -> None:
         offset = as_number(tcp_offset_m, "tcp_offset_m", -0.05, 0.3)
+        if model not in (None, "fr3", "panda"):
+            raise InvalidRobotInputError("model", f"{model!r} is not 'fr3' or 'panda'")
         self._franky = import_franky()
-        self._robot, model, rt = connect(host, realtime)
+        self._robot, told, rt = connect(host, realtime)
+        if told != "unknown" and model is not None and told != model:
+            self._robot = None
+            raise ArmConnectionError(f"the arm at {host} says it is an {told}, not the {model} asked for")
+        model = told if told != "unknown" else (model or "unknown")
         self._info = ArmInfo(robot="franka", model=model, host=host, tcp_offset_m=offset, realtime_kernel=rt)
         self._limits = joint_limits(model)
         self._max_speed = self._limit("translation_velocity_limit", MAX_SPEED_M_S)

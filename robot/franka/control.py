@@ -135,26 +135,31 @@ class ControlLoop:
                     return
 
     def _recover(self, fault: ArmFaultError) -> bool:
-        """After a fault: keep it for the arm's next call; after a reflex, hold again. False: the arm is gone."""
+        """After a fault: hold again if the arm is there, then publish the fault. False: the arm is gone.
+
+        A reflex is recovered (libfranka's automatic error recovery) and a new tracker holds where the
+        arm stopped (it does not move), before the execution waiting for it raises.
+        """
+        alive = not isinstance(fault, ConnectionLostError)
+        if alive:
+            try:
+                self._robot.recover_from_errors()
+                state = self._robot.state
+                self._tracker = self._new_tracker()
+                with self.lock:
+                    self.tcp, self.rotation = self._tcp_pose(state)
+                    self.set_mode("hold")
+                self._wall_of_state = time.perf_counter()
+            except Exception as exc:
+                alive = False
+                fault = type(fault)(f"{fault} (automatic recovery failed: {exc}; clear the error in Desk)", fault.tcp)
         with self.lock:
             self.fault, self.phases = fault, []
+            if not alive:
+                self.terminal = fault
+                self.mode = "hold"
             self.done.set()
-        if isinstance(fault, ConnectionLostError):
-            self.terminal = fault
-            return False
-        try:  # a reflex: clear the error and hold where the arm stopped (it does not move)
-            self._robot.recover_from_errors()
-            state = self._robot.state
-            with self.lock:
-                self.tcp, self.rotation = self._tcp_pose(state)
-                self.set_mode("hold")
-            self._tracker = self._new_tracker()
-            self._wall_of_state = time.perf_counter()
-            return True
-        except Exception as exc:
-            with self.lock:
-                self.fault = self.terminal = fault_from(exc, self._tcp_tuple())
-            return False
+        return alive
 
     def _tcp_pose(self, state: Any) -> tuple[FloatArray, Rotation]:
         pose = state.O_T_EE

@@ -14,7 +14,13 @@ import numpy as np
 import pytest
 
 from planner import Context, Trajectory
-from robot.exceptions import ConnectionLostError, StopRequestedError, UnreachableTargetError, WorkspaceExitError
+from robot.exceptions import (
+    ConnectionLostError,
+    ReflexError,
+    StopRequestedError,
+    UnreachableTargetError,
+    WorkspaceExitError,
+)
 from robot.franka import FrankaArm
 from tests.robot.franky_sim import FrankySimProcess, embedded_sim, franky_sim_process
 from tests.robot.helpers import min_jerk
@@ -100,6 +106,38 @@ def test_stop_halts_the_arm_within_half_a_second():
             held = arm.current_tcp()
             arm.advance(0.3)
             assert np.linalg.norm(arm.current_tcp() - held) < 0.002  # it holds where it stopped
+        finally:
+            arm.close()
+
+
+def test_a_reflex_mid_execution_is_a_reflex_error_and_the_arm_holds_again():
+    import franky
+
+    with franky_sim_process() as server:
+        arm = FrankaArm(server.host)
+        try:
+            ctx, traj = _task(arm)
+            tracker = arm._loop._tracker
+            real_tick = tracker.tick
+            calls = [0]
+
+            def tick():  # the controller's reflex, as libfranka reports it, after ~1 s of tracking
+                calls[0] += 1
+                if calls[0] == 400:
+                    raise franky.ControlException(
+                        'libfranka: Move command aborted: motion aborted by reflex! ["cartesianReflex"]'
+                    )
+                return real_tick()
+
+            tracker.tick = tick
+            thread, outcome = _execute_in_thread(arm, ctx, traj)
+            thread.join(60)
+            assert len(outcome) == 1 and isinstance(outcome[0], ReflexError), outcome
+            assert "cartesianReflex" in str(outcome[0]) and "run again" in str(outcome[0])
+            assert arm.mode == "hold" and arm._loop._tracker is not tracker  # a fresh hold after recovery
+            held = arm.current_tcp()
+            arm.advance(0.3)
+            assert np.linalg.norm(arm.current_tcp() - held) < 0.003
         finally:
             arm.close()
 

@@ -62,6 +62,19 @@ class FrankaArm:
     ``realtime``: enforce libfranka's real-time check (default: when the kernel is PREEMPT_RT).
     ``model``: ``"fr3"`` / ``"panda"`` for an arm whose libfranka (< 0.15) cannot say which it is;
     when franky does tell, it must agree. Unknown, the tighter of both arms' joint ranges is used.
+
+    Example (against franky-sim's simulated FR3, served from this process on a loopback address):
+        >>> from franky_sim import SimulationServer
+        >>> from franky_sim.mujoco_simulator import MujocoSimulator
+        >>> with MujocoSimulator() as sim:
+        ...     robot_model = sim.add_robot()
+        ...     with SimulationServer(sim) as server:          # binds the first free 127.x.y.z
+        ...         server.run_async()
+        ...         arm = FrankaArm(robot_model.hostname)
+        ...         arm.begin_kinesthetic(); arm.advance(0.2)    # transparent: it stays where it was
+        ...         print(arm.info.model, arm.mode, np.round(arm.current_tcp(), 2).tolist())
+        ...         arm.close()
+        fr3 kinesthetic [0.55, 0.0, 0.52]
     """
 
     def __init__(

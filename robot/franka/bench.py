@@ -23,9 +23,11 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import re
 import shutil
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -39,25 +41,27 @@ from robot.franka.connection import import_franky
 TRIALS = 20
 STEP_M = 0.005  # the target's step for the latency (m)
 MOVED_M = 0.0005  # ... seen once the TCP has moved this far toward it
-HOST = "127.0.77.7"
+READY = re.compile(r"Connect to the server using '([0-9.]+)'")
 
 
-def _start_server() -> subprocess.Popen[str]:
+def _start_server() -> tuple[subprocess.Popen[str], str]:
+    """franky-sim on the first free loopback address (it prints which), and that address."""
     exe = Path(sys.executable).with_name("franky-sim")
     cmd = str(exe) if exe.exists() else (shutil.which("franky-sim") or "franky-sim")
-    proc = subprocess.Popen(
-        [cmd, "--simulator", "mujoco", "--hostname", HOST], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
-    )
+    proc = subprocess.Popen([cmd, "--simulator", "mujoco"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     assert proc.stdout is not None
     for line in proc.stdout:
-        if "Connect to the server" in line:
-            return proc
+        match = READY.search(line)
+        if match:
+            # keep reading what it prints so its pipe never fills
+            threading.Thread(target=proc.stdout.read, daemon=True).start()
+            return proc, match.group(1)
     raise RuntimeError("franky-sim exited before serving")
 
 
-def _latency(franky: Any) -> dict[str, float]:
+def _latency(franky: Any, host: str) -> dict[str, float]:
     """Step the target ±STEP_M in z under a 2000 N/m tracker; time the torque echo and the first motion."""
-    robot = franky.Robot(HOST, realtime_config=franky.RealtimeConfig.Ignore)
+    robot = franky.Robot(host, realtime_config=franky.RealtimeConfig.Ignore)
     tracker = franky.CartesianImpedanceTracker(robot, translational_stiffness=2000.0)
     echo_wall, echo_robot, motion_robot = [], [], []
     try:
@@ -100,10 +104,10 @@ def franka_figures(quick: bool) -> dict[str, Any]:
     if importlib.util.find_spec("franky") is None or importlib.util.find_spec("franky_sim") is None:
         return {"skipped": "franky-control and franky-sim are not installed (pip install -e '.[test]')"}
     franky = import_franky()
-    server = _start_server()
+    server, host = _start_server()
     try:
-        figures: dict[str, Any] = {"latency_ms": _latency(franky)}
-        arm = FrankaArm(HOST)
+        figures: dict[str, Any] = {"latency_ms": _latency(franky, host)}
+        arm = FrankaArm(host)
         try:
             if not quick:
                 ctx = load_scenario("scenario-1")

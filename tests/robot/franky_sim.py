@@ -1,16 +1,16 @@
 """Starting franky-sim (the FR3 simulation server that speaks libfranka's protocol) for the franka tests.
 
-Either as a subprocess (``FrankySimProcess``: ``franky-sim --simulator mujoco --hostname 127.0.0.X``,
+Either as a subprocess (``FrankySimProcess``: ``franky-sim --simulator mujoco [--hostname 127.x.y.z]``,
 what a separate process such as ``prefteach execute`` connects to, and what a test can kill), or
 embedded (``embedded_sim``: the MuJoCo model and data in this process, so a test can push the hand).
-Each test gets its own loopback address; the server is torn down afterwards.
+Without a host franky-sim binds the first loopback address whose port 1337 is free, so test runs
+of other engineers on the same machine never collide; the server is torn down afterwards.
 """
 
 from __future__ import annotations
 
 import contextlib
-import itertools
-import os
+import re
 import shutil
 import signal
 import subprocess
@@ -21,13 +21,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-_HOSTS = itertools.count(2)
-READY = "Connect to the server using"
-
-
-def next_host() -> str:
-    """A loopback address no other franka test of this run uses (127.0.90.2, .3, ...; pid-salted)."""
-    return f"127.{90 + os.getpid() % 100}.{os.getpid() % 250}.{next(_HOSTS)}"
+READY = re.compile(r"Connect to the server using '([0-9.]+)'")
 
 
 def _executable() -> str:
@@ -39,12 +33,12 @@ class FrankySimProcess:
     """``franky-sim`` in its own process on ``host``; :meth:`start` waits until it serves."""
 
     def __init__(self, host: str | None = None) -> None:
-        self.host = host or next_host()
+        self.host = host or ""  # "": franky-sim picks one and prints it
         self.proc: subprocess.Popen[str] | None = None
 
     def start(self, timeout: float = 60.0) -> FrankySimProcess:
         self.proc = subprocess.Popen(
-            [_executable(), "--simulator", "mujoco", "--hostname", self.host],
+            [_executable(), "--simulator", "mujoco", *(["--hostname", self.host] if self.host else [])],
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             text=True,
@@ -56,12 +50,14 @@ class FrankySimProcess:
             assert self.proc is not None and self.proc.stdout is not None
             for line in self.proc.stdout:
                 lines.append(line)
-                if READY in line:
+                match = READY.search(line)
+                if match:
+                    self.host = match.group(1)
                     done.set()
             done.set()
 
         threading.Thread(target=read, daemon=True).start()
-        if not done.wait(timeout) or not any(READY in line for line in lines):
+        if not done.wait(timeout) or not any(READY.search(line) for line in lines):
             self.kill()
             raise RuntimeError(f"franky-sim did not start on {self.host}: {''.join(lines)[-2000:]}")
         return self
@@ -96,10 +92,9 @@ def embedded_sim(host: str | None = None) -> Iterator[tuple[str, Any]]:
     from franky_sim import SimulationServer
     from franky_sim.mujoco_simulator import MujocoSimulator
 
-    host = host or next_host()
     with MujocoSimulator(enable_visualization=False) as sim:
         robot_model = sim.add_robot()
-        with SimulationServer(sim, hostname_candidates=[host]) as server:
+        with SimulationServer(sim, **({"hostname_candidates": [host]} if host else {})) as server:
             server.run_async()
             time.sleep(0.2)
             yield robot_model.hostname, sim

@@ -32,6 +32,7 @@ from planner._scene import side_normal
 from planner.arrays import FloatArray
 from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
+from planner.human_motion import hand_position, sensor_clock, submovements, tremor
 from planner.preprocess import resample_arclength
 from planner.tool import TOOL
 from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
@@ -40,6 +41,12 @@ NEAR_ZONE = 0.10  # m from the obstacle surface where a person counts as "near" 
 ACCELERATION = 0.4  # m/s² of the start and stop ramps
 REST_S = 0.3  # s held still before moving and after arriving
 DEMO_TOOL_GAP = 0.02  # m a person keeps the hand (planner.tool.TOOL) off the obstacle: never touching it
+# HumanDemonstrator: the pass arc spans ±ARC_DEG about the side normal; the object keeps at least
+# MIN_HUMAN_CLEARANCE off the obstacle and MIN_LATERAL to the side of its plane (no pass over the top)
+ARC_DEG = 40.0
+MIN_HUMAN_CLEARANCE = 0.015
+MIN_LATERAL = 0.03
+AIM_STEPS = 4  # fixed-point re-aims of the arc: the closest approach then lands within ≈ 2 mm
 
 
 @dataclass(frozen=True)
@@ -166,6 +173,106 @@ def mean_demonstration(trajectories: list[Trajectory], n: int = N_SAMPLES) -> Tr
     )
 
 
+@dataclass(frozen=True)
+class HumanDemonstrator:
+    """A person whose preference the arm cannot fully follow, moving as people do (metres, m/s, s).
+
+    They pass the obstacle on ``side`` with the carried object (TCP) ``height_m`` above the table and
+    ``clearance_m`` from its surface — and, unlike :class:`Demonstrator`, they do not give way to the
+    robot's hand: a clearance below what :data:`planner.tool.TOOL` allows, or a pass at the edge of the
+    gripper-down reach (:mod:`planner.reach`), is demonstrated as the person likes it.
+
+    The hand moves by overlapping minimum-jerk strokes (:mod:`planner.human_motion`) through seven
+    via points: a brisk, steep lift that overshoots the cruising height by ``overshoot_m``, an arc of
+    three points around the obstacle (±``ARC_DEG`` about the side normal, at ``speed_near``) with a
+    hesitation of about ``hesitation_s`` before the pass, a long gentle lowering, and a goal overshot
+    by ``overshoot_m`` then corrected. Where the strokes blend the hand cuts corners; each
+    demonstration re-aims its arc (a few fixed-point steps) until the closest approach lands at the
+    preferred height and clearance, as a person watching the bag would. Each demonstration jitters
+    height and clearance by ``variation_m``, the speed by 5 % and the stroke overlap; samples carry
+    ``tremor_m`` of 8–12 Hz tremor and ``noise_m`` of sensor noise at an irregular 20–100 Hz.
+
+    Example:
+        >>> from planner import load_scenario, metrics
+        >>> ctx = load_scenario("scenario-1")
+        >>> demo = PEOPLE["tight-close-mid"].demonstrate(ctx, np.random.default_rng(0))
+        >>> close = metrics.closest_approach(ctx, demo)
+        >>> metrics.obstacle_side(ctx, demo), round(close["height"], 2), round(close["clearance"], 2)
+        ('close', 0.17, 0.03)
+    """
+
+    side: str = "close"
+    height_m: float = 0.15
+    clearance_m: float = 0.03
+    speed_near: float = 0.12
+    speed_far: float = 0.18
+    noise_m: float = 0.0015
+    tremor_m: float = 0.0008
+    variation_m: float = 0.008
+    overshoot_m: float = 0.015
+    hesitation_s: float = 0.3
+
+    def __post_init__(self) -> None:
+        Demonstrator(self.side, self.height_m, self.clearance_m, self.speed_near, self.speed_far, self.noise_m)
+        for name in ("tremor_m", "variation_m", "overshoot_m", "hesitation_s"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise InvalidInputError(name, f"must be a finite non-negative number, got {value!r}")
+        if self.clearance_m < MIN_HUMAN_CLEARANCE:
+            raise InvalidInputError(
+                "clearance_m",
+                f"the object itself must stay {MIN_HUMAN_CLEARANCE} m off the obstacle, got {self.clearance_m}",
+            )
+
+    def via_points(self, context: Context, height_m: float, clearance_m: float, overshoot: FloatArray) -> FloatArray:
+        """The seven via points (7×3, m) aiming the arc at ``height_m`` / ``clearance_m``; ``overshoot`` (2,) m."""
+        c, r = context.obstacle_center, context.obstacle_radius
+        cruise = context.table_height + height_m
+        lateral = max(float(np.sqrt(max((r + clearance_m) ** 2 - (cruise - c[2]) ** 2, 0.0))), MIN_LATERAL)
+        normal = np.append(side_normal(context), 0.0) * (1.0 if self.side == "far" else -1.0)
+        along = np.append((context.goal - context.start)[:2], 0.0)
+        along /= np.linalg.norm(along)
+        arc = [
+            np.array([c[0], c[1], cruise]) + lateral * (np.cos(a) * normal + np.sin(a) * along)
+            for a in np.radians([-ARC_DEG, 0.0, ARC_DEG])
+        ]
+        lift = context.start + 0.15 * (arc[0] - context.start)
+        lift[2] = cruise + overshoot[0]
+        lower = arc[2] + 0.7 * (context.goal - arc[2])
+        lower[2] = context.goal[2] + 0.4 * (cruise - context.goal[2])
+        past = context.goal + overshoot[1] * (context.goal - lower) / np.linalg.norm(context.goal - lower)
+        return np.stack([context.start, lift, *arc, lower, past, context.goal])
+
+    def demonstrate(self, context: Context, rng: np.random.Generator) -> Trajectory:
+        """One demonstration in ``context``: irregular timestamps, tremor and noise (see the class doc)."""
+        height = self.height_m + rng.normal(0.0, self.variation_m)
+        clearance = max(self.clearance_m + rng.normal(0.0, self.variation_m), MIN_HUMAN_CLEARANCE)
+        overshoot = self.overshoot_m * rng.uniform(0.5, 1.5, size=2)
+        scale = 1.0 + rng.normal(0.0, 0.05)
+        far, near = scale * self.speed_far, scale * self.speed_near
+        speeds = [1.25 * far, far, near, near, far, 0.7 * far, 0.05]  # brisk lift, gentle lowering, slow fix
+        pauses = [0.0, 0.0, 0.0, self.hesitation_s * rng.uniform(0.5, 1.5), 0.0, 0.0, 0.0]
+        overlap = rng.uniform(0.55, 0.7)
+        aim_h, aim_q = height, clearance
+        for _ in range(AIM_STEPS):  # re-aim the arc until the closest approach is where they want it
+            via = self.via_points(context, aim_h, aim_q, overshoot)
+            moves = submovements(via, speeds, overlap, pauses)
+            dense = hand_position(moves, via[0], np.linspace(0.0, moves[-1].end, 1500))
+            d = np.linalg.norm(dense - context.obstacle_center, axis=1)
+            k = int(np.argmin(d))
+            aim_h += height - (dense[k, 2] - context.table_height)
+            aim_q += clearance - (d[k] - context.obstacle_radius)
+        t = sensor_clock(moves[-1].end + 2 * REST_S, rng)
+        x = hand_position(moves, via[0], np.clip(t - REST_S, 0.0, moves[-1].end))
+        x = x + tremor(t, self.tremor_m, rng) + rng.normal(0.0, self.noise_m, x.shape)
+        return Trajectory(t=t, x=x)
+
+    def ground_truth(self, context: Context, n: int = 4, rng: np.random.Generator | None = None) -> list[Trajectory]:
+        """``n`` independent demonstrations (the paper's ground truth is their mean)."""
+        rng = np.random.default_rng() if rng is None else rng
+        return [self.demonstrate(context, rng) for _ in range(n)]
+
+
 PRESETS: dict[str, Demonstrator] = {
     "close-low": Demonstrator(side="close", height_m=0.10, clearance_m=0.06, speed_near=0.15, speed_far=0.2),
     "far-high": Demonstrator(side="far", height_m=0.30, clearance_m=0.10, speed_near=0.2, speed_far=0.2),
@@ -173,4 +280,21 @@ PRESETS: dict[str, Demonstrator] = {
     "far-low-near": Demonstrator(side="far", height_m=0.12, clearance_m=0.04, speed_near=0.12, speed_far=0.18),
     "slow-near": Demonstrator(side="close", height_m=0.20, clearance_m=0.06, speed_near=0.06, speed_far=0.25),
     "fast-near": Demonstrator(side="far", height_m=0.18, clearance_m=0.06, speed_near=0.30, speed_far=0.10),
+}
+
+# People the arm cannot fully follow (HumanDemonstrator). The hand (TOOL) needs ≈ 5 cm of TCP
+# clearance at 8 cm above the table and ≈ 4 cm at mid heights: the "tight" people ask for 1–2 cm
+# less. The two "high" people carry high and wide (where one demonstration was reported to overshoot
+# in new scenes); the far-side one passes at the stretched-arm edge of the gripper-down reach
+# (planner.reach) in scenarios 2 and 3 and leaves it on the way.
+PEOPLE: dict[str, HumanDemonstrator] = {
+    "tight-close-low": HumanDemonstrator(
+        side="close", height_m=0.07, clearance_m=0.035, speed_near=0.15, speed_far=0.2
+    ),
+    "tight-close-mid": HumanDemonstrator(side="close", height_m=0.17, clearance_m=0.03, speed_near=0.1, speed_far=0.18),
+    "tight-far-low": HumanDemonstrator(side="far", height_m=0.11, clearance_m=0.03, speed_near=0.08, speed_far=0.2),
+    "high-close-wide": HumanDemonstrator(
+        side="close", height_m=0.28, clearance_m=0.15, speed_near=0.15, speed_far=0.15
+    ),
+    "high-far-wide": HumanDemonstrator(side="far", height_m=0.28, clearance_m=0.14, speed_near=0.2, speed_far=0.2),
 }

@@ -1,4 +1,21 @@
-"""The coactive learner: θ ← θ + α(Φ(ξ_H) − Φ(ξ_R)), path and velocity parts separately."""
+"""Learning from a demonstration: θ ← θ + α(Φ(ξ_H) − Φ(ξ_R)), path and velocity parts separately.
+
+Two learners (``learner`` of :func:`learn`, ``--learner`` of ``prefteach learn``):
+
+- ``"paper"``: the paper's eq. (5) exactly, once per demonstration
+  (:func:`planner.update_rules.coactive_update`, Φ_H the demonstration's own counts).
+- ``"projected"`` (default, :mod:`planner.projected_learner`): the same step taken against what the
+  robot can fly of the demonstration, its projection onto the feasible plans
+  (:mod:`planner.projection`). The residual the robot can never close (a clearance below what the
+  carried tool allows, a height outside the gripper-down reach, a plateau the spline cannot hold) is
+  counted once instead of with every correction, the demonstrated side is held by a margin, and
+  each step is safeguarded so the plan never moves away from what the person just showed.
+
+With the paper's rule, a person who keeps correcting with a preference the robot cannot fully
+follow makes the unattainable weights grow until they overrule the side: the plan flips after a few
+corrections (planner.corrections measures it). Neither learner needs a count of past corrections,
+and the weights' JSON shape is the same for both.
+"""
 
 from __future__ import annotations
 
@@ -10,42 +27,28 @@ import numpy as np
 from planner.context import Context
 from planner.exceptions import InvalidInputError
 from planner.features import feature_counts
-from planner.planning import as_inputs, plan
+from planner.plan_memory import remembered_plan
+from planner.planning import as_inputs
 from planner.preprocess import validate_demonstration
+from planner.projected_learner import projected_learn
 from planner.trajectory import Trajectory
+from planner.update_rules import ALPHA, PARTS, check_alpha, check_part, coactive_update
 from planner.weights import Weights
 
-# which weights one demonstration teaches: θ_HP alone, θ_HV alone, or both (``part`` of learn())
-PARTS = ("path", "velocity", "both")
-# α = 1: counts are normalised means (planner.features), so a unit step moves each weight by at
-# most the demonstrated-minus-planned share of the path, the same order as the length weight.
-ALPHA = 1.0
+__all__ = [
+    "ALPHA",
+    "DEFAULT_LEARNER",
+    "LEARNERS",
+    "PARTS",
+    "coactive_update",
+    "learn",
+    "remembered_plan",
+    "weight_change",
+]
 
-
-def coactive_update(
-    weights: Weights,
-    human_counts: Mapping[str, Any],
-    robot_counts: Mapping[str, Any],
-    alpha: float = ALPHA,
-    part: str = "both",
-) -> Weights:
-    """One update step from two :func:`feature_counts` dicts (same feature set as ``weights``).
-
-    Example:
-        >>> w = Weights("paper")
-        >>> still = {"near": [0] * 9, "far": [0] * 9}
-        >>> h = {"path": {"height": 0.2, "obstacle_distance": 0.1, "obstacle_side": -0.5}, "velocity": still}
-        >>> r = {"path": {"height": 0.6, "obstacle_distance": 0.1, "obstacle_side": 0.5}, "velocity": still}
-        >>> coactive_update(w, h, r).to_dict()["path"]["obstacle_side"]
-        -1.0
-    """
-    _check_part(part)
-    _check_alpha(alpha)
-    h = Weights.from_dict({**human_counts, "feature_set": weights.feature_set})
-    r = Weights.from_dict({**robot_counts, "feature_set": weights.feature_set})
-    path = weights.path + alpha * (h.path - r.path) if part in ("path", "both") else None
-    velocity = weights.velocity + alpha * (h.velocity - r.velocity) if part in ("velocity", "both") else None
-    return weights.replace(path=path, velocity=velocity)
+# what stands for the human in the update (module doc); "projected" unless asked for the paper's
+LEARNERS = ("projected", "paper")
+DEFAULT_LEARNER = "projected"
 
 
 def learn(
@@ -55,32 +58,47 @@ def learn(
     part: str = "both",
     alpha: float = ALPHA,
     n_waypoints: int = 1,
+    learner: str = DEFAULT_LEARNER,
 ) -> Weights:
-    """One full learning step: validate the demonstration, plan with ``weights``, compare, update.
+    """Learn from one demonstration: validate it, plan with ``weights``, compare, update.
 
     ``part`` selects which weights the demonstration teaches: ``"path"`` (positions only),
-    ``"velocity"`` (speeds where they were observed) or ``"both"``. The step is applied once, not
-    iterated to exact feature matching (that over-fits the training scene). ``n_waypoints`` is
-    the path model the robot plans with (see :func:`planner.plan`).
+    ``"velocity"`` (speeds where they were observed) or ``"both"``. ``n_waypoints`` is the path
+    model the robot plans with (see :func:`planner.plan`). ``learner``: ``"projected"`` (default)
+    or ``"paper"`` (module doc); the paper's step is applied once, not iterated to exact feature
+    matching (its unattainable residual would grow the weights without bound). Anything else
+    raises :class:`planner.InvalidInputError` naming ``learner``.
+
+    Example:
+        >>> import numpy as np
+        >>> from planner import load_scenario
+        >>> from planner.demonstrators import PEOPLE
+        >>> ctx = load_scenario("scenario-1")
+        >>> demo = PEOPLE["tight-far-low"].demonstrate(ctx, np.random.default_rng(0))
+        >>> learn(ctx, demo).to_dict()["path"]["passing_side"] < 0   # learned: the far side
+        True
+        >>> learn(ctx, demo, learner="coactive")
+        Traceback (most recent call last):
+        ...
+        planner.exceptions.InvalidInputError: learner: must be one of projected, paper, got 'coactive'
     """
-    _check_part(part)
-    _check_alpha(alpha)
+    check_part(part)
+    check_alpha(alpha)
+    check_learner(learner)
     context, weights = as_inputs(context, weights)
     human = validate_demonstration(context, demonstration)
-    robot = plan(context, weights, n_waypoints=n_waypoints).trajectory
+    if learner == "projected":
+        return projected_learn(context, human, weights, part, alpha, n_waypoints)
+    robot = remembered_plan(context, weights, n_waypoints).trajectory
     h = feature_counts(context, human, weights.feature_set)
     r = feature_counts(context, robot, weights.feature_set)
     return coactive_update(weights, h, r, alpha, part)
 
 
-def _check_part(part: str) -> None:
-    if part not in PARTS:
-        raise InvalidInputError("part", f"must be one of {', '.join(PARTS)}, got {part!r}")
-
-
-def _check_alpha(alpha: float) -> None:
-    if isinstance(alpha, bool) or not (isinstance(alpha, (int, float)) and 0 < alpha <= 1):
-        raise InvalidInputError("alpha", f"the learning rate must be in (0, 1], got {alpha!r}")
+def check_learner(learner: str) -> None:
+    """Refuse a learner that is not one of :data:`LEARNERS` (InvalidInputError naming ``learner``)."""
+    if not isinstance(learner, str) or learner not in LEARNERS:
+        raise InvalidInputError("learner", f"must be one of {', '.join(LEARNERS)}, got {learner!r}")
 
 
 def weight_change(before: Weights, after: Weights) -> float:

@@ -3,14 +3,16 @@
 Public API (a contract other tools use): ``Context``, ``Trajectory`` (``N_SAMPLES`` states per plan,
 ``cumulative_arc_length(x)``), ``Weights``, ``plan`` /
 ``Plan``, ``learn``, ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
-``"velocity"`` or ``"both"``), ``path_objective``, ``feature_counts``,
+``"velocity"`` or ``"both"``), ``LEARNERS`` (the update rules ``learn`` offers: ``"projected"``,
+the default, and ``"paper"``), ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``NEAR_DISTANCE_M`` (d_c: the near/far split of the
 velocity features, m), ``optimize_path``, ``optimize_velocity``,
 ``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` /
 ``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear), ``ReachModel`` /
 ``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan sample stays there),
 ``ArmEnvelope`` / ``ARM`` (forearm and wrist boxes the plans also keep clear); modules
-``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation); array type
+``planner.demonstrators`` (synthetic people), ``planner.metrics`` (evaluation) and
+``planner.corrections`` (the repeated-corrections benchmark, imported by name); array type
 aliases ``FloatArray`` / ``BoolArray`` / ``IntArray`` (also used by ``robot``).
 No UI and no simulator imports here.
 """
@@ -35,7 +37,7 @@ from planner.features import (
     path_features,
     velocity_features,
 )
-from planner.learning import PARTS, coactive_update, learn
+from planner.learning import LEARNERS, PARTS, coactive_update, learn
 from planner.multi_waypoint import optimize_path_multi
 from planner.objective import path_objective
 from planner.path_optimizer import SearchRegion, optimize_path
@@ -58,6 +60,7 @@ __all__ = [
     "learn",
     "coactive_update",
     "PARTS",
+    "LEARNERS",
     "path_objective",
     "feature_counts",
     "path_features",

@@ -1,4 +1,4 @@
-"""``prefteach learn``: one coactive update of the weights from one demonstration."""
+"""``prefteach learn``: update the weights from one demonstration (``--learner``: projected or paper)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import argparse
 from app.cli.commands._weights import add_weights_arguments, load_weights
 from app.cli.context_arg import add_context_argument, load_context
 from app.cli.io import add_output_arguments, read_json, write_output
-from planner.learning import PARTS
+from planner.learning import DEFAULT_LEARNER, LEARNERS, PARTS
 
 HELP = "Update the weights from one demonstration (plan with the current weights, compare, update)."
 
@@ -17,18 +17,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--demo", required=True, help="demonstration JSON {t, x}: timestamped positions at any rate")
     add_weights_arguments(parser)
     parser.add_argument("--part", choices=PARTS, default="both", help="which weights the demonstration teaches")
+    # no argparse choices: a wrong name is refused by the planner's own check, one line naming the field
+    parser.add_argument(
+        "--learner",
+        default=DEFAULT_LEARNER,
+        metavar="{" + ",".join(LEARNERS) + "}",
+        help=(
+            "update rule: 'projected' (default) compares the plan with the nearest plan the arm can fly to the "
+            "demonstration, stable under repeated corrections; 'paper' is the paper's coactive step as published"
+        ),
+    )
     add_output_arguments(parser, "the new weights", " (feed it back with --weights)")
 
 
 def run(args: argparse.Namespace) -> int:
     from planner import learn
-    from planner.learning import weight_change
+    from planner.learning import check_learner, weight_change
 
+    check_learner(args.learner)  # before any file is read or plan made
     context = load_context(args.context)
     before = load_weights(args)
-    after = learn(context, read_json(args.demo, "demonstration"), before, part=args.part, n_waypoints=args.waypoints)
+    after = learn(
+        context,
+        read_json(args.demo, "demonstration"),
+        before,
+        part=args.part,
+        n_waypoints=args.waypoints,
+        learner=args.learner,
+    )
     summary = (
-        f"updated the {args.part} weights ({after.feature_set} features): |Δθ| = {weight_change(before, after):.3f}"
+        f"updated the {args.part} weights ({after.feature_set} features, {args.learner} learner): "
+        f"|Δθ| = {weight_change(before, after):.3f}"
     )
     write_output(after.to_dict(), as_json=args.json, out=args.out, summary=summary if args.out else None)
     return 0

@@ -26,6 +26,10 @@ DUMMIES = {source.replace("-", ""): kind for source, kind in DUMMY_SOURCES.items
 KINDS = ("optimized", *DUMMIES)
 # Also reported: ours with exactly the paper's three path features (no height/clearance RBFs).
 PAPER_KIND = "optimized_paper"
+# And the learner side by side: our features with the paper's own update rule (learner="paper")
+# instead of the default projected one (planner.learning).
+PAPER_RULE_KIND = "optimized_paper_rule"
+COMPARED = (PAPER_KIND, PAPER_RULE_KIND)
 # The spider plot's axes: the three predefined path preferences, as the paper's features count them.
 PREFERENCES = ("height", "obstacle_distance", "obstacle_side")
 
@@ -51,11 +55,16 @@ def run_experiment2(participant: SimulatedParticipant) -> dict[str, Any]:
     train = participant.training_scenario
     weights = learn(load_scenario(train), truth[train], Weights(), part="path")
     paper_weights = learn(load_scenario(train), truth[train], Weights("paper"), part="path")
+    rule_weights = learn(load_scenario(train), truth[train], Weights(), part="path", learner="paper")
     scenarios: dict[str, Any] = {}
     for name in SCENARIOS:
         ctx = load_scenario(name)
         reference = truth[name]
-        candidates = {"optimized": plan(ctx, weights).trajectory, PAPER_KIND: plan(ctx, paper_weights).trajectory}
+        candidates = {
+            "optimized": plan(ctx, weights).trajectory,
+            PAPER_KIND: plan(ctx, paper_weights).trajectory,
+            PAPER_RULE_KIND: plan(ctx, rule_weights).trajectory,
+        }
         for label, kind in DUMMIES.items():
             candidates[label] = dummy_trajectory(ctx, kind, reference=reference)
         scenarios[name] = {
@@ -81,7 +90,7 @@ def summarise_experiment2(runs: list[dict[str, Any]]) -> dict[str, Any]:
     table: dict[str, Any] = {}
     for name in SCENARIOS:
         row: dict[str, Any] = {}
-        for kind in (*KINDS, PAPER_KIND):
+        for kind in (*KINDS, *COMPARED):
             errors = np.array([run["scenarios"][name][kind]["distance_error"] for run in runs])
             feats = {
                 f: float(np.mean([run["scenarios"][name][kind]["feature_errors"][f] for run in runs]))

@@ -9,7 +9,7 @@ from typing import Any
 from app.domain.protocol import SCENARIOS
 from app.simulated_study import figures, markdown
 from app.simulated_study.exceptions import StudyConfigError
-from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PREFERENCES
+from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PAPER_RULE_KIND, PREFERENCES
 from app.simulated_study.report_comparison import LABELS as METHOD_LABELS
 from app.simulated_study.report_comparison import comparison_markdown, draw_comparison_figures
 from planner import Trajectory, load_scenario
@@ -26,6 +26,7 @@ LABELS = {
     **METHOD_LABELS,
     "optimized": "Optimized",
     PAPER_KIND: "Optimized, paper features only",
+    PAPER_RULE_KIND: "Optimized, paper's update rule",
     **{name: f"Dummy {i} ({kind.replace('_', ' ')})" for i, (name, kind) in enumerate(DUMMIES.items(), 1)},
 }
 
@@ -167,11 +168,14 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
                 LABELS[kind], *(f"{_fmt(exp2[s][kind])} ({PAPER_TABLE[kind][i]})" for i, s in enumerate(SCENARIOS))
             )
         )
-    lines.append(markdown.row(LABELS[PAPER_KIND], *(_fmt(exp2[s][PAPER_KIND]) for s in SCENARIOS)))
+    for kind in (PAPER_KIND, PAPER_RULE_KIND):
+        lines.append(markdown.row(LABELS[kind], *(_fmt(exp2[s][kind]) for s in SCENARIOS)))
     lines += [
         "",
         f"{LABELS[PAPER_KIND]}: the same learner restricted to the paper's three path features; its monotone "
         'height sigmoid cannot say "about this high" when start and goal heights differ, hence the default RBF set.',
+        f"{LABELS[PAPER_RULE_KIND]}: the default features learned with the paper's update rule as published "
+        "(learner 'paper') instead of the default projected learner; both learn from the one training mean here.",
     ]
     lines += [
         "",

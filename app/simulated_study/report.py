@@ -174,6 +174,7 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "",
         f"{LABELS[PAPER_KIND]}: the same learner restricted to the paper's three path features; its monotone "
         'height sigmoid cannot say "about this high" when start and goal heights differ, hence the default RBF set.',
+        "",
         f"{LABELS[PAPER_RULE_KIND]}: the default features learned with the paper's update rule as published "
         "(learner 'paper') instead of the default projected learner; both learn from the one training mean here.",
     ]

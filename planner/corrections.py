@@ -27,6 +27,7 @@ run_corrections; print(run_corrections(quick=True)['summary'])"``.
 
 from __future__ import annotations
 
+import zlib
 from typing import Any
 
 import numpy as np
@@ -60,9 +61,9 @@ def run_corrections(quick: bool = False, seed: int = 0, learners: tuple[str, ...
     for learner in learners:
         check_learner(learner)
     runs: dict[str, dict[str, Any]] = {learner: {} for learner in learners}
-    for index, name in enumerate(names):
+    for name in names:
         person = PEOPLE[name]
-        demos, truths = _material(person, contexts, seed, index)
+        demos, truths = _material(person, contexts, seed, zlib.crc32(name.encode()))
         for learner in learners:
             runs[learner][name] = correction_run(person, learner, contexts, demos, truths)
     summary = {learner: _summary(rows) for learner, rows in runs.items()}
@@ -77,15 +78,19 @@ def run_corrections(quick: bool = False, seed: int = 0, learners: tuple[str, ...
 
 
 def _material(
-    person: HumanDemonstrator, contexts: dict[str, Context], seed: int, index: int
+    person: HumanDemonstrator, contexts: dict[str, Context], seed: int, key: int
 ) -> tuple[list[Trajectory], dict[str, Trajectory]]:
-    """The person's N_CORRECTIONS training demonstrations and each scenario's ground-truth mean."""
-    truth_rng = np.random.default_rng([seed, index, 0])
+    """The person's N_CORRECTIONS training demonstrations and each scenario's ground-truth mean.
+
+    ``key`` names the person in the seed (a hash of their name), so a person's demonstrations are
+    the same whichever other people are run.
+    """
+    truth_rng = np.random.default_rng([seed, key, 0])
     truths = {
         name: mean_demonstration(person.ground_truth(ctx, GROUND_TRUTH_DEMOS, truth_rng))
         for name, ctx in contexts.items()
     }
-    demo_rng = np.random.default_rng([seed, index, 1])
+    demo_rng = np.random.default_rng([seed, key, 1])
     demos = [person.demonstrate(contexts[TRAINING_SCENARIO], demo_rng) for _ in range(N_CORRECTIONS)]
     return demos, truths
 

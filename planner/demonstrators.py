@@ -286,13 +286,16 @@ PRESETS: dict[str, Demonstrator] = {
 # clearance at 8 cm above the table and ≈ 4 cm at mid heights: the "tight" people ask for 1–2 cm
 # less. The two "high" people carry high and wide (where one demonstration was reported to overshoot
 # in new scenes); the far-side one passes at the stretched-arm edge of the gripper-down reach
-# (planner.reach) in scenarios 2 and 3 and leaves it on the way.
+# (planner.reach) in scenarios 2 and 3 and leaves it on the way. None asks for more than the study's
+# tolerances can absorb: the nearest feasible plan to each ground truth (planner.projection) passes
+# within 4 cm of their height and clearance in every study scenario (tested; at most 3.4 cm seen). A
+# far-side pass 11 cm high needed 3.7 cm more clearance in scenario 3, where the forearm meets the bag.
 PEOPLE: dict[str, HumanDemonstrator] = {
     "tight-close-low": HumanDemonstrator(
         side="close", height_m=0.07, clearance_m=0.035, speed_near=0.15, speed_far=0.2
     ),
     "tight-close-mid": HumanDemonstrator(side="close", height_m=0.17, clearance_m=0.03, speed_near=0.1, speed_far=0.18),
-    "tight-far-low": HumanDemonstrator(side="far", height_m=0.11, clearance_m=0.03, speed_near=0.08, speed_far=0.2),
+    "tight-far-mid": HumanDemonstrator(side="far", height_m=0.14, clearance_m=0.03, speed_near=0.08, speed_far=0.2),
     "high-close-wide": HumanDemonstrator(
         side="close", height_m=0.28, clearance_m=0.15, speed_near=0.15, speed_far=0.15
     ),

@@ -74,7 +74,7 @@ def learn(
         >>> from planner import load_scenario
         >>> from planner.demonstrators import PEOPLE
         >>> ctx = load_scenario("scenario-1")
-        >>> demo = PEOPLE["tight-far-low"].demonstrate(ctx, np.random.default_rng(0))
+        >>> demo = PEOPLE["tight-far-mid"].demonstrate(ctx, np.random.default_rng(0))
         >>> learn(ctx, demo).to_dict()["path"]["passing_side"] < 0   # learned: the far side
         True
         >>> learn(ctx, demo, learner="coactive")

@@ -13,8 +13,8 @@ One demonstration ξ_H (validated, N arc-length states) teaches as follows:
 Why iterate: the projected rule's fixed point is Φ_R = Φ* (the plan is the nearest feasible
 imitation) and its residual term is counted once, so repeating the step on one demonstration moves
 toward that point instead of inflating weights (the paper's rule would; it is applied once). One
-paper-sized step from untrained weights left a far-side person 4.8 cm wider than the robot can pass;
-the second step closes it. Why safeguard: the plan is the argmax of a linear reward and can jump (to
+paper-sized step from untrained weights left the far-side tight person (planner.demonstrators.PEOPLE)
+passing 3.9 cm wider than they do (distance error 0.069); the second step brought it to 1.0 cm (0.038). Why safeguard: the plan is the argmax of a linear reward and can jump (to
 the obstacle's other side, to another basin); a correction must never leave the robot further from
 what the person just showed.
 
@@ -46,8 +46,9 @@ from planner.weights import Weights
 
 __all__ = ["INNER_STEPS", "SAFEGUARD_SCALES", "SIDE_MARGIN", "projected_learn"]
 
-# steps per demonstration: the second closes what one paper-sized step leaves (module doc); a third
-# changed no synthetic person's plan by more than 1 cm, and each costs one to three plans
+# steps per demonstration: the second closes what one paper-sized step leaves (module doc); the third
+# moved no synthetic person's pass by more than 2 cm and lowered the training-scene error of one of
+# them from 0.062 to 0.051; each costs one to three plans, and the loop ends once a step is cut
 INNER_STEPS = 3
 # fractions of the step tried, largest first; 0: keep the weights, only hold the side
 SAFEGUARD_SCALES = (1.0, 0.5, 0.0)

@@ -5,20 +5,12 @@ of the reach, moving by minimum-jerk strokes) gives ten successive fresh demonst
 1; the robot learns from each and plans. Once the plan passes on the person's side it never passes
 on the other again; the distance error never rises more than TARGET_ERROR_RISE above the lowest so
 far; afterwards, the plans in the other study scenarios keep the side within TARGET_TRANSFER_ERROR.
-The paper's rule, run on the same demonstrations by the quick benchmark, loses the side.
+(The paper's rule on the same demonstrations: test_corrections_paper.py.)
 """
-
-import json
 
 import pytest
 
-from planner.corrections import (
-    N_CORRECTIONS,
-    QUICK_PEOPLE,
-    TARGET_ERROR_RISE,
-    TARGET_TRANSFER_ERROR,
-    run_corrections,
-)
+from planner.corrections import N_CORRECTIONS, TARGET_ERROR_RISE, TARGET_TRANSFER_ERROR
 from planner.demonstrators import PEOPLE
 
 
@@ -58,15 +50,3 @@ def test_the_weights_stop_growing(projected):
     for name, run in projected.items():
         norms = [step["weight_norm"] for step in run["steps"]]
         assert norms[-1] <= 1.5 * norms[1], (name, norms)  # bounded: no growth with each correction
-
-
-def test_the_quick_benchmark_compares_both_learners_side_by_side():
-    out = run_corrections(quick=True)
-    json.dumps(out)  # JSON-ready
-    assert out["people"] == list(QUICK_PEOPLE) and set(out["runs"]) == {"projected", "paper"}
-    assert out["summary"]["projected"]["ok"]
-    # the reported failure, reproduced on the very same demonstrations: the paper's rule loses the side
-    assert any(out["summary"]["paper"]["side_flips"].values())
-    paper_norms = [out["runs"]["paper"][n]["steps"][-1]["weight_norm"] for n in QUICK_PEOPLE]
-    ours = [out["runs"]["projected"][n]["steps"][-1]["weight_norm"] for n in QUICK_PEOPLE]
-    assert all(p > 2 * o for p, o in zip(paper_norms, ours, strict=True))

@@ -45,7 +45,7 @@ def test_the_projection_is_a_feasible_plan_path_nearer_the_demonstration_than_th
 
 
 def test_a_plan_the_robot_can_fly_projects_onto_itself():
-    flown = plan(load_scenario("scenario-2"), learn(CTX, _demo("tight-far-low"))).trajectory
+    flown = plan(load_scenario("scenario-2"), learn(CTX, _demo("tight-far-mid"))).trajectory
     fit = project_demonstration(load_scenario("scenario-2"), validate(load_scenario("scenario-2"), flown))
     assert fit.residual_m < 0.005
 
@@ -74,7 +74,7 @@ def test_the_first_projected_step_from_untrained_weights_is_the_papers():
 
 
 def test_attainable_speeds_are_clipped_to_what_a_plan_may_fly():
-    demo = _demo("tight-far-low")
+    demo = _demo("tight-far-mid")
     fast = Trajectory(t=demo.t / 20.0, x=demo.x)  # twenty times the person's speed: far beyond v_max
     shown, flown = feature_counts(CTX, fast)["velocity"]["far"], attainable_counts(CTX, fast, "rbf")["velocity"]["far"]
     assert max(shown) < 0.01  # every speed RBF (centres ≤ 0.45 m/s) is silent at ≈ 3 m/s
@@ -122,7 +122,7 @@ def test_an_unknown_learner_is_refused_naming_the_field(bad):
 
 
 def test_path_and_velocity_parts_stay_separate_for_the_projected_learner():
-    demo = _demo("tight-far-low")
+    demo = _demo("tight-far-mid")
     path, velocity, both = (learn(CTX, demo, part=part) for part in ("path", "velocity", "both"))
     assert not path.velocity.any() and not velocity.path.any()
     assert np.allclose(both.path, path.path) and np.allclose(both.velocity, velocity.velocity)

@@ -29,7 +29,7 @@ def test_each_person_passes_where_they_like(name, ctx):
     assert close["clearance"] == pytest.approx(person.clearance_m, abs=0.01)
 
 
-@pytest.mark.parametrize("name", ["tight-close-low", "tight-close-mid", "tight-far-low"])
+@pytest.mark.parametrize("name", ["tight-close-low", "tight-close-mid", "tight-far-mid"])
 def test_the_tight_people_ask_for_a_hand_inside_the_bag(name):
     ctx = SCENARIOS[0]
     demo = validate_demonstration(ctx, PEOPLE[name].demonstrate(ctx, np.random.default_rng(0)))
@@ -85,3 +85,15 @@ def test_bad_people_are_refused_naming_the_field():
     with pytest.raises(InvalidInputError, match="side"):
         HumanDemonstrator(side="over")
     assert "far-high" in PRESETS  # the spline demonstrators stay
+
+
+@pytest.mark.parametrize("ctx", SCENARIOS, ids=lambda c: c.name)
+@pytest.mark.parametrize("name", sorted(PEOPLE))
+def test_what_the_arm_cannot_follow_stays_within_the_studys_tolerances(name, ctx):
+    # the nearest feasible plan to the person's ground truth: what no learner can improve on
+    gt = validate_demonstration(ctx, mean_demonstration(PEOPLE[name].ground_truth(ctx, 4, np.random.default_rng(4))))
+    fit = project_demonstration(ctx, gt)
+    got, want = metrics.closest_approach(ctx, fit.trajectory), metrics.closest_approach(ctx, gt)
+    assert abs(got["height"] - want["height"]) <= 0.04  # the tightest tolerance: 4 cm in the training scene
+    assert abs(got["clearance"] - want["clearance"]) <= 0.04
+    assert metrics.obstacle_side(ctx, fit.trajectory) == PEOPLE[name].side

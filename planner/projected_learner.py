@@ -14,9 +14,11 @@ Why iterate: the projected rule's fixed point is Φ_R = Φ* (the plan is the nea
 imitation) and its residual term is counted once, so repeating the step on one demonstration moves
 toward that point instead of inflating weights (the paper's rule would; it is applied once). One
 paper-sized step from untrained weights left the far-side tight person (planner.demonstrators.PEOPLE)
-passing 3.9 cm wider than they do (distance error 0.069); the second step brought it to 1.0 cm (0.038). Why safeguard: the plan is the argmax of a linear reward and can jump (to
-the obstacle's other side, to another basin); a correction must never leave the robot further from
-what the person just showed.
+passing 3.9 cm wider than they do (distance error 0.069); the second step brought it to 1.0 cm (0.038).
+
+Why safeguard: the plan is the argmax of a linear reward and can jump (to the obstacle's other
+side, to another basin); a correction must never leave the robot further from what the person just
+showed.
 
 Example:
     >>> import numpy as np

@@ -221,7 +221,7 @@ def _refine(
             method="SLSQP",
             bounds=box,
             constraints=cons,
-            options={"maxiter": 60, "ftol": 1e-12},
+            options={"maxiter": 60, "ftol": 1e-9},  # m²: residuals are ≥ 1e-4 m², and 1e-12 changed none
         )
         for candidate in (seed, np.clip(res.x, np.tile(lo, m), np.tile(hi, m))):
             value = loss_of(candidate)

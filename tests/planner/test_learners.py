@@ -8,7 +8,17 @@ the study scenarios; none depends on timing.
 import numpy as np
 import pytest
 
-from planner import InvalidInputError, Trajectory, Weights, coactive_update, feature_counts, learn, load_scenario, plan
+from planner import (
+    InvalidInputError,
+    Trajectory,
+    Weights,
+    coactive_update,
+    feature_counts,
+    learn,
+    load_scenario,
+    metrics,
+    plan,
+)
 from planner import validate_demonstration as validate
 from planner._ops import NumpyOps
 from planner._scene import numeric_scene
@@ -131,3 +141,24 @@ def test_path_and_velocity_parts_stay_separate_for_the_projected_learner():
 def test_remembered_plans_are_the_plans():
     w = learn(CTX, _demo("high-far-wide"))
     assert np.allclose(remembered_plan(CTX, w).trajectory.x, plan(CTX, w).trajectory.x)
+
+
+def test_the_pass_emphasis_puts_the_projection_where_the_person_passes(monkeypatch):
+    import planner.projection as projection
+
+    demo = _demo("high-far-wide")
+    want = metrics.closest_approach(CTX, demo)["height"]
+    emphasised = metrics.closest_approach(CTX, project_demonstration(CTX, demo).trajectory)["height"]
+    monkeypatch.setattr(projection, "PASS_EMPHASIS", 0.0)
+    plain = metrics.closest_approach(CTX, project_demonstration(CTX, demo).trajectory)["height"]
+    assert abs(emphasised - want) < abs(plain - want) - 0.01  # plain: the spline's bump overshoots a plateau
+
+
+def test_more_than_one_step_per_demonstration_closes_what_one_paper_sized_step_leaves(monkeypatch):
+    import planner.projected_learner as learner
+
+    demo = _demo("tight-far-mid", seed=1)
+    full = distance_error(CTX, plan(CTX, learn(CTX, demo)).trajectory, demo)
+    monkeypatch.setattr(learner, "INNER_STEPS", 1)
+    one = distance_error(CTX, plan(CTX, learn(CTX, demo)).trajectory, demo)
+    assert full < one  # never worse (the safeguard), and here better

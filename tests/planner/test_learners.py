@@ -162,3 +162,14 @@ def test_more_than_one_step_per_demonstration_closes_what_one_paper_sized_step_l
     monkeypatch.setattr(learner, "INNER_STEPS", 1)
     one = distance_error(CTX, plan(CTX, learn(CTX, demo)).trajectory, demo)
     assert full < one  # never worse (the safeguard), and here better
+
+
+def test_a_person_who_changes_sides_is_followed_at_once():
+    rng = np.random.default_rng(8)
+    w = Weights()
+    for _ in range(2):
+        w = learn(CTX, PEOPLE["tight-close-mid"].demonstrate(CTX, rng), w)
+    assert obstacle_side(CTX, plan(CTX, w).trajectory) == "close"
+    w = learn(CTX, PEOPLE["high-far-wide"].demonstrate(CTX, rng), w)  # the held margin moves with the side shown
+    assert obstacle_side(CTX, plan(CTX, w).trajectory) == "far"
+    assert w.to_dict()["path"]["passing_side"] <= -SIDE_MARGIN

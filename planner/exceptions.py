@@ -2,6 +2,21 @@
 
 from __future__ import annotations
 
+# The words of a reach refusal, shared with the robot (robot.exceptions.UnreachableTargetError says
+# the same when its IK fails), so the planner and the arm refuse a point in one voice.
+OUT_OF_REACH = "is out of the Panda's gripper-down reach"
+REACH_ADVICE = "move it into the arm's reach (x 0.3-0.75 m, |y| < 0.6 m, z 0.02-0.6 m works)"
+
+
+def out_of_reach_message(what: str, why: str) -> str:
+    """The refusal's words: ``"<what> is out of the Panda's gripper-down reach (<why>); move it into …"``.
+
+    Example:
+        >>> out_of_reach_message("the goal", "closest pose stays 41.0 mm away")[:46]
+        "the goal is out of the Panda's gripper-down re"
+    """
+    return f"{what} {OUT_OF_REACH} ({why}); {REACH_ADVICE}"
+
 
 class PlannerError(Exception):
     """Base class of every error the planner raises on purpose."""
@@ -39,3 +54,21 @@ class InvalidWeightsError(InvalidInputError):
 
 class OptimizationError(PlannerError):
     """The optimiser found no feasible (collision-free, in-bounds) solution."""
+
+
+class UnreachableContextError(InvalidContextError):
+    """The start or goal lies where the Panda cannot hold the gripper down (:mod:`planner.reach`).
+
+    ``field`` is ``"start"`` or ``"goal"``, ``point`` the offending position (m, world frame);
+    the message uses the robot's words for the same refusal.
+
+    Example:
+        >>> error = UnreachableContextError("start", (3.0, 0.0, 0.2), "2.20 m beyond the stretched arm")
+        >>> print(error)  # doctest: +ELLIPSIS
+        start: (3.000, 0.000, 0.200) m is out of the Panda's gripper-down reach (2.20 m beyond the stretched arm); ...
+    """
+
+    def __init__(self, field: str, point: tuple[float, float, float], why: str) -> None:
+        self.point = point
+        where = ", ".join(f"{v:.3f}" for v in point)
+        super().__init__(field, out_of_reach_message(f"({where}) m", why))

@@ -21,6 +21,7 @@ from planner.arrays import BoolArray, FloatArray, IntArray
 from planner.context import Context
 from planner.exceptions import OptimizationError
 from planner.objective import casadi_functions, evaluate_candidates, screen_candidates
+from planner.reach import require_reachable
 from planner.tool import TOOL
 from planner.weights import Weights
 
@@ -106,6 +107,7 @@ def optimize_path(
     context: Context, weights: Weights, region: SearchRegion = DEFAULT_REGION, spacing: float = GRID_SPACING
 ) -> PathSolution:
     """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists."""
+    require_reachable(context)
     _check_ends_clear(context)
     pts, inside = region.lattice(context.table_height, context.robot_base, spacing)
     grid = pts[inside]

@@ -46,6 +46,13 @@ from numpy.typing import ArrayLike
 from planner._ops import NumpyOps, Ops, safe_norm, soft_min
 from planner.arm import SHOULDER_Z
 from planner.arrays import BoolArray, FloatArray
+from planner.context import Context
+from planner.exceptions import UnreachableContextError
+
+# m outside the model beyond which a start or goal is refused: tests/robot/test_reach.py shows the
+# IK fails everywhere beyond it (the model's 1 cm margin + ≤ 1.3 cm scatter of the raw boundary).
+# Nearer, the IK may still reach: such a context plans, and its path may leave (objective.reach_slack).
+REFUSAL_BAND = 0.025
 
 
 @dataclass(frozen=True)
@@ -93,5 +100,47 @@ class ReachModel:
         """Boolean mask: which world TCP points of an N×3 array the model calls reachable gripper-down."""
         return self.margin(x, robot_base) >= 0.0
 
+    def shortfall(self, point: ArrayLike, robot_base: ArrayLike = (0.0, 0.0, 0.0)) -> tuple[float, str]:
+        """(how far, m, the world TCP ``point`` lies outside the model (≤ 0: inside), which bound it breaks).
+
+        Example:
+            >>> far, why = GRIPPER_DOWN_REACH.shortfall([3.0, 0.0, 0.2])
+            >>> round(far, 2), why
+            (2.21, 'beyond the stretched arm')
+        """
+        rel = np.asarray(point, dtype=float) - np.asarray(robot_base, dtype=float)
+        terms = [float(t) for t in self.terms(NumpyOps, (rel[0], rel[1], rel[2]))]
+        k = int(np.argmin(terms))
+        return -terms[k], _BOUNDS[k]
+
+
+_BOUNDS = (  # what each of ReachModel.terms' five bounds means when broken
+    "beyond the stretched arm",
+    "too close to the shoulder for the folded arm",
+    "too close above the base, beside its column",
+    "behind the base, at a bearing joint 7's limit does not allow",
+    "above the highest TCP the arm reaches",
+)
+
 
 GRIPPER_DOWN_REACH = ReachModel()
+
+
+def require_reachable(context: Context) -> None:
+    """Refuse a context whose start or goal lies more than REFUSAL_BAND outside the model.
+
+    Raises :class:`planner.exceptions.UnreachableContextError` naming the point and the bound it
+    breaks, in the words the robot uses when its IK fails there.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> require_reachable(load_scenario("scenario-1"))   # every study scenario is reachable
+    """
+    for name in ("start", "goal"):
+        point = getattr(context, name)
+        far, why = GRIPPER_DOWN_REACH.shortfall(point, context.robot_base)
+        if far > REFUSAL_BAND:
+            distance = f"{far:.2f} m" if far >= 0.1 else f"{100 * far:.1f} cm"
+            raise UnreachableContextError(
+                name, (float(point[0]), float(point[1]), float(point[2])), f"{distance} {why}"
+            )

@@ -6,6 +6,8 @@ state changes, and a diverged physics step is rolled back before :class:`Simulat
 
 from __future__ import annotations
 
+from planner.exceptions import out_of_reach_message
+
 
 class RobotError(Exception):
     """Base class of every error the robot package raises on purpose."""
@@ -47,10 +49,8 @@ class UnreachableTargetError(RobotError):
     def __init__(self, what: str, distance_m: float, index: int | None = None) -> None:
         self.distance_m = distance_m
         self.index = index
-        super().__init__(
-            f"{what} is out of the Panda's gripper-down reach (closest pose stays {distance_m * 1000:.1f} mm away); "
-            "move it closer to the robot base (x 0.3-0.75 m, |y| < 0.6 m, z 0.02-0.6 m works)"
-        )
+        # the planner refuses a start or goal it knows is out of reach in the same words
+        super().__init__(out_of_reach_message(what, f"closest pose stays {distance_m * 1000:.1f} mm away"))
 
 
 class WorkspaceError(InvalidRobotInputError):

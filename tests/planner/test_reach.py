@@ -6,8 +6,9 @@ import pytest
 
 from planner import Context, Weights, load_scenario, plan
 from planner._ops import NumpyOps
+from planner.exceptions import UnreachableContextError
 from planner.path_model import sample_path
-from planner.reach import GRIPPER_DOWN_REACH, ReachModel
+from planner.reach import GRIPPER_DOWN_REACH, REFUSAL_BAND, ReachModel
 
 
 def test_the_margin_is_the_nearest_of_the_three_bounds():
@@ -47,10 +48,11 @@ def test_strong_weights_keep_every_sample_where_the_arm_reaches(path):
 
 
 def test_a_start_outside_the_model_may_still_leave_it():
-    # 0.83 m from the shoulder stretched (0.04 m outside): the path may go no farther out than that
+    # 0.81 m from the shoulder stretched (0.023 m outside the model, inside the refusal band, where
+    # the IK may still reach): the path may go no farther out than that
     ctx = Context.from_dict(
         {
-            "start": [0.78, 0.3, 0.1],
+            "start": [0.76, 0.29, 0.1],
             "goal": [0.45, -0.4, 0.2],
             "obstacle": {"center": [0.5, 0.0, 0.1], "radius": 0.08},
             "table_height": 0.0,
@@ -58,6 +60,8 @@ def test_a_start_outside_the_model_may_still_leave_it():
         }
     )
     start_margin = float(GRIPPER_DOWN_REACH.margin(ctx.start[None, :])[0])
-    assert start_margin < -0.02
+    assert -REFUSAL_BAND < start_margin < -0.02
     p = plan(ctx, Weights())
     assert GRIPPER_DOWN_REACH.margin(p.trajectory.x).min() >= start_margin - 0.003
+    with pytest.raises(UnreachableContextError, match="start"):  # 4.6 cm out: the IK fails there
+        plan(ctx.replace(start=np.array([0.78, 0.3, 0.1])))

@@ -26,6 +26,7 @@ from planner.exceptions import (
     InvalidWeightsError,
     OptimizationError,
     PlannerError,
+    UnreachableContextError,
 )
 from planner.features import (
     FEATURE_SETS,
@@ -91,4 +92,5 @@ __all__ = [
     "InvalidTrajectoryError",
     "InvalidWeightsError",
     "OptimizationError",
+    "UnreachableContextError",
 ]

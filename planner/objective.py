@@ -22,7 +22,6 @@ still measure from the TCP (the carried object's point, where a demonstration is
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -41,14 +40,8 @@ from planner.exceptions import InvalidInputError
 from planner.features import (
     DEFAULT_PARAMS,
     arc_weights,
-    distance_terms,
-    height_terms,
-    pass_weights,
     path_counts,
     path_size,
-    sample_geometry,
-    side_term,
-    term_groups,
 )
 from planner.path_model import spline_points
 from planner.reach import GRIPPER_DOWN_REACH
@@ -74,8 +67,6 @@ class RobotPathObjective:
 
 
 ROBOT = RobotPathObjective()
-SCREEN_SAMPLES = 40  # samples per candidate when ranking the global grid
-SCREEN_MARGIN = 0.01  # m of extra clearance demanded while screening with fewer samples
 # m: SLSQP ends ON an active constraint, to ≈ 1e-9 either side; a micrometre is nothing next to
 # the 1 cm margin, and without it a converged local solve on the tool constraint is thrown away
 FEASIBILITY_TOL = 1e-6
@@ -114,41 +105,11 @@ def exact_reward(ops: Ops, scene: NumericScene, feature_set: str, theta: Any, po
     return reward
 
 
-def table_reward(scene: NumericScene, weights: Weights) -> Callable[[tuple[Any, Any, Any]], FloatArray]:
-    """R_P through 1-D lookup tables (numpy): fast screening of many candidates.
-
-    Every arc-length-averaged feature depends on the height, the obstacle distance or the side
-    distance alone, so per sample r(x) = g_h(h) + g_d(d) + θ_s φ_s(S); g_h and g_d are tabulated
-    at 0.5 mm (relative error ≈ 1e-4 for 25 mm RBFs). ``passing_side`` is added exactly. The
-    local stage then maximises the exact J.
-    """
-    height_idx, distance_idx, side_idx = term_groups(weights.feature_set)
-    theta = weights.path
-    h_grid = np.linspace(-0.1, 1.5, 3201)
-    d_grid = np.linspace(0.0, 2.0, 4001)
-    g_h = theta[height_idx] @ np.stack(height_terms(NumpyOps, h_grid, weights.feature_set))
-    g_d = theta[distance_idx] @ np.stack(distance_terms(NumpyOps, d_grid, float(scene.radius), weights.feature_set))
-
-    def reward(points: tuple[Any, Any, Any]) -> FloatArray:
-        h, d, lateral = sample_geometry(NumpyOps, scene, points)
-        side = side_term(NumpyOps, lateral)
-        r = np.interp(h, h_grid, g_h) + np.interp(d, d_grid, g_d) + theta[side_idx] * side
-        w = arc_weights(NumpyOps, points)
-        out: FloatArray = np.sum(w * r, axis=-1) / np.sum(w, axis=-1)
-        if weights.feature_set == "rbf":
-            wp = pass_weights(NumpyOps, scene, points)
-            steep = side_term(NumpyOps, lateral, shape=DEFAULT_PARAMS.pass_side_shape)
-            out = out + theta[-1] * np.sum(wp * steep, axis=-1) / np.sum(wp, axis=-1)
-        return out
-
-    return reward
-
-
 def body_clearance(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any]) -> Any:
     """Smooth clearance (m) from the obstacle surface of the tool's boxes and the arm's forearm and
     wrist boxes (:data:`planner.arm.ARM`), per TCP sample: one soft minimum over all of them."""
     tool = TOOL.part_distances(ops, points, scene.center)
-    arm = ARM.distances(ops, _relative(points, scene.base), _relative(scene.center, scene.base))
+    arm = ARM.distances(ops, relative(points, scene.base), relative(scene.center, scene.base))
     return soft_min(ops, [d - scene.radius for d in tool + arm], TOOL.softness)
 
 
@@ -169,7 +130,7 @@ def reach_slack(ops: Ops, scene: NumericScene) -> Any:
     or goal already lies outside it (a context may start there; the path must still be able to leave)."""
     slack = 0.0
     for end in (scene.start, scene.goal):
-        slack = ops.maximum(slack, -GRIPPER_DOWN_REACH.smooth_margin(ops, _relative(end, scene.base)))
+        slack = ops.maximum(slack, -GRIPPER_DOWN_REACH.smooth_margin(ops, relative(end, scene.base)))
     return slack
 
 
@@ -182,12 +143,18 @@ def constraint_values(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any
     :data:`planner.reach.GRIPPER_DOWN_REACH`'s (its bounds keep 1 cm inside the arm's, which covers
     the spline between samples), so every sample is a pose the arm takes gripper-down.
     """
+    q = body_clearance(ops, scene, points)
+    reach = GRIPPER_DOWN_REACH.smooth_margin(ops, relative(points, scene.base)) + reach_slack(ops, scene)
+    return q - clearance_margin(ops, scene), points[2] - tcp_floor(ops, scene), reach
+
+
+def tcp_floor(ops: Ops, scene: NumericScene) -> Any:
+    """The lowest TCP height (m): the tool's lowest point ROBOT.table_margin above the table, or the
+    lower of the start and goal if either is lower still (the path must be able to leave them)."""
     lift = ops.minimum(
         ops.minimum(scene.start[2] - scene.table, scene.goal[2] - scene.table), TOOL.depth + ROBOT.table_margin
     )
-    q = body_clearance(ops, scene, points)
-    reach = GRIPPER_DOWN_REACH.smooth_margin(ops, _relative(points, scene.base)) + reach_slack(ops, scene)
-    return q - clearance_margin(ops, scene), points[2] - (scene.table + lift), reach
+    return scene.table + lift
 
 
 def feasible_samples(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any], tol: float = 0.0) -> Any:
@@ -195,7 +162,8 @@ def feasible_samples(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any]
     return np.all([g.min(axis=-1) >= -tol for g in constraint_values(ops, scene, points)], axis=0)
 
 
-def _relative(points: tuple[Any, Any, Any], base: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+def relative(points: tuple[Any, Any, Any], base: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+    """Base-relative components of world points (the reach model and the arm are relative to the base)."""
     return points[0] - base[0], points[1] - base[1], points[2] - base[2]
 
 
@@ -208,33 +176,6 @@ def evaluate_candidates(context: Context, weights: Weights, waypoints: ArrayLike
     feasible: BoolArray = feasible_samples(NumpyOps, scene, points, FEASIBILITY_TOL)
     value: FloatArray = path_value(NumpyOps, scene, points, reward)
     return value, feasible
-
-
-def screen_candidates(
-    context: Context, weights: Weights, waypoints: ArrayLike
-) -> tuple[FloatArray, BoolArray, FloatArray]:
-    """Approximate J, feasibility and worst constraint margin (m, < 0 violated) for ranking a grid:
-    :func:`table_reward`, SCREEN_SAMPLES samples.
-
-    Half the samples halves the cost; the coarser sampling could miss a graze between samples,
-    so screening demands SCREEN_MARGIN more clearance. Candidates inside that extra band are
-    checked (and valued) exactly instead of dropped: a preference for passing close puts the
-    optimum on the tool constraint, and its basin's grid points are the ones in the band. The
-    margin lets the optimiser seed from a grid point just outside a corridor narrower than the grid.
-    """
-    scene = numeric_scene(context)
-    w = np.asarray(waypoints, dtype=float)
-    points = spline_points(NumpyOps, scene, (w[:, 0:1], w[:, 1:2], w[:, 2:3]), np.linspace(0, 1, SCREEN_SAMPLES))
-    g_obs, g_table, g_reach = constraint_values(NumpyOps, scene, points)
-    extra = min(SCREEN_MARGIN, float(clearance_margin(NumpyOps, scene)))
-    closest, above = g_obs.min(axis=-1), (g_table.min(axis=-1) >= 0) & (g_reach.min(axis=-1) >= 0)
-    margin: FloatArray = np.minimum(closest, np.minimum(g_table.min(axis=-1), g_reach.min(axis=-1)))
-    feasible: BoolArray = (closest >= extra) & above
-    values: FloatArray = path_value(NumpyOps, scene, points, table_reward(scene, weights)(points))
-    band = np.flatnonzero((closest >= 0) & (closest < extra) & above)
-    if band.size:
-        values[band], feasible[band] = evaluate_candidates(context, weights, w[band])
-    return values, feasible, margin
 
 
 def path_objective(context: Context, weights: Weights, waypoints: Any) -> float:

@@ -1,11 +1,17 @@
 """Global path optimisation: p_m* = argmax J(p_m) over the search region, collision-free.
 
-Two stages. Global: J is screened, vectorised, on a fixed grid over the search region (the paper
-stresses global search: a negative obstacle-distance weight must attract a path that starts
-outside the feature's reach, where the local gradient is zero). Local: from the best few
-well-separated feasible grid points, SLSQP with casadi's exact gradient refines p_m under the
-box; should that leave the feasible set, a second SLSQP run with exact Jacobians enforces the
-reach ball and the per-sample collision/table constraints.
+Two stages. Global (:mod:`planner.path_search`): a lattice over the search region screened with the
+cheap model (:mod:`planner.screen`), seeds from every passing class (close side, over, far side),
+all refined at once by a compass search on an exact-penalty merit. Local
+(:mod:`planner.local_solve`): SLSQP on the exact J and the exact per-sample constraints from the
+``N_EXACT`` best distinct refined candidates, and from the previous plan's waypoint when
+re-planning (``warm_start``). The answer is the best feasible end; every one is checked by
+:func:`planner.objective.evaluate_candidates`.
+
+Why ``N_EXACT`` = 2: the refinement ranks basins to within the screen's error (≈ 1e-2 of J), so the
+winner is the first or second candidate in every case measured (``prefteach bench``); a third
+solve found nothing better over 160 random cases. ``DISTINCT`` = 1 cm: two refined candidates
+closer than that have climbed into the same basin.
 """
 
 from __future__ import annotations
@@ -13,14 +19,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize
+from numpy.typing import ArrayLike
 
-from planner._scene import scene_vector
+from planner._validate import as_array
 from planner.arm import SHOULDER_Z
-from planner.arrays import BoolArray, FloatArray, IntArray
+from planner.arrays import BoolArray, FloatArray
 from planner.context import Context
-from planner.exceptions import OptimizationError
-from planner.objective import casadi_functions, evaluate_candidates, screen_candidates
+from planner.exceptions import InvalidInputError, OptimizationError
+from planner.local_solve import solve_local
+from planner.objective import evaluate_candidates
+from planner.path_search import GRID_SPACING, search
 from planner.reach import require_reachable
 from planner.tool import TOOL
 from planner.weights import Weights
@@ -75,25 +83,22 @@ class SearchRegion:
 
 
 DEFAULT_REGION = SearchRegion()
-GRID_SPACING = 0.09  # m: ≈ 800 candidates; the local stage closes the remaining gap
-N_SEEDS = 3  # local refinements, from the best local maxima of the screened grid (distinct basins)
-SEED_WINDOW = 0.15  # a peak screened this far below the best cannot win: local ascent gains ≤ ≈ 0.13
-NEAR_FEASIBLE = 1.0  # × spacing: a corridor narrower than the grid leaves its nearest grid points within a step of it
-N_NEAR_SEEDS = 1  # one constrained solve (≈ 15 ms), only when such a point screens above every feasible peak
-LOCAL_FTOL = 1e-7  # J is O(1): far below the 0.5 % optimality budget
+N_EXACT = 2  # exact local solves from the refined candidates (module doc)
+DISTINCT = 0.01  # m (module doc)
 
 
 @dataclass(frozen=True)
 class PathSolution:
-    """The optimal middle waypoint (m), its objective value J, the best screened grid value and the local solves.
+    """The optimal middle waypoint (m), its objective value J, the best screened value and the work done.
 
     J is dimensionless (:mod:`planner.objective`); ``waypoint`` is (3,) here and m×3 from
-    :func:`planner.optimize_path_multi`.
+    :func:`planner.optimize_path_multi`. ``grid_value`` is the screened J of the best refined
+    candidate, ``local_solves`` the exact solves run, ``screened`` the candidate paths screened.
 
     Example:
         >>> from planner import load_scenario
         >>> sol = optimize_path(load_scenario("scenario-1"), Weights())
-        >>> sol.waypoint.shape, sol.value >= sol.grid_value   # refined past the best screened grid point
+        >>> sol.waypoint.shape, sol.local_solves <= N_EXACT
         ((3,), True)
     """
 
@@ -101,42 +106,55 @@ class PathSolution:
     value: float
     grid_value: float
     local_solves: int
+    screened: int = 0
 
 
 def optimize_path(
-    context: Context, weights: Weights, region: SearchRegion = DEFAULT_REGION, spacing: float = GRID_SPACING
+    context: Context,
+    weights: Weights,
+    region: SearchRegion = DEFAULT_REGION,
+    spacing: float = GRID_SPACING,
+    warm_start: ArrayLike | None = None,
 ) -> PathSolution:
-    """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists."""
+    """Maximise J(p_m) globally; raises :class:`OptimizationError` if no feasible waypoint exists.
+
+    ``warm_start``: a previous optimum's middle waypoint (3 numbers, m), e.g. the last plan's while
+    the obstacle is dragged; it is solved first and then competes with the global candidates.
+    """
     require_reachable(context)
     _check_ends_clear(context)
-    pts, inside = region.lattice(context.table_height, context.robot_base, spacing)
-    grid = pts[inside]
-    values, feasible, margin = screen_candidates(context, weights, grid)
-    if not feasible.any():
+    found = search(context, weights, region, spacing)
+    seeds: list[FloatArray] = []
+    if warm_start is not None:
+        seeds.append(as_array(np.ravel(np.asarray(warm_start, dtype=object)), "warm_start", (3,), InvalidInputError))
+    for candidate in found.waypoints:
+        if len(seeds) >= N_EXACT + (warm_start is not None):
+            break
+        if all(np.linalg.norm(candidate - s) >= DISTINCT for s in seeds):
+            seeds.append(candidate)
+    best_w, best_v = np.zeros(3), -np.inf
+    for seed in seeds:
+        end = solve_local(context, weights, region, seed)
+        if end.value > best_v:
+            best_w, best_v = end.waypoint, end.value
+    grid_value = float(found.value[0]) if found.value.size else -np.inf
+    if not np.isfinite(best_v):  # every end failed the exact check: rank the lattice exactly instead
+        best_w, best_v = _exact_lattice_best(context, weights, region, spacing)
+    return PathSolution(best_w, best_v, grid_value, len(seeds), found.screened)
+
+
+def _exact_lattice_best(
+    context: Context, weights: Weights, region: SearchRegion, spacing: float
+) -> tuple[FloatArray, float]:
+    """The best exactly feasible lattice point, or :class:`OptimizationError` if there is none."""
+    grid = region.grid(context.table_height, context.robot_base, spacing)
+    exact, ok = evaluate_candidates(context, weights, grid)
+    if not ok.any():
         raise OptimizationError(
             "no collision-free middle waypoint in the search region; move the obstacle or the start/goal"
         )
-    seeds = _seeds(inside, np.where(feasible, values, -np.inf))
-    seeds = seeds[values[seeds] >= values[seeds[0]] - SEED_WINDOW]
-    # A basin cut to a corridor narrower than the grid (obstacle on one side, reach on the other)
-    # may hold no feasible grid point: seed from its nearly-feasible peaks when they screen higher.
-    nearly = np.where(~feasible & (margin >= -NEAR_FEASIBLE * spacing) & (values > values[seeds[0]]), values, -np.inf)
-    if np.isfinite(nearly).any():
-        seeds = np.concatenate([seeds, _seeds(inside, nearly)[:N_NEAR_SEEDS]])
-    best_w, best_v = grid[seeds[0]], -np.inf
-    for i in seeds:
-        w, v = _refine(context, weights, region, grid[i], box_first=bool(feasible[i]))
-        if v > best_v:
-            best_w, best_v = w, v
-    if not np.isfinite(best_v):  # every seed failed the exact check: rank the grid exactly instead
-        exact, ok = evaluate_candidates(context, weights, grid)
-        if not ok.any():
-            raise OptimizationError(
-                "no collision-free middle waypoint in the search region; move the obstacle or the start/goal"
-            )
-        k = int(np.argmax(np.where(ok, exact, -np.inf)))
-        best_w, best_v = grid[k], float(exact[k])
-    return PathSolution(best_w, best_v, float(values[seeds[0]]), len(seeds))
+    k = int(np.argmax(np.where(ok, exact, -np.inf)))
+    return grid[k], float(exact[k])
 
 
 def _check_ends_clear(context: Context) -> None:
@@ -150,85 +168,3 @@ def _check_ends_clear(context: Context) -> None:
                 f"±{100 * max(p.half_y for p in TOOL.parts):.0f} cm beside the TCP and up to "
                 f"{100 * max(p.z_high for p in TOOL.parts):.0f} cm above it); move the {name} or the obstacle apart"
             )
-
-
-def _seeds(inside: BoolArray, values: FloatArray) -> IntArray:
-    """Indices (into the grid) of the N_SEEDS best local maxima of ``values`` (−inf: excluded)."""
-    field = np.full(inside.shape, -np.inf)
-    field[inside] = values
-    peaks = np.flatnonzero(_local_maxima(field)[inside])
-    best: IntArray = peaks[np.argsort(-values[peaks])][:N_SEEDS]
-    return best
-
-
-def _local_maxima(field: FloatArray) -> BoolArray:
-    """Finite lattice points at least as high as all 26 neighbours (one per basin, ties aside)."""
-    padded = np.pad(field, 1, constant_values=-np.inf)
-    a, b, c = field.shape
-    best = np.full(field.shape, -np.inf)
-    for i in range(3):
-        for j in range(3):
-            for k in range(3):
-                if (i, j, k) != (1, 1, 1):
-                    best = np.maximum(best, padded[i : i + a, j : j + b, k : k + c])
-    return np.isfinite(field) & (field >= best)
-
-
-def _refine(
-    context: Context, weights: Weights, region: SearchRegion, seed: FloatArray, box_first: bool = True
-) -> tuple[FloatArray, float]:
-    """Exact-derivative local ascent from ``seed``; returns the seed itself if that stays better
-    (an infeasible seed never: its value is −inf).
-
-    SLSQP under the box first (cheap: the optimum rarely touches the obstacle); if its result
-    leaves the feasible set, SLSQP with the per-sample collision/table and reach constraints.
-    ``box_first=False`` goes straight to the constrained solve (for a seed that is infeasible).
-    """
-    f, g = casadi_functions(weights.feature_set)
-    scene = scene_vector(context)
-    theta = weights.path
-    centre = context.robot_base + np.asarray(region.shoulder)
-    lo, hi = region.bounds(context.table_height)
-
-    def neg(p: FloatArray) -> tuple[float, FloatArray]:
-        value, grad = f(p, scene, theta)
-        return -float(value), -np.asarray(grad).ravel()
-
-    def pick(candidate: FloatArray) -> tuple[FloatArray, float, bool]:
-        points = np.stack([seed, np.clip(candidate, lo, hi)])
-        values, feasible = evaluate_candidates(context, weights, points)
-        feasible &= region.contains(points, context.table_height, context.robot_base)
-        values = np.where(feasible, values, -np.inf)  # an infeasible seed or result never wins
-        k = int(np.argmax(values))
-        return points[k], float(values[k]), bool(feasible[1])
-
-    box = list(zip(lo, hi, strict=True))
-    if box_first:
-        res = minimize(neg, seed, jac=True, method="SLSQP", bounds=box, options={"maxiter": 50, "ftol": LOCAL_FTOL})
-        best, value, ok = pick(res.x)
-        if ok:
-            return best, value
-
-    constraints = [
-        {
-            "type": "ineq",
-            "fun": lambda p: np.asarray(g(p, scene, theta)[0]).ravel(),
-            "jac": lambda p: np.asarray(g(p, scene, theta)[1]),
-        },
-        {
-            "type": "ineq",
-            "fun": lambda p: np.array([region.reach**2 - np.sum((p - centre) ** 2)]),
-            "jac": lambda p: -2 * (p - centre)[None, :],
-        },
-    ]
-    res = minimize(
-        neg,
-        seed,
-        jac=True,
-        method="SLSQP",
-        bounds=box,
-        constraints=constraints,
-        options={"maxiter": 60, "ftol": LOCAL_FTOL},
-    )
-    best, value, _ = pick(res.x)
-    return best, value

@@ -80,14 +80,19 @@ def plan(
     region: SearchRegion = DEFAULT_REGION,
     limits: VelocityLimits = LIMITS,
     n_waypoints: int = 1,
+    warm_start: Plan | None = None,
 ) -> Plan:
     """Optimise the path (global + exact-gradient local) and then its timing for ``weights``.
 
     ``context`` may be a :class:`Context` or its JSON dict; ``weights`` a :class:`Weights`, its
     JSON dict, or None for the untrained learner.
     ``n_waypoints`` > 1 selects the richer spline model (:mod:`planner.multi_waypoint`); the
-    paper's model has one. Raises :class:`planner.OptimizationError` if no collision-free path
-    exists.
+    paper's model has one. ``warm_start``: the previous plan while re-planning live (the obstacle
+    dragged, the weights updated): its waypoint is solved first and competes with the global
+    search's candidates (one-waypoint model), so the answer is never worse than re-using it when
+    it is still feasible. Raises :class:`planner.UnreachableContextError` if the start or goal is
+    out of the arm's gripper-down reach, :class:`planner.OptimizationError` if no collision-free
+    path exists.
     """
     context, weights = as_inputs(context, weights)
     t0 = time.perf_counter()
@@ -95,8 +100,11 @@ def plan(
         raise InvalidInputError(
             "n_waypoints", f"must be an integer from 1 (the paper's model) to {MAX_WAYPOINTS}, got {n_waypoints!r}"
         )
+    if warm_start is not None and not isinstance(warm_start, Plan):
+        raise InvalidInputError("warm_start", f"expected the previous Plan, got {type(warm_start).__name__}")
     if n_waypoints == 1:
-        sol = optimize_path(context, weights, region)
+        previous = warm_start.waypoints[1] if warm_start is not None and len(warm_start.waypoints) == 3 else None
+        sol = optimize_path(context, weights, region, warm_start=previous)
     else:
         sol = optimize_path_multi(context, weights, n_waypoints, region)
     t1 = time.perf_counter()

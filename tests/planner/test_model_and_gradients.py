@@ -61,20 +61,3 @@ def test_objective_is_finite_everywhere_in_the_search_region():
         w = Weights(feature_set, path=rng.normal(0, 3, path_size(feature_set)))
         values, _ = evaluate_candidates(CTX, w, grid)
         assert np.all(np.isfinite(values))
-
-
-def test_table_screening_agrees_with_the_exact_objective():
-    from planner.objective import SCREEN_MARGIN, evaluate_candidates, screen_candidates
-    from planner.path_optimizer import DEFAULT_REGION
-
-    grid = DEFAULT_REGION.grid(CTX.table_height, CTX.robot_base, 0.1)
-    w = Weights(path=np.random.default_rng(1).normal(0, 1, path_size("rbf")))
-    exact, feasible = evaluate_candidates(CTX, w, grid)
-    screened, passed, margin = screen_candidates(CTX, w, grid)
-    assert np.all(margin[passed] >= 0) and np.all(
-        margin[~feasible] < SCREEN_MARGIN
-    )  # infeasible: violated, or in the band
-    assert not np.any(passed & ~feasible)  # screening never admits a colliding candidate
-    assert passed.sum() >= 0.9 * feasible.sum()
-    assert np.corrcoef(exact, screened)[0, 1] > 0.999 and np.median(np.abs(exact - screened)) < 0.005
-    assert SCREEN_MARGIN > 0

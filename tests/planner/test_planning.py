@@ -25,6 +25,7 @@ from planner.features import path_size
 from planner.objective import evaluate_candidates
 from planner.path_model import sample_path
 from planner.path_optimizer import DEFAULT_REGION, optimize_path
+from planner.reach import GRIPPER_DOWN_REACH, REFUSAL_BAND
 from planner.tool import TOOL
 from planner.velocity_optimizer import ramp_caps
 
@@ -203,6 +204,8 @@ def test_random_scenes_and_weights_always_give_a_feasible_plan():
         ends = TOOL.clearance(np.stack([ctx.start, ctx.goal]), ctx.obstacle_center, ctx.obstacle_radius)
         if ends.min() <= 0:
             continue  # the gripper at the start or goal is already in the obstacle (refused: see test_tool)
+        if max(GRIPPER_DOWN_REACH.shortfall(end)[0] for end in (ctx.start, ctx.goal)) > REFUSAL_BAND:
+            continue  # the arm cannot reach the start or goal (refused: see test_refusal)
         w = Weights(path=rng.normal(0, 2, path_size("rbf")), velocity=rng.normal(0, 1, (2, 9)))
         p = plan(ctx, w)
         dense = sample_path(ctx, p.waypoints[1], 3000)

@@ -1,0 +1,131 @@
+"""The exact local solve: max J(p_m) s.t. every sample's constraints, from one seed (SLSQP).
+
+The objective and constraints are the planner's exact ones (:mod:`planner.objective`, N = 80
+samples): J with its gradient and the 3N constraint rows g(p) ≥ 0 (tool and forearm clearance,
+TCP floor, gripper-down reach) with their Jacobian, plus the search region's box and reach ball.
+casadi evaluates all of them in ONE call per point, as one dense vector (two calls and four
+matrix conversions cost twice as much), and the value is memoised for SLSQP's repeated requests
+at the same point. The answer is re-checked by :func:`planner.objective.evaluate_candidates`
+(numpy, the same feasibility every other part of the planner uses): an infeasible end is −inf.
+
+Why ``LOCAL_FTOL`` = 1e-8: J is O(1), so SLSQP stops within ≈ 1e-8 of a local optimum, far below
+the 0.5 % optimality budget; ``MAX_ITER`` = 60 is never reached from a refined seed (≈ 8–15).
+
+Example:
+    >>> from planner import Weights, load_scenario
+    >>> from planner.path_optimizer import DEFAULT_REGION
+    >>> ctx = load_scenario("scenario-1")
+    >>> end = solve_local(ctx, Weights(), DEFAULT_REGION, np.array([0.3, 0.0, 0.25]))
+    >>> bool(np.isfinite(end.value)), end.evaluations > 0
+    (True, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from typing import TYPE_CHECKING, Any
+
+import casadi as ca
+import numpy as np
+from scipy.optimize import minimize
+
+from planner._scene import SCENE_SIZE, scene_vector
+from planner.arrays import FloatArray
+from planner.context import Context
+from planner.features import path_size
+from planner.objective import casadi_functions, evaluate_candidates
+from planner.trajectory import N_SAMPLES
+from planner.weights import Weights
+
+if TYPE_CHECKING:
+    from planner.path_optimizer import SearchRegion
+
+LOCAL_FTOL = 1e-8
+MAX_ITER = 60
+SCALE = 0.05  # m: the solver's unit of length (see solve_local)
+_ROWS = 3 * N_SAMPLES  # constraint rows: three per sample
+
+
+@dataclass(frozen=True)
+class LocalSolution:
+    """Where one local solve ended (waypoint, m), its exact J (−inf if infeasible) and its cost.
+
+    Example:
+        >>> LocalSolution(np.zeros(3), -np.inf, 12).feasible
+        False
+    """
+
+    waypoint: FloatArray
+    value: float
+    evaluations: int
+
+    @property
+    def feasible(self) -> bool:
+        return bool(np.isfinite(self.value))
+
+
+@cache
+def combined_function(feature_set: str) -> ca.Function:
+    """p, scene, θ_HP ↦ [J, ∇J (3), g (3N), ∂g/∂p row-major (3N×3)] as one dense column."""
+    f, g = casadi_functions(feature_set)
+    p = ca.MX.sym("p", 3)
+    scene = ca.MX.sym("scene", SCENE_SIZE)
+    theta = ca.MX.sym("theta", path_size(feature_set))
+    value, grad = f(p, scene, theta)
+    rows, jac = g(p, scene, theta)
+    out = ca.densify(ca.vertcat(value, grad, rows, ca.vec(jac.T)))
+    return ca.Function("J_g", [p, scene, theta], [out])
+
+
+def solve_local(
+    context: Context, weights: Weights, region: SearchRegion, seed: FloatArray, max_iter: int = MAX_ITER
+) -> LocalSolution:
+    """SLSQP from ``seed`` on the exact J and constraints (module doc); never worse than a feasible seed."""
+    fn = combined_function(weights.feature_set)
+    scene, theta = scene_vector(context), weights.path
+    centre = context.robot_base + np.asarray(region.shoulder)
+    lo, hi = region.bounds(context.table_height)
+    memo: dict[bytes, Any] = {}
+    calls = [0]
+
+    def at(p: FloatArray) -> Any:
+        key = p.tobytes()
+        if key not in memo:
+            memo.clear()
+            memo[key] = fn(p, scene, theta).full().ravel()
+            calls[0] += 1
+        return memo[key]
+
+    start = np.clip(np.asarray(seed, dtype=float), lo, hi)
+    # SLSQP starts from an identity Hessian: in metres J's curvature is ≈ 1e2, so its first steps
+    # overshoot and the line search pays for it. In units of SCALE (p = start + SCALE·u) the
+    # curvature is ≈ 1 and a solve takes about half the evaluations.
+    constraints = [
+        {
+            "type": "ineq",
+            "fun": lambda u: at(start + SCALE * u)[4 : 4 + _ROWS],
+            "jac": lambda u: SCALE * at(start + SCALE * u)[4 + _ROWS :].reshape(_ROWS, 3),
+        },
+        {
+            "type": "ineq",
+            "fun": lambda u: np.array([region.reach**2 - np.sum((start + SCALE * u - centre) ** 2)]),
+            "jac": lambda u: -2 * SCALE * (start + SCALE * u - centre)[None, :],
+        },
+    ]
+    res = minimize(
+        lambda u: -at(start + SCALE * u)[0],
+        np.zeros(3),
+        jac=lambda u: -SCALE * at(start + SCALE * u)[1:4],
+        method="SLSQP",
+        bounds=list(zip((lo - start) / SCALE, (hi - start) / SCALE, strict=True)),
+        constraints=constraints,
+        options={"maxiter": max_iter, "ftol": LOCAL_FTOL},
+    )
+    end = start + SCALE * res.x
+    ends = np.stack([start, np.clip(end, lo, hi)])
+    values, feasible = evaluate_candidates(context, weights, ends)
+    feasible &= region.contains(ends, context.table_height, context.robot_base)
+    values = np.where(feasible, values, -np.inf)
+    k = int(np.argmax(values))  # the seed itself if SLSQP made it worse (or left the feasible set)
+    return LocalSolution(ends[k], float(values[k]), calls[0])

@@ -1,0 +1,157 @@
+"""The global stage of the path optimiser: which few waypoints deserve an exact local solve.
+
+The paper insists on global search: a negative obstacle-distance weight must attract a path whose
+straight line starts outside the feature's reach, and the best path may pass on either side or
+over. J(p_m) has narrow basins, too: where τ = D(p_m)/D(p_g) nears its 0.9 clip a 1 cm move of the
+waypoint moves the path by up to 14 cm, and where a person likes to pass close the optimum sits on
+the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.screen.Screen`:
+
+1. **Lattice.** The search region at ``GRID_SPACING``, less the points whose waypoint itself lies
+   more than one step inside a constraint (every path passes its waypoint, so no feasible path, nor
+   a near-feasible seed, starts there).
+2. **Seeds per passing class.** With the penalty merit M = J − μ·min(margin, 0)², the best
+   ``FEASIBLE_SEEDS`` local maxima (26-neighbour) of M over the feasible points and the best
+   ``NEAR_SEEDS`` over the points within one step of feasibility, each separately for the paths
+   passing on the close side, over and on the far side: a narrow corridor on one side is never
+   outranked by a broad basin on the other.
+3. **Refinement.** All seeds at once, a compass search on M: poll the six axis neighbours at step
+   h/2, move to the best if it improves, up to ``POLLS`` times, halve the step, ``LEVELS`` times
+   (to h/32 ≈ 2 mm). A seed in a narrow basin climbs into it here; the exact solve then polishes.
+
+Values the paper leaves open, tested in tests/planner/test_path_search.py and, against a 2 cm grid
+over ≥ 200 random cases, by ``prefteach bench``: h = 6 cm (at 8 cm the refinement missed the best
+basin in 7 of 20 hard cases, at 6 cm in none of them), 3 + 2 seeds per class (fewer missed basins
+whose lattice value ranks low), μ = 1e4 /m² (the merit's maximiser lies ≈ slope/2μ ≈ 0.3 mm past a
+boundary J climbs into at ≈ 5 /m; an exact penalty μ·min(margin, 0) made the compass stall where the
+boundary runs diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip), 5
+levels × 3 polls (6 × 4 found nothing more over 160 random cases).
+
+Example:
+    >>> from planner import Weights, load_scenario
+    >>> from planner.path_optimizer import DEFAULT_REGION
+    >>> found = search(load_scenario("scenario-1"), Weights(), DEFAULT_REGION)
+    >>> found.waypoints.shape[1], bool(found.merit[0] >= found.merit[-1])   # best first
+    (3, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy.ndimage import maximum_filter
+
+from planner.arrays import BoolArray, FloatArray, IntArray
+from planner.context import Context
+from planner.screen import CLOSE, FAR, OVER, Screen, Screened, waypoint_margin
+from planner.weights import Weights
+
+if TYPE_CHECKING:
+    from planner.path_optimizer import SearchRegion
+
+GRID_SPACING = 0.06  # m (module doc)
+PENALTY = 1e4  # μ, 1/m² (module doc)
+FEASIBLE_SEEDS = 3  # per passing class
+NEAR_SEEDS = 2  # per passing class, within one step of feasibility
+LEVELS = 5  # halvings of the compass step: h/2 … h/32 (≈ 2 mm)
+POLLS = 3  # moves per level at most
+_DIRECTIONS = np.concatenate([np.eye(3), -np.eye(3)])
+_NEIGHBOURS = np.ones((3, 3, 3), dtype=bool)
+_NEIGHBOURS[1, 1, 1] = False  # the 26 lattice neighbours
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Refined candidates (K×3, m) best merit first, their screened merit and J, and the lattice size.
+
+    Example:
+        >>> r = SearchResult(np.zeros((1, 3)), np.zeros(1), np.zeros(1), 800, 300)
+        >>> r.screened
+        1100
+    """
+
+    waypoints: FloatArray
+    merit: FloatArray
+    value: FloatArray
+    lattice_points: int
+    refinement_points: int
+
+    @property
+    def screened(self) -> int:
+        """How many candidate paths were screened in all."""
+        return self.lattice_points + self.refinement_points
+
+
+def search(context: Context, weights: Weights, region: SearchRegion, spacing: float = GRID_SPACING) -> SearchResult:
+    """Lattice, seeds per passing class, batched compass refinement (module doc); empty if no seed."""
+    screen = Screen(context, weights)
+    pts, inside = region.lattice(context.table_height, context.robot_base, spacing)
+    inside = inside.copy()
+    inside[inside] = waypoint_margin(screen, pts[inside]) >= -spacing
+    grid = pts[inside]
+    screened = screen(grid)
+    seeds = _seeds(inside, screened, spacing)
+    if not seeds.size:
+        return SearchResult(np.zeros((0, 3)), np.zeros(0), np.zeros(0), len(grid), 0)
+    x, found, polled = _compass(screen, region, grid[seeds], spacing)
+    merit = found.merit(PENALTY)
+    order = np.argsort(-merit)
+    return SearchResult(x[order], merit[order], found.value[order], len(grid), polled)
+
+
+def _seeds(inside: BoolArray, screened: Screened, spacing: float) -> IntArray:
+    """Indices (into the lattice's inner points) of the seeds of every passing class (module doc)."""
+    merit = screened.merit(PENALTY)
+    chosen: list[IntArray] = []
+    for passing in (CLOSE, OVER, FAR):
+        same = screened.passing == passing
+        feasible = same & (screened.margin >= 0)
+        near = same & (screened.margin < 0) & (screened.margin >= -spacing)
+        for mask, n in ((feasible, FEASIBLE_SEEDS), (near, NEAR_SEEDS)):
+            if mask.any():
+                chosen.append(_best_peaks(inside, np.where(mask, merit, -np.inf), n))
+    if not chosen:
+        return np.zeros(0, dtype=np.intp)
+    out: IntArray = np.unique(np.concatenate(chosen))
+    return out
+
+
+def _best_peaks(inside: BoolArray, values: FloatArray, n: int) -> IntArray:
+    """The ``n`` highest lattice local maxima of ``values`` (−inf: excluded) among the inner points."""
+    field = np.full(inside.shape, -np.inf)
+    field[inside] = values
+    best = maximum_filter(field, footprint=_NEIGHBOURS, mode="constant", cval=-np.inf)
+    peaks = np.flatnonzero((np.isfinite(field) & (field >= best))[inside])
+    top: IntArray = peaks[np.argsort(-values[peaks])][:n]
+    return top
+
+
+def _compass(
+    screen: Screen, region: SearchRegion, seeds: FloatArray, spacing: float
+) -> tuple[FloatArray, Screened, int]:
+    """Batched compass ascent of the merit from every seed (module doc): (ends, their screen, polls)."""
+    lo, hi = region.bounds(screen.context.table_height)
+    x = seeds.copy()
+    start = screen(x)
+    value, margin, passing = start.value.copy(), start.margin.copy(), start.passing.copy()
+    current = start.merit(PENALTY)
+    polled = len(x)
+    step = spacing / 2
+    n_dir = len(_DIRECTIONS)
+    for _ in range(LEVELS):
+        active = np.arange(len(x))
+        for _ in range(POLLS):
+            probes = np.clip(x[active, None, :] + step * _DIRECTIONS[None], lo, hi).reshape(-1, 3)
+            got = screen(probes)
+            polled += len(probes)
+            merit = got.merit(PENALTY).reshape(len(active), n_dir)
+            k = np.argmax(merit, axis=1)
+            better = merit[np.arange(len(active)), k] > current[active]
+            active, pick = active[better], np.flatnonzero(better) * n_dir + k[better]
+            if not active.size:
+                break
+            x[active], current[active] = probes[pick], got.merit(PENALTY)[pick]
+            value[active], margin[active], passing[active] = got.value[pick], got.margin[pick], got.passing[pick]
+        step /= 2
+    return x, Screened(value, margin, passing), polled

@@ -46,7 +46,7 @@ class NumpyOps:
     @staticmethod
     def pad(a: Any) -> tuple[Any, Any]:
         """``(a with a 0 prepended, a with a 0 appended)`` along the sample axis."""
-        zero = np.zeros(a.shape[:-1] + (1,))
+        zero = np.zeros(a.shape[:-1] + (1,), dtype=a.dtype)
         return np.concatenate([zero, a], axis=-1), np.concatenate([a, zero], axis=-1)
 
 

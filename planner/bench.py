@@ -1,10 +1,17 @@
 """Planner benchmarks for ``prefteach bench``: plan latency, global optimality, acceptance targets.
 
-- ``plan_ms``: wall-clock (and CPU) time of a full ``plan()`` (path + velocity), median over the
-  three scenarios and several weights (untrained and learned), per feature set. Target ≤ 50 ms.
-- ``optimality``: the optimiser's J against a dense grid search over the waypoint search region
-  (the default contract) computed in the same run; ``gap`` = (J_grid − J_opt)/|J_grid| must be
-  ≤ 0.5 % (negative: the optimiser beat the grid, which it usually does between grid points).
+- ``planning``: wall-clock p50 / p90 / p99 (and CPU) of a full ``plan()`` (path + velocity, casadi
+  functions already built) over ``CASES`` random cases (:mod:`planner.bench_cases`: random scenes,
+  weights learned from random people, some asking for less clearance than the held object allows
+  and for heights at the edge of the reach) and the study cases; and of a live re-plan
+  (``warm_start``) after the obstacle moved 1 cm. Targets: p50 ≤ 30 ms, p90 ≤ 60 ms.
+- ``global_optimality``: over the same cases, how many plans fall more than 0.5 % of J's spread
+  below the best feasible point of a 2 cm grid over the search region, polished
+  (:mod:`planner.optimality`). Target: none.
+- ``plan_ms``: the median plan time over the three scenarios and several weights, per feature set.
+- ``optimality``: per feature set, the optimiser's J against the grid reference on the three
+  scenarios for two learned weights; ``gap`` = (J_grid − J_opt)/|J_grid| (negative: the optimiser
+  beat the grid, as it does between grid points) and ``shortfall`` as in ``global_optimality``.
 - ``acceptance``: learn in scenario 1 from the mean of four demonstrations of each synthetic
   demonstrator, plan in all three scenarios; worst distance error, closest-approach height and
   clearance errors, side kept, near/far speed ratios, the least clearance of the whole carried tool
@@ -24,19 +31,27 @@ import numpy as np
 
 from planner import metrics
 from planner.arm import ARM
+from planner.bench_cases import BenchCase, random_cases, study_cases
 from planner.context import Context, load_scenario, scenario_names
 from planner.demonstrators import PRESETS, mean_demonstration
 from planner.learning import learn
-from planner.objective import casadi_functions, evaluate_candidates
-from planner.path_optimizer import DEFAULT_REGION, optimize_path
+from planner.local_solve import combined_function
+from planner.objective import casadi_functions
+from planner.optimality import MISS, REFERENCE_SPACING, grid_optimum
+from planner.path_optimizer import optimize_path
 from planner.planning import plan
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
 from planner.trajectory import Trajectory
 from planner.weights import Weights
 
-TARGET_MS = 50.0
-TARGET_GAP = 0.005
+TARGET_MS = 50.0  # the median over the scenarios (plan_ms), kept from the first contract
+TARGET_P50_MS = 30.0  # planning: over the random and study cases
+TARGET_P90_MS = 60.0
+TARGET_GAP = MISS
+CASES = 200  # random cases of the full bench (quick: QUICK_CASES at QUICK_SPACING)
+QUICK_CASES = 16
+QUICK_SPACING = 0.04
 # acceptance: worst normalised distance error, closest-approach height and clearance errors (m)
 TARGET_DISTANCE_ERROR = 0.12
 TARGET_HEIGHT_ERROR_M = 0.06
@@ -44,22 +59,30 @@ TARGET_CLEARANCE_ERROR_M = 0.05
 
 
 def run_benchmarks(quick: bool = False) -> dict[str, Any]:
-    """All planner benchmarks as a JSON-ready dict (``quick``: fewer repeats and a coarser grid)."""
+    """All planner benchmarks as a JSON-ready dict (``quick``: fewer cases and a coarser grid)."""
     contexts = [load_scenario(n) for n in scenario_names()]
     rng = np.random.default_rng(0)
     presets = ["slow-near", "far-high"] if quick else sorted(PRESETS)
     truths = {name: [mean_demonstration(PRESETS[name].ground_truth(c, 4, rng)) for c in contexts] for name in presets}
     out: dict[str, Any] = {"load_average_1min": os.getloadavg()[0], "plan_ms": {}, "optimality": {}, "acceptance": {}}
     for feature_set in ("rbf", "paper"):
-        _log(f"planner: {feature_set} features")
         casadi_functions(feature_set)  # built once per process; not part of a plan's latency
+        combined_function(feature_set)
+    _log("planner: random and study cases")
+    cases = random_cases(QUICK_CASES if quick else CASES) + study_cases(presets=presets)
+    spacing = QUICK_SPACING if quick else REFERENCE_SPACING
+    out["planning"] = _planning(cases)
+    out["global_optimality"] = _global_optimality(cases, out["planning"].pop("values"), spacing)
+    for feature_set in ("rbf", "paper"):
+        _log(f"planner: {feature_set} features")
         learned = {name: learn(contexts[0], truths[name][0], Weights(feature_set)) for name in presets}
         weights = [Weights(feature_set), *learned.values()]
         out["plan_ms"][feature_set] = _latency(contexts, weights, repeats=2 if quick else 5)
-        out["optimality"][feature_set] = _optimality(contexts, list(learned.values())[:2], 0.04 if quick else 0.02)
+        out["optimality"][feature_set] = _optimality(contexts, list(learned.values())[:2], spacing)
         out["acceptance"][feature_set] = {
             name: _acceptance(contexts, learned[name], truths[name], name) for name in presets
         }
+    planning, optimal = out["planning"], out["global_optimality"]
     out["summary"] = {
         "plan_median_ms": out["plan_ms"]["rbf"]["median"],
         "plan_target_ms": TARGET_MS,
@@ -67,8 +90,84 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
         "worst_optimality_gap": max(o["worst_gap"] for o in out["optimality"].values()),
         "optimality_ok": all(o["worst_gap"] <= TARGET_GAP for o in out["optimality"].values()),
         "acceptance_ok": {fs: all(r["ok"] for r in rows.values()) for fs, rows in out["acceptance"].items()},
+        "plan_p50_ms": planning["p50_ms"],
+        "plan_p90_ms": planning["p90_ms"],
+        "plan_p99_ms": planning["p99_ms"],
+        "optimality_misses": optimal["misses"],
+        "optimality_cases": optimal["cases"],
+        "targets_met": {
+            f"plan p50 <= {TARGET_P50_MS:.0f} ms": planning["p50_ms"] <= TARGET_P50_MS,
+            f"plan p90 <= {TARGET_P90_MS:.0f} ms": planning["p90_ms"] <= TARGET_P90_MS,
+            f"0 of {optimal['cases']} cases > {100 * MISS:.1f} % below the {100 * spacing:.0f} cm grid": (
+                optimal["misses"] == 0
+            ),
+        },
     }
     return out
+
+
+def _planning(cases: list[BenchCase]) -> dict[str, Any]:
+    """Plan every case once (and re-plan it warm after a 1 cm obstacle move): latency percentiles."""
+    wall, cpu, path, velocity, warm, values = [], [], [], [], [], []
+    for case in cases:
+        t0, c0 = time.perf_counter(), time.process_time()
+        p = plan(case.context, case.weights)
+        wall.append(1000 * (time.perf_counter() - t0))
+        cpu.append(1000 * (time.process_time() - c0))
+        path.append(1000 * p.timings["path"])
+        velocity.append(1000 * p.timings["velocity"])
+        values.append(p.path_value)
+        moved = case.context.replace(obstacle_center=case.context.obstacle_center + [0.01, 0.0, 0.0])
+        t0 = time.perf_counter()
+        plan(moved, case.weights, warm_start=p)
+        warm.append(1000 * (time.perf_counter() - t0))
+
+    def pct(v: list[float], q: float) -> float:
+        return float(np.percentile(v, q))
+
+    return {
+        "cases": len(cases),
+        "p50_ms": pct(wall, 50),
+        "p90_ms": pct(wall, 90),
+        "p99_ms": pct(wall, 99),
+        "max_ms": max(wall),
+        "cpu_p50_ms": pct(cpu, 50),
+        "cpu_p90_ms": pct(cpu, 90),
+        "path_p50_ms": pct(path, 50),
+        "path_p90_ms": pct(path, 90),
+        "velocity_p50_ms": pct(velocity, 50),
+        "warm_replan_p50_ms": pct(warm, 50),
+        "warm_replan_p90_ms": pct(warm, 90),
+        "values": values,
+    }
+
+
+def _global_optimality(cases: list[BenchCase], values: list[float], spacing: float) -> dict[str, Any]:
+    """Each plan's path objective against the case's grid reference (planner.optimality)."""
+    shortfalls, missed = [], []
+    for i, (case, value) in enumerate(zip(cases, values, strict=True)):
+        if i % 20 == 0:
+            _log(f"planner: grid references {i}/{len(cases)}")
+        ref = grid_optimum(case.context, case.weights, spacing)
+        shortfalls.append(ref.shortfall(value))
+        if ref.missed(value):
+            missed.append(
+                {
+                    "case": case.context.name,
+                    "person": case.person,
+                    "plan": value,
+                    "grid": ref.best,
+                    "shortfall": shortfalls[-1],
+                }
+            )
+    return {
+        "cases": len(cases),
+        "grid_spacing_m": spacing,
+        "misses": len(missed),
+        "missed": missed,
+        "worst_shortfall": max(shortfalls),
+        "median_shortfall": float(np.median(shortfalls)),
+    }
 
 
 def _latency(contexts: list[Context], weights: list[Weights], repeats: int) -> dict[str, Any]:
@@ -99,27 +198,25 @@ def _latency(contexts: list[Context], weights: list[Weights], repeats: int) -> d
 
 def _optimality(contexts: list[Context], weights: list[Weights], spacing: float) -> dict[str, Any]:
     rows: list[dict[str, Any]] = []
+    points = 0
     for ctx in contexts:
-        grid = DEFAULT_REGION.grid(ctx.table_height, ctx.robot_base, spacing)
         for w in weights:
-            best = -np.inf
-            for chunk in np.array_split(grid, max(1, len(grid) // 2000)):
-                values, feasible = evaluate_candidates(ctx, w, chunk)
-                if feasible.any():
-                    best = max(best, float(values[feasible].max()))
+            ref = grid_optimum(ctx, w, spacing)
+            points = ref.points
             opt = optimize_path(ctx, w).value
             rows.append(
                 {
                     "scenario": ctx.name,
                     "optimizer": opt,
-                    "grid": best,
-                    "ratio": opt / best,
-                    "gap": (best - opt) / abs(best),
+                    "grid": ref.best,
+                    "ratio": opt / ref.best,
+                    "gap": (ref.best - opt) / abs(ref.best),
+                    "shortfall": ref.shortfall(opt),
                 }
             )
     return {
         "grid_spacing_m": spacing,
-        "grid_points": int(len(grid)),
+        "grid_points": points,
         "cases": rows,
         "worst_gap": max(r["gap"] for r in rows),
     }

@@ -3,10 +3,11 @@
 The objective and constraints are the planner's exact ones (:mod:`planner.objective`, N = 80
 samples): J with its gradient and the 3N constraint rows g(p) ≥ 0 (tool and forearm clearance,
 TCP floor, gripper-down reach) with their Jacobian, plus the search region's box and reach ball.
-casadi evaluates all of them in ONE call per point, as one dense vector (two calls and four
-matrix conversions cost twice as much), and the value is memoised for SLSQP's repeated requests
-at the same point. The answer is re-checked by :func:`planner.objective.evaluate_candidates`
-(numpy, the same feasibility every other part of the planner uses): an infeasible end is −inf.
+casadi evaluates all of them in ONE call per point, as one dense vector written straight into a
+numpy buffer (two calls and four DM-to-numpy conversions cost 2.6× as much), and the value is
+memoised for SLSQP's repeated requests at the same point. The answer is re-checked by
+:func:`planner.objective.evaluate_candidates` (numpy, the same feasibility every other part of the
+planner uses): an infeasible end is −inf.
 
 Why ``LOCAL_FTOL`` = 1e-8: J is O(1), so SLSQP stops within ≈ 1e-8 of a local optimum, far below
 the 0.5 % optimality budget; ``MAX_ITER`` = 60 is never reached from a refined seed (≈ 8–15).
@@ -83,9 +84,16 @@ def solve_local(
 ) -> LocalSolution:
     """SLSQP from ``seed`` on the exact J and constraints (module doc); never worse than a feasible seed."""
     fn = combined_function(weights.feature_set)
-    scene, theta = scene_vector(context), weights.path
     centre = context.robot_base + np.asarray(region.shoulder)
     lo, hi = region.bounds(context.table_height)
+    # casadi evaluates straight into numpy memory: converting its DM result costs twice the evaluation
+    buffer, evaluate = fn.buffer()  # one per solve: plans in parallel threads share no memory
+    arg, out = np.zeros(3), np.zeros(fn.size1_out(0))
+    inputs = (arg, np.array(scene_vector(context)), np.array(weights.path, dtype=float))
+    # casadi's stubs list the byte size as a third argument; its wrapper takes it from the buffer itself
+    for i, a in enumerate(inputs):
+        buffer.set_arg(i, a.data)  # type: ignore[call-arg]
+    buffer.set_res(0, out.data)  # type: ignore[call-arg]
     memo: dict[bytes, Any] = {}
     calls = [0]
 
@@ -93,7 +101,9 @@ def solve_local(
         key = p.tobytes()
         if key not in memo:
             memo.clear()
-            memo[key] = fn(p, scene, theta).full().ravel()
+            arg[:] = p
+            evaluate()
+            memo[key] = out.copy()
             calls[0] += 1
         return memo[key]
 

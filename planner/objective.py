@@ -87,14 +87,16 @@ def chomp_slope(d: FloatArray, eps: float) -> FloatArray:
 
 def path_value(ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any], human: Any) -> Any:
     """J from the spline samples and the human reward R_P = θ_HP·Φ_P (computed by the caller)."""
-    w = arc_weights(ops, points)
-    length = ops.sum(w)
     c = scene.center
-    q = safe_norm(ops, points[0] - c[0], points[1] - c[1], points[2] - c[2]) - scene.radius
+    d = safe_norm(ops, points[0] - c[0], points[1] - c[1], points[2] - c[2])
+    return human + robot_value(ops, scene, arc_weights(ops, points), d)
+
+
+def robot_value(ops: Ops, scene: NumericScene, w: Any, d: Any) -> Any:
+    """θ_RP·Φ_RP from the samples' arc-length weights ``w`` (m) and distances ``d`` to the obstacle centre (m)."""
     eps = ROBOT.chomp_epsilon
-    obstacle = ops.sum(w * chomp_cost(ops, q, eps)) / (scene.span * eps)
-    robot = -ROBOT.length_weight * (length / scene.span - 1.0) - ROBOT.obstacle_weight * obstacle
-    return human + robot
+    obstacle = ops.sum(w * chomp_cost(ops, d - scene.radius, eps)) / (scene.span * eps)
+    return -ROBOT.length_weight * (ops.sum(w) / scene.span - 1.0) - ROBOT.obstacle_weight * obstacle
 
 
 def exact_reward(ops: Ops, scene: NumericScene, feature_set: str, theta: Any, points: tuple[Any, Any, Any]) -> Any:

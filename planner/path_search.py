@@ -24,7 +24,7 @@ basin in 7 of 20 hard cases, at 6 cm in none of them), 3 + 2 seeds per class (fe
 whose lattice value ranks low), μ = 1e4 /m² (the merit's maximiser lies ≈ slope/2μ ≈ 0.3 mm past a
 boundary J climbs into at ≈ 5 /m; an exact penalty μ·min(margin, 0) made the compass stall where the
 boundary runs diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip), 5
-levels × 3 polls (6 × 4 found nothing more over 160 random cases).
+levels × 2 polls (6 × 4 found nothing more over 160 random cases).
 
 Example:
     >>> from planner import Weights, load_scenario
@@ -55,7 +55,7 @@ PENALTY = 1e4  # μ, 1/m² (module doc)
 FEASIBLE_SEEDS = 3  # per passing class
 NEAR_SEEDS = 2  # per passing class, within one step of feasibility
 LEVELS = 5  # halvings of the compass step: h/2 … h/32 (≈ 2 mm)
-POLLS = 3  # moves per level at most
+POLLS = 2  # moves per level at most
 _DIRECTIONS = np.concatenate([np.eye(3), -np.eye(3)])
 _NEIGHBOURS = np.ones((3, 3, 3), dtype=bool)
 _NEIGHBOURS[1, 1, 1] = False  # the 26 lattice neighbours

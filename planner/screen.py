@@ -50,7 +50,7 @@ from planner.features import (
     side_term,
     term_groups,
 )
-from planner.objective import clearance_margin, path_value, reach_slack, relative, tcp_floor
+from planner.objective import clearance_margin, reach_slack, relative, robot_value, tcp_floor
 from planner.path_model import spline_points
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
@@ -60,6 +60,11 @@ SAMPLES = 24  # samples per candidate path (module doc)
 TABLE_STEP = 0.001  # m between table entries: linear interpolation of 25 mm RBFs errs by ≈ 4e-4 of a weight
 CLOSE, OVER, FAR = 0, 1, 2  # passing classes
 OVER_COSINE = 0.7  # closest sample within ≈ 45° of straight above the centre: the path goes over
+# m: every point of the tool's boxes lies within this of the TCP (the wrist flange's far corner,
+# ‖(0.046, 0.090, 0.160)‖ = 0.19), and of the arm's (the forearm box's far corner from the wrist
+# joint, 0.32, plus the joint's 0.23 from the TCP); tests/planner/test_screen.py checks both
+TOOL_EXTENT = 0.2
+ARM_EXTENT = 0.55
 
 
 @dataclass(frozen=True)
@@ -139,17 +144,39 @@ class Screen:
         if self._theta_pass:  # passing_side's weights e^{−q/κ}, scaled by e^{q_min/κ} (float32 would underflow)
             wp = w * np.exp(-(d - d.min(axis=-1, keepdims=True)) / DEFAULT_PARAMS.pass_scale)
             reward = reward + self._theta_pass * np.sum(wp * steep, axis=-1) / np.sum(wp, axis=-1)
-        value = path_value(NumpyOps, self.scene, points, reward)
+        value = reward + robot_value(NumpyOps, self.scene, w, d)
         return Screened(value.astype(float), margin.astype(float), _passing(self.scene, points, d, lateral))
 
     def margins(self, points: tuple[Any, Any, Any]) -> Any:
-        """Per sample, the least of the three constraints (m, hard minima; ≥ 0 feasible)."""
+        """Per sample, the least of the three constraints (m, hard minima; ≥ 0 feasible).
+
+        A box whose every point lies within E of the TCP is at least d − E from the obstacle centre
+        (d: the TCP's distance to it): where that bound already clears the margin the boxes are not
+        evaluated, and the bound stands in (only the sign of a positive margin is ever read).
+        """
         scene = self.scene
-        boxes = TOOL.part_distances(NumpyOps, points, scene.center)
-        boxes += ARM.distances(NumpyOps, relative(points, scene.base), relative(scene.center, scene.base))
-        body = np.minimum.reduce(boxes) - self._clearance
+        c = scene.center
+        d = np.sqrt((points[0] - c[0]) ** 2 + (points[1] - c[1]) ** 2 + (points[2] - c[2]) ** 2)
+        body = np.minimum(
+            self._nearby(points, d, TOOL_EXTENT, self._tool), self._nearby(points, d, ARM_EXTENT, self._arm)
+        )
         reach = np.minimum.reduce(GRIPPER_DOWN_REACH.terms(NumpyOps, relative(points, scene.base))) + self._slack
-        return np.minimum(np.minimum(body, points[2] - self._floor), reach)
+        return np.minimum(np.minimum(body - self._clearance, points[2] - self._floor), reach)
+
+    def _nearby(self, points: tuple[Any, Any, Any], d: Any, extent: float, distances: Any) -> Any:
+        """The boxes' least distance to the obstacle centre where it can matter, else the bound d − extent."""
+        out = d - extent
+        near = np.nonzero(out < self._clearance)
+        if near[0].size:
+            out[near] = distances((points[0][near], points[1][near], points[2][near]))
+        return out
+
+    def _tool(self, points: tuple[Any, Any, Any]) -> Any:
+        return np.minimum.reduce(TOOL.part_distances(NumpyOps, points, self.scene.center))
+
+    def _arm(self, points: tuple[Any, Any, Any]) -> Any:
+        base, c = self.scene.base, self.scene.center
+        return np.minimum.reduce(ARM.distances(NumpyOps, relative(points, base), relative(c, base)))
 
 
 _H_LOW = -0.1  # m: the height table starts below the table (a path may dip under a start that low)

@@ -11,7 +11,8 @@ the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.
    a near-feasible seed, starts there).
 2. **Seeds per passing class.** With the penalty merit M = J − μ·min(margin, 0)², the best
    ``FEASIBLE_SEEDS`` local maxima (26-neighbour) of M over the feasible points and the best
-   ``NEAR_SEEDS`` over the points within one step of feasibility, each separately for the paths
+   ``NEAR_SEEDS`` of J + s·min(margin, 0) (a gentle s = ``NEAR_SLOPE``) over the points within one
+   step of feasibility, each separately for the paths
    passing on the close side, over and on the far side: a narrow corridor on one side is never
    outranked by a broad basin on the other.
 3. **Refinement.** All seeds at once, a compass search on M: poll the six axis neighbours at step
@@ -24,7 +25,13 @@ basin in 7 of 20 hard cases, at 6 cm in none of them), 3 + 2 seeds per class (fe
 whose lattice value ranks low), μ = 1e4 /m² (the merit's maximiser lies ≈ slope/2μ ≈ 0.3 mm past a
 boundary J climbs into at ≈ 5 /m; an exact penalty μ·min(margin, 0) made the compass stall where the
 boundary runs diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip), 5
-levels × 2 polls (6 × 4 found nothing more over 160 random cases).
+levels × 2 polls (6 × 4 found nothing more over 160 random cases), s = 10 /m for the near seeds
+(ranked by M, a point 3 cm past the rim of the best basin lost to shallow violations of poor ones;
+ranked by J alone, to deep ones).
+
+Known limit: the lattice decides which narrow basins get a seed. Over the 160 cases a 5.5 cm
+lattice missed 5 that the 6 cm one finds; a lattice adapted to the path's sensitivity (finer
+radially where τ nears its clip) would remove that dependence.
 
 Example:
     >>> from planner import Weights, load_scenario
@@ -54,6 +61,7 @@ GRID_SPACING = 0.06  # m (module doc)
 PENALTY = 1e4  # μ, 1/m² (module doc)
 FEASIBLE_SEEDS = 3  # per passing class
 NEAR_SEEDS = 2  # per passing class, within one step of feasibility
+NEAR_SLOPE = 10.0  # 1/m: J's typical slope into a boundary it climbs into (module doc)
 LEVELS = 5  # halvings of the compass step: h/2 … h/32 (≈ 2 mm)
 POLLS = 2  # moves per level at most
 _DIRECTIONS = np.concatenate([np.eye(3), -np.eye(3)])
@@ -108,9 +116,12 @@ def _seeds(inside: BoolArray, screened: Screened, spacing: float) -> IntArray:
         same = screened.passing == passing
         feasible = same & (screened.margin >= 0)
         near = same & (screened.margin < 0) & (screened.margin >= -spacing)
-        for mask, n in ((feasible, FEASIBLE_SEEDS), (near, NEAR_SEEDS)):
+        # near-feasible seeds rank by J less a gentle NEAR_SLOPE per metre of violation: the point of
+        # them is a high J just past a thin rim, which the merit's whole-step penalty would bury
+        near_rank = screened.value + NEAR_SLOPE * np.minimum(screened.margin, 0.0)
+        for mask, rank, n in ((feasible, merit, FEASIBLE_SEEDS), (near, near_rank, NEAR_SEEDS)):
             if mask.any():
-                chosen.append(_best_peaks(inside, np.where(mask, merit, -np.inf), n))
+                chosen.append(_best_peaks(inside, np.where(mask, rank, -np.inf), n))
     if not chosen:
         return np.zeros(0, dtype=np.intp)
     out: IntArray = np.unique(np.concatenate(chosen))

@@ -28,6 +28,7 @@ from planner.exceptions import (
     InvalidWeightsError,
     OptimizationError,
     PlannerError,
+    UnreachableContextError,
 )
 from planner.features import (
     FEATURE_SETS,
@@ -94,4 +95,5 @@ __all__ = [
     "InvalidTrajectoryError",
     "InvalidWeightsError",
     "OptimizationError",
+    "UnreachableContextError",
 ]

@@ -15,8 +15,11 @@ Example:
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
+import tempfile
+import zipfile
 from datetime import UTC, datetime
 from typing import Any
 
@@ -70,6 +73,17 @@ def export_csv(db_path: str, out_dir: str, participant: str | None = None) -> di
     tables = export_tables(db_path, participant)
     write_csv(tables, out_dir)
     return tables
+
+
+def export_zip(db_path: str, participant: str | None = None) -> bytes:
+    """The CSV files of :func:`export_csv` (everyone's, or one participant's) as the bytes of a zip file."""
+    with tempfile.TemporaryDirectory() as out:
+        export_csv(db_path, out, participant)
+        buffer = io.BytesIO()
+        with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as zf:
+            for name in sorted(os.listdir(out)):
+                zf.write(os.path.join(out, name), name)
+    return buffer.getvalue()
 
 
 def _select(store: Store, table: str, participant: str | None, order: str = "id") -> list[dict[str, Any]]:

@@ -79,13 +79,16 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
 
     Participants are numbered 0, 1, … in sign-in order; counterbalancing (training scenario,
     presentation order) follows the order among study participants only, so free-play sessions of
-    the experimenter do not unbalance it.
+    the experimenter do not unbalance it. A training scenario the experimenter assigned when
+    creating the ID (the ``roster`` table) replaces the alternation.
     """
     if conn.execute("SELECT 1 FROM participants WHERE participant = ?", (participant,)).fetchone():
         return
     first, scenario = steps_for(mode)[0], SCENARIOS[0]
     number = conn.execute("SELECT COALESCE(MAX(number) + 1, 0) FROM participants").fetchone()[0]
     study_index = conn.execute("SELECT COUNT(*) FROM participants WHERE mode = 'study'").fetchone()[0]
+    planned = conn.execute("SELECT training_scenario FROM roster WHERE participant = ?", (participant,)).fetchone()
+    training = (planned[0] if planned and planned[0] else training_scenario(study_index)) if mode == "study" else None
     insert(
         conn,
         "participants",
@@ -94,7 +97,7 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
             "number": number,
             "created_at": now,
             "mode": mode,
-            "training_scenario": training_scenario(study_index) if mode == "study" else None,
+            "training_scenario": training,
             "step": first.id,
             "scenario": scenario,
             "context_json": planner.load_scenario(scenario).to_dict(),

@@ -88,10 +88,29 @@ MIGRATIONS: tuple[str, ...] = (
     CREATE INDEX likert_by_participant ON likert (participant, plan_id);
     CREATE INDEX events_by_participant ON events (participant, id);
     """,
+    # v3: participant IDs the experimenter created before anyone signed in with them
+    """
+    CREATE TABLE roster (
+        participant TEXT PRIMARY KEY,
+        created_at REAL NOT NULL,
+        training_scenario TEXT
+    );
+    """,
 )
 SCHEMA_VERSION = len(MIGRATIONS)
 
-TABLES = ("participants", "demonstrations", "weights", "plans", "executions", "likert", "tlx", "events", "feedback")
+TABLES = (
+    "participants",
+    "demonstrations",
+    "weights",
+    "plans",
+    "executions",
+    "likert",
+    "tlx",
+    "events",
+    "feedback",
+    "roster",
+)
 
 
 class Store:

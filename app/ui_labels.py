@@ -68,10 +68,43 @@ def likert_statement(label: str) -> str:
     return label.split(_LIKERT_CHOICE, 1)[0]
 
 
-# scene editing and experimenter panel
+# scene editing
 EDIT_SCENE = "Edit scene"  # checkbox: shows gizmos on start, goal and obstacle
-EXPORT = "Export this participant's data"  # experimenter panel: downloads their CSV tables as a zip
-FREE_PLAY = "Free play (no study protocol)"  # sign-in checkbox: opens a free-play session instead of the study
+
+
+# where a participant is: the panel's heading shows a plain step title, this line, and one line of instructions
+def progress_line(number: int, count: int) -> str:
+    """The progress line, e.g. "Step 3 of 13"; past the last step "All 13 steps done"."""
+    return f"Step {number} of {count}" if number <= count else f"All {count} steps done"
+
+
+# experimenter access. `prefteach serve` prints the experimenter link: the page's ``websocket`` parameter
+# tells viser's browser client where to connect, and the websocket path there carries the secret.
+EXPERIMENTER_PATH = "/experimenter/"
+
+
+def experimenter_link(url: str, token: str) -> str:
+    """The experimenter's link for the app at ``url`` (``http://host:port``) and the secret ``token``."""
+    base = url.rstrip("/")
+    websocket = "ws" + base.removeprefix("http") if base.startswith("http") else base
+    return f"{base}/?websocket={websocket}{EXPERIMENTER_PATH}{token}"
+
+
+# experimenter tab (only a tab opened with the experimenter link has these)
+DASHBOARD_TAB = "Participants"  # tab of the dashboard
+FREE_PLAY_TAB = "Free play"  # tab where the experimenter signs in to a free-play (or any) session
+FREE_PLAY = "Free play (no study protocol)"  # sign-in checkbox of the experimenter's tab only
+DASHBOARD_STATE = "Dashboard state"  # hidden text: json {"participants": [ParticipantSummary.to_dict()], "online"}
+DASHBOARD_STATUS = "Last dashboard action"  # read-only text: what the last dashboard button did
+NEW_IDS_COUNT = "Number of new IDs"
+NEW_IDS_PREFIX = "ID prefix"
+NEW_IDS_TRAINING = "Experiment 2 trains on"  # dropdown: TRAINING_ALTERNATE or a scenario name
+TRAINING_ALTERNATE = "alternating (by sign-in order)"
+CREATE_IDS = "Create participant IDs"
+SKIP_WHO = "Participant to move on"  # dropdown of signed-in participants
+SKIP_STEP = "Skip their current step"
+EXPORT_ALL = "Export all participants' data"  # downloads prefteach-study.zip: every table as CSV
+INVALID_LINK = "This experimenter link is not valid"  # title of the only page a wrong secret gets
 
 
 # Refusals: how the app words an outcome it did not accept (in "Status" or on a modal page's
@@ -86,6 +119,19 @@ _PAGE = "**"
 def signed_in(participant: str) -> str:
     """The Status after a sign-in: the client waits for exactly this before its first action."""
     return f"Signed in as {participant}."
+
+
+def already_open(participant: str) -> str:
+    """Why a sign-in is refused while the ID is open in another tab (a reload, once the old tab closed, resumes)."""
+    return (
+        f"{participant} is already open in another tab or window. Close that one first, or check your ID "
+        "with the experimenter."
+    )
+
+
+def not_created(participant: str) -> str:
+    """Why a sign-in is refused when the experimenter requires IDs they created."""
+    return f"{participant} is not one of the participant IDs for this study. Check the ID you were given."
 
 
 def refused(action: str, why: object) -> str:

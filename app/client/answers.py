@@ -8,7 +8,7 @@ else past the time limit is a :class:`ClientTimeoutError`.
 
 Example (``server_url``: a running ``prefteach serve``):
     >>> from app.client.headless import HeadlessClient
-    >>> with HeadlessClient(server_url, "A01", free_play=True) as client:
+    >>> with HeadlessClient(server_url, "A01") as client:
     ...     conn = client.connection
     ...     marks = conn.read(Mirror.marks)
     ...     conn.set_value(conn.read(lambda m: m.find(ui_labels.PLAN, "Button")), True)

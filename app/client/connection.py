@@ -20,7 +20,7 @@ import threading
 import time
 from collections.abc import Callable
 from typing import Any, TypeVar
-from urllib.parse import urlsplit
+from urllib.parse import parse_qs, urlsplit
 
 import websockets.exceptions
 from viser import _messages
@@ -36,7 +36,18 @@ T = TypeVar("T")
 
 
 def websocket_url(url: str) -> str:
-    """``http://h:p`` / ``ws://h:p`` (optionally with a path) → the websocket URL viser serves."""
+    """``http://h:p`` / ``ws://h:p`` (optionally with a path) → the websocket URL viser serves.
+
+    A page address with a ``websocket`` parameter (the experimenter link) connects where that
+    parameter points, as viser's browser client does.
+
+    Example:
+        >>> websocket_url("http://127.0.0.1:8080/?websocket=ws://127.0.0.1:8080/experimenter/abc")
+        'ws://127.0.0.1:8080/experimenter/abc'
+    """
+    pointed = parse_qs(urlsplit(url.strip()).query).get("websocket")
+    if pointed:
+        url = pointed[0]
     parts = urlsplit(url.strip())
     scheme = {"http": "ws", "ws": "ws", "https": "wss", "wss": "wss"}.get(parts.scheme)
     if scheme is None or not parts.hostname:

@@ -74,10 +74,10 @@ class TextLog:
     """Every value a text element took, in order; ``seq`` counts changes so waiters notice repeats.
 
     Example:
-        >>> status = TextLog(["Scenario scenario-2."])
-        >>> status.values.append("Scenario scenario-2.")   # the same answer again
+        >>> status = TextLog(["Scene switched to scenario-2."])
+        >>> status.values.append("Scene switched to scenario-2.")   # the same answer again
         >>> status.latest, status.seq   # the text alone would hide the second answer
-        ('Scenario scenario-2.', 2)
+        ('Scene switched to scenario-2.', 2)
     """
 
     values: list[str] = dataclasses.field(default_factory=list)

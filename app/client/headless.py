@@ -8,10 +8,10 @@ confirm in ``timeout`` seconds raises :class:`ClientTimeoutError`; one it answer
 status while idle and without the expected effect raises :class:`ActionRefusedError`.
 
 Example (``server_url``: a running ``prefteach serve``):
-    >>> with HeadlessClient(server_url, "H01", free_play=True) as client:
-    ...     plan = client.plan()
+    >>> with HeadlessClient(server_url, "H01") as client:
+    ...     plan = client.plan()   # familiarisation: try anything
     ...     client.state()["step"], client.state()["plan"]["id"] == plan["id"]
-    ('free-play', True)
+    ('familiarisation', True)
 """
 
 from __future__ import annotations
@@ -42,12 +42,13 @@ class HeadlessClient:
     """A participant session driven over viser's protocol (see the module docstring).
 
     ``speed`` scales demonstration time (5 plays a 10 s demonstration in 2 s);
-    ``timeout`` (s) bounds each wait for the server; ``free_play`` signs in without the protocol.
+    ``timeout`` (s) bounds each wait for the server; ``free_play`` signs in without the protocol,
+    which only the experimenter's tab offers: ``url`` must then be the experimenter link.
 
     Example (``server_url``: a running ``prefteach serve``):
         >>> with HeadlessClient(server_url, "HC01") as client:   # a study participant: familiarisation first
         ...     client.state()["step"], client.set_scenario("scenario-2")["scenario"], client.status()
-        ('familiarisation', 'scenario-2', 'Scenario scenario-2.')
+        ('familiarisation', 'scenario-2', 'Scene switched to scenario-2.')
     """
 
     def __init__(
@@ -65,6 +66,8 @@ class HeadlessClient:
         for name, value in (("speed", speed), ("drag_rate_hz", drag_rate_hz), ("timeout", timeout)):
             if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
                 raise ScriptError(name, f"must be a positive number, got {value!r}")
+        if free_play and ui_labels.EXPERIMENTER_PATH not in url:
+            raise ScriptError("free_play", "only the experimenter link opens free play (prefteach serve prints it)")
         self.url = url
         self.participant = participant.strip()
         self.timeout = timeout

@@ -5,7 +5,7 @@ Labels come from :mod:`app.ui_labels`; a button group whose label grows with the
 
 Example (``server_url``: a running ``prefteach serve``):
     >>> from app.client.headless import HeadlessClient
-    >>> with HeadlessClient(server_url, "L01", free_play=True) as client:
+    >>> with HeadlessClient(server_url, "L01") as client:
     ...     client.connection.read(lambda m: (button_enabled(m, ui_labels.PLAN), button_enabled(m, ui_labels.LEARN)))
     (True, False)
 """

@@ -25,7 +25,7 @@ from viser import _messages
 
 from app.client.elements import GuiElement, SceneNode, TextLog
 from app.client.exceptions import ElementNotFoundError
-from app.ui_labels import SESSION_STATE, STATUS
+from app.ui_labels import DASHBOARD_STATE, DASHBOARD_STATUS, SESSION_STATE, STATUS
 
 
 class Mirror:
@@ -52,6 +52,8 @@ class Mirror:
         self.notes: list[tuple[int, str]] = []  # (element seq, text) a modal page's markdown changed to
         self.state: dict[str, Any] | None = None  # parsed "Session state"
         self.state_seq = 0
+        self.dashboard: dict[str, Any] | None = None  # parsed "Dashboard state" (experimenter tab only)
+        self.dashboard_status = TextLog()  # every "Last dashboard action" text
         self.replay_done = False
         self.camera: dict[str, np.ndarray] = {}  # "position", "look_at": where the server last aimed it
         self.created = 0  # GUI elements created so far (the next one gets seq created + 1)
@@ -101,13 +103,18 @@ class Mirror:
     def _track_text(self, element: GuiElement) -> None:
         if element.kind != "Text":
             return
-        if element.label == STATUS:
-            self.status.values.append(str(element.value))
-        elif element.label == SESSION_STATE:
+        if element.label in (STATUS, DASHBOARD_STATUS):
+            if element.value:  # the app blanks a status before repeating it: the blank is no answer
+                (self.status if element.label == STATUS else self.dashboard_status).values.append(str(element.value))
+        elif element.label in (SESSION_STATE, DASHBOARD_STATE):
             try:
-                self.state = json.loads(element.value) if element.value else None
+                doc = json.loads(element.value) if element.value else None
             except json.JSONDecodeError:
                 return  # a half-built state text is not a state; keep the last good one
+            if element.label == DASHBOARD_STATE:
+                self.dashboard = doc
+                return
+            self.state = doc
             self.state_seq += 1
 
     def _add_node(self, message: Any) -> None:

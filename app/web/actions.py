@@ -7,12 +7,8 @@ to refuse; the tab shows it in "Status".
 
 from __future__ import annotations
 
-import io
-import tempfile
 import threading
-import zipfile
 from collections.abc import Callable
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -21,6 +17,7 @@ from app import ui_labels
 from app.domain.snapshot import trajectory_of
 from app.domain.speed_sliders import slider_demonstration
 from app.exceptions import expected_errors
+from app.web import wording
 from app.web.exceptions import ActionNotPossibleError
 from planner import Context, Trajectory
 
@@ -33,6 +30,12 @@ if TYPE_CHECKING:
     from app.web.traces import TraceView
 
 EXECUTION_GRACE_S = 30.0  # a real-time execution may lag its plan by this much before finishing headless
+
+
+def tells_what_next(action: Callable[..., str]) -> Callable[..., str]:
+    """Mark an action whose Status the tab completes with what to do next (``wording.what_now``)."""
+    action.tells_what_next = True  # type: ignore[attr-defined]
+    return action
 
 
 class TabParts(Protocol):
@@ -81,7 +84,7 @@ class Actions:
         >>> from app.web.tab import ParticipantTab
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
         >>> tab.actions.discard_demo()
-        'Demonstration discarded.'
+        'Demonstration discarded. Press Start demonstration to record a new one.'
         >>> tab.actions.pending is None
         True
         >>> tab.close()
@@ -150,7 +153,7 @@ class Actions:
         self.pending = None
         for which in ("demo", "guide"):
             self.tab.traces.show_trace(which, np.zeros((0, 3)))
-        return "Demonstration discarded."
+        return "Demonstration discarded. Press Start demonstration to record a new one."
 
     def use_slider_speeds(self) -> str:
         self._require("demonstrate")
@@ -166,6 +169,7 @@ class Actions:
 
     # ---- learning, planning, execution ----------------------------------------------------
 
+    @tells_what_next
     def learn(self) -> str:
         if self.pending is None:
             raise ActionNotPossibleError("there is no recorded demonstration to learn from: Start, drag, Stop first")
@@ -190,11 +194,15 @@ class Actions:
         if planned:
             self.tab.session.plan()
         self._show_profiles(doc)
-        then = " The new plan is shown." if planned else ""
-        if not stored.get("learned", True):  # practice and ground truth are stored, not learned from
-            return f"Stored demonstration {demo_id} ({stored.get('purpose', kind).replace('_', ' ')}).{then}"
-        return f"Learned from demonstration {demo_id} ({kind}).{then}"
+        then = " The robot's new plan is shown." if planned else ""
+        purpose = stored.get("purpose")
+        if purpose == "practice":  # practice and ground truth are stored, not learned from
+            return f"Practice demonstration saved (nothing is learned in this step).{then}"
+        if purpose == "ground_truth":
+            return f"Your demonstration is saved.{then}"
+        return f"Learned from your {kind} demonstration.{then}"
 
+    @tells_what_next
     def plan(self) -> str:
         self.tab.panel.busy(True)
         self.tab.session.plan()
@@ -206,15 +214,16 @@ class Actions:
         demo_traj = Trajectory.from_dict(demo) if demo else None
         self.tab.plots.show_profiles(trajectory_of(plan) if plan else None, demo_traj, self.tab.context.table_height)
 
+    @tells_what_next
     def execute(self) -> str:
         self.tab.panel.busy(True)
         metrics = self.tab.session.execute()  # runs execute_on_arm below: the run you watch is the one measured
         rms, peak = metrics["rms_error_m"] * 1000, metrics["max_error_m"] * 1000
-        self.tab.panel.tracking.content = f"Tracking error: RMS {rms:.1f} mm, max {peak:.1f} mm"
+        self.tab.panel.tracking.content = f"Tracking error: RMS {rms:.1f} mm, max {peak:.1f} mm"  # experimenter
         contacts = sorted({c["with"] for c in metrics.get("contacts") or []})
         touched = f"; it touched the {', '.join(contacts)}" if contacts else ""
         factor = self.tab.panel.speed_factor
-        return f"Executed at {factor:g}× real time: tracking error RMS {rms:.1f} mm, max {peak:.1f} mm{touched}."
+        return f"The robot carried out its plan at {factor:g}× speed{touched}."
 
     def execute_on_arm(self, context: Context, trajectory: Trajectory) -> Any:
         """The session's executor: play the plan on this tab's arm, paced by the live loop."""
@@ -236,38 +245,28 @@ class Actions:
     # ---- protocol and questionnaires ------------------------------------------------------
 
     def advance(self) -> str:
+        done = wording.progress(self.tab.state)
         self.tab.session.advance()
         self.pending = None
-        return "Next step."
+        return f"{done} done."  # the tab adds what the new step asks
 
     def set_scenario(self, name: str) -> str:
         if name == self.tab.state.get("scenario"):
             return ""
         self.tab.session.set_scenario(name)
-        return f"Scenario {name}."
+        return f"Scene switched to {name}."
 
+    @tells_what_next
     def rate_all(self, plan_id: Any, answers: dict[str, int]) -> str:
         for statement, value in answers.items():
             self.tab.session.rate(plan_id, statement, value)  # each answer is committed as it is given
         self.tab.close_likert()
         return "Thank you, your ratings are saved."
 
+    @tells_what_next
     def submit_tlx(self, values: dict[str, int]) -> str:
         self.tab.session.submit_tlx(values)
         return "Thank you, your workload ratings are saved."
-
-    def export(self) -> str:
-        from app.domain.export import export_csv
-
-        with tempfile.TemporaryDirectory() as out:
-            export_csv(self.tab.db_path, out, participant=self.tab.session.participant)  # this participant only
-            buffer = io.BytesIO()
-            with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as zf:
-                for path in sorted(Path(out).glob("*.csv")):
-                    zf.write(path, path.name)
-        self.tab.client.send_file_download("prefteach-study.zip", buffer.getvalue())
-        who = self.tab.session.participant
-        return f"Data of {who} exported (prefteach-study.zip); all participants: prefteach export."
 
     # ---- scene editing --------------------------------------------------------------------
 

@@ -28,3 +28,11 @@ class ActionNotPossibleError(AppError):
 
 class ServerConfigError(AppError, ValueError):
     """A ``TeachingServer`` setting is unusable (a port outside 0-65535, ...); the message names it."""
+
+
+class IdInUseError(AppError):
+    """A participant ID is open in another tab; the message (``ui_labels.already_open``) says what to do."""
+
+
+class NotCreatedError(AppError):
+    """The server requires IDs the experimenter created and this one is not among them."""

@@ -2,7 +2,9 @@
 
 Each connection gets its own scene, GUI and simulated arm (``client.scene``, ``client.gui``),
 built on connect and dropped on disconnect; a reload is a new connection that signs in again
-and resumes from the session store.
+and resumes from the session store. A tab opened with the experimenter link
+(:attr:`TeachingServer.experimenter_url`) also gets the dashboard (:mod:`app.web.dashboard`);
+one with a wrong secret gets a page saying so and nothing else.
 """
 
 from __future__ import annotations
@@ -16,8 +18,13 @@ from pathlib import Path
 import viser
 
 import planner
+from app import ui_labels
 from app.domain.store import Store
+from app.web.access import check_token, new_token, opening_path, role_of
+from app.web.claims import OpenSessions
+from app.web.dashboard import ExperimenterDesk
 from app.web.exceptions import ServerConfigError
+from app.web.gui.study_pages import RefusedLinkPage
 from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
 from planner import load_scenario
@@ -41,15 +48,17 @@ class TeachingServer:
 
     ``port=0`` lets the OS choose a free port (read it back from :attr:`port`); viser moves to
     the next free port when the asked one is taken, so always read :attr:`port`.
+    ``experimenter_token`` is the secret of the experimenter link (made here if not given);
+    ``require_created_ids`` lets participants sign in only with IDs the experimenter created.
 
     Example:
         >>> import contextlib, io
         >>> with contextlib.redirect_stdout(io.StringIO()):   # viser prints a banner at start and stop
         ...     server = TeachingServer(db_path, port=0)
-        ...     url = server.url
+        ...     url, link = server.url, server.experimenter_url
         ...     server.stop()
-        >>> url.startswith("http://127.0.0.1:")
-        True
+        >>> url.startswith("http://127.0.0.1:"), link.startswith(f"{url}/?websocket=ws://")
+        (True, True)
     """
 
     def __init__(
@@ -60,15 +69,20 @@ class TeachingServer:
         port: int = DEFAULT_PORT,
         scenario: str = DEFAULT_SCENARIO,
         verbose: bool = False,
+        experimenter_token: str | None = None,
+        require_created_ids: bool = False,
     ) -> None:
         if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
             raise ServerConfigError(f"port: must be an integer between 0 and 65535, got {port!r}")
+        self.experimenter_token = new_token() if experimenter_token is None else check_token(experimenter_token)
+        self.require_created_ids = require_created_ids
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
         Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
         self.scenario = scenario
         self.participants: dict[int, ParticipantTab] = {}
+        self.desks: dict[int, ExperimenterDesk] = {}
         self._lock = threading.Lock()
         self.host = host
         self.viser = viser.ViserServer(host=host, port=port, label="prefteach", verbose=verbose)
@@ -76,6 +90,7 @@ class TeachingServer:
         position, look_at = camera_pose(load_scenario(scenario))
         self.viser.initial_camera.position = tuple(position)
         self.viser.initial_camera.look_at = tuple(look_at)
+        self.sessions = OpenSessions(alive=lambda client_id: client_id in self.viser.get_clients())
         self.viser.on_client_connect(self._connected)
         self.viser.on_client_disconnect(self._disconnected)
         # a process's first plan builds the planner's CasADi functions (0.1–0.4 s): now, not at the first Learn
@@ -99,32 +114,71 @@ class TeachingServer:
         """Where a browser on this machine opens the app (a wildcard host is reached locally)."""
         return f"http://{'127.0.0.1' if self.host in ('0.0.0.0', '::', '') else self.host}:{self.port}"
 
+    @property
+    def experimenter_url(self) -> str:
+        """The experimenter link: a tab opened with it gets the dashboard and free play."""
+        return ui_labels.experimenter_link(self.url, self.experimenter_token)
+
     def _connected(self, client: viser.ClientHandle) -> None:
+        role = role_of(opening_path(self.viser, client), self.experimenter_token)
+        if role == "refused":
+            RefusedLinkPage(client.gui)
+            return
+        desk: ExperimenterDesk | None = None
         try:
-            participant = ParticipantTab(client, db_path=self.db_path, scenario=self.scenario)
+            if role == "experimenter":
+                desk = ExperimenterDesk(client, self.db_path, online=self.sessions.online, moved_on=self._moved_on)
+            participant = ParticipantTab(
+                client,
+                db_path=self.db_path,
+                scenario=self.scenario,
+                experimenter=desk is not None,
+                sessions=self.sessions,
+                require_created=self.require_created_ids,
+                container=desk.free_play_tab if desk is not None else None,
+            )
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
             traceback.print_exc()
+            if desk is not None:
+                desk.close()
             client.add_notification("Error", "This page could not be set up; reload it.", color="red")
             return
         with self._lock:
             stale = self.participants.pop(client.client_id, None)
             self.participants[client.client_id] = participant
+            if desk is not None:
+                self.desks[client.client_id] = desk
         if stale is not None:
             stale.close()
         if client.client_id not in self.viser.get_clients():  # closed while we were building
             self._disconnected(client)
 
+    def _moved_on(self, participant: str) -> None:
+        """The experimenter skipped ``participant``'s step: their open tab (if any) shows the new one."""
+        holder = self.sessions.holder(participant)
+        with self._lock:
+            tab = self.participants.get(holder) if holder is not None else None
+        if tab is not None:
+            tab.submit(tab.moved_on_by_experimenter)
+
     def _disconnected(self, client: viser.ClientHandle) -> None:
         with self._lock:
             participant = self.participants.pop(client.client_id, None)
+            desk = self.desks.pop(client.client_id, None)
         if participant is not None:
             participant.close()
+        if desk is not None:
+            desk.close()
 
     def stop(self) -> None:
-        """Close every participant and free the port."""
+        """Close every tab and free the port."""
         with self._lock:
             participants = list(self.participants.values())
+            desks = list(self.desks.values())
             self.participants.clear()
+            self.desks.clear()
         for participant in participants:
             participant.close()
+        for desk in desks:
+            desk.close()
         self.viser.stop()

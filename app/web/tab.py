@@ -5,11 +5,13 @@ the GUI. Nothing a reload would lose lives here: after sign-in, everything is re
 session store (a pending, not yet learned demonstration is the only thing a reload drops).
 
 Actions (:mod:`app.web.actions`) run one at a time, in click order, on a per-participant worker
-thread; each ends by writing its outcome into "Status" and the session state into "Session state".
+thread; each ends by writing its outcome into "Status" (with what to do next, :mod:`app.web.wording`)
+and the session state into the hidden "Session state".
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import threading
 import traceback
@@ -23,10 +25,12 @@ import viser
 from app import ui_labels
 from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
+from app.web import wording
 from app.web.actions import Actions
 from app.web.arm_view import ArmView
 from app.web.browser_arm import BrowserArm
-from app.web.gui.experimenter import ExperimenterPanel
+from app.web.claims import OpenSessions
+from app.web.exceptions import NotCreatedError
 from app.web.gui.plots import LearningPlots
 from app.web.gui.scene_panel import ScenePanel
 from app.web.gui.study_pages import LikertPage, SignInPage, TlxPage
@@ -43,6 +47,11 @@ TRACE_EVERY = 5  # redraw the live trace every 5th tick (6 Hz): a line resend co
 class ParticipantTab:
     """Everything one browser tab sees and does. Created on connect, closed on disconnect.
 
+    ``experimenter=True``: the experimenter's tab (free play may be chosen at sign-in, the weight
+    charts and the tracking error are shown), built inside ``container`` (its "Free play" tab).
+    ``sessions`` keeps one tab per participant ID; ``require_created`` refuses IDs the experimenter
+    did not create (:mod:`app.domain.roster`).
+
     Example:
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
         >>> tab.session is None, tab.arm.mode   # the sign-in page is shown; the arm holds at the start
@@ -54,12 +63,25 @@ class ParticipantTab:
     panel: TeachPanel
     scene_panel: ScenePanel
     plots: LearningPlots
-    experimenter: ExperimenterPanel
     editor: SceneEditor
 
-    def __init__(self, client: viser.ClientHandle, *, db_path: str, scenario: str) -> None:
+    def __init__(
+        self,
+        client: viser.ClientHandle,
+        *,
+        db_path: str,
+        scenario: str,
+        experimenter: bool = False,
+        sessions: OpenSessions | None = None,
+        require_created: bool = False,
+        container: Any = None,
+    ) -> None:
         self.client = client
         self.db_path = db_path
+        self.experimenter = experimenter
+        self.sessions = sessions or OpenSessions(alive=lambda _client_id: False)
+        self.require_created = require_created
+        self._container = container
         self.session: Any = None
         self.context: Context = load_scenario(scenario)
         self.state: dict[str, Any] = {}
@@ -73,6 +95,7 @@ class ParticipantTab:
         self._ticks = 0
         self.executed_trace: list[np.ndarray] = []
         self._aimed_at = _scenario_of(self.context)  # the server's initial camera frames this one
+        self._aimed_step: Any = None
 
         self.task = TaskScene(client.scene)
         self.task.show(self.context)
@@ -83,7 +106,14 @@ class ParticipantTab:
         self.view.handle.on_update(self._on_handle)
         self.live = LiveLoop(self._tick, name=str(client.client_id))
         self.live.start()
-        self.sign_in = SignInPage(client.gui, on_sign_in=lambda pid, free: self.submit(self._sign_in, pid, free))
+        with self._within():
+            self.sign_in = SignInPage(
+                client.gui, lambda pid, free: self.submit(self._sign_in, pid, free), experimenter=experimenter
+            )
+
+    def _within(self) -> contextlib.AbstractContextManager:
+        """GUI built inside this tab's container (the experimenter's "Free play" tab), or at the top level."""
+        return self._container if self._container is not None else contextlib.nullcontext()
 
     # ---- plumbing -------------------------------------------------------------------------
 
@@ -93,6 +123,7 @@ class ParticipantTab:
             self._worker.submit(self._run, action, *args)
 
     def _run(self, action: Callable[..., str | None], *args: Any) -> None:
+        step_before = self.state.get("step")
         try:
             message = action(*args)
         except expected_errors() as exc:
@@ -109,6 +140,10 @@ class ParticipantTab:
             self.refresh()
         except Exception:  # noqa: BLE001 - keep the page; the log has the traceback
             traceback.print_exc()
+        if message and step_before is not None and self.state.get("step") != step_before:
+            message = wording.joined(message, wording.moved_on(self.state))  # what the new step asks
+        elif message and getattr(action, "tells_what_next", False) and not ui_labels.is_refusal(message):
+            message = wording.joined(message, wording.what_now(self.state))
         if message:
             self.panel.set_status(message)
 
@@ -118,11 +153,17 @@ class ParticipantTab:
             "Not accepted" if error else "Done", text, color="red" if error else "green", auto_close_seconds=8.0
         )
 
+    def moved_on_by_experimenter(self) -> str:
+        """The experimenter skipped this participant's step: drop what was pending and show the new step."""
+        self.actions.pending = None
+        return "The experimenter moved you on."
+
     def close(self) -> None:
         """Stop the arm loop and the worker; a demonstration in progress is dropped, nothing stored is touched."""
         if self.session is not None and not self.closed.is_set():
             self._worker.submit(self.session.close)  # after any running action: never under its feet
         self.closed.set()
+        self.sessions.release(self.client.client_id)
         self.live.stop()
         self.arm.cancel_recording()
         self._worker.shutdown(wait=False, cancel_futures=False)
@@ -136,25 +177,47 @@ class ParticipantTab:
 
         if self.session is not None:  # a double click on "Sign in"
             return ""
-
+        free_play = free_play and self.experimenter  # only the experimenter's tab offers free play
         try:
-            session = TeachingSession.open(
-                self.db_path, text, mode="free" if free_play else None, executor=self.actions.execute_on_arm
-            )
+            participant = self._claim(text)
+            try:
+                session = TeachingSession.open(
+                    self.db_path, participant, mode="free" if free_play else None, executor=self.actions.execute_on_arm
+                )
+            except BaseException:
+                self.sessions.release(self.client.client_id)
+                raise
         except expected_errors() as exc:
             self.sign_in.refuse(str(exc))
             raise
         self.session = session
         self.sign_in.close()
         gui = self.client.gui
-        self.panel = TeachPanel(gui)
-        self.scene_panel = ScenePanel(gui)
-        self.plots = LearningPlots(gui)
-        self.experimenter = ExperimenterPanel(gui)
+        with self._within():
+            self.panel = TeachPanel(gui, experimenter=self.experimenter)
+            self.scene_panel = ScenePanel(gui)
+            self.plots = LearningPlots(gui, weights=self.experimenter)
         self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
         self._wire()
         self.refresh()
         return ui_labels.signed_in(session.participant)
+
+    def _claim(self, text: str) -> str:
+        """The participant ID, once this tab may open it: a known one if required, and not open elsewhere."""
+        from app.domain.roster import is_known
+        from app.domain.store import Store
+        from app.domain.validation import check_participant_id
+
+        participant = check_participant_id(text)
+        if self.require_created and not self.experimenter:
+            store = Store.open(self.db_path)
+            try:
+                if not is_known(store, participant):
+                    raise NotCreatedError(ui_labels.not_created(participant))
+            finally:
+                store.close()
+        self.sessions.claim(participant, self.client.client_id)
+        return participant
 
     def refresh(self) -> None:
         """Read the session state and redraw what depends on it."""
@@ -165,10 +228,12 @@ class ParticipantTab:
         allowed = set(state.get("allowed", ()))
         self.panel.refresh(state, recording=self.arm.recording, pending=self.actions.pending is not None)
         self.scene_panel.refresh(allowed=allowed, scenario=state.get("scenario"))
-        self.experimenter.refresh(state)
         context = Context.from_dict(state["context"])
         if context.to_dict() != self.context.to_dict():
             self._show_context(context)
+        if state.get("step") != self._aimed_step:  # every new step starts with start, goal and obstacle in view
+            self._aimed_step = state.get("step")
+            aim_camera(self.client, self.context)
         plan = state.get("plan")
         plan_id = plan.get("id") if plan else None
         if plan_id != self.shown_plan:
@@ -232,7 +297,6 @@ class ParticipantTab:
             (p.execute, self.actions.execute),
             (p.continue_, self.actions.advance),
             (p.use_sliders, self.actions.use_slider_speeds),
-            (self.experimenter.export, self.actions.export),
         ]
         for handle, action in actions:
             handle.on_click(self._clicker(action))

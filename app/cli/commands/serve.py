@@ -8,7 +8,10 @@ import threading
 
 from app.cli.exceptions import CommandError
 
-HELP = "Start the browser teaching app (viser) on http://HOST:PORT; one participant session per tab."
+HELP = (
+    "Start the browser teaching app (viser) on http://HOST:PORT; one participant session per tab. "
+    "Prints the experimenter link, whose tab has the dashboard."
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -22,9 +25,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--db", default=None, help=f"study database (default {default_db_path()})")
     parser.add_argument("--scenario", default=DEFAULT_SCENARIO, help="scene shown before sign-in and in free play")
+    parser.add_argument(
+        "--experimenter-token",
+        default=None,
+        metavar="TOKEN",
+        help="secret of the experimenter link (16-128 letters, digits, '-', '_'; default: a new one at every start)",
+    )
+    parser.add_argument(
+        "--require-created-ids",
+        action="store_true",
+        help="participants may sign in only with IDs created on the experimenter's dashboard",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
+    from app.web.access import check_token
+    from app.web.exceptions import ServerConfigError
     from app.web.server import TeachingServer, default_db_path
     from planner import load_scenario
 
@@ -32,12 +48,31 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--port: must be between 0 and 65535, got {args.port}")
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
     db = args.db or str(default_db_path())
+    if args.experimenter_token is not None:
+        try:
+            check_token(args.experimenter_token)
+        except ServerConfigError:
+            raise CommandError(
+                "--experimenter-token: must be 16-128 letters, digits, '-' or '_' (leave it out for a new one)"
+            ) from None
     try:
-        server = TeachingServer(db, host=args.host, port=args.port, scenario=args.scenario)
+        server = TeachingServer(
+            db,
+            host=args.host,
+            port=args.port,
+            scenario=args.scenario,
+            experimenter_token=args.experimenter_token,
+            require_created_ids=args.require_created_ids,
+        )
     except OSError as exc:
         raise CommandError(f"cannot serve on {args.host}:{args.port}: {exc.strerror or exc}") from None
     print(
         f"prefteach: serving http://{args.host}:{server.port}  (database {db}; Ctrl-C stops)",
+        file=sys.stderr,
+        flush=True,
+    )
+    print(
+        f"prefteach: experimenter link {server.experimenter_url}  (keep it to yourself: it opens the dashboard)",
         file=sys.stderr,
         flush=True,
     )

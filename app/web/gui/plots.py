@@ -60,7 +60,8 @@ def _series(names: Sequence[str], x_label: str) -> tuple[uplot.Series, ...]:
 
 @dataclass
 class LearningPlots:
-    """Four charts in a "Learning" folder: path-weight history, velocity weights, height and speed profiles.
+    """Charts of what was learned: height and speed profiles of the plan against the demonstration,
+    and (``weights=True``, the experimenter's tab) the path-weight history and the velocity weights.
 
     Example:
         >>> from planner import Weights, load_scenario, plan
@@ -73,11 +74,12 @@ class LearningPlots:
     """
 
     gui: viser.GuiApi
+    weights: bool = True
 
     def __post_init__(self) -> None:
-        with self.gui.add_folder("Learning"):
-            self.history = self._chart("Path weights per update", "update")
-            self.velocity = self._chart("Velocity weights (latest)", "speed bin")
+        with self.gui.add_folder("Learning" if self.weights else "The plan and your demonstration"):
+            self.history = self._chart("Path weights per update", "update") if self.weights else None
+            self.velocity = self._chart("Velocity weights (latest)", "speed bin") if self.weights else None
             self.height = self._chart("Height above table (m): plan vs demonstration", "progress")
             self.speed = self._chart("Speed (m/s): plan vs demonstration", "progress")
 
@@ -88,7 +90,7 @@ class LearningPlots:
 
     def show_weights(self, history: Sequence[dict[str, Any]]) -> None:
         """Plot each path weight over the updates so far, and the latest velocity weights per bin."""
-        if not history:
+        if not history or self.history is None or self.velocity is None:
             return
         flat = [flatten_weights(w) for w in history]
         names = sorted({k for f in flat for k in f})

@@ -6,6 +6,7 @@ it and hands the answers to the session.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -21,7 +22,7 @@ TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper 
 class _Page:
     """A modal page with a message line: ``refuse(why)`` keeps it open and says why; ``close()``."""
 
-    modal: GuiModalHandle
+    modal: GuiModalHandle | None
     message: viser.GuiMarkdownHandle
 
     def refuse(self, why: str) -> None:
@@ -29,38 +30,74 @@ class _Page:
         self.message.content = ui_labels.page_refusal(why)
 
     def close(self) -> None:
-        self.modal.close()
+        if self.modal is not None:
+            self.modal.close()
 
 
 @dataclass
 class SignInPage(_Page):
     """The welcome modal with the "Participant ID" field and the "Sign in" button.
 
+    ``experimenter=True`` (the experimenter's tab): a folder in the current container instead of
+    a modal, with the free-play checkbox (ticked); a participant's page has no such choice.
+
     Example:
         >>> page = SignInPage(client.gui, on_sign_in=lambda pid, free: print(pid, free))
         >>> page.refuse("participant_id: may hold letters, digits, '-' and '_' only")
-        >>> "may hold letters" in page.message.content
-        True
+        >>> "may hold letters" in page.message.content, page.free_play is None
+        (True, True)
         >>> page.close()
     """
 
     gui: viser.GuiApi
     on_sign_in: Callable[[str, bool], None]
+    experimenter: bool = False
 
     def __post_init__(self) -> None:
-        self.modal = self.gui.add_modal("prefteach — teaching study")
-        with self.modal:
-            self.gui.add_markdown(help_text("welcome"))
+        self.free_play: viser.GuiCheckboxHandle | None = None
+        self.modal = None if self.experimenter else self.gui.add_modal("prefteach — teaching study")
+        self.folder = self.gui.add_folder("Sign in") if self.experimenter else None
+        with self.modal or self.folder or contextlib.nullcontext():
+            if not self.experimenter:
+                self.gui.add_markdown(help_text("welcome"))
             self.participant = self.gui.add_text(ui_labels.PARTICIPANT_ID, "")
-            self.free_play = self.gui.add_checkbox(
-                ui_labels.FREE_PLAY, False, hint="For the experimenter and for trying things out: no study protocol"
-            )
+            if self.experimenter:
+                self.free_play = self.gui.add_checkbox(
+                    ui_labels.FREE_PLAY, True, hint="Untick to open (or continue) a study participant's session here"
+                )
             self.message = self.gui.add_markdown("")
             button = self.gui.add_button(ui_labels.SIGN_IN)
         button.on_click(self._clicked)
 
     async def _clicked(self, _event: viser.GuiEvent) -> None:
-        self.on_sign_in(self.participant.value, bool(self.free_play.value))
+        self.on_sign_in(self.participant.value, bool(self.free_play is not None and self.free_play.value))
+
+    def close(self) -> None:
+        if self.folder is not None:
+            self.folder.remove()
+        else:
+            super().close()
+
+
+@dataclass
+class RefusedLinkPage:
+    """All a tab that presented a wrong experimenter secret gets: a page saying so (no inputs).
+
+    Example:
+        >>> page = RefusedLinkPage(client.gui)
+        >>> page.modal.close()
+    """
+
+    gui: viser.GuiApi
+
+    def __post_init__(self) -> None:
+        self.modal = self.gui.add_modal(ui_labels.INVALID_LINK)
+        with self.modal:
+            self.gui.add_markdown(
+                "This page opens nothing. `prefteach serve` prints a new experimenter link at every start "
+                "(unless it was started with `--experimenter-token`): use the latest one. Participants open "
+                "the plain address without anything after it."
+            )
 
 
 @dataclass

@@ -13,6 +13,7 @@ import viser
 
 from app import ui_labels
 from app.domain.speed_sliders import SPEED_RANGE
+from app.web import wording
 from app.web.gui.assets import help_text
 from planner.learning import PARTS
 
@@ -22,6 +23,10 @@ EXECUTION_SPEEDS = ("1×", "2×", "4×")  # "real time, and faster on request"
 @dataclass
 class TeachPanel:
     """Buttons and read-outs of one participant's teaching session.
+
+    The heading names the step in plain words (:mod:`app.web.wording`); the session state the
+    headless client reads travels in a hidden text element ("Session state"), which no page shows.
+    ``experimenter=True`` (free play in the experimenter's tab) also shows the tracking error.
 
     Example:
         >>> from app.domain.session import TeachingSession
@@ -36,6 +41,7 @@ class TeachPanel:
     """
 
     gui: viser.GuiApi
+    experimenter: bool = False
 
     def __post_init__(self) -> None:
         g = self.gui
@@ -57,11 +63,11 @@ class TeachPanel:
             self.plan = g.add_button(ui_labels.PLAN)
             self.execution_speed = g.add_button_group(ui_labels.EXECUTION_SPEED, EXECUTION_SPEEDS)
             self.execute = g.add_button(ui_labels.EXECUTE, color="orange")
-            self.tracking = g.add_markdown("")
+            self.tracking = g.add_markdown("", visible=self.experimenter)
         with g.add_folder("Help", expand_by_default=False):
             g.add_markdown(help_text("teach"))
-        with g.add_folder("Session state (for the headless client)", expand_by_default=False):
-            self.session_state = g.add_text(ui_labels.SESSION_STATE, "{}", disabled=True)
+        # for the headless client only: viser still sends a hidden element's value to the page
+        self.session_state = g.add_text(ui_labels.SESSION_STATE, "{}", disabled=True, visible=False)
         self.speed_factor = 1.0
         self.execution_speed.on_click(self._speed_chosen)
 
@@ -70,6 +76,9 @@ class TeachPanel:
         self.execution_speed.label = ui_labels.execution_speed_label(str(event.target.value))
 
     def set_status(self, text: str) -> None:
+        """Show ``text`` as the latest outcome; the same text twice is sent twice (blank between), as it is news."""
+        if self.status.value == text:
+            self.status.value = ""  # type: ignore[misc]  # viser skips an unchanged value
         self.status.value = text  # type: ignore[misc]  # viser's Props base hides the setter
 
     def busy(self, on: bool) -> None:
@@ -81,9 +90,7 @@ class TeachPanel:
     def refresh(self, state: dict[str, Any], *, recording: bool, pending: bool) -> None:
         """Enable exactly the controls the session allows now (``state["allowed"]``)."""
         allowed = set(state.get("allowed", ()))
-        self.instructions.content = (
-            f"**Step: {state.get('step', '?')}**{_count(state)}\n\n{state.get('instructions', '')}"
-        )
+        self.instructions.content = wording.heading(state)
         kinds = tuple(state.get("demo_kinds") or PARTS)
         if tuple(self.kind.options) != kinds:
             self.kind.options = kinds
@@ -99,13 +106,3 @@ class TeachPanel:
         self.learn.disabled = not (demonstrate and pending)
         self.plan.disabled = "plan" not in allowed or recording
         self.execute.disabled = "execute" not in allowed or recording
-
-
-def _count(state: dict[str, Any]) -> str:
-    """What the step counts, for its heading: e.g. " — demonstrations 2 of 4" (ground truth)."""
-    progress = state.get("progress") or {}
-    if "ground_truth_needed" in progress:
-        return f" — demonstrations {progress.get('ground_truth', 0)} of {progress['ground_truth_needed']}"
-    if "to_show" in progress:
-        return f" — trajectories shown {progress.get('shown', 0)} of {progress['to_show']}"
-    return ""

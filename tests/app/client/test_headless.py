@@ -19,6 +19,12 @@ def url(server):
     return server.url
 
 
+@pytest.fixture(scope="module")
+def link(server):
+    """The experimenter link: only its tab may choose free play."""
+    return server.experimenter_url
+
+
 def _demo(rng_seed: int = 0) -> dict:
     return PRESETS["close-low"].demonstrate(load_scenario("scenario-1"), np.random.default_rng(rng_seed)).to_dict()
 
@@ -105,18 +111,18 @@ def test_pilot_runs_concurrent_participants_and_reports_what_was_stored(url, cap
     assert report["timings"]["demonstrate"]["n"] == 2
 
 
-def test_free_play_sign_in_and_scenario_choice(url):
-    with HeadlessClient(url, "hc-free", timeout=30, free_play=True) as client:
+def test_free_play_sign_in_and_scenario_choice(link):
+    with HeadlessClient(link, "hc-free", timeout=30, free_play=True) as client:
         assert client.state()["mode"] == "free"
         state = client.set_scenario("scenario-2")
         assert state["scenario"] == "scenario-2" and state["context"] == load_scenario("scenario-2").to_dict()
         assert client.set_scenario("scenario-2")["revision"] == state["revision"]  # choosing it again changes nothing
 
 
-def test_execution_speed_choice_shows_in_its_label_and_an_unoffered_one_is_refused(url):
+def test_execution_speed_choice_shows_in_its_label_and_an_unoffered_one_is_refused(link):
     from app import ui_labels
 
-    with HeadlessClient(url, "hc-speed", timeout=30, free_play=True) as client:
+    with HeadlessClient(link, "hc-speed", timeout=30, free_play=True) as client:
         client.set_execution_speed(4)
         labels = client.conn.read(lambda m: [e.label for e in m.gui.values() if e.kind == "ButtonGroup"])
         assert ui_labels.execution_speed_label("4×") in labels
@@ -124,12 +130,12 @@ def test_execution_speed_choice_shows_in_its_label_and_an_unoffered_one_is_refus
             client.set_execution_speed(3)
 
 
-def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(url):
+def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(link):
     from app import ui_labels
     from planner import TOOL
 
     part = next(p for p in TOOL.parts if p.name == "object")
-    with HeadlessClient(url, "hc-carried", timeout=30, free_play=True) as client:
+    with HeadlessClient(link, "hc-carried", timeout=30, free_play=True) as client:
         node = client.conn.read(lambda m: m.effective_node(ui_labels.CARRIED_NODE))
         assert tuple(node.props["dimensions"]) == pytest.approx(tuple(2 * h for h in part.half))
 
@@ -143,7 +149,7 @@ def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(url):
         assert bottom == pytest.approx(tcp[2] - TOOL.depth, abs=1e-3)  # the tool's lowest point, as planned
 
 
-def test_a_scenario_change_aims_that_tabs_camera_at_the_new_task_only(url):
+def test_a_scenario_change_aims_that_tabs_camera_at_the_new_task_only(link):
     from app.web.task_scene import camera_pose
 
     def aimed_at(name):
@@ -155,8 +161,8 @@ def test_a_scenario_change_aims_that_tabs_camera_at_the_new_task_only(url):
         )
 
     with (
-        HeadlessClient(url, "hc-cam", timeout=30, free_play=True) as client,
-        HeadlessClient(url, "hc-cam-other", timeout=30, free_play=True) as other,
+        HeadlessClient(link, "hc-cam", timeout=30, free_play=True) as client,
+        HeadlessClient(link, "hc-cam-other", timeout=30, free_play=True) as other,
     ):
         client.set_scenario("scenario-2")
         client.conn.wait_for(aimed_at("scenario-2"), "the camera on scenario-2", 30)

@@ -33,7 +33,7 @@ class _Panel:
 def _participant() -> ParticipantTab:
     """A ParticipantTab's action plumbing without a browser: status and notifications are recorded."""
     p = ParticipantTab.__new__(ParticipantTab)
-    p.closed, p.session, p.panel, p.notes = threading.Event(), object(), _Panel(), []
+    p.closed, p.session, p.panel, p.notes, p.state = threading.Event(), object(), _Panel(), [], {}
     p.refresh = lambda: None
     p.notify = lambda text, error=False: p.notes.append((text, error))
     return p
@@ -101,12 +101,13 @@ def test_page_refusals_are_recognised_and_keep_their_reason():
     "text",
     [
         "Signed in as P01.",
-        "Next step.",
-        "Demonstration discarded.",
+        "Step 1 of 13 done. Now step 2 of 13: Experiment 1 · scenario 1 of 3 · show the path you like.",
+        "Demonstration discarded. Press Start demonstration to record a new one.",
         "Demonstration recorded (4.2 s).",
-        "Learned from demonstration 3 (path). The new plan is shown.",
-        "Scenario scenario-2.",
-        "Executed at 2× real time: tracking error RMS 3.1 mm, max 7.9 mm.",
+        "Learned from your path demonstration. The robot's new plan is shown.",
+        "Scene switched to scenario-2.",
+        "The robot carried out its plan at 2× speed; it touched the obstacle.",
+        "The experimenter moved you on.",
         "Ready.",
     ],
 )

@@ -14,6 +14,7 @@ import pytest
 
 from app import ui_labels
 from app.client.exceptions import ActionRefusedError
+from app.client.gizmo import BROWSER_DRAG_RATE_HZ, drag_gizmo
 from app.client.headless import HeadlessClient
 from app.web.server import TeachingServer
 from planner import Trajectory, demonstrators, load_scenario
@@ -42,7 +43,8 @@ def test_a_participant_teaches_executes_and_rates_through_the_page(server):
         state = client.learn("velocity")
         plan_id = state["plan"]["id"]  # learning planned at once: the plan is on the page
         client.execute()
-        assert "tracking error RMS" in client.status()
+        assert client.status().startswith("The robot carried out its plan")
+        assert "rate what you just saw" in client.status()  # what to do next
         statements = client.pending_statements()
         assert len(statements) == 3
         conn = client.conn
@@ -93,10 +95,12 @@ def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
         conn = client.conn
         conn.set_value(conn.read(lambda m: m.find(ui_labels.START_DEMO, "Button")), True)
         conn.wait_for(lambda m: not m.find(ui_labels.STOP_DEMO, "Button").disabled, "recording to start", 30)
-        client._drag(
+        drag_gizmo(
+            conn,
             np.array([load_scenario("scenario-1").start + [0.02 * k, 0, 0.01 * k] for k in range(5)]),
             0.3,
             conn.read(lambda m: m.effective_node(ui_labels.HANDLE_NODE).owner),
+            BROWSER_DRAG_RATE_HZ,
         )
     # the tab is gone mid-recording; the server drops its arm and nothing was stored
     deadline = time.time() + 10
@@ -120,7 +124,8 @@ def test_each_tab_has_its_own_arm_and_scene(server):
         assert a.state()["step"] == "e1-scenario-1-path" and b.state()["step"] == "familiarisation"
         arms = {p.session.participant: p.arm for p in server.participants.values() if p.session is not None}
         start = load_scenario("scenario-1").start
-        a._drag(np.array([start + [0.0, -0.01 * k, 0.01 * k] for k in range(10)]), 0.5, owner_a)  # feel the arm
+        points = np.array([start + [0.0, -0.01 * k, 0.01 * k] for k in range(10)])
+        drag_gizmo(a.conn, points, 0.5, owner_a, BROWSER_DRAG_RATE_HZ)  # feel the arm
         deadline = time.time() + 10
         while arms["T-one"].mode != "hold" and time.time() < deadline:
             time.sleep(0.05)

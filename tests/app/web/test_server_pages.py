@@ -1,5 +1,5 @@
 """Study pages and scene editing over viser's protocol: NASA-TLX after a resume, live re-plan while
-dragging the obstacle, the velocity drag, and the experimenter's export."""
+dragging the obstacle (in the experimenter's free play), the velocity drag."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ import numpy as np
 from viser import _messages
 
 from app import ui_labels
-from app.client.connection import ViserConnection
 from app.client.headless import HeadlessClient
 from app.domain.session import TeachingSession
 from planner import load_scenario
@@ -58,17 +57,14 @@ def test_a_velocity_demonstration_drags_along_the_line_only(server):
     assert across.max() < 0.02  # stiff across the line: the recorded path stayed on it
 
 
-def _sign_in_free(url: str, pid: str) -> HeadlessClient:
-    client = HeadlessClient(url, pid, timeout=60)
-    client.conn = ViserConnection(url, timeout=60).open()
-    box = client.conn.wait_for(lambda m: m.candidates(ui_labels.FREE_PLAY), "the free-play checkbox")[0]
-    client.conn.set_value(box, True)
-    client.sign_in()
+def _sign_in_free(server, pid: str) -> HeadlessClient:
+    client = HeadlessClient(server.experimenter_url, pid, timeout=60, free_play=True)  # the experimenter's tab
+    client.connect()
     return client
 
 
 def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
-    client = _sign_in_free(server.url, "T-edit")
+    client = _sign_in_free(server, "T-edit")
     try:
         conn = client.conn
         plans: list[float] = []
@@ -113,19 +109,5 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
         )
         x = np.asarray(plan["trajectory"]["x"])
         assert np.linalg.norm(x - position, axis=1).min() > ctx.obstacle_radius  # clears the moved obstacle
-    finally:
-        client.close()
-
-
-def test_the_experimenter_exports_this_participants_tables(server):
-    client = _sign_in_free(server.url, "T-export")
-    try:
-        files: list = []
-        client.conn.add_listener(
-            lambda msg, t: files.append(msg) if isinstance(msg, _messages.FileTransferStartDownload) else None
-        )
-        client.conn.set_value(client.conn.read(lambda m: m.find(ui_labels.EXPORT, "Button")), True)
-        client.conn.wait_for(lambda m: "exported" in (m.status.latest or ""), "the export", 30)
-        assert files and files[0].filename == "prefteach-study.zip"
     finally:
         client.close()

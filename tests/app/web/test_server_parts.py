@@ -120,7 +120,11 @@ def test_serve_defaults_to_the_users_data_folder_and_refuses_bad_arguments(monke
 
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))
     assert default_db_path() == tmp_path / "prefteach" / "study.sqlite"
-    for argv, field in ((["--port", "70000"], "--port"), (["--scenario", "scenario-9"], "scenario")):
+    for argv, field in (
+        (["--port", "70000"], "--port"),
+        (["--scenario", "scenario-9"], "scenario"),
+        (["--experimenter-token", "short"], "--experimenter-token"),
+    ):
         with pytest.raises(SystemExit) as stop:
             main(["serve", "--db", str(tmp_path / "s.sqlite"), *argv])
         assert stop.value.code == 2 and field in capsys.readouterr().err

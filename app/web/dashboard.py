@@ -1,0 +1,150 @@
+"""The experimenter's tab: the dashboard (all participants, new IDs, skip a step, export) and free play.
+
+Only a tab that presented the experimenter secret gets one (:mod:`app.web.access`). The list is
+read from the study database every :data:`POLL_S` seconds (other tabs and other processes write
+it) and after each dashboard action; the actions run one at a time on the desk's own worker.
+"""
+
+from __future__ import annotations
+
+import threading
+import traceback
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+
+import viser
+
+from app import ui_labels
+from app.domain.exceptions import ProtocolError
+from app.domain.export import export_zip
+from app.domain.roster import create_ids, list_participants, skip_step
+from app.domain.store import Store
+from app.exceptions import expected_errors
+from app.web import wording
+from app.web.exceptions import ActionNotPossibleError
+from app.web.gui.dashboard import NOBODY, DashboardPanel
+
+POLL_S = 2.0
+EXPORT_NAME = "prefteach-study.zip"
+
+
+class ExperimenterDesk:
+    """The dashboard of one experimenter tab, in a tab group whose second tab (:attr:`free_play_tab`)
+    holds the sign-in for a free-play session.
+
+    ``online()`` names the participant IDs open in a tab now; ``moved_on(pid)`` is told after a skip,
+    so that participant's open tab can show its new step.
+
+    Example (the buttons call these methods on the desk's worker):
+        >>> desk = ExperimenterDesk(client, db_path, online=list, moved_on=print)
+        >>> desk.panel.prefix.value = "D"
+        >>> desk.create_ids()
+        'Created D01. Give each participant one ID: they type it at sign-in.'
+        >>> desk.refresh()   # as after every action, and every POLL_S seconds
+        >>> "| D01 | not signed in yet |" in desk.panel.table.content
+        True
+        >>> desk.export().startswith("Exported everyone's data")
+        True
+        >>> desk.close()
+    """
+
+    def __init__(
+        self,
+        client: viser.ClientHandle,
+        db_path: str,
+        *,
+        online: Callable[[], list[str]],
+        moved_on: Callable[[str], None],
+    ) -> None:
+        self.client, self.db_path = client, db_path
+        self._online, self._moved_on = online, moved_on
+        self._store = Store.open(db_path)
+        self._closed = threading.Event()
+        self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-desk-{client.client_id}")
+        tabs = client.gui.add_tab_group()
+        with tabs.add_tab(ui_labels.DASHBOARD_TAB):
+            self.panel = DashboardPanel(client.gui)
+        self.free_play_tab = tabs.add_tab(ui_labels.FREE_PLAY_TAB)
+        for button, action in (
+            (self.panel.create, self.create_ids),
+            (self.panel.skip, self.skip),
+            (self.panel.export, self.export),
+        ):
+            button.on_click(self._clicker(action, str(button.label)))
+        self.refresh()
+        self._poller = threading.Thread(target=self._poll, name=f"prefteach-desk-poll-{client.client_id}", daemon=True)
+        self._poller.start()
+
+    # ---- actions (each returns the dashboard message) -------------------------------------
+
+    def create_ids(self) -> str:
+        training = str(self.panel.training.value)
+        ids = create_ids(
+            self._store,
+            int(self.panel.count.value),
+            prefix=str(self.panel.prefix.value),
+            training_scenario=None if training == ui_labels.TRAINING_ALTERNATE else training,
+        )
+        return f"Created {', '.join(ids)}. Give each participant one ID: they type it at sign-in."
+
+    def skip(self) -> str:
+        who = str(self.panel.skip_who.value)
+        if who == NOBODY:
+            raise ActionNotPossibleError("choose a participant who has signed in")
+        try:
+            state = skip_step(self.db_path, who)
+        except ProtocolError:
+            raise ActionNotPossibleError(
+                f"{who}'s step ends with their own demonstration, so it cannot be skipped"
+            ) from None
+        self._moved_on(who)
+        return f"Moved {who} on. {who} is now at {wording.progress(state).lower()}: {wording.step_title(state)}."
+
+    def export(self) -> str:
+        content = export_zip(self.db_path)
+        self.client.send_file_download(EXPORT_NAME, content)
+        count = len(list_participants(self._store))
+        return f"Exported everyone's data ({count} IDs) as {EXPORT_NAME}: one CSV file per table."
+
+    # ---- plumbing -------------------------------------------------------------------------
+
+    def refresh(self) -> None:
+        """Read the list afresh and redraw it."""
+        self.panel.show(list_participants(self._store), self._online())
+
+    def _clicker(self, action: Callable[[], str], title: str) -> Callable:
+        async def clicked(_event: viser.GuiEvent) -> None:  # async: clicks are queued in the order they came
+            if not self._closed.is_set():
+                self._worker.submit(self._run, action, title)
+
+        return clicked
+
+    def _run(self, action: Callable[[], str], title: str) -> None:
+        try:
+            message = action()
+        except expected_errors() as exc:
+            message = ui_labels.refused(title, exc)
+        except Exception as exc:  # noqa: BLE001 - a bug must not take the dashboard down
+            traceback.print_exc()
+            message = ui_labels.failed_unexpectedly(title, exc)
+        if self._closed.is_set():
+            return
+        try:
+            self.refresh()
+        except Exception:  # noqa: BLE001 - keep the page; the log has the traceback
+            traceback.print_exc()
+        self.panel.say(message)
+
+    def _poll(self) -> None:
+        while not self._closed.wait(POLL_S):
+            try:
+                self.refresh()
+            except Exception:  # noqa: BLE001 - a failed poll is retried at the next one
+                if not self._closed.is_set():
+                    traceback.print_exc()
+
+    def close(self) -> None:
+        """Stop polling and the worker and close the database connection (without waiting: called on disconnect)."""
+        self._closed.set()
+        self._worker.shutdown(wait=False, cancel_futures=True)
+        self._store.close()

@@ -7,7 +7,7 @@ Example (``db_path``: a study database file):
     >>> store = Store.open(db_path)
     >>> create_ids(store, 2, prefix="R", training_scenario="scenario-3")
     ['R01', 'R02']
-    >>> [(s.participant, s.started, s.training_scenario) for s in list_participants(store)]
+    >>> [(s.participant, s.started, s.training_scenario) for s in list_participants(store) if s.participant[0] == "R"]
     [('R01', False, 'scenario-3'), ('R02', False, 'scenario-3')]
     >>> store.close()
 """

@@ -117,7 +117,7 @@ _PAGE = "**"
 
 
 def signed_in(participant: str) -> str:
-    """The Status after a sign-in: the client waits for exactly this before its first action."""
+    """How the Status after a sign-in starts (what to do next follows): the client waits for it."""
     return f"Signed in as {participant}."
 
 

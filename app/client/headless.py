@@ -123,7 +123,9 @@ class HeadlessClient:
         self._press_and_wait(
             "sign-in",
             ui_labels.SIGN_IN,
-            lambda m: (m.state or {}).get("participant") == self.participant and m.status.latest == signed_in,
+            lambda m: (
+                (m.state or {}).get("participant") == self.participant and (m.status.latest or "").startswith(signed_in)
+            ),
         )
         conn.wait_for(
             lambda m: not m.busy() and m.effective_node(ui_labels.HANDLE_NODE) is not None, "the teaching scene"

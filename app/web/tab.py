@@ -200,7 +200,7 @@ class ParticipantTab:
         self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
         self._wire()
         self.refresh()
-        return ui_labels.signed_in(session.participant)
+        return wording.joined(ui_labels.signed_in(session.participant), wording.what_now(self.state))
 
     def _claim(self, text: str) -> str:
         """The participant ID, once this tab may open it: a known one if required, and not open elsewhere."""

@@ -104,7 +104,7 @@ def what_now(state: dict[str, Any]) -> str:
     if kind == "ground-truth":
         needed = done.get("ground_truth_needed", GROUND_TRUTH_PER_SCENARIO)
         return f"Press Start demonstration for demonstration {done.get('ground_truth', 0) + 1} of {needed}."
-    if "plan" in allowed and not has_plan and kind != "free":
+    if kind == "review" and "plan" in allowed and not has_plan:
         return "Press Plan to see the robot's plan."
     return instructions(state) if kind != "free" else ""
 

@@ -17,6 +17,7 @@ from app import ui_labels
 from app.web.gui.assets import help_text, tlx_scales
 
 TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper form)
+SIGN_IN_FIRST = "**Welcome.** Enter your participant ID on the page in the middle and press **Sign in** to begin."
 
 
 class _Page:
@@ -55,6 +56,8 @@ class SignInPage(_Page):
 
     def __post_init__(self) -> None:
         self.free_play: viser.GuiCheckboxHandle | None = None
+        # the side panel says what to do too: an empty one would show viser's own server controls
+        self.placeholder = None if self.experimenter else self.gui.add_markdown(SIGN_IN_FIRST)
         self.modal = None if self.experimenter else self.gui.add_modal("prefteach — teaching study")
         self.folder = self.gui.add_folder("Sign in") if self.experimenter else None
         with self.modal or self.folder or contextlib.nullcontext():
@@ -73,10 +76,10 @@ class SignInPage(_Page):
         self.on_sign_in(self.participant.value, bool(self.free_play is not None and self.free_play.value))
 
     def close(self) -> None:
-        if self.folder is not None:
-            self.folder.remove()
-        else:
-            super().close()
+        for element in (self.folder, self.placeholder):
+            if element is not None:
+                element.remove()
+        super().close()
 
 
 @dataclass

@@ -86,6 +86,34 @@ def test_camera_sees_start_goal_and_obstacle_from_across_the_table():
     assert look_at[1] > np.mean([ctx.start[1], ctx.goal[1], ctx.obstacle_center[1]])
 
 
+def _pixel(point, position, look_at, width, height, fov_deg=75.0):
+    """Where the browser draws ``point``: viser's camera (75° vertical field of view, z up) over the whole page."""
+    forward = (look_at - position) / np.linalg.norm(look_at - position)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    d = np.asarray(point) - position
+    t = np.tan(np.radians(fov_deg) / 2)
+    return (
+        width / 2 + (d @ right) / (d @ forward) / (t * width / height) * width / 2,
+        height / 2 - (d @ up) / (d @ forward) / t * height / 2,
+    )
+
+
+@pytest.mark.parametrize("scenario", ["scenario-1", "scenario-2", "scenario-3"])
+@pytest.mark.parametrize(("width", "height"), [(1024, 700), (1280, 800)])
+def test_the_camera_frames_start_goal_and_the_whole_obstacle_left_of_the_panel(scenario, width, height):
+    # the model above puts scenario-1's goal marker at (248, 402) px in a 1280×800 page, as the screenshot shows it
+    ctx = load_scenario(scenario)
+    position, look_at = camera_pose(ctx)
+    panel = 24 * 16  # control_width="large": 24 em
+    r = ctx.obstacle_radius
+    rim = [ctx.obstacle_center + r * np.array(v) for v in np.vstack([np.eye(3), -np.eye(3)])]
+    for point in [ctx.start, ctx.goal, *rim]:
+        x, y = _pixel(point, position, look_at, width, height)
+        assert 20 < x < width - panel - 20 and 20 < y < height - 20, (point, x, y)
+
+
 def test_likert_labels_round_trip():
     label = ui_labels.likert_label("The robot accomplished the task well", "5")
     assert label != "The robot accomplished the task well"

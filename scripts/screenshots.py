@@ -99,7 +99,7 @@ def take(out: Path) -> list[Path]:
                 _wait_status(page, ui_labels.STATUS, ui_labels.signed_in("P01"))
                 page.get_by_role("button", name=ui_labels.CONTINUE).click()
                 _wait_status(page, ui_labels.STATUS, "Step 1 of 13 done")
-                shot(page, "2-step.png")
+                shot(page, "2-step.png")  # P01's tab stays open: the dashboard shows it as open
 
                 likert = browser.new_page(viewport=VIEWPORT)
                 likert.goto(server.url)
@@ -111,11 +111,12 @@ def take(out: Path) -> list[Path]:
                 ).last
                 first.get_by_role("button", name="6", exact=True).click(timeout=WAIT_MS)
                 shot(likert, "3-likert.png")
+                likert.close()
 
                 desk = browser.new_page(viewport=VIEWPORT)
                 desk.goto(server.experimenter_url)
                 _row(desk, ui_labels.NEW_IDS_COUNT).locator("input").fill("3", timeout=WAIT_MS)
-                desk.get_by_role("button", name=ui_labels.CREATE_IDS).click()
+                desk.get_by_role("button", name=ui_labels.CREATE_IDS).click(timeout=WAIT_MS)
                 desk.get_by_text("Created P03, P04, P05").wait_for(timeout=WAIT_MS)
                 shot(desk, "4-dashboard.png")
             finally:

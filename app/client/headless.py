@@ -42,8 +42,8 @@ class HeadlessClient:
     """A participant session driven over viser's protocol (see the module docstring).
 
     ``speed`` scales demonstration time (5 plays a 10 s demonstration in 2 s);
-    ``timeout`` (s) bounds each wait for the server; ``free_play`` signs in without the protocol,
-    which only the experimenter's tab offers: ``url`` must then be the experimenter link.
+    ``timeout`` (s) bounds each wait for the server; ``free_play`` signs in without the protocol
+    (only the experimenter link offers it).
 
     Example (``server_url``: a running ``prefteach serve``):
         >>> with HeadlessClient(server_url, "HC01") as client:   # a study participant: familiarisation first
@@ -119,13 +119,11 @@ class HeadlessClient:
             )
             conn.set_value(checkbox, True)
         # the sign-in's own Status must have arrived, or it would read as the answer to the next action
-        signed_in = ui_labels.signed_in(self.participant)
+        signed_in, me = ui_labels.signed_in(self.participant), self.participant
         self._press_and_wait(
             "sign-in",
             ui_labels.SIGN_IN,
-            lambda m: (
-                (m.state or {}).get("participant") == self.participant and (m.status.latest or "").startswith(signed_in)
-            ),
+            lambda m: (m.state or {}).get("participant") == me and (m.status.latest or "").startswith(signed_in),
         )
         conn.wait_for(
             lambda m: not m.busy() and m.effective_node(ui_labels.HANDLE_NODE) is not None, "the teaching scene"

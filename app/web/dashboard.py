@@ -102,7 +102,7 @@ class ExperimenterDesk:
 
     def export(self) -> str:
         content = export_zip(self.db_path)
-        self.client.send_file_download(EXPORT_NAME, content)
+        self.client.send_file_download(EXPORT_NAME, content, save_immediately=True)  # the browser saves it
         count = len(list_participants(self._store))
         return f"Exported everyone's data ({count} IDs) as {EXPORT_NAME}: one CSV file per table."
 

@@ -12,6 +12,9 @@
 - ``optimality``: per feature set, the optimiser's J against the grid reference on the three
   scenarios for two learned weights; ``gap`` = (J_grid − J_opt)/|J_grid| (negative: the optimiser
   beat the grid, as it does between grid points) and ``shortfall`` as in ``global_optimality``.
+- ``corrections``: ten successive fresh demonstrations per synthetic person (planner.corrections),
+  for the default (projected) learner and the paper's rule side by side: side flips, the largest
+  error rise above the best so far, the plans in the other scenarios afterwards.
 - ``acceptance``: learn in scenario 1 from the mean of four demonstrations of each synthetic
   demonstrator, plan in all three scenarios; worst distance error, closest-approach height and
   clearance errors, side kept, near/far speed ratios, the least clearance of the whole carried tool
@@ -33,8 +36,9 @@ from planner import metrics
 from planner.arm import ARM
 from planner.bench_cases import BenchCase, random_cases, study_cases
 from planner.context import Context, load_scenario, scenario_names
+from planner.corrections import run_corrections
 from planner.demonstrators import PRESETS, mean_demonstration
-from planner.learning import learn
+from planner.learning import DEFAULT_LEARNER, learn
 from planner.local_solve import combined_function
 from planner.objective import casadi_functions
 from planner.optimality import MISS, REFERENCE_SPACING, grid_optimum
@@ -82,6 +86,8 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
         out["acceptance"][feature_set] = {
             name: _acceptance(contexts, learned[name], truths[name], name) for name in presets
         }
+    _log("planner: corrections (10 fresh demonstrations per synthetic person, both learners)")
+    out["corrections"] = run_corrections(quick)
     planning, optimal = out["planning"], out["global_optimality"]
     out["summary"] = {
         "plan_median_ms": out["plan_ms"]["rbf"]["median"],
@@ -100,6 +106,9 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
             f"plan p90 <= {TARGET_P90_MS:.0f} ms": planning["p90_ms"] <= TARGET_P90_MS,
             f"0 of {optimal['cases']} cases > {100 * MISS:.1f} % below the {100 * spacing:.0f} cm grid": (
                 optimal["misses"] == 0
+            ),
+            "corrections: the default learner keeps every side and rises <= 0.02": (
+                out["corrections"]["summary"][DEFAULT_LEARNER]["ok"]
             ),
         },
     }

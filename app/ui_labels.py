@@ -104,6 +104,7 @@ CREATE_IDS = "Create participant IDs"
 SKIP_WHO = "Participant to move on"  # dropdown of signed-in participants
 SKIP_STEP = "Skip their current step"
 EXPORT_ALL = "Export all participants' data"  # downloads prefteach-study.zip: every table as CSV
+RUN_ANALYSIS = "Run the analysis"  # downloads prefteach-analysis.zip: report.md, figures, statistics as CSV
 INVALID_LINK = "This experimenter link is not valid"  # title of the only page a wrong secret gets
 
 

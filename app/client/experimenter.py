@@ -95,13 +95,20 @@ class ExperimenterClient:
 
     def export(self) -> bytes:
         """Press the export button; the zip file the dashboard sends (every participant's CSV tables)."""
+        return self._download(ui_labels.EXPORT_ALL, "the export")
+
+    def analyze(self) -> bytes:
+        """Press "Run the analysis"; the zip file the dashboard sends (report.md, figures, statistics)."""
+        return self._download(ui_labels.RUN_ANALYSIS, "the analysis")
+
+    def _download(self, button: str, what: str) -> bytes:
         with self._files_cond:
             known = set(self._files)
-        self._press(ui_labels.EXPORT_ALL, lambda m: True)
+        self._press(button, lambda m: True)
         with self._files_cond:
-            done = self._files_cond.wait_for(lambda: any(self._complete(u) for u in set(self._files) - known), 60.0)
+            done = self._files_cond.wait_for(lambda: any(self._complete(u) for u in set(self._files) - known), 120.0)
             if not done:
-                raise ConnectionLostError("the export's file did not arrive")
+                raise ConnectionLostError(f"{what}'s file did not arrive")
             uuid = next(u for u in set(self._files) - known if self._complete(u))
             return b"".join(self._files[uuid]["parts"][i] for i in range(self._files[uuid]["count"]))
 

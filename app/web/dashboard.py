@@ -7,14 +7,20 @@ it) and after each dashboard action; the actions run one at a time on the desk's
 
 from __future__ import annotations
 
+import io
+import tempfile
 import threading
 import traceback
+import zipfile
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import viser
 
 from app import ui_labels
+from app.domain.analysis.output import write_analysis
+from app.domain.analysis.study import analyse_study
 from app.domain.exceptions import ProtocolError
 from app.domain.export import export_zip
 from app.domain.roster import create_ids, list_participants, skip_step
@@ -26,6 +32,7 @@ from app.web.gui.dashboard import NOBODY, DashboardPanel
 
 POLL_S = 2.0
 EXPORT_NAME = "prefteach-study.zip"
+ANALYSIS_NAME = "prefteach-analysis.zip"
 
 
 class ExperimenterDesk:
@@ -69,6 +76,7 @@ class ExperimenterDesk:
             (self.panel.create, self.create_ids),
             (self.panel.skip, self.skip),
             (self.panel.export, self.export),
+            (self.panel.analyze, self.analyze),
         ):
             button.on_click(self._clicker(action, str(button.label)))
         self.refresh()
@@ -105,6 +113,23 @@ class ExperimenterDesk:
         self.client.send_file_download(EXPORT_NAME, content, save_immediately=True)  # the browser saves it
         count = len(list_participants(self._store))
         return f"Exported everyone's data ({count} IDs) as {EXPORT_NAME}: one CSV file per table."
+
+    def analyze(self) -> str:
+        # the domain's analysis, as prefteach analyze runs it; the database is only read
+        with tempfile.TemporaryDirectory(prefix="prefteach-analysis-") as out:
+            analysis = analyse_study(self.db_path)
+            write_analysis(analysis, out)
+            buffer = io.BytesIO()
+            with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as zf:
+                for path in sorted(Path(out).rglob("*")):
+                    if path.is_file():
+                        zf.write(path, str(path.relative_to(out)))
+        self.client.send_file_download(ANALYSIS_NAME, buffer.getvalue(), save_immediately=True)
+        cohort = analysis.cohort
+        return (
+            f"Analysed experiment 1 (n = {len(cohort.experiment1)}) and experiment 2 (n = {len(cohort.experiment2)}),"
+            f" {len(cohort.excluded)} exclusion(s): {ANALYSIS_NAME} holds report.md, the figures and the tables."
+        )
 
     # ---- plumbing -------------------------------------------------------------------------
 

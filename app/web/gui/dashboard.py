@@ -94,6 +94,10 @@ class DashboardPanel:
             ui_labels.EXPORT_ALL,
             hint="Every participant's tidy CSV tables as prefteach-study.zip (as prefteach export)",
         )
+        self.analyze = g.add_button(
+            ui_labels.RUN_ANALYSIS,
+            hint="The paper's Results from everyone who finished a part (as prefteach analyze): prefteach-analysis.zip",
+        )
         with g.add_folder("Help", expand_by_default=False):
             g.add_markdown(help_text("experimenter"))
 

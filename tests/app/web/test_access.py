@@ -33,6 +33,7 @@ EXPERIMENTER_LABELS = {
     ui_labels.SKIP_WHO,
     ui_labels.SKIP_STEP,
     ui_labels.EXPORT_ALL,
+    ui_labels.RUN_ANALYSIS,
 }
 
 
@@ -136,3 +137,15 @@ def test_a_server_can_require_the_ids_the_experimenter_created(tmp_path):
             assert client.state()["participant"] == pid == "P01"
     finally:
         strict.stop()
+
+
+def test_the_experimenter_runs_the_analysis_and_downloads_its_report(server):
+    with HeadlessClient(server.url, "acc-dora", timeout=60):
+        with ExperimenterClient(server.experimenter_url, timeout=120) as desk:
+            archive = zipfile.ZipFile(io.BytesIO(desk.analyze()))
+    names = archive.namelist()
+    assert "report.md" in names and "analysis.json" in names and any(n.endswith(".png") for n in names)
+    result = json.loads(archive.read("analysis.json"))
+    # nobody here finished an experiment: each signed-in participant is listed as left out, with a reason
+    assert result["participants"]["total"] >= 1
+    assert "acc-dora" in {e["participant"] for e in result["participants"]["excluded"]}

@@ -9,11 +9,13 @@ module does not import the analysis code, so the two are independent computation
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
 import json
 import math
 import os
+import sqlite3
 import subprocess
 import sys
 import time
@@ -81,7 +83,8 @@ def study(tmp_path_factory):
             )
         ]
         try:
-            with HeadlessClient(server.url, "free-1", free_play=True) as client:  # free play: in neither part
+            # free play is the experimenter's: in neither part of the analysis
+            with HeadlessClient(server.experimenter_url, "free-1", free_play=True) as client:
                 client.plan()
             for pilot in pilots:
                 out, err = pilot.communicate(timeout=900)
@@ -329,7 +332,7 @@ def _recompute(tables, db: Path) -> dict[str, Any]:
     ]
     study = [r for r in tables["participants"] if r["mode"] == "study"]
     return {
-        "database": {"path": str(db), "schema_version": 2},
+        "database": {"path": str(db), "schema_version": _user_version(db)},
         "participants": {
             "total": len(tables["participants"]),
             "study": len(study),
@@ -412,3 +415,9 @@ def test_report_figures_and_tables_are_written(study):
 def test_the_database_was_not_modified(study):
     assert study["unchanged"]
     assert not [p for p in os.listdir(study["db"].parent) if p.endswith(".bak")]
+
+
+def _user_version(db: Any) -> int:
+    """The database's schema version as SQLite itself reports it (read-only)."""
+    with contextlib.closing(sqlite3.connect(f"file:{db}?mode=ro", uri=True)) as conn:
+        return int(conn.execute("PRAGMA user_version").fetchone()[0])

@@ -13,6 +13,7 @@ from app.domain.exceptions import (
     ExecutionFailedError,
     InvalidSessionInputError,
     LearningFailedError,
+    PlanningFailedError,
     ProtocolError,
     StoreError,
     UnknownTrajectoryError,
@@ -207,14 +208,14 @@ def test_the_experimenter_can_skip_an_unfinished_review_but_not_a_demonstration(
     _refused(other, lambda: other.advance(force=True), ProtocolError, "step 'e1-scenario-1-path': cannot advance now")
 
 
-def test_a_plan_the_arm_cannot_reach_is_a_clear_error_and_stays_shown(tmp_path):
+def test_a_task_the_arm_cannot_reach_is_refused_at_planning_with_a_clear_error(tmp_path):
     s = TeachingSession.open(str(tmp_path / "s.db"), "dev", mode="free")  # the real simulated arm
     far = {**load_scenario("scenario-1").to_dict(), "goal": [0.95, -0.5, 0.32], "name": "far goal"}
     s.set_scenario(far)
-    plan = s.plan()
-    _refused(s, s.execute, ExecutionFailedError, f"^the arm could not execute plan {plan['id']}: .*reach")
-    assert s.state()["plan"]["id"] == plan["id"]
-    failures = s._store.rows("SELECT kind FROM events WHERE participant = 'dev' AND kind = 'execution_failed'")
+    # the planner refuses it before anything is planned or executed, naming the goal and the reach
+    _refused(s, s.plan, PlanningFailedError, r"^no plan in this scene: goal: \(0\.950, -0\.500, 0\.320\).*reach")
+    assert s.state()["plan"] is None
+    failures = s._store.rows("SELECT kind FROM events WHERE participant = 'dev' AND kind = 'plan_failed'")
     assert len(failures) == 1
 
 

@@ -43,7 +43,7 @@ def test_a_participant_teaches_executes_and_rates_through_the_page(server):
         state = client.learn("velocity")
         plan_id = state["plan"]["id"]  # learning planned at once: the plan is on the page
         client.execute()
-        assert "tracking error RMS" in client.status()
+        assert client.status().startswith("The robot carried out its plan")  # its tracking error: the experimenter's
         statements = client.pending_statements()
         assert len(statements) == 3
         conn = client.conn

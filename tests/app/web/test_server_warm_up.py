@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 from app.web.server import TeachingServer
+from planner.local_solve import combined_function
 from planner.objective import casadi_functions
 
 
 def test_server_start_warms_up_the_planner(tmp_path):
     casadi_functions.cache_clear()  # as in a fresh process: nothing built yet
+    combined_function.cache_clear()  # (built from casadi_functions, so it must go too)
     server = TeachingServer(tmp_path / "study.sqlite", port=0)
     try:
         assert server.warmed_up.wait(timeout=120)
-        assert casadi_functions.cache_info().currsize >= 1  # built without any participant planning
+        # built without any participant planning
+        assert casadi_functions.cache_info().currsize >= 1 and combined_function.cache_info().currsize >= 1
     finally:
         server.stop()

@@ -8,10 +8,14 @@ all refined at once by a compass search on an exact-penalty merit. Local
 re-planning (``warm_start``). The answer is the best feasible end; every one is checked by
 :func:`planner.objective.evaluate_candidates`.
 
-Why ``N_EXACT`` = 2: the refinement ranks basins to within the screen's error (≈ 1e-2 of J), so the
-winner is the first or second candidate in every case measured (``prefteach bench``); a third
-solve found nothing better over 160 random cases. ``DISTINCT`` = 1 cm: two refined candidates
-closer than that have climbed into the same basin.
+Why ``N_EXACT`` = 2, ``N_TIES`` = 2, ``TIE`` = 3 %: the refinement ranks basins to within the
+screen's error (≈ 1e-2 of J), and many refined candidates climb into one basin. So the best
+candidate is solved, then the next ones not within ``DISTINCT`` = 1 cm of a solved seed or
+``SAME_BASIN`` = 3 cm of a solved end (the same basin, measured), up to two; up to two more while a
+candidate's merit is within 3 % of J's lattice spread of the best (near-ties the screen cannot
+order: on a flat landscape, four basins 0.014–0.031 apart, the winner ranked fourth). Over the 160
+development cases and the bench's five former misses this finds every best basin, at 3.4 solves
+on average.
 """
 
 from __future__ import annotations
@@ -85,6 +89,9 @@ class SearchRegion:
 DEFAULT_REGION = SearchRegion()
 N_EXACT = 2  # exact local solves from the refined candidates (module doc)
 DISTINCT = 0.01  # m (module doc)
+SAME_BASIN = 0.03  # m (module doc)
+N_TIES = 2  # extra exact solves for near-ties (module doc)
+TIE = 0.03  # share of J's spread over the lattice (module doc)
 
 
 @dataclass(frozen=True)
@@ -98,7 +105,7 @@ class PathSolution:
     Example:
         >>> from planner import load_scenario
         >>> sol = optimize_path(load_scenario("scenario-1"), Weights())
-        >>> sol.waypoint.shape, sol.local_solves <= N_EXACT
+        >>> sol.waypoint.shape, sol.local_solves <= N_EXACT + N_TIES
         ((3,), True)
     """
 
@@ -124,23 +131,30 @@ def optimize_path(
     require_reachable(context)
     _check_ends_clear(context)
     found = search(context, weights, region, spacing)
-    seeds: list[FloatArray] = []
+    queue: list[FloatArray] = list(found.waypoints)
     if warm_start is not None:
-        seeds.append(as_array(np.ravel(np.asarray(warm_start, dtype=object)), "warm_start", (3,), InvalidInputError))
-    for candidate in found.waypoints:
-        if len(seeds) >= N_EXACT + (warm_start is not None):
+        queue.insert(0, as_array(np.ravel(np.asarray(warm_start, dtype=object)), "warm_start", (3,), InvalidInputError))
+    solves = N_EXACT + (warm_start is not None)
+    # near-ties: candidates within TIE of the best merit (as a share of J's spread over the lattice)
+    # get up to N_TIES more solves, since the screen cannot order basins that close
+    tie = found.merit[0] - TIE * (found.merit[0] - found.lattice_median) if found.merit.size else np.inf
+    merits = [np.inf] * (len(queue) - len(found.merit)) + list(found.merit)
+    seen: list[tuple[FloatArray, float]] = []  # (point, radius): solved seeds and their ends
+    best_w, best_v, n = np.zeros(3), -np.inf, 0
+    for seed, merit in zip(queue, merits, strict=True):
+        if n >= solves + N_TIES or (n >= solves and merit < tie):
             break
-        if all(np.linalg.norm(candidate - s) >= DISTINCT for s in seeds):
-            seeds.append(candidate)
-    best_w, best_v = np.zeros(3), -np.inf
-    for seed in seeds:
+        if any(np.linalg.norm(seed - q) < r for q, r in seen):
+            continue  # in a basin already solved
         end = solve_local(context, weights, region, seed)
+        n += 1
+        seen += [(seed, DISTINCT), (end.waypoint, SAME_BASIN)]
         if end.value > best_v:
             best_w, best_v = end.waypoint, end.value
     grid_value = float(found.value[0]) if found.value.size else -np.inf
     if not np.isfinite(best_v):  # every end failed the exact check: rank the lattice exactly instead
         best_w, best_v = _exact_lattice_best(context, weights, region, spacing)
-    return PathSolution(best_w, best_v, grid_value, len(seeds), found.screened)
+    return PathSolution(best_w, best_v, grid_value, n, found.screened)
 
 
 def _exact_lattice_best(

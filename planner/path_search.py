@@ -19,15 +19,15 @@ the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.
    h/2, move to the best if it improves, up to ``POLLS`` times, halve the step, ``LEVELS`` times
    (to h/32 ≈ 2 mm). A seed in a narrow basin climbs into it here; the exact solve then polishes.
 
-Values the paper leaves open, tested in tests/planner/test_path_search.py and, against a 2 cm grid
-over ≥ 200 random cases, by ``prefteach bench``: h = 6 cm (at 8 cm the refinement missed the best
-basin in 7 of 20 hard cases, at 6 cm in none of them), 3 + 2 seeds per class (fewer missed basins
-whose lattice value ranks low), μ = 1e4 /m² (the merit's maximiser lies ≈ slope/2μ ≈ 0.3 mm past a
-boundary J climbs into at ≈ 5 /m; an exact penalty μ·min(margin, 0) made the compass stall where the
-boundary runs diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip), 5
-levels × 2 polls (6 × 4 found nothing more over 160 random cases), s = 10 /m for the near seeds
-(ranked by M, a point 3 cm past the rim of the best basin lost to shallow violations of poor ones;
-ranked by J alone, to deep ones).
+Values the paper leaves open, tested in tests/planner/test_global_optimality.py and, against a 2 cm
+grid over ≥ 200 random cases, by ``prefteach bench``: h = 6 cm (at 8 cm the refinement missed the
+best basin in 7 of 20 hard cases, at 6 cm in none of them); 5 + 3 seeds per class (with 3 + 2 the
+bench's 242 cases missed four basins whose lattice values rank low); μ = 1e4 /m² (the merit's
+maximiser lies ≈ slope/2μ ≈ 0.3 mm past a boundary J climbs into at ≈ 5 /m; an exact penalty
+μ·min(margin, 0) made the compass stall where the boundary runs diagonally to the axes and misrank
+basins 2 % apart; 1e3 let one optimum slip); 5 levels × 2 polls (6 × 4 found nothing more over 160
+random cases); s = 10 /m for the near seeds (ranked by M, a point 3 cm past the rim of the best
+basin lost to shallow violations of poor ones; ranked by J alone, to deep ones).
 
 Known limit: the lattice decides which narrow basins get a seed. Over the 160 cases a 5.5 cm
 lattice missed 5 that the 6 cm one finds; a lattice adapted to the path's sensitivity (finer
@@ -59,8 +59,8 @@ if TYPE_CHECKING:
 
 GRID_SPACING = 0.06  # m (module doc)
 PENALTY = 1e4  # μ, 1/m² (module doc)
-FEASIBLE_SEEDS = 3  # per passing class
-NEAR_SEEDS = 2  # per passing class, within one step of feasibility
+FEASIBLE_SEEDS = 5  # per passing class
+NEAR_SEEDS = 3  # per passing class, within one step of feasibility
 NEAR_SLOPE = 10.0  # 1/m: J's typical slope into a boundary it climbs into (module doc)
 LEVELS = 5  # halvings of the compass step: h/2 … h/32 (≈ 2 mm)
 POLLS = 2  # moves per level at most
@@ -74,7 +74,7 @@ class SearchResult:
     """Refined candidates (K×3, m) best merit first, their screened merit and J, and the lattice size.
 
     Example:
-        >>> r = SearchResult(np.zeros((1, 3)), np.zeros(1), np.zeros(1), 800, 300)
+        >>> r = SearchResult(np.zeros((1, 3)), np.zeros(1), np.zeros(1), 800, 300, -1.0)
         >>> r.screened
         1100
     """
@@ -84,6 +84,7 @@ class SearchResult:
     value: FloatArray
     lattice_points: int
     refinement_points: int
+    lattice_median: float = 0.0  # the median screened J over the lattice: the landscape's scale
 
     @property
     def screened(self) -> int:
@@ -105,7 +106,7 @@ def search(context: Context, weights: Weights, region: SearchRegion, spacing: fl
     x, found, polled = _compass(screen, region, grid[seeds], spacing)
     merit = found.merit(PENALTY)
     order = np.argsort(-merit)
-    return SearchResult(x[order], merit[order], found.value[order], len(grid), polled)
+    return SearchResult(x[order], merit[order], found.value[order], len(grid), polled, float(np.median(screened.value)))
 
 
 def _seeds(inside: BoolArray, screened: Screened, spacing: float) -> IntArray:

@@ -32,7 +32,7 @@ from planner.arm import ARM
 from planner.context import Context, load_scenario, scenario_names
 from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
 from planner.exceptions import InvalidContextError
-from planner.learning import learn
+from planner.learning import DEFAULT_LEARNER, learn
 from planner.reach import GRIPPER_DOWN_REACH
 from planner.tool import TOOL
 from planner.weights import Weights
@@ -91,8 +91,9 @@ def random_person(rng: np.random.Generator) -> Demonstrator:
     )
 
 
-def random_cases(n: int, seed: int = 0) -> list[BenchCase]:
-    """``n`` cases (module doc); case i depends on (seed, i) alone, so a prefix is a smaller sample."""
+def random_cases(n: int, seed: int = 0, learner: str = DEFAULT_LEARNER) -> list[BenchCase]:
+    """``n`` cases (module doc), weights learned with ``learner``; case i depends on (seed, i) alone,
+    so a prefix is a smaller sample."""
     out = []
     for i in range(n):
         rng = np.random.default_rng([seed, i])
@@ -101,7 +102,7 @@ def random_cases(n: int, seed: int = 0) -> list[BenchCase]:
         train = load_scenario(str(rng.choice(scenario_names()))) if rng.random() < 0.5 else random_scene(rng)
         weights = Weights(feature_set)
         for _ in range(int(rng.integers(1, 4))):
-            weights = learn(train, person.demonstrate(train, rng), weights)
+            weights = learn(train, person.demonstrate(train, rng), weights, learner=learner)
         label = f"{person.side} h={person.height_m:.2f} q={person.clearance_m:.3f}"
         out.append(BenchCase(random_scene(rng, f"random-{i}"), weights, label))
     return out

@@ -23,16 +23,6 @@ from pathlib import Path
 
 import numpy as np
 
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 WAIT_MS = 120_000
 VIEWPORT = {"width": 1280, "height": 800}
 
@@ -72,6 +62,7 @@ def take(out: Path) -> list[Path]:
 
     from app import ui_labels
     from app.web.server import TeachingServer
+    from tests.e2e.chromium import launch_chromium
 
     out.mkdir(parents=True, exist_ok=True)
     shots: list[Path] = []
@@ -82,7 +73,7 @@ def take(out: Path) -> list[Path]:
         server.warmed_up.wait(60)
         _to_the_likert_page(server.url, "P02")
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+            browser = launch_chromium(p)
             try:
 
                 def shot(page, name: str) -> None:

@@ -12,7 +12,6 @@ renders 2–3 frames per second, so every wait here is generous.
 from __future__ import annotations
 
 import io
-import shutil
 import sqlite3
 import zipfile
 
@@ -23,18 +22,9 @@ from app import ui_labels
 from app.web.arm_view import HANDLE_SCALE
 from app.web.server import TeachingServer
 from planner import load_scenario
+from tests.e2e.chromium import launch_chromium
 
 pytestmark = [pytest.mark.browser, pytest.mark.e2e]
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 WAIT_MS = 90_000
 
 # Screen point of a point given in the drag handle's own frame, through the page's camera.
@@ -120,11 +110,10 @@ def _scene_is_drawn(png: bytes) -> bool:
 def test_a_participant_takes_scenario_1_and_only_the_experimenter_link_opens_the_dashboard(server, tmp_path):
     from playwright.sync_api import sync_playwright
 
-    assert shutil.which(CHROMIUM), "Debian's chromium is missing: bash scripts/setup --browser installs it"
     ctx = load_scenario("scenario-1")
     experimenter_only = (ui_labels.FREE_PLAY, ui_labels.DASHBOARD_TAB, ui_labels.EXPORT_ALL, ui_labels.SKIP_STEP)
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        browser = launch_chromium(p)
         try:
             page = browser.new_page(viewport={"width": 1100, "height": 700})
             page.goto(server.url)

@@ -9,15 +9,12 @@ See :class:`ServerProcess` for an example (one start: it takes about 2 s).
 from __future__ import annotations
 
 import re
-import subprocess
 import sys
-import threading
-import time
 
-from app.client.exceptions import ClientError
+from app.client.child_process import ChildProcess
 
 
-class ServerProcess:
+class ServerProcess(ChildProcess):
     """``prefteach serve --port 0 --db DB`` as a subprocess; ``url`` once it listens (tests, bench).
 
     ``startup_s`` (s) bounds the wait for the "serving" line; ``log`` keeps the server's stderr;
@@ -41,52 +38,27 @@ class ServerProcess:
     ) -> None:
         self.db, self.port, self.startup_s = db, port, startup_s
         self.experimenter_token, self.extra = experimenter_token, extra
-        self.proc: subprocess.Popen | None = None
+        super().__init__()
         self.url = ""
         self.experimenter_url = ""
-        self.log: list[str] = []
 
     def start(self) -> ServerProcess:
         cmd = [sys.executable, "-m", "app.cli.main", "serve", "--port", str(self.port), "--db", self.db, *self.extra]
         if self.experimenter_token is not None:
             cmd += ["--experimenter-token", self.experimenter_token]
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, bufsize=1)
-        found = threading.Event()
         self.url = self.experimenter_url = ""
 
-        def read() -> None:
-            assert self.proc is not None and self.proc.stderr is not None
-            for line in self.proc.stderr:
-                self.log.append(line)
-                match = re.search(r"serving (http://[\d.]+:(\d+))", line)
-                if match and not self.url:
-                    self.url, self.port = match.group(1), int(match.group(2))
-                link = re.search(r"experimenter link (\S+)", line)
-                if link and not found.is_set():
-                    self.experimenter_url = link.group(1)
-                    found.set()
+        def ready(line: str) -> bool:  # the experimenter link is the last line printed at start
+            match = re.search(r"serving (http://[\d.]+:(\d+))", line)
+            if match and not self.url:
+                self.url, self.port = match.group(1), int(match.group(2))
+            link = re.search(r"experimenter link (\S+)", line)
+            if link:
+                self.experimenter_url = link.group(1)
+            return link is not None
 
-        threading.Thread(target=read, daemon=True).start()
-        deadline = time.monotonic() + self.startup_s
-        while not found.wait(0.2):
-            if self.proc.poll() is not None or time.monotonic() > deadline:
-                self.stop()
-                raise ClientError("prefteach serve did not start: " + "".join(self.log[-20:]))
+        self.spawn(cmd, ready, what="prefteach serve", timeout=self.startup_s, stderr=True)
         return self
-
-    def kill(self) -> None:
-        """SIGKILL: the server gets no chance to clean up (the fault test)."""
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait(10)
-
-    def stop(self) -> None:
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.kill()
 
     def __enter__(self) -> ServerProcess:
         return self.start()

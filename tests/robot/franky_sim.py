@@ -13,13 +13,13 @@ import contextlib
 import re
 import shutil
 import signal
-import subprocess
 import sys
-import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
+
+from app.client.child_process import ChildProcess
 
 READY = re.compile(r"Connect to the server using '([0-9.]+)'")
 
@@ -29,52 +29,27 @@ def _executable() -> str:
     return str(here) if here.exists() else (shutil.which("franky-sim") or "franky-sim")
 
 
-class FrankySimProcess:
-    """``franky-sim`` in its own process on ``host``; :meth:`start` waits until it serves."""
+class FrankySimProcess(ChildProcess):
+    """``franky-sim`` in its own process on ``host``; :meth:`start` waits until it serves.
+
+    :meth:`kill` makes the server vanish as a crashed controller or a pulled cable would; :meth:`stop`
+    interrupts it (SIGINT), the way franky-sim expects to be ended.
+    """
 
     def __init__(self, host: str | None = None) -> None:
+        super().__init__(stop_signal=signal.SIGINT)
         self.host = host or ""  # "": franky-sim picks one and prints it
-        self.proc: subprocess.Popen[str] | None = None
 
     def start(self, timeout: float = 60.0) -> FrankySimProcess:
-        self.proc = subprocess.Popen(
-            [_executable(), "--simulator", "mujoco", *(["--hostname", self.host] if self.host else [])],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT,
-            text=True,
-        )
-        lines: list[str] = []
-        done = threading.Event()
+        def ready(line: str) -> bool:
+            match = READY.search(line)
+            if match:
+                self.host = match.group(1)
+            return match is not None
 
-        def read() -> None:
-            assert self.proc is not None and self.proc.stdout is not None
-            for line in self.proc.stdout:
-                lines.append(line)
-                match = READY.search(line)
-                if match:
-                    self.host = match.group(1)
-                    done.set()
-            done.set()
-
-        threading.Thread(target=read, daemon=True).start()
-        if not done.wait(timeout) or not any(READY.search(line) for line in lines):
-            self.kill()
-            raise RuntimeError(f"franky-sim did not start on {self.host}: {''.join(lines)[-2000:]}")
+        cmd = [_executable(), "--simulator", "mujoco", *(["--hostname", self.host] if self.host else [])]
+        self.spawn(cmd, ready, what=f"franky-sim on {self.host or 'a loopback address'}", timeout=timeout)
         return self
-
-    def kill(self) -> None:
-        """SIGKILL: the server vanishes as a crashed controller or a pulled cable would."""
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait(10)
-
-    def stop(self) -> None:
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.kill()
 
 
 @contextlib.contextmanager

@@ -50,9 +50,14 @@ def read_json(path: str, what: str) -> Any:
         raise CommandError(f"cannot read {what} file {path!r}: {exc.strerror}") from None
 
 
+def add_json_flag(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--json``: stdout then holds that one JSON document alone; progress and logs go to stderr."""
+    parser.add_argument("--json", action="store_true", help=f"print {what} as one JSON document alone on stdout")
+
+
 def add_output_arguments(parser: argparse.ArgumentParser, what: str = "the result", out_note: str = "") -> None:
     """``--json`` and ``--out``, the two options :func:`write_output` serves."""
-    parser.add_argument("--json", action="store_true", help=f"print {what} as JSON alone on stdout")
+    add_json_flag(parser, what)
     parser.add_argument("--out", help=f"also write {what} JSON to this file{out_note}")
 
 

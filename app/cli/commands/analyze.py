@@ -6,6 +6,8 @@ import argparse
 import json
 import sys
 
+from app.cli.io import add_json_flag
+
 HELP = (
     "Compute the paper's Results (experiments 1 and 2) from a study database: "
     "report.md, PNG figures, tidy CSV tables; the database is only read."
@@ -15,7 +17,7 @@ HELP = (
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--db", required=True, help="the study's SQLite file (opened read-only, never migrated)")
     parser.add_argument("--out", required=True, help="folder for report.md, the figures and the CSV tables")
-    parser.add_argument("--json", action="store_true", help="print the analysis as one JSON object on stdout")
+    add_json_flag(parser, "the analysis")
 
 
 def run(args: argparse.Namespace) -> int:

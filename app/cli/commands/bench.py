@@ -12,7 +12,7 @@ import importlib
 import sys
 import time
 
-from app.cli.io import write_output
+from app.cli.io import add_output_arguments, write_output
 
 HELP = "Run the benchmarks (plan latency, optimality vs a dense grid, learning accuracy, robot and app figures)."
 PACKAGES = ("planner", "robot", "app")
@@ -23,8 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--only", choices=PACKAGES, action="append", help="run only this package's benchmarks (repeatable)"
     )
-    parser.add_argument("--json", action="store_true", help="print the results as JSON alone on stdout")
-    parser.add_argument("--out", help="also write the JSON results to this file")
+    add_output_arguments(parser, "the results")
 
 
 def run(args: argparse.Namespace) -> int:

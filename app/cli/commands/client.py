@@ -7,7 +7,7 @@ import json
 import sys
 from typing import Any
 
-from app.cli.io import read_json, write_output
+from app.cli.io import add_json_flag, read_json, write_output
 
 HELP = "Drive a running prefteach server as one participant, following a JSON script of steps."
 
@@ -37,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--url", required=True, help="server address, http://host:port or ws://host:port")
     parser.add_argument("--participant", required=True, help="participant ID to sign in with")
     parser.add_argument("--script", required=True, help='JSON list of steps, e.g. [{"plan": true}]')
-    parser.add_argument("--json", action="store_true", help="print the results as one JSON document on stdout")
+    add_json_flag(parser, "the results")
     parser.add_argument(
         "--timeout", type=float, default=60.0, help="seconds to wait for each answer of the server (default 60)"
     )

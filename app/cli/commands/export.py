@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from app.cli.io import write_output
+from app.cli.io import add_json_flag, write_output
 
 HELP = (
     "Write a study database's tables as tidy CSV files "
@@ -17,7 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--db", required=True, help="the study's SQLite file")
     parser.add_argument("--out", required=True, help="folder for the CSV files (created if missing)")
     parser.add_argument("--participant", help="only this participant's rows")
-    parser.add_argument("--json", action="store_true", help="also print the tables as one JSON object on stdout")
+    add_json_flag(parser, "the tables")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from app.cli.exceptions import CommandError
-from app.cli.io import write_output
+from app.cli.io import add_json_flag, write_output
 
 HELP = "Run N simulated participants (different preferences) through the whole study on a running server."
 
@@ -28,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--until", default="done", help="stop each participant when it reaches this protocol step (default: done)"
     )
     parser.add_argument("--prefix", default="pilot", help="participant IDs are PREFIX-SEED-i (default pilot)")
-    parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    add_json_flag(parser, "the summary")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -7,6 +7,8 @@ import json
 import sys
 from dataclasses import replace
 
+from app.cli.io import add_json_flag
+
 HELP = "Re-run the paper's experiments 1 and 2 and the DMP/PHI comparison with simulated participants; write report.md."
 
 
@@ -15,7 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from app.simulated_study.runner import DEFAULT_PARTICIPANTS, DEFAULT_SEED
 
     parser.add_argument("--out", required=True, help="folder for report.md, the PNG figures, summary.json and raw.json")
-    parser.add_argument("--json", action="store_true", help="print the summary as JSON alone on stdout")
+    add_json_flag(parser, "the summary")
     parser.add_argument(
         "--participants",
         type=int,

@@ -102,7 +102,7 @@ class ViserConnection:
             raise ConnectionLostError(f"cannot connect to {self.url}: {exc}") from None
         self._reader = threading.Thread(target=self._read_loop, name=f"viser-client {self.url}", daemon=True)
         self._reader.start()
-        self.send(_camera_message())
+        self.send(camera_message())
         self.wait_for(lambda m: m.replay_done, "the end of the initial scene replay")
         return self
 
@@ -199,16 +199,23 @@ class ViserConnection:
             return fn(self.mirror)
 
 
-def _camera_message() -> _messages.ViewerCameraMessage:
-    """A plausible browser camera (1280×720, looking at the table); viser needs one to connect us."""
+def camera_message(
+    position: tuple[float, float, float] = (1.5, 0.0, 1.0),
+    look_at: tuple[float, float, float] = (0.4, 0.0, 0.1),
+    fov: float = 0.9,
+    size: tuple[int, int] = (1280, 720),
+) -> _messages.ViewerCameraMessage:
+    """The browser's camera as viser's client reports it (world frame, z up; ``fov`` in rad,
+    ``size`` in pixels, width × height). viser needs one before it counts a client as connected;
+    the default looks at the table as a 1280×720 page would."""
     return _messages.ViewerCameraMessage(
         wxyz=(1.0, 0.0, 0.0, 0.0),
-        position=(1.5, 0.0, 1.0),
-        fov=0.9,
+        position=position,
+        fov=fov,
         near=0.01,
         far=100.0,
-        image_height=720,
-        image_width=1280,
-        look_at=(0.4, 0.0, 0.1),
+        image_height=size[1],
+        image_width=size[0],
+        look_at=look_at,
         up_direction=(0.0, 0.0, 1.0),
     )

@@ -6,9 +6,9 @@ from __future__ import annotations
 import re
 
 import numpy as np
-from viser import _messages
 
 from app import ui_labels
+from app.client.connection import camera_message
 from app.client.headless import HeadlessClient
 from app.domain.protocol import STUDY_STEPS
 from app.domain.roster import position
@@ -57,17 +57,7 @@ def test_continue_says_what_the_new_step_asks_and_aims_the_camera_at_it(server):
         page = _visible_text(client)
         assert "Getting started · get to know the robot" in page and "Step 1 of 13" in page
         assert not STEP_IDS.search(page) and "Session state" not in page and "headless" not in page
-        orbited = _messages.ViewerCameraMessage(
-            wxyz=(1.0, 0.0, 0.0, 0.0),
-            position=(0.2, 2.0, 0.4),
-            fov=1.3,
-            near=0.01,
-            far=100.0,
-            image_height=700,
-            image_width=1024,
-            look_at=(0.0, 0.0, 0.0),
-            up_direction=(0.0, 0.0, 1.0),
-        )
+        orbited = camera_message(position=(0.2, 2.0, 0.4), look_at=(0.0, 0.0, 0.0), fov=1.3, size=(1024, 700))
         client.connection.send(orbited)  # the participant turned the view while familiarising
         client.connection.read(lambda m: m.camera.clear())
         client.continue_()

@@ -25,9 +25,15 @@ def _progress(done: int, total: int, label: str) -> None:
         print(f"bench: study {done}/{total} {label}", file=sys.stderr, flush=True)
 
 
-def run_benchmarks(quick: bool) -> dict[str, Any]:
-    """Wall time of the study and of writing its report, the settings, and the targets it met."""
-    config = StudyConfig(participants=4, repeats=1, random_scenes=5) if quick else StudyConfig()
+QUICK = StudyConfig(participants=4, repeats=1, random_scenes=5)
+
+
+def run_benchmarks(quick: bool, config: StudyConfig | None = None) -> dict[str, Any]:
+    """Wall time of the study and of writing its report, the settings, and the targets it met.
+
+    ``config`` overrides the study timed (default: :data:`QUICK` with ``quick``, else the full study).
+    """
+    config = config or (QUICK if quick else StudyConfig())
     t0, c0 = time.perf_counter(), time.process_time()
     result = run_study(config, progress=_progress)
     study_s = time.perf_counter() - t0

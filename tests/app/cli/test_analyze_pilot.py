@@ -1,6 +1,6 @@
 """`prefteach analyze` on a study taken through the real server by simulated participants.
 
-A real ``prefteach serve`` (subprocess) gets six pilot participants through the whole protocol,
+A real ``prefteach serve`` (subprocess) gets four pilot participants through the whole protocol,
 one more stopped at experiment 2's first rating (a second pilot, another prefix) and a free-play
 session, all at once. Then every number ``prefteach analyze --json`` prints must equal the same
 statistic recomputed here from ``prefteach export``'s CSV files with numpy and scipy only — this
@@ -44,6 +44,7 @@ TLX = ("mental", "physical", "temporal", "performance", "effort", "frustration")
 PREFERENCES = ("height", "obstacle_distance", "obstacle_side")
 E2_STEPS = {f"e2-{s}-{k}" for s in SCENARIOS for k in ("ground-truth", "rate")}
 PILOT = ["--speed", "10", "--execution-speed", "4", "--timeout", "300"]
+COMPLETE = 4  # pilots through the whole protocol: enough for every statistic, few enough for CI
 
 
 def _cli(*args: str, timeout: float = 900) -> subprocess.CompletedProcess[str]:
@@ -78,7 +79,7 @@ def study(tmp_path_factory):
                 text=True,
             )
             for args in (
-                ["--participants", "6"],
+                ["--participants", str(COMPLETE)],
                 ["--participants", "1", "--until", "e2-scenario-1-rate", "--prefix", "stopped", "--seed", "1"],
             )
         ]
@@ -370,14 +371,14 @@ def test_every_number_equals_its_recomputation_from_the_exported_csv(study):
 
 def test_the_study_is_the_one_the_pilots_took(study):
     doc = study["doc"]
-    assert doc["participants"]["total"] == 8
-    assert doc["experiment1"]["n"] == 7 and doc["experiment2"]["n"] == 6
-    assert all(v["n"] == 7 for v in doc["experiment1"]["feedback"].values())
-    assert all(v["n"] == 6 for by_source in doc["experiment2"]["likert"].values() for v in by_source.values())
-    assert doc["experiment1"]["tlx"]["raw_tlx"]["n"] == 7  # the free-play TLX is not among them
+    assert doc["participants"]["total"] == COMPLETE + 2  # the stopped one and free play
+    assert doc["experiment1"]["n"] == COMPLETE + 1 and doc["experiment2"]["n"] == COMPLETE
+    assert all(v["n"] == COMPLETE + 1 for v in doc["experiment1"]["feedback"].values())
+    assert all(v["n"] == COMPLETE for by_source in doc["experiment2"]["likert"].values() for v in by_source.values())
+    assert doc["experiment1"]["tlx"]["raw_tlx"]["n"] == COMPLETE + 1  # the free-play TLX is not among them
     tests = doc["experiment2"]["tests"]
     assert all(
-        t["friedman"]["n"] == 6 and set(t["wilcoxon"]) == {"optimized vs dummy-1", "optimized vs dummy-2"}
+        t["friedman"]["n"] == COMPLETE and set(t["wilcoxon"]) == {"optimized vs dummy-1", "optimized vs dummy-2"}
         for t in tests.values()
     )
 
@@ -400,7 +401,7 @@ def test_the_stopped_and_the_free_play_participants_are_listed_with_their_reason
 def test_report_figures_and_tables_are_written(study):
     out = study["out"]
     report = (out / "report.md").read_text(encoding="utf-8")
-    assert "stopped-1-1" in report and "free play" in report and "n = 6" in report
+    assert "stopped-1-1" in report and "free play" in report and f"n = {COMPLETE}" in report
     pngs = sorted(out.glob("*.png"))
     assert len(pngs) >= 5
     for png in pngs:

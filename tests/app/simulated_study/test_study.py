@@ -197,15 +197,18 @@ def test_the_scenes_docstring_example_runs():
 
 
 def test_the_study_bench_times_a_small_study_with_its_targets():
-    from app.bench.simulated_study import run_benchmarks
+    from app.bench.simulated_study import QUICK, run_benchmarks
+    from app.simulated_study.runner import StudyConfig
 
-    figures = run_benchmarks(quick=True)
+    assert (QUICK.participants, QUICK.repeats, QUICK.random_scenes) == (4, 1, 5)
+    small = StudyConfig(participants=2, seed=1, repeats=1, random_scenes=2)  # the command test's people
+    figures = run_benchmarks(quick=True, config=small)
     assert figures["config"] == {
-        "participants": 4,
-        "seed": 0,
+        "participants": 2,
+        "seed": 1,
         "processes": figures["config"]["processes"],
         "repeats": 1,
-        "random_scenes": 5,
+        "random_scenes": 2,
     }
     assert figures["study_wall_s"] > 0 and figures["report_wall_s"] > 0
     assert (

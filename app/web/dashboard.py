@@ -19,8 +19,6 @@ from pathlib import Path
 import viser
 
 from app import ui_labels
-from app.domain.analysis.output import write_analysis
-from app.domain.analysis.study import analyse_study
 from app.domain.exceptions import ProtocolError
 from app.domain.export import export_zip
 from app.domain.roster import create_ids, list_participants, skip_step
@@ -115,6 +113,10 @@ class ExperimenterDesk:
         return f"Exported everyone's data ({count} IDs) as {EXPORT_NAME}: one CSV file per table."
 
     def analyze(self) -> str:
+        # imported here: matplotlib and scipy.stats would add ≈ 0.8 s to every server start
+        from app.domain.analysis.output import write_analysis
+        from app.domain.analysis.study import analyse_study
+
         # the domain's analysis, as prefteach analyze runs it; the database is only read
         with tempfile.TemporaryDirectory(prefix="prefteach-analysis-") as out:
             analysis = analyse_study(self.db_path)

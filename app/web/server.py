@@ -23,6 +23,7 @@ from app.domain.store import Store
 from app.web.access import check_token, new_token, opening_path, role_of
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
+from app.web.defaults import DEFAULT_HOST, DEFAULT_PORT, DEFAULT_SCENARIO
 from app.web.exceptions import ServerConfigError
 from app.web.gui.study_pages import RefusedLinkPage
 from app.web.tab import ParticipantTab
@@ -31,16 +32,6 @@ from planner import load_scenario
 
 # A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.
 warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
-
-DEFAULT_HOST = "127.0.0.1"
-DEFAULT_PORT = 8080
-DEFAULT_SCENARIO = "scenario-1"
-
-
-def default_db_path() -> Path:
-    """``$XDG_DATA_HOME/prefteach/study.sqlite`` (default ``~/.local/share/prefteach/study.sqlite``)."""
-    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"), ".local", "share")
-    return Path(base) / "prefteach" / "study.sqlite"
 
 
 class TeachingServer:

@@ -15,7 +15,7 @@ HELP = (
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from app.web.server import DEFAULT_HOST, DEFAULT_PORT, DEFAULT_SCENARIO, default_db_path
+    from app.web.defaults import DEFAULT_HOST, DEFAULT_PORT, DEFAULT_SCENARIO, default_db_path
 
     parser.add_argument(
         "--host", default=DEFAULT_HOST, help=f"address to bind (default {DEFAULT_HOST}: this machine only)"
@@ -40,8 +40,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from app.web.access import check_token
+    from app.web.defaults import default_db_path
     from app.web.exceptions import ServerConfigError
-    from app.web.server import TeachingServer, default_db_path
+    from app.web.server import TeachingServer
     from planner import load_scenario
 
     if not 0 <= args.port <= 65535:  # checked here too, so the message names the option

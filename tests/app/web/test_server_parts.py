@@ -144,7 +144,7 @@ def test_live_loop_is_paced_and_survives_a_failing_tick():
 
 def test_serve_defaults_to_the_users_data_folder_and_refuses_bad_arguments(monkeypatch, tmp_path, capsys):
     from app.cli.main import main
-    from app.web.server import default_db_path
+    from app.web.defaults import default_db_path
 
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))
     assert default_db_path() == tmp_path / "prefteach" / "study.sqlite"

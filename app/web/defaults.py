@@ -1,0 +1,19 @@
+"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database.
+
+Kept apart from the server so the command line can show them in ``--help`` without importing viser.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+DEFAULT_HOST = "127.0.0.1"
+DEFAULT_PORT = 8080
+DEFAULT_SCENARIO = "scenario-1"
+
+
+def default_db_path() -> Path:
+    """``$XDG_DATA_HOME/prefteach/study.sqlite`` (default ``~/.local/share/prefteach/study.sqlite``)."""
+    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"), ".local", "share")
+    return Path(base) / "prefteach" / "study.sqlite"

@@ -106,6 +106,8 @@ SKIP_STEP = "Skip their current step"
 EXPORT_ALL = "Export all participants' data"  # downloads prefteach-study.zip: every table as CSV
 RUN_ANALYSIS = "Run the analysis"  # downloads prefteach-analysis.zip: report.md, figures, statistics as CSV
 INVALID_LINK = "This experimenter link is not valid"  # title of the only page a wrong secret gets
+SERVER_FULL = "The study server is full"  # title of the page a sign-in beyond --max-participants gets
+ARM_STOPPED = "Your arm's process stopped; sign in again to resume."  # title of the page a lost arm leaves
 
 
 # Refusals: how the app words an outcome it did not accept (in "Status" or on a modal page's
@@ -133,6 +135,14 @@ def already_open(participant: str) -> str:
 def not_created(participant: str) -> str:
     """Why a sign-in is refused when the experimenter requires IDs they created."""
     return f"{participant} is not one of the participant IDs for this study. Check the ID you were given."
+
+
+def server_full(capacity: int) -> str:
+    """Why a sign-in is refused when ``capacity`` participants are already signed in (starts with SERVER_FULL)."""
+    return (
+        f"{SERVER_FULL} ({capacity} signed in, as many as it serves at full speed). "
+        "Reload this page in a few minutes, or ask the experimenter."
+    )
 
 
 def refused(action: str, why: object) -> str:

@@ -143,6 +143,15 @@ class ImpedanceController:
         nv = scene.model.nv
         self._jac = np.zeros((6, nv))
         self._jac_dot = np.zeros((6, nv))
+        # views made once: each attribute access of MjData builds a new array (≈ 1 µs a tick each)
+        self._jacp, self._jacr = self._jac[:3], self._jac[3:]
+        self._jac_dotp, self._jac_dotr = self._jac_dot[:3], self._jac_dot[3:]
+        self._x = data.site_xpos[scene.tcp_site]
+        self._xmat = data.site_xmat[scene.tcp_site]
+        self._qpos7, self._qvel, self._qvel7 = data.qpos[:7], data.qvel, data.qvel[:7]
+        self._bias, self._ctrl7 = data.qfrc_bias, data.ctrl[:7]
+        self._base = scene.model.body_pos[scene.base_body]
+        self._err = np.zeros(3)
         self._tcp_body = int(scene.model.site_bodyid[scene.tcp_site])
         self._minv_jt = np.zeros((6, nv))  # rows: M⁻¹ Jᵢᵀ
         self._task_inertia_inv = np.zeros((6, 6))  # J M⁻¹ Jᵀ, factorised in place
@@ -163,6 +172,8 @@ class ImpedanceController:
         self.gains = gains
         self.stiffness_matrix = gains.stiffness * np.eye(3)
         self.damping_matrix = gains.translational_damping * np.eye(3)
+        self.stiffness = float(gains.stiffness)  # the same K·I as a scalar: apply's cheaper path
+        self.damping = float(gains.translational_damping)
         self._kr = gains.rotational_stiffness
         self._rot_error_map = gains.rotational_stiffness * _ROTATION_ERROR_MAP
         self._dr = gains.rotational_damping
@@ -174,12 +185,14 @@ class ImpedanceController:
         x_ref: FloatArray,
         v_ref: FloatArray,
         a_ref: FloatArray | None,
-        stiffness: FloatArray,
-        damping: FloatArray,
+        stiffness: FloatArray | float,
+        damping: FloatArray | float,
         compensate_friction: bool = False,
         line_force: tuple[FloatArray, float] | None = None,
     ) -> float:
         """Compute and saturate τ for this step; returns max |τ_unsaturated| / τ_max over the 7 joints.
+
+        ``stiffness`` and ``damping``: 3×3 (N/m, N s/m), or a float k for the isotropic k·I.
 
         ``compensate_friction`` adds the joints' known viscous and dry friction at the reference joint
         velocity q̇_ref = J̄ ẋ_ref (plan tracking; the compliant modes keep the friction a hand feels).
@@ -187,32 +200,36 @@ class ImpedanceController:
         force ⊥ u that makes the arm accelerate exactly along u (velocity-demonstration mode), i.e.
         F_c = Λu·a − f·u with a = f / (uᵀΛu), so the arm's cross-coupled inertia does not bend the line.
         """
-        m, d, s = self.scene.model, self.data, self.scene
+        m, d = self.scene.model, self.data
         jac, minv_jt, force, a_inv = self._jac, self._minv_jt, self._force, self._task_inertia_inv
-        mujoco.mj_jacSite(m, d, jac[:3], jac[3:], s.tcp_site)
+        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self.scene.tcp_site)
         mujoco.mj_solveM(m, d, minv_jt, jac)
         np.matmul(jac, minv_jt.T, out=a_inv)
-        qvel = d.qvel
+        qvel = self._qvel
         xdot = jac @ qvel
         self.tcp_velocity = xdot
-        x = d.site_xpos[s.tcp_site]
-        force[:3] = stiffness @ (x_ref - x) + damping @ (v_ref - xdot[:3])
+        x = self._x
+        # a scalar gain is K·I: the same numbers as the matrix product, without the 3×3 products
+        err = np.subtract(x_ref, x, out=self._err)
+        spring = stiffness * err if isinstance(stiffness, float) else stiffness @ err
+        np.subtract(v_ref, xdot[:3], out=err)
+        force[:3] = spring + (damping * err if isinstance(damping, float) else damping @ err)
         # rotation error to gripper-down, vee(skew(R_d Rᵀ)) ≈ axis·angle, is linear in R's entries
-        force[3:] = self._rot_error_map @ d.site_xmat[s.tcp_site] - self._dr * xdot[3:]
+        force[3:] = self._rot_error_map @ self._xmat - self._dr * xdot[3:]
         # elbow posture in the null space: face the TCP, keep the hand's yaw (joint 7 undoes joint 1)
-        base = m.body_pos[s.base_body]
+        base = self._base
         posture = self._posture
         yaw = posture_yaw(x[0] - base[0], x[1] - base[1], posture[0])
         posture[0] = yaw
         posture[6] = HOME_Q[6] + yaw
         tau0 = self._tau0
-        tau0[:7] = self._kn * (posture - d.qpos[:7]) - self._dn * qvel[:7]
+        tau0[:7] = self._kn * (posture - self._qpos7) - self._dn * self._qvel7
         # Λ(ẍ_ref − J M⁻¹ τ₀): feed-forward plus the dynamically consistent null-space projection
         rhs = self._rhs
         np.matmul(minv_jt, tau0, out=rhs)
         # the J̇q̇ term: without it a 0.5 m/s arc lags by ~2 mm (centripetal ≈ v²/r)
         jac_dot = self._jac_dot
-        mujoco.mj_jacDot(m, d, jac_dot[:3], jac_dot[3:], x, self._tcp_body)
+        mujoco.mj_jacDot(m, d, self._jac_dotp, self._jac_dotr, x, self._tcp_body)
         rhs += jac_dot @ qvel
         np.negative(rhs, out=rhs)
         if a_ref is not None:
@@ -228,7 +245,7 @@ class ImpedanceController:
             force += self._sol * (f / float(u @ self._sol[:3]))
             force[:3] -= f * u
         tau = jac.T @ force
-        tau += d.qfrc_bias
+        tau += self._bias
         tau += tau0
         if compensate_friction:
             vref = self._vref6
@@ -241,7 +258,5 @@ class ImpedanceController:
         ratio = self._ratio
         np.abs(arm_tau, out=ratio)
         ratio /= self._limits
-        np.minimum(arm_tau, self._limits, out=arm_tau)
-        np.maximum(arm_tau, self._neg_limits, out=arm_tau)
-        d.ctrl[:7] = arm_tau
+        np.clip(arm_tau, self._neg_limits, self._limits, out=self._ctrl7)
         return float(ratio.max())

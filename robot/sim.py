@@ -66,8 +66,6 @@ class PandaSim:
         self._build(context, gains or ImpedanceGains())
         self.recorder = TcpRecorder(record_period_steps)
         self._zero3 = np.zeros(3)
-        self._zero_k = np.zeros((3, 3))
-        self._free_d = FREE_DAMPING * np.eye(3)
         self._hand_target: FloatArray | None = None
         self._external = np.zeros(3)
         self._pushing = False
@@ -276,15 +274,15 @@ class PandaSim:
             elapsed = d.time - tracker.start_time
             k = ref.index(elapsed)
             x_ref = ref.x[k]
-            ratio = ctl.apply(x_ref, ref.v[k], ref.a[k], ctl.stiffness_matrix, ctl.damping_matrix, True)
+            ratio = ctl.apply(x_ref, ref.v[k], ref.a[k], ctl.stiffness, ctl.damping, True)
             # statistics cover the plan and its settle time only: stepping past the end changes nothing
             accounting = not run.finished(d.time)
             if accounting:
                 tracker.tick(elapsed, math.dist(x_ref, x), ratio, d.qpos[s.arm_qpos], d.nl > 0)
         elif mode == "hold":
-            ctl.apply(self._hold_point, self._zero3, None, ctl.stiffness_matrix, ctl.damping_matrix)
+            ctl.apply(self._hold_point, self._zero3, None, ctl.stiffness, ctl.damping)
         elif mode == "kinesthetic":
-            ctl.apply(x, self._zero3, None, self._zero_k, self._free_d)
+            ctl.apply(x, self._zero3, None, 0.0, FREE_DAMPING)
         else:
             g = self._guide
             along = None if force is None else (g.direction, float(force @ g.direction))

@@ -1,88 +1,47 @@
-"""Load benchmark: many headless participants dragging at once; gizmo → arm pose latency, no lost record.
+"""Load benchmark: many participants at once, each a client in a process of its own, as users feel it.
 
-Each participant signs in, and ``demos`` times: Start demonstration, drags the gizmo at the
-browser's 20 Hz for ``drag_s`` seconds, Stop, Learn (in familiarisation the session stores it as
-practice). Latency of one gizmo update = arrival of the next arm pose message (a node under
-``/panda`` in this client's scope) − the time the update was sent; the median is over every
-update of every participant. Afterwards each participant's own session state must list every
-demonstration it had confirmed: ``lost`` counts the ones missing. Demonstrations the server
-rejects (the arm lagged too far behind the hand) are counted in ``rejected_by_server``.
+For 1, 2, 4 and 8 participants at once (:data:`CROWDS`) against one ``prefteach serve``, each
+participant (:mod:`app.bench.load_participant`) demonstrates and learns; the figures per crowd:
 
-Run it with ``prefteach bench --only app`` (part ``client``): its figures are benchmarks, not tests.
+- ``latency_ms``: gizmo update → next arm pose, median / p90 / max over every update;
+- ``recorded`` / ``rejected`` / ``distorted``: demonstrations the server stored, refused (the arm
+  lagged the hand), or stored with a duration more than :data:`DURATION_TOLERANCE` off the wall
+  time the recording was held (the arm's clock fell behind the person's);
+- ``slowdown``: the slowest participant's session time over one participant's alone;
+- ``cpu``: CPU use (fraction of one core) of the web server process and of each arm process.
+
+The 8-participant crowd is run as 16 trying to sign in to a server with ``--max-participants 8``:
+those beyond capacity must get the "full" page. :func:`load_benchmark` states each target
+(:data:`TARGETS`) with its value and whether it passed. Run it with ``prefteach bench --only app``.
 """
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import tempfile
-import threading
 import time
+from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 import numpy as np
-from viser import _messages
 
-from app.client.exceptions import ActionRefusedError
-from app.client.headless import HeadlessClient
+from app.bench.cpu import cpu_used, process_tree_cpu
+from app.bench.load_participant import participant
 from app.client.server_process import ServerProcess
-from app.client.side_by_side import side_by_side
-from app.exceptions import AppError
 
-ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved
-LATENCY_GOAL_MS = 100.0  # median target (ms) with 8 participants on 2 cores
-_POSE_MESSAGES = (_messages.SetPositionMessage, _messages.SetOrientationMessage)
-
-
-class _LatencyProbe:
-    """Pairs each sent gizmo update with the next arm pose message that arrives for this client."""
-
-    def __init__(self) -> None:
-        self.sent: list[float] = []
-        self.latencies: list[float] = []
-        self._lock = threading.Lock()
-        self._next = 0
-
-    def on_send(self, message: _messages.Message, sent: float) -> None:
-        if isinstance(message, _messages.TransformControlsUpdateMessage):
-            with self._lock:
-                self.sent.append(sent)
-
-    def on_message(self, message: _messages.Message, arrived: float) -> None:
-        if not isinstance(message, _POSE_MESSAGES) or not message.name.startswith(ARM_PREFIX):
-            return
-        with self._lock:
-            answered = [t for t in self.sent[self._next :] if t <= arrived]
-            # one pose answers every update sent before it (the server keeps the latest hand target)
-            self.latencies.extend(arrived - t for t in answered)
-            self._next += len(answered)
-
-
-def _participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, out: dict[str, Any]) -> None:
-    probe = _LatencyProbe()
-    out.update(confirmed=0, rejected=0, stored=0, error=None, probe=probe)
-    try:
-        with HeadlessClient(url, pid, timeout=timeout) as client:
-            conn = client.connection
-            conn.add_listener(probe.on_message)
-            conn.add_listener(probe.on_send, sent=True)
-            context = client.state()["context"]
-            start, goal = np.asarray(context["start"]), np.asarray(context["goal"])
-            for _ in range(demos):
-                t = np.linspace(0.0, drag_s, max(2, int(drag_s * 20)))
-                s = 0.5 - 0.5 * np.cos(np.pi * t / drag_s)  # start and end at rest
-                lift = 0.12 * np.sin(np.pi * s)[:, None] * np.array([0.0, 0.0, 1.0])
-                try:
-                    client.demonstrate(
-                        {"t": t.tolist(), "x": (start + s[:, None] * (goal - start) + lift).tolist()}, "path"
-                    )
-                except ActionRefusedError:
-                    out["rejected"] += 1  # the arm did not follow well enough: nothing to learn, nothing stored
-                    continue
-                client.learn("path")
-                out["confirmed"] += 1
-            out["stored"] = len(client.state().get("demonstrations") or [])
-    except AppError as exc:
-        out["error"] = f"{type(exc).__name__}: {exc}"
+CROWDS = (1, 2, 4, 8)
+CAPACITY = 8  # the server's --max-participants in the bench (the default of prefteach serve)
+TRIED = 16  # participants trying to sign in for the largest crowd
+DURATION_TOLERANCE = 0.10
+TARGETS = {  # for the 8-participant crowd
+    "all_recorded": "every demonstration recorded",
+    "durations_within_10_percent": "every recorded duration within 10 % of the held one",
+    "slowdown_at_most_1.5": "no session more than 1.5x one participant's alone",
+    "latency_median_at_most_50_ms": "gizmo -> pose latency median <= 50 ms",
+    "latency_p90_at_most_150_ms": "gizmo -> pose latency p90 <= 150 ms",
+    "beyond_capacity_get_full": f"of {TRIED} trying, those beyond {CAPACITY} get the 'full' page",
+}
 
 
 def run_load(
@@ -93,42 +52,116 @@ def run_load(
     drag_s: float = 4.0,
     timeout: float = 120.0,
     prefix: str = "load",
+    tried: int | None = None,
+    server_pid: int | None = None,
 ) -> dict[str, Any]:
-    """Run the load against a running server; returns latency statistics and record counts."""
-    outs: list[dict[str, Any]] = [{} for _ in range(participants)]
-    tag = f"{prefix}-{int(time.time())}"
-    elapsed = side_by_side(
-        participants, lambda i: _participant(url, f"{tag}-{i + 1}", demos, drag_s, timeout, outs[i]), "load"
-    )
-    latencies = np.concatenate([np.asarray(o["probe"].latencies) for o in outs]) * 1000.0
-    sent = sum(len(o["probe"].sent) for o in outs)
+    """``tried`` (default ``participants``) clients try to sign in at once, each in its own process;
+    the ones signed in then work together. Returns the figures of the module docstring."""
+    tried = tried or participants
+    tag = f"{prefix}-{int(time.time() * 1000) % 10**8}"
+    spawn = multiprocessing.get_context("spawn")  # a fresh interpreter per client, as a browser is its own
+    with spawn.Manager() as manager, ProcessPoolExecutor(tried, mp_context=spawn) as pool:
+        signals = signed, go, done, leave = manager.Queue(), manager.Event(), manager.Queue(), manager.Event()
+        futures = [
+            pool.submit(participant, url, f"{tag}-{i + 1}", demos, drag_s, timeout, signals) for i in range(tried)
+        ]
+        working = sum(signed.get(timeout=timeout) for _ in range(tried))
+        cpu0, t0 = process_tree_cpu(server_pid) if server_pid else {}, time.perf_counter()
+        go.set()
+        for _ in range(working):
+            done.get(timeout=timeout * demos)
+        wall = time.perf_counter() - t0
+        cpu1 = process_tree_cpu(server_pid) if server_pid else {}  # every tab still open: every arm counted
+        leave.set()
+        outs = [f.result() for f in futures]
+    signed_in = [o for o in outs if o["signed_in"]]
     return {
-        "participants": participants,
-        "elapsed_s": round(elapsed, 2),
-        "gizmo_updates_sent": sent,
-        "latency_ms": {
-            "median": _r(np.median(latencies)),
-            "p90": _r(np.percentile(latencies, 90)),
-            "max": _r(latencies.max()),
-            "n": int(latencies.size),
-            "goal_median": LATENCY_GOAL_MS,
-        }
-        if latencies.size
-        else {"n": 0},
-        "confirmed": sum(o["confirmed"] for o in outs),
-        "rejected_by_server": sum(o["rejected"] for o in outs),
-        "stored": sum(o["stored"] for o in outs),
-        "lost": sum(max(0, o["confirmed"] - o["stored"]) for o in outs),
+        "participants": len(signed_in),
+        "tried": tried,
+        "full": sum(o["full"] for o in outs),
+        "wall_s": round(wall, 2),
+        "latency_ms": _latency([t for o in signed_in for t in o["latencies"]]),
+        **_demonstrations(signed_in),
+        "session_s": [round(o.get("session_s", float("nan")), 2) for o in signed_in],
+        "cpu": _cpu(cpu_used(cpu0, cpu1), server_pid, wall) if server_pid else None,
         "errors": [o["error"] for o in outs if o["error"]],
     }
 
 
-def load_benchmark(quick: bool = False) -> dict[str, Any]:
-    """Start ``prefteach serve`` on a free port with a temporary database and run :func:`run_load` on it."""
+def _latency(seconds: list[float]) -> dict[str, Any]:
+    ms = np.asarray(seconds) * 1000.0
+    if not ms.size:
+        return {"n": 0}
+    return {"median": _r(np.median(ms)), "p90": _r(np.percentile(ms, 90)), "max": _r(ms.max()), "n": int(ms.size)}
+
+
+def _demonstrations(working: list[dict[str, Any]]) -> dict[str, Any]:
+    demos = [d for o in working for d in o["demos"]]
+    kept = [d for d in demos if not d["rejected"]]
+    errors = [d["recorded_s"] / d["held_s"] - 1.0 for d in kept]
+    return {
+        "demonstrations": len(demos),
+        "recorded": len(kept),
+        "rejected": len(demos) - len(kept),
+        "distorted": sum(abs(e) > DURATION_TOLERANCE for e in errors),
+        "duration_error": {"min": _r(min(errors, default=0.0), 3), "max": _r(max(errors, default=0.0), 3)},
+    }
+
+
+def _cpu(used: dict[int, float], server_pid: int, wall: float) -> dict[str, Any]:
+    """Fraction of one core each process used: the web server, and its busiest other processes (arms)."""
+    others = sorted((s / wall for pid, s in used.items() if pid != server_pid), reverse=True)
+    return {
+        "web_server": _r(used.get(server_pid, 0.0) / wall, 3),
+        "other_processes": [_r(f, 3) for f in others],
+        "total": _r(sum(used.values()) / wall, 3),
+    }
+
+
+def _crowd(participants: int, demos: int, drag_s: float, tried: int | None = None) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="prefteach-load-") as tmp:
-        with ServerProcess(os.path.join(tmp, "study.sqlite")) as server:
-            return run_load(server.url, 8, demos=1 if quick else 3, drag_s=3.0 if quick else 5.0)
+        extra = ("--max-participants", str(CAPACITY))
+        with ServerProcess(os.path.join(tmp, "study.sqlite"), extra=extra) as server:
+            assert server.proc is not None
+            pid = server.proc.pid
+            result = run_load(server.url, participants, demos=demos, drag_s=drag_s, tried=tried, server_pid=pid)
+    result["load_average_1min"] = round(os.getloadavg()[0], 2)
+    return result
 
 
-def _r(value: float) -> float:
-    return round(float(value), 1)
+def load_benchmark(quick: bool = False) -> dict[str, Any]:
+    """Every crowd of :data:`CROWDS` on a fresh server, then the targets of the largest."""
+    demos, drag_s = (1, 3.0) if quick else (2, 4.0)
+    crowds: dict[str, Any] = {}
+    for n in CROWDS:
+        crowds[str(n)] = _crowd(n, demos, drag_s, tried=TRIED if n == CAPACITY else None)
+    alone = float(np.nanmax(crowds["1"]["session_s"]))
+    for crowd in crowds.values():
+        crowd["slowdown"] = _r(float(np.nanmax(crowd["session_s"])) / alone, 2)
+    return {"cores": os.cpu_count(), "demos_each": demos, "drag_s": drag_s, "crowds": crowds, **_targets(crowds)}
+
+
+def _targets(crowds: dict[str, Any]) -> dict[str, Any]:
+    big = crowds[str(CAPACITY)]
+    lat = big["latency_ms"]
+    values = {
+        "all_recorded": (big["recorded"], big["demonstrations"], big["recorded"] == big["demonstrations"] > 0),
+        "durations_within_10_percent": (big["distorted"], 0, big["distorted"] == 0 and big["recorded"] > 0),
+        "slowdown_at_most_1.5": (big["slowdown"], 1.5, big["slowdown"] <= 1.5),
+        "latency_median_at_most_50_ms": (lat.get("median"), 50.0, (lat.get("median") or 1e9) <= 50.0),
+        "latency_p90_at_most_150_ms": (lat.get("p90"), 150.0, (lat.get("p90") or 1e9) <= 150.0),
+        "beyond_capacity_get_full": (
+            big["full"],
+            TRIED - CAPACITY,
+            big["full"] == TRIED - CAPACITY and big["participants"] == CAPACITY,
+        ),
+    }
+    targets = {
+        name: {"what": TARGETS[name], "value": value, "goal": goal, "passed": bool(passed)}
+        for name, (value, goal, passed) in values.items()
+    }
+    return {"targets": targets, "targets_failed": [name for name, t in targets.items() if not t["passed"]]}
+
+
+def _r(value: float, digits: int = 1) -> float:
+    return round(float(value), digits)

@@ -42,6 +42,10 @@ class ActionRefusedError(ClientError):
         super().__init__(f"{action} refused by the server: {status}")
 
 
+class ServerFullError(ActionRefusedError):
+    """The sign-in was refused because the server serves as many participants as it can (try later)."""
+
+
 class ElementNotFoundError(ClientError):
     """No GUI element with this label is shown now (wrong protocol step, or a label contract drift)."""
 

@@ -27,7 +27,13 @@ from app import ui_labels
 from app.client.answers import await_answer
 from app.client.connection import ViserConnection
 from app.client.elements import GuiElement
-from app.client.exceptions import ActionRefusedError, ClientTimeoutError, ConnectionLostError, ScriptError
+from app.client.exceptions import (
+    ActionRefusedError,
+    ClientTimeoutError,
+    ConnectionLostError,
+    ScriptError,
+    ServerFullError,
+)
 from app.client.gizmo import BROWSER_DRAG_RATE_HZ, drag_gizmo, settle
 from app.client.lookups import answered, button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
 from app.client.mirror import Mirror
@@ -120,11 +126,16 @@ class HeadlessClient:
             conn.set_value(checkbox, True)
         # the sign-in's own Status must have arrived, or it would read as the answer to the next action
         signed_in, me = ui_labels.signed_in(self.participant), self.participant
-        self._press_and_wait(
-            "sign-in",
-            ui_labels.SIGN_IN,
-            lambda m: (m.state or {}).get("participant") == me and (m.status.latest or "").startswith(signed_in),
-        )
+        try:
+            self._press_and_wait(
+                "sign-in",
+                ui_labels.SIGN_IN,
+                lambda m: (m.state or {}).get("participant") == me and (m.status.latest or "").startswith(signed_in),
+            )
+        except ActionRefusedError as exc:
+            if exc.status.startswith(ui_labels.SERVER_FULL):
+                raise ServerFullError(exc.action, exc.status) from None
+            raise
         conn.wait_for(
             lambda m: not m.busy() and m.effective_node(ui_labels.HANDLE_NODE) is not None, "the teaching scene"
         )
@@ -138,6 +149,10 @@ class HeadlessClient:
     def status(self) -> str:
         """The app's latest outcome text."""
         return self._conn().read(lambda m: m.status.latest or "")
+
+    def arm_stopped(self) -> bool:
+        """Whether the page says this participant's arm process stopped (:meth:`reconnect` resumes)."""
+        return self._conn().read(lambda m: ui_labels.ARM_STOPPED in m.modals.values())
 
     # -- protocol ----------------------------------------------------------------------------
     def set_scenario(self, name: str) -> dict[str, Any]:
@@ -155,7 +170,8 @@ class HeadlessClient:
         """Record one demonstration: pick ``kind``, "Start demonstration", drag, "Stop demonstration".
 
         "Start demonstration" puts the arm at the scenario's start; the gizmo then follows the
-        samples at their timestamps divided by ``speed``. Returns what was sent and the status;
+        samples at their timestamps divided by ``speed``. Returns what was sent, ``held_s`` (wall
+        seconds from Start's answer to pressing Stop: what the recording should last) and the status;
         the demonstration is then pending until :meth:`learn`.
         """
         traj = trajectory if isinstance(trajectory, Trajectory) else Trajectory.from_dict(trajectory)
@@ -164,11 +180,19 @@ class HeadlessClient:
         self._press_and_wait(
             "start demonstration", ui_labels.START_DEMO, lambda m: button_enabled(m, ui_labels.STOP_DEMO)
         )
+        held_from = time.perf_counter()  # the recording runs from here (the answer to Start) to Stop
         handle = conn.wait_for(lambda m: m.effective_node(ui_labels.HANDLE_NODE), f"the gizmo {ui_labels.HANDLE_NODE}")
         sent = drag_gizmo(conn, traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner, self.drag_rate_hz)
         settle(conn, traj.x[-1])
+        held_s = time.perf_counter() - held_from
         self._press_and_wait("stop demonstration", ui_labels.STOP_DEMO, lambda m: button_enabled(m, ui_labels.LEARN))
-        return {"kind": kind, "samples_sent": sent, "duration_s": traj.duration / self.speed, "status": self.status()}
+        return {
+            "kind": kind,
+            "samples_sent": sent,
+            "duration_s": traj.duration / self.speed,
+            "held_s": held_s,
+            "status": self.status(),
+        }
 
     def set_speeds(self, near: float, far: float) -> dict[str, Any]:
         """A velocity demonstration from the two speed sliders (m/s) and "Use slider speeds"."""

@@ -1,91 +1,36 @@
-"""One participant's simulated arm as the browser drives it: drag, demonstrate, play a plan.
+"""The server's handle on one participant's simulated arm: drag, demonstrate, play a plan.
 
-A thin, thread-safe shell around :class:`robot.PandaSim` (the gizmo callbacks run on viser's
-event loop, the paced loop on its own thread): one lock, and hand targets clamped to the
-workspace so a drag far off the table only stretches the virtual spring, never the simulation.
+The arm itself (:class:`app.web.local_arm.LocalArm`: a :class:`robot.PandaSim` stepped at
+1 kHz) runs in a process of its own (:mod:`app.web.arm_process`), so eight participants' physics
+use every core instead of queueing behind the web server's GIL. :class:`BrowserArm` has the
+arm's methods and forwards each call; a dead arm process raises
+:class:`app.web.exceptions.ArmProcessStoppedError` (only that participant is affected).
+``in_process=True`` keeps the arm in this process (one participant, or an example).
 """
 
 from __future__ import annotations
 
-import threading
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+import os
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from planner import GRIPPER_DOWN_REACH, Context, Trajectory
-from robot import PandaSim
-from robot.exceptions import SimulationError
+from app.web.arm_process import ArmProcess
+from app.web.local_arm import WORKSPACE_HIGH, WORKSPACE_LOW, ArmSnapshot, LocalArm, clamp_to_workspace
+from planner import Context, Trajectory
 
 if TYPE_CHECKING:
     from robot import ExecutionResult
 
-# Hand targets are clamped to this box (robot-base frame, m): the planner's waypoint box with a
-# margin, so the arm can still reach every start and goal but a wild drag cannot fling it.
-WORKSPACE_LOW = np.array([0.1, -0.8, 0.0])
-WORKSPACE_HIGH = np.array([0.9, 0.8, 0.8])
-_ANCHOR = np.array([0.5, 0.0, 0.15])  # default reachable point in front of the base (table-relative z)
-_BISECTIONS = 20  # 1 m / 2^20 ≈ 1 µm: the pulled-back target sits on the reach boundary
-REST_SPEED = 1e-4  # m/s: a holding arm slower than this is at rest and is no longer stepped
+__all__ = ["WORKSPACE_HIGH", "WORKSPACE_LOW", "ArmSnapshot", "BrowserArm", "clamp_to_workspace"]
 
-
-def clamp_to_workspace(
-    xyz: np.ndarray, table_height: float, robot_base: np.ndarray | None = None, anchor: np.ndarray | None = None
-) -> np.ndarray:
-    """``xyz`` clipped into the workspace box, never below the table top, then pulled back along
-    the line to ``anchor`` (a reachable point: the task's start) until the arm reaches it
-    gripper-down by the planner's own model, :data:`planner.GRIPPER_DOWN_REACH`.
-
-    A target beyond reach (a box corner such as (0.1, −0.8, 0.8) is 0.93 m from the shoulder)
-    stretches the arm into its singular, fully extended pose, from which it was seen to collapse
-    onto the table edge after a few seconds; a reachable target only stretches the virtual spring.
-    """
-    base = np.zeros(3) if robot_base is None else np.asarray(robot_base, dtype=float)
-    low = WORKSPACE_LOW + np.array([0.0, 0.0, table_height + 0.01])
-    high = WORKSPACE_HIGH + np.array([0.0, 0.0, table_height])
-    target = np.clip(np.asarray(xyz, dtype=float), low, high)
-    home = base + _ANCHOR + np.array([0.0, 0.0, table_height]) if anchor is None else np.asarray(anchor, dtype=float)
-    if _reachable(target, base) or not _reachable(home, base):
-        return target
-    near, far = 0.0, 1.0  # fractions of the way from home to target: reachable, not reachable
-    for _ in range(_BISECTIONS):
-        mid = 0.5 * (near + far)
-        near, far = (mid, far) if _reachable(home + mid * (target - home), base) else (near, mid)
-    return np.clip(home + near * (target - home), low, high)
-
-
-def _reachable(point: np.ndarray, base: np.ndarray) -> bool:
-    return bool(GRIPPER_DOWN_REACH.contains(point[None], base)[0])
-
-
-@dataclass(frozen=True)
-class ArmSnapshot:
-    """What the browser shows of the arm after one tick: 8 viewer joints, TCP (m), sim time (s).
-
-    ``q`` are the viewer's joint values (7 arm joints in rad, the finger opening in m), ``tcp``
-    the tool centre point in the world frame, ``executing`` whether a plan is still playing.
-
-    Example:
-        >>> from planner import load_scenario
-        >>> context = load_scenario("scenario-1")
-        >>> snap = BrowserArm(context).advance(1 / 30)   # one 30 Hz tick of a holding arm
-        >>> snap.q.shape, round(snap.time, 3), snap.executing
-        ((8,), 0.033, False)
-        >>> bool(np.linalg.norm(snap.tcp - context.start) < 0.001)   # held at the task's start
-        True
-    """
-
-    q: np.ndarray
-    tcp: np.ndarray
-    time: float
-    executing: bool
+# PREFTEACH_ARM_PROCESSES=0 keeps every arm in the server process (what the load bench compares against).
+IN_PROCESS_DEFAULT = os.environ.get("PREFTEACH_ARM_PROCESSES", "1") == "0"
 
 
 class BrowserArm:
-    """The per-client simulated Panda: modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``.
-
-    ``advance(dt)`` steps the 1 kHz physics by ``dt`` wall seconds times the playback speed
-    (1 except while executing faster than real time).
+    """One participant's simulated Panda (modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``),
+    stepped in its own process; the methods are :class:`app.web.local_arm.LocalArm`'s.
 
     Example:
         >>> from planner import load_scenario
@@ -94,17 +39,29 @@ class BrowserArm:
         >>> target = arm.set_hand_target(np.array([0.45, 0.1, 0.25]))
         >>> for _ in range(60):   # two seconds of 30 Hz ticks
         ...     snap = arm.advance(1 / 30)
-        >>> bool(np.linalg.norm(snap.tcp - target) < 0.05)   # the compliant arm follows the hand
-        True
+        >>> bool(np.linalg.norm(snap.tcp - target) < 0.05), arm.mode   # the compliant arm follows the hand
+        (True, 'kinesthetic')
+        >>> arm.close()
     """
 
-    def __init__(self, context: Context) -> None:
-        self._lock = threading.Lock()
+    def __init__(self, context: Context, *, in_process: bool | None = None) -> None:
         self._context = context
-        self._sim = PandaSim(context)  # starts in "hold" at the context's start
-        self._speed = 1.0
-        self._mode = "hold"
-        self._resting = False
+        local = IN_PROCESS_DEFAULT if in_process is None else in_process
+        self._local: LocalArm | None = LocalArm(context) if local else None
+        self._process: ArmProcess | None = None if local else ArmProcess(context)
+        self._mode = "hold"  # mirrored here: the tab reads it on every gizmo event
+
+    def _call(self, name: str, *args: Any) -> Any:
+        if self._local is not None:
+            attr = getattr(self._local, name)
+            return attr(*args) if callable(attr) else attr
+        assert self._process is not None
+        return self._process.call(name, *args)
+
+    @property
+    def pid(self) -> int:
+        """The id of the process that steps this arm (this one when in process)."""
+        return os.getpid() if self._process is None or self._process.pid is None else self._process.pid
 
     @property
     def mode(self) -> str:
@@ -116,85 +73,65 @@ class BrowserArm:
 
     def check_reachable(self, context: Context) -> None:
         """Raise ``robot.UnreachableTargetError`` (naming start or goal) if the arm cannot reach them."""
-        with self._lock:
-            for what in ("start", "goal"):
-                self._sim.ik.require_reachable(getattr(context, what), what=f"the {what} of the edited scene")
+        self._call("check_reachable", context)
 
     def set_context(self, context: Context) -> None:
         """Rebuild the scene for an edited or new context and put the arm back at its start."""
-        with self._lock:
-            self._set_mode("hold")  # the simulator refuses scene edits mid-execution
-            self._context = context
-            self._sim.set_context(context)
-            self._sim.reset()
-            self._set_mode("hold")
+        self._mode = "hold"
+        self._call("set_context", context)
+        self._context = context
 
     def reset(self) -> None:
         """Arm at the context's start, gripper down, holding still."""
-        with self._lock:
-            self._sim.reset()
-            self._set_mode("hold")
+        self._mode = "hold"
+        self._call("reset")
 
     def begin_drag(self, mode: str) -> None:
         """Make the arm compliant: ``"kinesthetic"`` (everywhere) or ``"velocity"`` (along start→goal)."""
-        with self._lock:
-            if self._mode != mode:
-                self._set_mode(mode)
+        self._call("begin_drag", mode)
+        self._mode = mode
 
     def hold(self) -> None:
         """Stiff again where the arm is now."""
-        with self._lock:
-            self._set_mode("hold")
+        self._mode = "hold"
+        self._call("hold")
 
     def set_hand_target(self, xyz: np.ndarray) -> np.ndarray:
         """Pull the TCP toward ``xyz`` (clamped into the workspace); returns the target used."""
         ctx = self._context
         target = clamp_to_workspace(xyz, ctx.table_height, ctx.robot_base, anchor=ctx.start)
-        with self._lock:
-            if self._mode in ("kinesthetic", "velocity"):
-                self._sim.set_hand_target(target)
+        if self._process is None:
+            return self._call("set_hand_target", target)
+        self._process.notify("set_hand_target", target)  # clamped again there: the same point
         return target
 
     def start_recording(self) -> None:
         """Record the TCP path (sim time, 100 Hz) from now on."""
-        with self._lock:
-            self._sim.start_recording()
+        self._call("start_recording")
 
     @property
     def recording(self) -> bool:
-        return self._sim.recording
+        return bool(self._call("recording"))
 
     def stop_recording(self) -> dict[str, list]:
         """End the recording: ``{"t", "x", "v"}`` from t = 0; raises ``robot.exceptions.ModeError``
         when fewer than 2 samples were taken."""
-        with self._lock:
-            return self._sim.stop_recording().to_dict()
+        recorded: dict[str, list] = self._call("stop_recording")
+        return recorded
 
     def cancel_recording(self) -> None:
         """Drop a recording in progress, if any."""
-        from robot.exceptions import ModeError
-
-        with self._lock:
-            if self._sim.recording:
-                try:
-                    self._sim.stop_recording()
-                except ModeError:  # fewer than 2 samples: nothing to keep anyway
-                    pass
+        self._call("cancel_recording")
 
     def recorded_points(self) -> np.ndarray:
         """The TCP path recorded so far, (N, 3)."""
-        with self._lock:
-            snap = self._sim.recorder.snapshot()
-        return np.zeros((0, 3)) if snap is None else np.asarray(snap.x)
+        points: np.ndarray = self._call("recorded_points")
+        return points
 
     def play(self, plan: Trajectory, speed: float = 1.0) -> None:
         """Execute ``plan`` on the impedance controller from its first point, ``speed`` × real time."""
-        with self._lock:
-            self._sim.set_mode("hold")
-            self._sim.set_mode("execute", trajectory=plan)
-            self._mode = "execute"
-            self._speed = float(speed)
-            self._resting = False
+        self._call("play", plan, speed)
+        self._mode = "execute"
 
     @property
     def execution_finished(self) -> bool:
@@ -203,37 +140,21 @@ class BrowserArm:
 
     def finish_execution(self) -> ExecutionResult:
         """Run what is left of the current execution at full speed, then its result (metrics)."""
-        with self._lock:
-            while not self._sim.execution_finished:
-                self._sim.step(0.1)
-            self._set_mode("hold")
-            return self._sim.execution_result()
+        result: ExecutionResult = self._call("finish_execution")
+        self._mode = "hold"
+        return result
 
     def advance(self, dt: float) -> ArmSnapshot:
         """Step the simulation by ``dt`` wall seconds; a finished execution returns to hold.
 
-        An arm holding still is not stepped (nothing would move): idle tabs cost no physics.
+        An idle arm at rest is not stepped (nothing would move): idle tabs cost no physics.
         """
-        with self._lock:
-            scale = self._speed if self._mode == "execute" else 1.0
-            if not self._resting:
-                try:
-                    self._sim.step(dt * scale)
-                except SimulationError:  # diverged and rolled back: stiff again where it was, keep going
-                    self._set_mode("hold")
-                self._resting = self._mode == "hold" and float(np.linalg.norm(self._sim.tcp_velocity)) < REST_SPEED
-            executing = self._mode == "execute" and not self._sim.execution_finished
-            if self._mode == "execute" and not executing:
-                self._set_mode("hold")
-            return ArmSnapshot(
-                q=np.asarray(self._sim.viewer_configuration(), dtype=float),
-                tcp=np.array(self._sim.tcp_position, dtype=float),
-                time=float(self._sim.time),
-                executing=executing,
-            )
+        snap: ArmSnapshot = self._call("advance", dt)
+        if self._mode == "execute" and not snap.executing:
+            self._mode = "hold"
+        return snap
 
-    def _set_mode(self, mode: str) -> None:
-        self._sim.set_mode(mode)
-        self._mode = mode
-        self._speed = 1.0
-        self._resting = False
+    def close(self) -> None:
+        """Stop the arm's process (idempotent); the arm is unusable afterwards."""
+        if self._process is not None:
+            self._process.close()

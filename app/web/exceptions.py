@@ -5,6 +5,7 @@ Each derives from :class:`app.exceptions.AppError` and says what was wrong and h
 
 from __future__ import annotations
 
+from app import ui_labels
 from app.exceptions import AppError
 
 
@@ -36,3 +37,14 @@ class IdInUseError(AppError):
 
 class NotCreatedError(AppError):
     """The server requires IDs the experimenter created and this one is not among them."""
+
+
+class ArmProcessStoppedError(AppError):
+    """The process stepping this participant's arm died; they sign in again (a reload) and resume."""
+
+    def __init__(self) -> None:
+        super().__init__(ui_labels.ARM_STOPPED)
+
+
+class ServerFullError(AppError):
+    """A sign-in beyond ``prefteach serve --max-participants``: the people signed in keep their speed."""

@@ -15,13 +15,16 @@ from collections.abc import Callable
 PERIOD_S = 1 / 30  # 30 Hz: smooth motion in the browser, half of viser's drop threshold
 MIN_PERIOD_S = 1 / 45  # an early wake-up never pushes faster than 45 Hz (below the ≈ 50 Hz drop)
 MAX_STEP_S = 0.1  # a stalled tick (GC, busy CPU) advances the sim at most this much at once
+MAX_BACKLOG_S = 1.0  # wall time beyond MAX_STEP_S is made up in the next ticks, up to this much
 
 
 class LiveLoop:
     """Calls ``tick(dt)`` on its own thread with the wall time ``dt`` (s) since the previous tick.
 
-    ``dt`` is capped at :data:`MAX_STEP_S` so a stall never makes the arm jump. A tick that raises
-    is logged and the loop keeps running: one bad frame must not freeze a participant's arm.
+    ``dt`` is capped at :data:`MAX_STEP_S` so a stall never makes the arm jump; the time beyond the
+    cap (up to :data:`MAX_BACKLOG_S`) is added to the next ticks, so the arm's clock keeps the
+    person's and a recorded demonstration lasts as long as it was shown. A tick that raises is
+    logged and the loop keeps running: one bad frame must not freeze a participant's arm.
 
     Example:
         >>> loop = LiveLoop(lambda dt: None, name="participant-1")
@@ -52,6 +55,7 @@ class LiveLoop:
 
     def _run(self) -> None:
         last = time.perf_counter()
+        backlog = 0.0
         last_error = ""
         while not self._stop.is_set():
             self._wake.wait(max(0.0, last + PERIOD_S - time.perf_counter()))
@@ -62,7 +66,9 @@ class LiveLoop:
             if now - last < MIN_PERIOD_S:
                 time.sleep(MIN_PERIOD_S - (now - last))
                 now = time.perf_counter()
-            dt, last = min(now - last, MAX_STEP_S), now
+            owed = backlog + now - last
+            dt, last = min(owed, MAX_STEP_S), now
+            backlog = min(owed - dt, MAX_BACKLOG_S)
             try:
                 self._tick(dt)
                 last_error = ""

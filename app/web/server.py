@@ -24,7 +24,7 @@ from app.web.access import check_token, new_token, opening_path, role_of
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
 from app.web.exceptions import ServerConfigError
-from app.web.gui.study_pages import RefusedLinkPage
+from app.web.gui.study_pages import refused_link_page
 from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
 from planner import load_scenario
@@ -35,6 +35,8 @@ warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection"
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 DEFAULT_SCENARIO = "scenario-1"
+# Signed in at once on this 2-core machine with every figure of the load bench met (app.bench.load).
+DEFAULT_MAX_PARTICIPANTS = 8
 
 
 def default_db_path() -> Path:
@@ -49,7 +51,8 @@ class TeachingServer:
     ``port=0`` lets the OS choose a free port (read it back from :attr:`port`); viser moves to
     the next free port when the asked one is taken, so always read :attr:`port`.
     ``experimenter_token`` is the secret of the experimenter link (made here if not given);
-    ``require_created_ids`` lets participants sign in only with IDs the experimenter created.
+    ``require_created_ids`` lets participants sign in only with IDs the experimenter created;
+    ``max_participants`` bounds how many are signed in at once (a sign-in beyond it gets the "full" page).
 
     Example:
         >>> import contextlib, io
@@ -71,7 +74,10 @@ class TeachingServer:
         verbose: bool = False,
         experimenter_token: str | None = None,
         require_created_ids: bool = False,
+        max_participants: int | None = DEFAULT_MAX_PARTICIPANTS,
     ) -> None:
+        if max_participants is not None and (isinstance(max_participants, bool) or max_participants < 1):
+            raise ServerConfigError(f"max_participants: must be a positive integer or None, got {max_participants!r}")
         if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
             raise ServerConfigError(f"port: must be an integer between 0 and 65535, got {port!r}")
         self.experimenter_token = new_token() if experimenter_token is None else check_token(experimenter_token)
@@ -90,7 +96,9 @@ class TeachingServer:
         position, look_at = camera_pose(load_scenario(scenario))
         self.viser.initial_camera.position = tuple(position)
         self.viser.initial_camera.look_at = tuple(look_at)
-        self.sessions = OpenSessions(alive=lambda client_id: client_id in self.viser.get_clients())
+        self.sessions = OpenSessions(
+            alive=lambda client_id: client_id in self.viser.get_clients(), capacity=max_participants
+        )
         self.viser.on_client_connect(self._connected)
         self.viser.on_client_disconnect(self._disconnected)
         # a process's first plan builds the planner's CasADi functions (0.1–0.4 s): now, not at the first Learn
@@ -122,7 +130,7 @@ class TeachingServer:
     def _connected(self, client: viser.ClientHandle) -> None:
         role = role_of(opening_path(self.viser, client), self.experimenter_token)
         if role == "refused":
-            RefusedLinkPage(client.gui)
+            refused_link_page(client.gui)
             return
         desk: ExperimenterDesk | None = None
         try:

@@ -30,10 +30,10 @@ from app.web.actions import Actions
 from app.web.arm_view import ArmView
 from app.web.browser_arm import BrowserArm
 from app.web.claims import OpenSessions
-from app.web.exceptions import NotCreatedError
+from app.web.exceptions import ArmProcessStoppedError, NotCreatedError, ServerFullError
 from app.web.gui.plots import LearningPlots
 from app.web.gui.scene_panel import ScenePanel
-from app.web.gui.study_pages import LikertPage, SignInPage, TlxPage
+from app.web.gui.study_pages import LikertPage, NoticePage, SignInPage, TlxPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
 from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
@@ -159,16 +159,34 @@ class ParticipantTab:
         return "The experimenter moved you on."
 
     def close(self) -> None:
-        """Stop the arm loop and the worker; a demonstration in progress is dropped, nothing stored is touched."""
+        """Stop the arm loop, the arm and the worker; a demonstration in progress is dropped, nothing
+        stored is touched."""
         if self.session is not None and not self.closed.is_set():
             self._worker.submit(self.session.close)  # after any running action: never under its feet
         self.closed.set()
         self.sessions.release(self.client.client_id)
         self.live.stop()
-        self.arm.cancel_recording()
+        with contextlib.suppress(ArmProcessStoppedError):
+            self.arm.cancel_recording()
+        close_arm = getattr(self.arm, "close", None)  # a simulated arm's process ends with its tab
+        if close_arm is not None:
+            close_arm()
         self._worker.shutdown(wait=False, cancel_futures=False)
         if hasattr(self, "editor"):
             self.editor.stop()
+
+    def _arm_lost(self) -> None:
+        """The arm's process died: this tab ends with a page saying so; a reload signs in and resumes
+        (every confirmed action is in the database; only a pending demonstration is gone)."""
+        if self.closed.is_set():
+            return
+        self.close()
+        NoticePage(
+            self.client.gui,
+            ui_labels.ARM_STOPPED,
+            "Reload this page and sign in with the same participant ID: you continue where you were, "
+            "with everything you confirmed.",
+        )
 
     # ---- sign-in and refresh --------------------------------------------------------------
 
@@ -187,6 +205,11 @@ class ParticipantTab:
             except BaseException:
                 self.sessions.release(self.client.client_id)
                 raise
+        except ServerFullError as exc:
+            self.sign_in.close()
+            self.close()  # this tab's arm and loop: the people signed in keep the machine
+            NoticePage(self.client.gui, ui_labels.SERVER_FULL, str(exc))
+            raise
         except expected_errors() as exc:
             self.sign_in.refuse(str(exc))
             raise
@@ -314,7 +337,11 @@ class ParticipantTab:
     def _tick(self, dt: float) -> None:
         if self.closed.is_set():
             return
-        snap = self.arm.advance(dt)
+        try:
+            snap = self.arm.advance(dt)
+        except ArmProcessStoppedError:
+            self._arm_lost()
+            return
         self.view.show(snap.q, snap.tcp, move_handle=not self._dragging)
         self._ticks += 1
         if snap.executing:

@@ -15,7 +15,7 @@ HELP = (
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from app.web.server import DEFAULT_HOST, DEFAULT_PORT, DEFAULT_SCENARIO, default_db_path
+    from app.web.server import DEFAULT_HOST, DEFAULT_MAX_PARTICIPANTS, DEFAULT_PORT, DEFAULT_SCENARIO, default_db_path
 
     parser.add_argument(
         "--host", default=DEFAULT_HOST, help=f"address to bind (default {DEFAULT_HOST}: this machine only)"
@@ -36,6 +36,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="participants may sign in only with IDs created on the experimenter's dashboard",
     )
+    parser.add_argument(
+        "--max-participants",
+        type=int,
+        default=DEFAULT_MAX_PARTICIPANTS,
+        metavar="N",
+        help=f"at most N signed in at once; beyond it a sign-in gets 'the study server is full' (default "
+        f"{DEFAULT_MAX_PARTICIPANTS}: what 2 cores serve at full speed)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,6 +54,8 @@ def run(args: argparse.Namespace) -> int:
 
     if not 0 <= args.port <= 65535:  # checked here too, so the message names the option
         raise CommandError(f"--port: must be between 0 and 65535, got {args.port}")
+    if args.max_participants < 1:
+        raise CommandError(f"--max-participants: must be at least 1, got {args.max_participants}")
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
     db = args.db or str(default_db_path())
     if args.experimenter_token is not None:
@@ -63,6 +73,7 @@ def run(args: argparse.Namespace) -> int:
             scenario=args.scenario,
             experimenter_token=args.experimenter_token,
             require_created_ids=args.require_created_ids,
+            max_participants=args.max_participants,
         )
     except OSError as exc:
         raise CommandError(f"cannot serve on {args.host}:{args.port}: {exc.strerror or exc}") from None

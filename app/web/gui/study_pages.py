@@ -1,4 +1,4 @@
-"""Study pages shown as modals (only the server closes them): sign-in, Likert, NASA-TLX.
+"""Study pages shown as modals (only the server closes them): sign-in, Likert, NASA-TLX, notices.
 
 Each page is layout plus the answers it collected; :mod:`app.web.tab` decides when to show
 it and hands the answers to the session.
@@ -83,24 +83,38 @@ class SignInPage(_Page):
 
 
 @dataclass
-class RefusedLinkPage:
-    """All a tab that presented a wrong experimenter secret gets: a page saying so (no inputs).
+class NoticePage:
+    """A page that only tells the person something (no inputs): ``title`` and a markdown ``text``.
 
     Example:
-        >>> page = RefusedLinkPage(client.gui)
+        >>> page = NoticePage(client.gui, ui_labels.SERVER_FULL, "Reload this page in a while.")
         >>> page.modal.close()
     """
 
     gui: viser.GuiApi
+    title: str
+    text: str
 
     def __post_init__(self) -> None:
-        self.modal = self.gui.add_modal(ui_labels.INVALID_LINK)
+        self.modal = self.gui.add_modal(self.title)
         with self.modal:
-            self.gui.add_markdown(
-                "This page opens nothing. `prefteach serve` prints a new experimenter link at every start "
-                "(unless it was started with `--experimenter-token`): use the latest one. Participants open "
-                "the plain address without anything after it."
-            )
+            self.gui.add_markdown(self.text)
+
+
+def refused_link_page(gui: viser.GuiApi) -> NoticePage:
+    """All a tab that presented a wrong experimenter secret gets: a page saying so (no inputs).
+
+    Example:
+        >>> page = refused_link_page(client.gui)
+        >>> page.modal.close()
+    """
+    return NoticePage(
+        gui,
+        ui_labels.INVALID_LINK,
+        "This page opens nothing. `prefteach serve` prints a new experimenter link at every start "
+        "(unless it was started with `--experimenter-token`): use the latest one. Participants open "
+        "the plain address without anything after it.",
+    )
 
 
 @dataclass

@@ -36,6 +36,15 @@ def _mp_context() -> Any:
         return _context
 
 
+def start_fork_server() -> None:
+    """Start the fork server now (it imports MuJoCo and the planner once: seconds on a busy machine),
+    so the first participant's arm does not wait for it."""
+    _mp_context()
+    from multiprocessing import forkserver
+
+    forkserver.ensure_running()
+
+
 def _serve(conn: Connection, context: Context) -> None:
     """The arm process: build the arm, then answer ``(name, args)`` requests until told to stop."""
     from app.web.local_arm import LocalArm

@@ -49,7 +49,9 @@ class BrowserArm:
         local = IN_PROCESS_DEFAULT if in_process is None else in_process
         self._local: LocalArm | None = LocalArm(context) if local else None
         self._process: ArmProcess | None = None if local else ArmProcess(context)
-        self._mode = "hold"  # mirrored here: the tab reads it on every gizmo event
+        # mirrored here: the tab reads them on every gizmo event and tick, which need no round trip
+        self._mode = "hold"
+        self._recording = False
 
     def _call(self, name: str, *args: Any) -> Any:
         if self._local is not None:
@@ -108,19 +110,22 @@ class BrowserArm:
     def start_recording(self) -> None:
         """Record the TCP path (sim time, 100 Hz) from now on."""
         self._call("start_recording")
+        self._recording = True
 
     @property
     def recording(self) -> bool:
-        return bool(self._call("recording"))
+        return self._recording
 
     def stop_recording(self) -> dict[str, list]:
         """End the recording: ``{"t", "x", "v"}`` from t = 0; raises ``robot.exceptions.ModeError``
         when fewer than 2 samples were taken."""
+        self._recording = False
         recorded: dict[str, list] = self._call("stop_recording")
         return recorded
 
     def cancel_recording(self) -> None:
         """Drop a recording in progress, if any."""
+        self._recording = False
         self._call("cancel_recording")
 
     def recorded_points(self) -> np.ndarray:

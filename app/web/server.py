@@ -21,6 +21,8 @@ import planner
 from app import ui_labels
 from app.domain.store import Store
 from app.web.access import check_token, new_token, opening_path, role_of
+from app.web.arm_process import start_fork_server
+from app.web.browser_arm import IN_PROCESS_DEFAULT
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
 from app.web.exceptions import ServerConfigError
@@ -107,6 +109,8 @@ class TeachingServer:
 
     def _warm_up(self) -> None:
         try:
+            if not IN_PROCESS_DEFAULT:
+                start_fork_server()  # the arms' processes come from it
             planner.plan(load_scenario(self.scenario))
         except Exception:  # noqa: BLE001 - a failed warm-up only costs the first plan its build time
             traceback.print_exc()

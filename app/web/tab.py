@@ -206,7 +206,7 @@ class ParticipantTab:
                 self.sessions.release(self.client.client_id)
                 raise
         except ServerFullError as exc:
-            self.sign_in.close()
+            self.sign_in.refuse(str(exc))  # the answer to "Sign in"; the "full" page covers it
             self.close()  # this tab's arm and loop: the people signed in keep the machine
             NoticePage(self.client.gui, ui_labels.SERVER_FULL, str(exc))
             raise

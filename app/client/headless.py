@@ -171,21 +171,23 @@ class HeadlessClient:
 
         "Start demonstration" puts the arm at the scenario's start; the gizmo then follows the
         samples at their timestamps divided by ``speed``. Returns what was sent, ``held_s`` (wall
-        seconds from Start's answer to pressing Stop: what the recording should last) and the status;
+        seconds from pressing Start to pressing Stop: what the recording should last) and the status;
         the demonstration is then pending until :meth:`learn`.
         """
         traj = trajectory if isinstance(trajectory, Trajectory) else Trajectory.from_dict(trajectory)
         conn = self._conn()
         self._select(ui_labels.DEMO_KIND, kind)
-        self._press_and_wait(
+        # held: pressing Start to pressing Stop (each press takes as long to reach the arm)
+        held_from = self._press_and_wait(
             "start demonstration", ui_labels.START_DEMO, lambda m: button_enabled(m, ui_labels.STOP_DEMO)
         )
-        held_from = time.perf_counter()  # the recording runs from here (the answer to Start) to Stop
         handle = conn.wait_for(lambda m: m.effective_node(ui_labels.HANDLE_NODE), f"the gizmo {ui_labels.HANDLE_NODE}")
         sent = drag_gizmo(conn, traj.x, (traj.t - traj.t[0]) / self.speed, handle.owner, self.drag_rate_hz)
         settle(conn, traj.x[-1])
-        held_s = time.perf_counter() - held_from
-        self._press_and_wait("stop demonstration", ui_labels.STOP_DEMO, lambda m: button_enabled(m, ui_labels.LEARN))
+        held_to = self._press_and_wait(
+            "stop demonstration", ui_labels.STOP_DEMO, lambda m: button_enabled(m, ui_labels.LEARN)
+        )
+        held_s = held_to - held_from
         return {
             "kind": kind,
             "samples_sent": sent,
@@ -350,12 +352,15 @@ class HeadlessClient:
 
     def _press_and_wait(
         self, action: str, label: str, done: Callable[[Mirror], bool], timeout: float | None = None
-    ) -> None:
+    ) -> float:
+        """Press the button ``label`` and wait for ``done``; returns when the press was sent (perf_counter)."""
         conn = self._conn()
         button = conn.wait_for(lambda m: first_shown(m, label, "Button"), f"the {label!r} button")
         marks = self._marks()
         self._press(action, button)
+        pressed = time.perf_counter()
         self._await(action, done, marks, timeout)
+        return pressed
 
     def _press(self, action: str, button: GuiElement) -> None:
         conn = self._conn()

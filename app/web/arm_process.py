@@ -17,11 +17,13 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from app.web.exceptions import ArmProcessStoppedError
+from app.web.live import PERIOD_S, WallClock
 from planner import Context
 
 # The process's imports are paid once, in the fork server, not at every participant's start.
 _PRELOAD = ["app.web.local_arm"]
 _POLL_S = 0.5  # how often a waiting call checks that the process is still alive
+_REST_POLL_S = 0.5  # an arm at rest is only looked at this often (a request wakes it at once)
 _START_LOCK = threading.Lock()
 _context: Any = None
 
@@ -46,21 +48,30 @@ def start_fork_server() -> None:
 
 
 def _serve(conn: Connection, context: Context) -> None:
-    """The arm process: build the arm, then answer ``(name, args)`` requests until told to stop."""
+    """The arm process: build the arm, then keep it at wall time (stepped at least at 30 Hz unless at
+    rest) and answer ``(name, args, answer)`` requests between steps until told to stop. The arm's
+    clock is this process's own, so a busy web server cannot slow a recording down."""
     from app.web.local_arm import LocalArm
 
     arm = LocalArm(context)
+    clock = WallClock()
     while True:
         try:
-            request = conn.recv()
+            request = conn.recv() if conn.poll(_REST_POLL_S if arm.resting else PERIOD_S) else ()
         except (EOFError, OSError):  # the server went away: nothing left to serve
             return
         if request is None:
             return
+        if arm.resting:  # the time at rest is not owed to the arm once it moves again
+            clock.restart()
+        snapshot = arm.advance(clock.elapsed())
+        if not request:
+            continue
         name, args, answer = request
         try:
             attr = getattr(arm, name)
-            result = attr(*args) if callable(attr) else attr
+            # "advance": the arm was stepped to now above; the caller's dt is the web server's clock
+            result = snapshot if name == "advance" else attr(*args) if callable(attr) else attr
             if answer:
                 conn.send((True, result))
         except Exception as exc:  # noqa: BLE001 - every error goes back to the caller, who raises it
@@ -76,8 +87,8 @@ class ArmProcess:
         >>> process = ArmProcess(load_scenario("scenario-1"))
         >>> process.call("mode")
         'hold'
-        >>> round(process.call("advance", 1 / 30).time, 3)   # one 30 Hz tick, stepped in the other process
-        0.033
+        >>> process.call("advance", 1 / 30).q.shape   # the arm as its process stepped it, 7 joints and the finger
+        (8,)
         >>> process.close(); process.alive
         False
     """

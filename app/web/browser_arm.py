@@ -33,11 +33,13 @@ class BrowserArm:
     stepped in its own process; the methods are :class:`app.web.local_arm.LocalArm`'s.
 
     Example:
+        >>> import time
         >>> from planner import load_scenario
         >>> arm = BrowserArm(load_scenario("scenario-1"))
         >>> arm.begin_drag("kinesthetic")
         >>> target = arm.set_hand_target(np.array([0.45, 0.1, 0.25]))
-        >>> for _ in range(60):   # two seconds of 30 Hz ticks
+        >>> for _ in range(60):   # two seconds of 30 Hz ticks (the arm's process keeps wall time)
+        ...     time.sleep(1 / 30)
         ...     snap = arm.advance(1 / 30)
         >>> bool(np.linalg.norm(snap.tcp - target) < 0.05), arm.mode   # the compliant arm follows the hand
         (True, 'kinesthetic')
@@ -150,9 +152,10 @@ class BrowserArm:
         return result
 
     def advance(self, dt: float) -> ArmSnapshot:
-        """Step the simulation by ``dt`` wall seconds; a finished execution returns to hold.
+        """The arm now; a finished execution returns to hold. An idle arm at rest is not stepped.
 
-        An idle arm at rest is not stepped (nothing would move): idle tabs cost no physics.
+        In its own process the arm keeps wall time by its own clock (a busy web server cannot slow
+        a recording down) and ``dt`` is not used; in this process it is stepped by ``dt`` s.
         """
         snap: ArmSnapshot = self._call("advance", dt)
         if self._mode == "execute" and not snap.executing:

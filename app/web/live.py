@@ -18,6 +18,33 @@ MAX_STEP_S = 0.1  # a stalled tick (GC, busy CPU) advances the sim at most this 
 MAX_BACKLOG_S = 1.0  # wall time beyond MAX_STEP_S is made up in the next ticks, up to this much
 
 
+class WallClock:
+    """Wall seconds to step by since the last :meth:`elapsed`: at most :data:`MAX_STEP_S` at once, the
+    rest (up to :data:`MAX_BACKLOG_S`) carried to the next calls, so a stepped clock keeps wall time.
+
+    Example:
+        >>> clock = WallClock()
+        >>> 0.0 <= clock.elapsed() <= MAX_STEP_S
+        True
+    """
+
+    def __init__(self) -> None:
+        self.last = time.perf_counter()
+        self._backlog = 0.0
+
+    def restart(self) -> None:
+        """Nothing is owed from before now (the stepped thing was at rest)."""
+        self.last = time.perf_counter()
+        self._backlog = 0.0
+
+    def elapsed(self) -> float:
+        now = time.perf_counter()
+        owed = self._backlog + now - self.last
+        dt, self.last = min(owed, MAX_STEP_S), now
+        self._backlog = min(owed - dt, MAX_BACKLOG_S)
+        return dt
+
+
 class LiveLoop:
     """Calls ``tick(dt)`` on its own thread with the wall time ``dt`` (s) since the previous tick.
 
@@ -54,21 +81,17 @@ class LiveLoop:
             self._thread.join(timeout)
 
     def _run(self) -> None:
-        last = time.perf_counter()
-        backlog = 0.0
+        clock = WallClock()
         last_error = ""
         while not self._stop.is_set():
-            self._wake.wait(max(0.0, last + PERIOD_S - time.perf_counter()))
+            self._wake.wait(max(0.0, clock.last + PERIOD_S - time.perf_counter()))
             self._wake.clear()
             if self._stop.is_set():
                 break
-            now = time.perf_counter()
-            if now - last < MIN_PERIOD_S:
-                time.sleep(MIN_PERIOD_S - (now - last))
-                now = time.perf_counter()
-            owed = backlog + now - last
-            dt, last = min(owed, MAX_STEP_S), now
-            backlog = min(owed - dt, MAX_BACKLOG_S)
+            since = time.perf_counter() - clock.last
+            if since < MIN_PERIOD_S:
+                time.sleep(MIN_PERIOD_S - since)
+            dt = clock.elapsed()
             try:
                 self._tick(dt)
                 last_error = ""

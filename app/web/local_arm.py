@@ -115,6 +115,11 @@ class LocalArm:
         return self._mode
 
     @property
+    def resting(self) -> bool:
+        """Whether the arm is idle and at rest (:meth:`advance` does not step it)."""
+        return self._resting
+
+    @property
     def context(self) -> Context:
         return self._context
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import os
 import signal
-import threading
 
 import numpy as np
 import pytest
 
 from app import ui_labels
+from app.bench.load import run_load
 from app.bench.load_participant import demonstration_path
 from app.client.exceptions import ServerFullError
 from app.client.headless import HeadlessClient
@@ -27,30 +27,11 @@ def _demonstrate(client: HeadlessClient, drag_s: float) -> tuple[float, float]:
 
 @pytest.mark.e2e
 def test_four_participants_at_once_each_record_as_long_as_they_demonstrated(tmp_path):
-    results: dict[int, tuple[float, float] | BaseException] = {}
-    with ServerProcess(str(tmp_path / "study.sqlite")) as server:
-        clients = [HeadlessClient(server.url, f"M-{i}", timeout=90).__enter__() for i in range(4)]
-        try:
-
-            def work(i: int) -> None:
-                try:
-                    results[i] = _demonstrate(clients[i], 3.0)
-                except BaseException as exc:  # noqa: BLE001 - reported below with the others
-                    results[i] = exc
-
-            threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
-            for thread in threads:
-                thread.start()
-            for thread in threads:
-                thread.join()
-        finally:
-            for client in clients:
-                client.close()
-    for i in range(4):
-        outcome = results[i]
-        assert not isinstance(outcome, BaseException), f"participant {i}: {outcome!r}"
-        held, recorded = outcome
-        assert abs(recorded / held - 1.0) <= 0.10, f"participant {i}: held {held:.2f} s, recorded {recorded:.2f} s"
+    with ServerProcess(str(tmp_path / "study.sqlite")) as server:  # each client in its own process, as a browser
+        figures = run_load(server.url, 4, demos=1, drag_s=3.0, prefix="M")
+    assert figures["participants"] == 4 and not figures["errors"]
+    assert figures["recorded"] == 4, figures  # none rejected: every arm kept up with its hand
+    assert figures["distorted"] == 0, figures["duration_error"]  # each within 10 % of the time it was held
 
 
 def test_a_killed_arm_process_stops_only_its_participant_who_resumes_by_signing_in_again(server):

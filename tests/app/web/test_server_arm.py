@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,7 @@ from planner import load_scenario
 
 @pytest.fixture(scope="module")
 def arm():
-    return BrowserArm(load_scenario("scenario-1"))
+    return BrowserArm(load_scenario("scenario-1"), in_process=True)  # stepped by the ticks' dt, not wall time
 
 
 def test_a_wild_drag_is_clamped_and_the_arm_stays_valid(arm):
@@ -33,6 +35,24 @@ def test_an_arm_at_rest_is_not_stepped(arm):
     assert times[-1] == times[-2]  # at rest: the simulation is no longer advanced
     arm.begin_drag("kinesthetic")
     assert arm.advance(1 / 30).time > times[-1]  # a new drag steps it again
+
+
+@pytest.mark.parametrize("mode", ["hold", "kinesthetic"])
+def test_an_idle_arm_in_its_own_process_rests_in_every_mode_and_keeps_wall_time(mode):
+    arm = BrowserArm(load_scenario("scenario-1"))
+    try:
+        if mode != "hold":
+            arm.begin_drag(mode)  # compliant, nobody pulling and nothing recording: idle too
+        first = arm.advance(0.0).time
+        time.sleep(1.5)
+        rested = arm.advance(0.0).time
+        time.sleep(0.3)
+        assert arm.advance(0.0).time == rested > first  # stepped while settling, then at rest
+        arm.start_recording()  # a recording keeps the clock running: its duration is wall time
+        time.sleep(1.0)
+        assert 0.9 <= arm.stop_recording()["t"][-1] <= 1.2
+    finally:
+        arm.close()
 
 
 def test_a_plan_played_in_the_browser_is_measured_to_its_end(arm):

@@ -8,7 +8,8 @@ participant (:mod:`app.bench.load_participant`) demonstrates and learns; the fig
   lagged the hand), or stored with a duration more than :data:`DURATION_TOLERANCE` off the wall
   time the recording was held (the arm's clock fell behind the person's);
 - ``slowdown``: the slowest participant's session time over one participant's alone;
-- ``cpu``: CPU use (fraction of one core) of the web server process and of each arm process.
+- ``cpu``: CPU use (fraction of one core) of the web server process and of each arm process;
+  ``client_cpu_total`` the clients' (on this machine they take the same cores).
 
 The 8-participant crowd is run as 16 trying to sign in to a server with ``--max-participants 8``:
 those beyond capacity must get the "full" page. :func:`load_benchmark` states each target
@@ -84,6 +85,7 @@ def run_load(
         **_demonstrations(signed_in),
         "session_s": [round(o.get("session_s", float("nan")), 2) for o in signed_in],
         "cpu": _cpu(cpu_used(cpu0, cpu1), server_pid, wall) if server_pid else None,
+        "client_cpu_total": _r(sum(o.get("cpu", 0.0) for o in signed_in), 3),
         "errors": [o["error"] for o in outs if o["error"]],
     }
 

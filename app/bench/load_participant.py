@@ -8,7 +8,8 @@ browser's 20 Hz for ``drag_s`` seconds each, pressing Learn after each. It repor
   this client's scope) − the time the update was sent;
 - per demonstration the wall time the recording was held (Start's answer → Stop) and the
   duration the server recorded, or that the server rejected it (the arm lagged the hand);
-- the session's wall time from the start signal to the last Learn.
+- the session's wall time from the start signal to the last Learn, and the CPU this client used
+  meanwhile (on one machine the clients take cores from the server).
 """
 
 from __future__ import annotations
@@ -85,7 +86,7 @@ def participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, s
             conn.add_listener(probe.on_send, sent=True)
             context = client.state()["context"]
             path = demonstration_path(np.asarray(context["start"]), np.asarray(context["goal"]), drag_s)
-            started = time.perf_counter()
+            started, cpu_started = time.perf_counter(), time.process_time()
             for _ in range(demos):
                 try:
                     shown = client.demonstrate(path, "path")
@@ -95,6 +96,7 @@ def participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, s
                 recorded = client.learn("path")["demonstrations"][-1]["duration_s"]
                 out["demos"].append({"rejected": False, "held_s": shown["held_s"], "recorded_s": recorded})
             out["session_s"] = time.perf_counter() - started
+            out["cpu"] = (time.process_time() - cpu_started) / out["session_s"]  # this client's share of a core
             done.put(pid)
             leave.wait()
     except ServerFullError:

@@ -33,9 +33,10 @@ from app.web.claims import OpenSessions
 from app.web.exceptions import ArmProcessStoppedError, NotCreatedError, ServerFullError
 from app.web.gui.plots import LearningPlots
 from app.web.gui.scene_panel import ScenePanel
-from app.web.gui.study_pages import LikertPage, NoticePage, SignInPage, TlxPage
+from app.web.gui.study_pages import NoticePage, SignInPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
+from app.web.rating_pages import RatingPages
 from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
 from app.web.task_scene import TaskScene, aim_camera
 from app.web.traces import TraceView
@@ -64,6 +65,7 @@ class ParticipantTab:
     scene_panel: ScenePanel
     plots: LearningPlots
     editor: SceneEditor
+    pages: RatingPages
 
     def __init__(
         self,
@@ -87,9 +89,6 @@ class ParticipantTab:
         self.state: dict[str, Any] = {}
         self.closed = threading.Event()
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-actions-{client.client_id}")
-        self._likert: LikertPage | None = None
-        self._likert_for: Any = None
-        self._tlx: TlxPage | None = None
         self.shown_plan: Any = None
         self._dragging = False
         self._ticks = 0
@@ -168,9 +167,8 @@ class ParticipantTab:
         self.live.stop()
         with contextlib.suppress(ArmProcessStoppedError):
             self.arm.cancel_recording()
-        close_arm = getattr(self.arm, "close", None)  # a simulated arm's process ends with its tab
-        if close_arm is not None:
-            close_arm()
+        if hasattr(self.arm, "close"):  # a simulated arm's process ends with its tab
+            self.arm.close()
         self._worker.shutdown(wait=False, cancel_futures=False)
         if hasattr(self, "editor"):
             self.editor.stop()
@@ -181,12 +179,7 @@ class ParticipantTab:
         if self.closed.is_set():
             return
         self.close()
-        NoticePage(
-            self.client.gui,
-            ui_labels.ARM_STOPPED,
-            "Reload this page and sign in with the same participant ID: you continue where you were, "
-            "with everything you confirmed.",
-        )
+        NoticePage(self.client.gui, ui_labels.ARM_STOPPED, wording.ARM_STOPPED_HOW_TO_RESUME)
 
     # ---- sign-in and refresh --------------------------------------------------------------
 
@@ -220,6 +213,11 @@ class ParticipantTab:
             self.panel = TeachPanel(gui, experimenter=self.experimenter)
             self.scene_panel = ScenePanel(gui)
             self.plots = LearningPlots(gui, weights=self.experimenter)
+        self.pages = RatingPages(
+            gui,
+            rate=lambda plan_id, answers: self.submit(self.actions.rate_all, plan_id, answers),
+            submit_tlx=lambda values: self.submit(self.actions.submit_tlx, values),
+        )
         self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
         self._wire()
         self.refresh()
@@ -267,7 +265,7 @@ class ParticipantTab:
                 self.traces.hide_plan()
         history = [h["weights"] for h in state.get("history") or []] or [state["weights"]]
         self.plots.show_weights(history)
-        self._refresh_pages(state, allowed, plan_id)
+        self.pages.refresh(state, allowed, plan_id)
 
     def _show_context(self, context: Context) -> None:
         self.context = context
@@ -283,29 +281,8 @@ class ParticipantTab:
         except expected_errors() as exc:  # a stored scene this arm cannot start in: say so, keep the page
             self.notify(f"The arm cannot be placed at this scene's start: {exc}", error=True)
 
-    def _refresh_pages(self, state: dict[str, Any], allowed: set[str], plan_id: Any) -> None:
-        statements = state.get("statements") or []
-        # Rate what was just executed (the protocol only allows it then; free play: after each run).
-        wants_rating = "rate" in allowed and plan_id is not None and bool(statements) and bool(state.get("executed"))
-        if wants_rating and self._likert_for != plan_id:
-            self.close_likert()
-            self._likert_for = plan_id
-            self._likert = LikertPage(
-                self.client.gui, list(statements), on_next=lambda a: self.submit(self.actions.rate_all, plan_id, a)
-            )
-        elif not wants_rating:
-            self.close_likert()
-        wants_tlx = "submit_tlx" in allowed and state.get("step_kind") == "tlx"
-        if wants_tlx and self._tlx is None:
-            self._tlx = TlxPage(self.client.gui, on_submit=lambda v: self.submit(self.actions.submit_tlx, v))
-        elif not wants_tlx and self._tlx is not None:
-            self._tlx.close()
-            self._tlx = None
-
     def close_likert(self) -> None:
-        if self._likert is not None:
-            self._likert.close()
-        self._likert, self._likert_for = None, None
+        self.pages.close_likert()
 
     # ---- wiring ---------------------------------------------------------------------------
 

@@ -120,3 +120,10 @@ def moved_on(state: dict[str, Any]) -> str:
 def joined(*parts: str) -> str:
     """Status sentences, blanks left out."""
     return " ".join(p.strip() for p in parts if p and p.strip())
+
+
+# The page a tab shows when its arm's process died (its title is ui_labels.ARM_STOPPED).
+ARM_STOPPED_HOW_TO_RESUME = (
+    "Reload this page and sign in with the same participant ID: you continue where you were, "
+    "with everything you confirmed."
+)

@@ -41,8 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=int,
         default=DEFAULT_MAX_PARTICIPANTS,
         metavar="N",
-        help=f"at most N signed in at once; beyond it a sign-in gets 'the study server is full' (default "
-        f"{DEFAULT_MAX_PARTICIPANTS}: what 2 cores serve at full speed)",
+        help=f"at most N signed in at once; beyond it a sign-in gets 'The study server is full' (default "
+        f"{DEFAULT_MAX_PARTICIPANTS}: 8 took 1.2 of a 2-core machine's cores, see the README)",
     )
 
 

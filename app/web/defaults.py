@@ -11,6 +11,8 @@ from pathlib import Path
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 DEFAULT_SCENARIO = "scenario-1"
+# Signed in at once on this 2-core machine with every figure of the load bench met (app.bench.load).
+DEFAULT_MAX_PARTICIPANTS = 8
 
 
 def default_db_path() -> Path:

@@ -41,6 +41,10 @@ def execution_speed_label(choice: str) -> str:
     return f"{EXECUTION_SPEED}: {choice}"
 
 
+# a real arm (prefteach serve --robot franka:HOST): one tab at a time holds it
+ROBOT_ARM = "Robot arm"  # read-only text: whether this tab holds the real arm, waits for it, or it is offline
+STOP_ROBOT = "Stop robot"  # halts the real arm in a hold (any tab; mid-execution too)
+
 # questionnaires
 LIKERT_NEXT = "Next"  # a Likert item is a button group labelled with the statement, options "1".."7"
 TLX_SUBMIT = "Submit"

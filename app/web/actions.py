@@ -24,7 +24,7 @@ from planner import Context, Trajectory
 if TYPE_CHECKING:
     import viser
 
-    from app.web.browser_arm import BrowserArm
+    from app.web.arm_factory import TabArm
     from app.web.gui.plots import LearningPlots
     from app.web.gui.teach_panel import TeachPanel
     from app.web.traces import TraceView
@@ -61,7 +61,7 @@ class TabParts(Protocol):
     state: dict[str, Any]
     panel: TeachPanel
     plots: LearningPlots
-    arm: BrowserArm
+    arm: TabArm
     traces: TraceView
     closed: threading.Event
     executed_trace: list[np.ndarray]

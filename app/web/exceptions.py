@@ -36,3 +36,24 @@ class IdInUseError(AppError):
 
 class NotCreatedError(AppError):
     """The server requires IDs the experimenter created and this one is not among them."""
+
+
+class ArmInUseError(AppError):
+    """The one real arm is held by another tab (:mod:`app.web.shared_arm`); it is free once that tab is closed."""
+
+    def __init__(self, why: str = "") -> None:
+        super().__init__(
+            why
+            or "the robot arm is held by another tab: you see it move here, but only that tab moves it. "
+            "Wait until that tab is closed (the Robot arm line above says when the arm is free)"
+        )
+
+
+class ArmOfflineError(AppError):
+    """The real arm is not connected now (its connection was lost); prefteach reconnects by itself."""
+
+    def __init__(self, why: str) -> None:
+        super().__init__(
+            f"the robot arm is not connected ({why}); prefteach reconnects every few seconds: "
+            "check the arm and its network, then try again"
+        )

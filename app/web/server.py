@@ -1,8 +1,9 @@
 """The viser server of the teaching app: one :class:`app.web.tab.ParticipantTab` per browser tab.
 
 Each connection gets its own scene, GUI and simulated arm (``client.scene``, ``client.gui``),
-built on connect and dropped on disconnect; a reload is a new connection that signs in again
-and resumes from the session store. A tab opened with the experimenter link
+built on connect and dropped on disconnect (with ``robot="franka:HOST"`` every tab instead sees the
+server's one real arm, held by one tab at a time: :mod:`app.web.real_arm`); a reload is a new
+connection that signs in again and resumes from the session store. A tab opened with the experimenter link
 (:attr:`TeachingServer.experimenter_url`) also gets the dashboard (:mod:`app.web.dashboard`);
 one with a wrong secret gets a page saying so and nothing else.
 """
@@ -21,6 +22,7 @@ import planner
 from app import ui_labels
 from app.domain.store import Store
 from app.web.access import check_token, new_token, opening_path, role_of
+from app.web.arm_factory import ArmFactory, sim_arms
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
 from app.web.defaults import DEFAULT_HOST, DEFAULT_PORT, DEFAULT_SCENARIO
@@ -40,7 +42,8 @@ class TeachingServer:
     ``port=0`` lets the OS choose a free port (read it back from :attr:`port`); viser moves to
     the next free port when the asked one is taken, so always read :attr:`port`.
     ``experimenter_token`` is the secret of the experimenter link (made here if not given);
-    ``require_created_ids`` lets participants sign in only with IDs the experimenter created.
+    ``require_created_ids`` lets participants sign in only with IDs the experimenter created;
+    ``robot`` is ``"sim"`` (each tab its simulated Panda) or ``"franka:HOST"`` (one real arm).
 
     Example:
         >>> import contextlib, io
@@ -62,6 +65,7 @@ class TeachingServer:
         verbose: bool = False,
         experimenter_token: str | None = None,
         require_created_ids: bool = False,
+        robot: str = "sim",
     ) -> None:
         if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
             raise ServerConfigError(f"port: must be an integer between 0 and 65535, got {port!r}")
@@ -71,6 +75,7 @@ class TeachingServer:
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
         Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
+        self.arms = _arms(robot)  # a real arm is connected now: an unreachable one fails before the port opens
         self.scenario = scenario
         self.participants: dict[int, ParticipantTab] = {}
         self.desks: dict[int, ExperimenterDesk] = {}
@@ -127,6 +132,7 @@ class TeachingServer:
                 sessions=self.sessions,
                 require_created=self.require_created_ids,
                 container=desk.free_play_tab if desk is not None else None,
+                arms=self.arms,
             )
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
             traceback.print_exc()
@@ -158,6 +164,7 @@ class TeachingServer:
             desk = self.desks.pop(client.client_id, None)
         if participant is not None:
             participant.close()
+        self.arms.release(client.client_id)  # a real arm this tab held is halted and free again
         if desk is not None:
             desk.close()
 
@@ -172,4 +179,17 @@ class TeachingServer:
             participant.close()
         for desk in desks:
             desk.close()
+        self.arms.close()
         self.viser.stop()
+
+
+def _arms(robot: str) -> ArmFactory:
+    """The arms of a ``--robot`` value: ``"sim"`` or ``"franka:HOST"`` (connected now), else RobotSpecError."""
+    from robot.connect import parse_robot
+
+    kind, _host = parse_robot(robot)
+    if kind == "sim":
+        return sim_arms()
+    from app.web.real_arm import real_arms
+
+    return real_arms(robot)

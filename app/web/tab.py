@@ -27,8 +27,8 @@ from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
 from app.web import wording
 from app.web.actions import Actions
+from app.web.arm_factory import ArmFactory, TabArm, sim_arms
 from app.web.arm_view import ArmView
-from app.web.browser_arm import BrowserArm
 from app.web.claims import OpenSessions
 from app.web.exceptions import NotCreatedError
 from app.web.gui.plots import LearningPlots
@@ -50,7 +50,8 @@ class ParticipantTab:
     ``experimenter=True``: the experimenter's tab (free play may be chosen at sign-in, the weight
     charts and the tracking error are shown), built inside ``container`` (its "Free play" tab).
     ``sessions`` keeps one tab per participant ID; ``require_created`` refuses IDs the experimenter
-    did not create (:mod:`app.domain.roster`).
+    did not create (:mod:`app.domain.roster`). ``arms`` makes the tab's arm (default: its own simulated
+    Panda; :func:`app.web.real_arm.real_arms`: a view of the server's one real arm).
 
     Example:
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
@@ -75,6 +76,7 @@ class ParticipantTab:
         sessions: OpenSessions | None = None,
         require_created: bool = False,
         container: Any = None,
+        arms: ArmFactory | None = None,
     ) -> None:
         self.client = client
         self.db_path = db_path
@@ -99,7 +101,9 @@ class ParticipantTab:
 
         self.task = TaskScene(client.scene)
         self.task.show(self.context)
-        self.arm = BrowserArm(self.context)
+        self.arms = arms or sim_arms()  # each tab its simulated arm, or a view of the server's real one
+        with self._within():
+            self.arm: TabArm = self.arms.make(self.context, client)
         self.view = ArmView(client, self.context.robot_base)
         self.traces = TraceView(client.scene)
         self.actions = Actions(self)
@@ -194,7 +198,7 @@ class ParticipantTab:
         self.sign_in.close()
         gui = self.client.gui
         with self._within():
-            self.panel = TeachPanel(gui, experimenter=self.experimenter)
+            self.panel = TeachPanel(gui, experimenter=self.experimenter, speeds=self.arms.execution_speeds)
             self.scene_panel = ScenePanel(gui)
             self.plots = LearningPlots(gui, weights=self.experimenter)
         self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)

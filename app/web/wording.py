@@ -120,3 +120,41 @@ def moved_on(state: dict[str, Any]) -> str:
 def joined(*parts: str) -> str:
     """Status sentences, blanks left out."""
     return " ".join(p.strip() for p in parts if p and p.strip())
+
+
+def arm_notice(holder: str, offline: str | None = None) -> str:
+    """The "Robot arm" line of a real arm's page: ``holder`` is "this", "other" or "none" (tab).
+
+    Example:
+        >>> arm_notice("other")[:53]
+        'Another tab holds the robot arm: you see it move here'
+    """
+    if offline is not None:
+        return f"The robot arm is not connected ({offline}). prefteach reconnects every few seconds."
+    if holder == "this":
+        return (
+            f"This tab holds the robot arm. It moves only when you press {ui_labels.START_DEMO} or "
+            f"{ui_labels.EXECUTE}, or drag the arrows; {ui_labels.STOP_ROBOT} halts it."
+        )
+    if holder == "other":
+        return (
+            "Another tab holds the robot arm: you see it move here, but only that tab moves it. "
+            "Please wait: the arm is free again once that tab is closed."
+        )
+    return f"The robot arm is free: press {ui_labels.START_DEMO} or {ui_labels.EXECUTE} to take it in this tab."
+
+
+def arm_stopped(dropped_recording: bool) -> str:
+    """The one message after a press of Stop robot outside an execution (Execute's status says it there)."""
+    dropped = (
+        f" The demonstration being recorded was dropped; press {ui_labels.START_DEMO} to record a new one."
+        if dropped_recording
+        else ""
+    )
+    return f"Stopped: the robot arm holds where it is.{dropped}"
+
+
+def arm_fault(why: str, dropped_recording: bool) -> str:
+    """The one message for a fault of the real arm outside an execution (a reflex, a lost connection)."""
+    dropped = " The demonstration being recorded was dropped." if dropped_recording else ""
+    return f"The robot arm stopped: {why}.{dropped}"

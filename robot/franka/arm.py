@@ -135,6 +135,20 @@ class FrankaArm:
         self._check()
         return self._loop.tcp.copy()
 
+    @property
+    def alive(self) -> bool:
+        """Whether the control thread still runs (False after a lost connection or :meth:`close`)."""
+        return self._loop.thread.is_alive()
+
+    def pose(self) -> tuple[FloatArray, FloatArray, float]:
+        """TCP (3,) m, joints (7,) rad and robot time (s) as last measured; from any thread, raises nothing.
+
+        Unlike :meth:`current_tcp` it leaves a pending fault for the thread that drives the arm.
+        """
+        loop = self._loop
+        with loop.lock:
+            return loop.tcp.copy(), loop.q.copy(), loop.t_robot
+
     def tcp_speed(self) -> float:
         """The TCP's speed (m/s) between the last two robot states."""
         return self._loop.tcp_speed
@@ -192,6 +206,17 @@ class FrankaArm:
             loop.recorder.sample(loop.t_robot, loop.tcp, np.zeros(3))
             loop.last_record = loop.t_robot
 
+    @property
+    def recording(self) -> bool:
+        """Whether a recording runs."""
+        return self._loop.recorder.active
+
+    def recorded_points(self) -> FloatArray:
+        """The TCP path (N, 3) recorded so far (m), from any thread; (0, 3) when none runs."""
+        with self._loop.lock:
+            snap = self._loop.recorder.snapshot()
+        return np.zeros((0, 3)) if snap is None else np.asarray(snap.x, dtype=float)
+
     def stop_recording(self) -> Trajectory:
         """The recording (t from 0 on the robot's clock, x, v = J(q) q̇)."""
         self._check()
@@ -205,15 +230,32 @@ class FrankaArm:
         self._check()
         model = self._info.model
         ref = check_real_plan(context, trajectory, model, self._max_speed, self._max_acceleration)
-        loop = self._loop
-        phases = []
-        path = approach_path(loop.tcp, context)
-        if path is not None:
-            turn = _turn(loop.rotation.as_quat())
-            phases.append(Phase(TrajectoryReference(path, TIMESTEP_S), APPROACH_SETTLE_S, turn=turn))
         tracker = ExecutionTracker(ref, 0.0, settle_s, *self._limits)
         plan_phase = Phase(ref, settle_s, tracker=tracker)
-        phases.append(plan_phase)
+        self._run_phases(context, [*self._approach(context), plan_phase])
+        return _result(plan_phase, context, self._loop.tcp)
+
+    def move_to_start(self, context: Context) -> None:
+        """The slow approach alone (≤ 0.2 m/s, over the obstacle) to ``context.start``, then hold there.
+
+        What a demonstration asks before it records (it must begin at the start); nothing moves
+        if the TCP is already within 5 mm of it. Faults raise as in :meth:`execute`.
+        """
+        self._check()
+        phases = self._approach(context)
+        if phases:
+            self._run_phases(context, phases)
+
+    def _approach(self, context: Context) -> list[Phase]:
+        path = approach_path(self._loop.tcp, context)
+        if path is None:
+            return []
+        turn = _turn(self._loop.rotation.as_quat())
+        return [Phase(TrajectoryReference(path, TIMESTEP_S), APPROACH_SETTLE_S, turn=turn)]
+
+    def _run_phases(self, context: Context, phases: list[Phase]) -> None:
+        """Hand ``phases`` to the control thread and wait until it ran them (or raise its fault)."""
+        loop = self._loop
         with loop.lock:
             if loop.mode == "execute":
                 raise ModeError("a plan is already executing")
@@ -230,7 +272,6 @@ class FrankaArm:
         self._check()
         if not loop.done.is_set():
             raise ArmFaultError("the control thread ended during the execution; connect again")
-        return _result(plan_phase, context, loop.tcp)
 
     def stop(self) -> None:
         """From any thread: end an execution (it raises StopRequestedError); the arm holds where it is."""

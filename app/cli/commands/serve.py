@@ -32,6 +32,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="secret of the experimenter link (16-128 letters, digits, '-', '_'; default: a new one at every start)",
     )
     parser.add_argument(
+        "--robot",
+        default="sim",
+        metavar="ROBOT",
+        help="the arm: 'sim' (default: each tab its simulated Panda) or 'franka:HOST' (one real Franka arm "
+        "through franky, held by one tab at a time; e.g. franka:172.16.0.2)",
+    )
+    parser.add_argument(
         "--require-created-ids",
         action="store_true",
         help="participants may sign in only with IDs created on the experimenter's dashboard",
@@ -44,10 +51,12 @@ def run(args: argparse.Namespace) -> int:
     from app.web.exceptions import ServerConfigError
     from app.web.server import TeachingServer
     from planner import load_scenario
+    from robot.connect import parse_robot
 
     if not 0 <= args.port <= 65535:  # checked here too, so the message names the option
         raise CommandError(f"--port: must be between 0 and 65535, got {args.port}")
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
+    parse_robot(args.robot)  # a malformed --robot ends here, before anything connects
     db = args.db or str(default_db_path())
     if args.experimenter_token is not None:
         try:
@@ -64,6 +73,7 @@ def run(args: argparse.Namespace) -> int:
             scenario=args.scenario,
             experimenter_token=args.experimenter_token,
             require_created_ids=args.require_created_ids,
+            robot=args.robot,
         )
     except OSError as exc:
         raise CommandError(f"cannot serve on {args.host}:{args.port}: {exc.strerror or exc}") from None
@@ -72,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
         flush=True,
     )
+    print(f"prefteach: robot arm: {server.arms.describe()}", file=sys.stderr, flush=True)
     print(
         f"prefteach: experimenter link {server.experimenter_url}  (keep it to yourself: it opens the dashboard)",
         file=sys.stderr,

@@ -26,7 +26,8 @@ class TeachPanel:
 
     The heading names the step in plain words (:mod:`app.web.wording`); the session state the
     headless client reads travels in a hidden text element ("Session state"), which no page shows.
-    ``experimenter=True`` (free play in the experimenter's tab) also shows the tracking error.
+    ``experimenter=True`` (free play in the experimenter's tab) also shows the tracking error;
+    ``speeds`` are the execution speeds offered.
 
     Example:
         >>> from app.domain.session import TeachingSession
@@ -42,6 +43,7 @@ class TeachPanel:
 
     gui: viser.GuiApi
     experimenter: bool = False
+    speeds: tuple[str, ...] = EXECUTION_SPEEDS  # a real arm offers "1×" only
 
     def __post_init__(self) -> None:
         g = self.gui
@@ -61,7 +63,7 @@ class TeachPanel:
         with g.add_folder("Robot"):
             self.learn = g.add_button(ui_labels.LEARN, color="green")
             self.plan = g.add_button(ui_labels.PLAN)
-            self.execution_speed = g.add_button_group(ui_labels.EXECUTION_SPEED, EXECUTION_SPEEDS)
+            self.execution_speed = g.add_button_group(ui_labels.EXECUTION_SPEED, self.speeds)
             self.execute = g.add_button(ui_labels.EXECUTE, color="orange")
             self.tracking = g.add_markdown("", visible=self.experimenter)
         with g.add_folder("Help", expand_by_default=False):

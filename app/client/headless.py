@@ -228,6 +228,24 @@ class HeadlessClient:
                 f"the execution speed {option}",
             )
 
+    # -- a real arm (prefteach serve --robot franka:HOST) -------------------------------------
+    def stop_robot(self) -> float:
+        """Press "Stop robot" at once, even while Execute runs (the app halts the arm in a hold).
+
+        Returns the ``time.monotonic()`` at which the press was sent; the stop's message follows
+        in "Status" (mid-execution: as Execute's answer) or as a notification.
+        """
+        conn = self._conn()
+        button = conn.wait_for(lambda m: first_shown(m, ui_labels.STOP_ROBOT, "Button"), "the Stop robot button")
+        sent = time.monotonic()
+        conn.set_value(button, True)  # not after the busy wait of other buttons: a stop cannot wait
+        return sent
+
+    def arm_notice(self) -> str:
+        """The "Robot arm" line: whether this tab holds the real arm or waits for it ("" when simulated)."""
+        element = self._conn().read(lambda m: first_shown(m, ui_labels.ROBOT_ARM))
+        return "" if element is None else str(element.value or "")
+
     # -- questionnaires ----------------------------------------------------------------------
     def rate(self, statement: str, value: int) -> dict[str, Any]:
         """Answer one Likert item on the open page; presses "Next" once every item is answered."""

@@ -91,6 +91,7 @@ class RealArm:
         self._run: threading.Thread | None = None
         self._outcome: list[Any] = []
         self._faults_seen = shared.fault_count
+        self._clock = shared.pose()[2]
         self.panel = ArmPanel(client.gui, self.stop)
 
     # ---- what BrowserArm offers -------------------------------------------------------------
@@ -219,15 +220,19 @@ class RealArm:
         return outcome
 
     def advance(self, dt: float) -> ArmSnapshot:
-        """The arm's pose as streamed; the holding tab also moves its virtual hand and tells new faults."""
+        """The arm's pose as streamed; the holding tab also moves its virtual hand and tells new faults.
+
+        ``dt`` (wall s) is not used: the virtual hand moves by the robot's clock.
+        """
         shared = self._shared
         shared.poll()
+        tcp, q, t = shared.pose()
+        robot_dt, self._clock = max(0.0, t - self._clock), t  # the hand's pace is the robot's, not the page's
         if self._holds():
-            self._follow_gizmo(dt)
+            self._follow_gizmo(tcp, robot_dt)
             self._tell_faults()
         holder = "this" if shared.holder == self._tab else "other" if shared.holder is not None else "none"
         self.panel.show(wording.arm_notice(holder, shared.offline))
-        tcp, q, t = shared.pose()
         return ArmSnapshot(q=np.append(q, FINGER_OPENING_M), tcp=tcp, time=t, executing=not self.execution_finished)
 
     # ---- what only a real arm has -----------------------------------------------------------
@@ -253,10 +258,10 @@ class RealArm:
         with self._shared.lock:
             return call(self._shared.driving())
 
-    def _follow_gizmo(self, dt: float) -> None:
+    def _follow_gizmo(self, tcp: np.ndarray, dt: float) -> None:
         if self._gizmo is None or self._mode not in ("kinesthetic", "velocity"):
             return
-        start = self._hand if self._hand is not None else self._shared.pose()[0]
+        start = self._hand if self._hand is not None else tcp
         hand = step_toward(start, self._gizmo, dt)
         try:
             self._drive(lambda arm: arm.set_hand_target(hand))

@@ -70,8 +70,7 @@ class RealArm:
         >>> snap.q.shape, snap.tcp.tolist(), snap.time, snap.executing
         ((8,), [0.45, 0.5, 0.1], 1.5, False)
         >>> shared.claim(2)   # another tab takes the arm: this one waits, and its page says so
-        >>> arm.panel.show(""); _ = arm.advance(1 / 30); arm.panel.notice.value[:32]
-        False
+        >>> _ = arm.advance(1 / 30); arm.panel.notice.value[:32]
         'Another tab holds the robot arm:'
         >>> arm.reset()
         Traceback (most recent call last):

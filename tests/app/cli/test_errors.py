@@ -36,3 +36,15 @@ def test_missing_input_file_is_one_line_and_exit_2(tmp_path):
     assert proc.stderr.strip().splitlines() == [
         f"prefteach: error: context file {str(tmp_path / 'nope.json')!r} does not exist"
     ]
+
+
+def test_serve_with_an_unknown_robot_is_refused_before_anything_starts(tmp_path):
+    import pytest
+
+    from app.cli.commands import serve
+    from robot.exceptions import RobotSpecError
+
+    args = build_parser().parse_args(["serve", "--robot", "ur5", "--port", "0", "--db", str(tmp_path / "s.sqlite")])
+    with pytest.raises(RobotSpecError, match="use 'sim' or 'franka:HOST'"):
+        serve.run(args)
+    assert not (tmp_path / "s.sqlite").exists()  # refused before the database or a port was opened

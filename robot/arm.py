@@ -14,7 +14,8 @@ Modes (as :data:`robot.MODES`): ``"hold"`` (stiff at the current point), ``"kine
 is transparent: a person's hand, or :meth:`Arm.set_hand_target`'s virtual hand, moves it),
 ``"velocity"`` (compliant only along the start→goal line, stiff across it) and ``"execute"`` (a
 plan tracked under impedance; :meth:`Arm.execute` blocks until it is over). Nothing moves a real
-arm on its own: only :meth:`Arm.execute` commands motion, everything else only changes compliance.
+arm on its own: only :meth:`Arm.execute` commands motion (and a real arm's ``move_to_start``, its
+approach alone), everything else only changes compliance.
 
 Example (the simulator backend; a real arm is opened with ``open_arm("franka:HOST", ctx)``):
     >>> from planner import load_scenario

@@ -37,6 +37,7 @@ from app.web.exceptions import ActionNotPossibleError
 from app.web.gui.arm_panel import ArmPanel
 from app.web.shared_arm import SharedArm
 from planner import Context, Trajectory
+from robot.franka.approach import AT_START_M
 from robot.model import FINGER_OPENING_M
 
 TELEOP_SPEED_M_S = 0.25  # the gizmo's virtual hand moves at most this fast: the arm follows slowly
@@ -123,6 +124,8 @@ class RealArm:
         self._take()
         self.cancel_recording()
         self._drive(lambda arm: arm.hold())
+        if float(np.linalg.norm(self._shared.pose()[0] - self._context.start)) > AT_START_M:
+            self._client.add_notification("Robot arm", wording.arm_approaching(), auto_close_seconds=8.0)
         self._mode = "execute"
         try:
             self._shared.motion(lambda arm: arm.move_to_start(self._context))
@@ -239,7 +242,7 @@ class RealArm:
         """Stop robot was pressed (any tab, viser's event loop): halt the arm in a hold, say so once."""
         dropped = self._shared.holder == self._tab and self._recording
         executing = not self.execution_finished
-        self._shared.halt()
+        self._shared.halt(by=self._tab)
         if self._shared.holder == self._tab:
             self._mode, self._hand, self._gizmo, self._recording = "hold", None, None, False
         if not executing:  # an execution's own status tells its stop

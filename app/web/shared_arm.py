@@ -91,8 +91,11 @@ class SharedArm:
             self.halt()
             self.holder = None
 
-    def halt(self) -> None:
-        """Stop whatever the arm does (a motion ends with StopRequestedError), drop a recording, hold."""
+    def halt(self, by: int | None = None) -> None:
+        """Stop whatever the arm does (a motion ends with StopRequestedError), drop a recording, hold.
+
+        ``by``: the tab whose Stop robot was pressed; if another tab holds the arm, it is told as a fault.
+        """
         with self.lock:
             arm = self.arm
             if arm is None:
@@ -100,6 +103,9 @@ class SharedArm:
             arm.stop()
             if self.moving:
                 return  # the motion's thread ends it in a hold and reports it
+            if by is not None and self.holder not in (None, by):
+                self.fault_count += 1
+                self.fault_text = "Stop robot was pressed in another tab; it holds where it is"
             try:
                 if arm.recording:
                     arm.stop_recording()

@@ -144,6 +144,14 @@ def arm_notice(holder: str, offline: str | None = None) -> str:
     return f"The robot arm is free: press {ui_labels.START_DEMO} or {ui_labels.EXECUTE} to take it in this tab."
 
 
+def arm_approaching() -> str:
+    """What a real arm's tab is told when Start demonstration first brings the arm to the start."""
+    return (
+        "The robot arm moves slowly to the green start first: a demonstration begins there. "
+        f"{ui_labels.STOP_ROBOT} halts it."
+    )
+
+
 def arm_stopped(dropped_recording: bool) -> str:
     """The one message after a press of Stop robot outside an execution (Execute's status says it there)."""
     dropped = (

@@ -7,7 +7,8 @@ configured in Desk, is 0.1034 m below the flange between the fingertips: the sam
 simulated Panda's TCP. A longer tool (a carried object's grip point lower) sets a positive offset.
 
 Connecting moves nothing: the arm holds where it is, with its wrist as it is. Only
-:meth:`FrankaArm.execute` commands motion: it refuses a plan the arm cannot run
+:meth:`FrankaArm.move_to_start` (the approach alone, which a demonstration in the browser asks
+for) and :meth:`FrankaArm.execute` command motion; execute refuses a plan the arm cannot run
 (:func:`robot.franka.plan_check.check_real_plan`), approaches the start slowly
 (:func:`robot.franka.approach.approach_path`), tracks the plan at 1x speed on the robot's clock,
 holds the goal for ``settle_s`` and reports. Faults raise an

@@ -136,3 +136,15 @@ def test_a_waiting_tab_neither_moves_nor_records_and_is_told_why(client):
     assert stand_in.calls[-2:] == ["stop", "hold"] and shared.holder is None
     theirs.start_recording()
     assert shared.holder == 2
+
+
+def test_a_stop_from_a_waiting_tab_halts_the_arm_and_the_holding_tab_is_told(client):
+    stand_in, shared, mine, notes = _arm(client)
+    theirs = RealArm(shared, Notes(client), load_scenario("scenario-1"), tab=2)
+    mine.begin_drag("kinesthetic")
+    mine.start_recording()
+    theirs.stop()  # a safety stop is anyone's
+    assert stand_in.calls[-3:] == ["stop", "stop_recording", "hold"]
+    mine.advance(1 / 30)
+    assert len(notes.seen) == 1 and "pressed in another tab" in notes.seen[0][1] and "dropped" in notes.seen[0][1]
+    assert not mine.recording and mine.mode == "hold"

@@ -205,3 +205,34 @@ def test_a_stop_from_the_page_halts_the_arm_within_half_a_second_and_nothing_hal
     assert len(story["failed"]) == 1 and "stopped on request" in story["failed"][0]["detail_json"]
     assert "execute" in story["a_after_stop"]["allowed"]  # the participant goes on: Execute again succeeded
     assert len(story["executions"]) == 1  # only the completed run is stored
+
+
+def test_a_lost_arm_is_told_once_and_reconnected_when_it_is_back():
+    from app.web.shared_arm import RECONNECT_S, SharedArm
+    from robot.franka import FrankaArm
+    from tests.robot.franky_sim import FrankySimProcess
+
+    sim = FrankySimProcess().start()
+    host = sim.host
+    shared = SharedArm(lambda: FrankaArm(host))
+    restarted = None
+    try:
+        sim.kill()  # the controller vanishes, as with a pulled cable
+        deadline = time.monotonic() + 10.0
+        while shared.offline is None and time.monotonic() < deadline:
+            shared.poll()
+            time.sleep(0.03)
+        shared.poll()
+        assert shared.fault_count == 1 and "the robot's controller" in shared.fault_text  # lost, in either words
+        assert shared.arm is None and shared.offline == shared.fault_text
+        restarted = FrankySimProcess(host).start()
+        deadline = time.monotonic() + 6 * RECONNECT_S
+        while shared.arm is None and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert shared.arm is not None and shared.arm.alive and shared.offline is None
+        assert shared.fault_count == 1  # told once
+    finally:
+        shared.close()
+        for server in (sim, restarted):
+            if server is not None:
+                server.stop()

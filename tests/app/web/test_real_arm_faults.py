@@ -8,6 +8,8 @@ drives the real backend.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 import viser
@@ -67,6 +69,9 @@ class Notes:
 def client():
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     conn = ViserConnection(f"http://127.0.0.1:{server.get_port()}").open()
+    deadline = time.monotonic() + 30.0
+    while not server.get_clients() and time.monotonic() < deadline:  # registered a moment after the handshake
+        time.sleep(0.05)
     (handle,) = server.get_clients().values()
     yield handle
     conn.close()

@@ -1,8 +1,9 @@
 """The viser server of the teaching app: one :class:`app.web.tab.ParticipantTab` per browser tab.
 
 Each connection gets its own scene, GUI and simulated arm (``client.scene``, ``client.gui``),
-built on connect and dropped on disconnect; a reload is a new connection that signs in again
-and resumes from the session store. A tab opened with the experimenter link
+built on connect and dropped on disconnect (with ``robot="franka:HOST"`` every tab instead sees the
+server's one real arm, held by one tab at a time: :mod:`app.web.real_arm`); a reload is a new
+connection that signs in again and resumes from the session store. A tab opened with the experimenter link
 (:attr:`TeachingServer.experimenter_url`) also gets the dashboard (:mod:`app.web.dashboard`);
 one with a wrong secret gets a page saying so and nothing else.
 """
@@ -21,6 +22,7 @@ import planner
 from app import ui_labels
 from app.domain.store import Store
 from app.web.access import check_token, new_token, opening_path, role_of
+from app.web.arm_factory import ArmFactory, sim_arms
 from app.web.arm_process import start_fork_server
 from app.web.browser_arm import IN_PROCESS_DEFAULT
 from app.web.claims import OpenSessions
@@ -44,6 +46,7 @@ class TeachingServer:
     ``experimenter_token`` is the secret of the experimenter link (made here if not given);
     ``require_created_ids`` lets participants sign in only with IDs the experimenter created;
     ``max_participants`` bounds how many are signed in at once (a sign-in beyond it gets the "full" page).
+    ``robot`` is ``"sim"`` (each tab its simulated Panda) or ``"franka:HOST"`` (one real arm).
 
     Example:
         >>> import contextlib, io
@@ -66,6 +69,7 @@ class TeachingServer:
         experimenter_token: str | None = None,
         require_created_ids: bool = False,
         max_participants: int | None = DEFAULT_MAX_PARTICIPANTS,
+        robot: str = "sim",
     ) -> None:
         if max_participants is not None and (isinstance(max_participants, bool) or max_participants < 1):
             raise ServerConfigError(f"max_participants: must be a positive integer or None, got {max_participants!r}")
@@ -77,6 +81,7 @@ class TeachingServer:
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
         Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
+        self.arms = _arms(robot)  # a real arm is connected now: an unreachable one fails before the port opens
         self.scenario = scenario
         self.participants: dict[int, ParticipantTab] = {}
         self.desks: dict[int, ExperimenterDesk] = {}
@@ -137,6 +142,7 @@ class TeachingServer:
                 sessions=self.sessions,
                 require_created=self.require_created_ids,
                 container=desk.free_play_tab if desk is not None else None,
+                arms=self.arms,
             )
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
             traceback.print_exc()
@@ -168,6 +174,7 @@ class TeachingServer:
             desk = self.desks.pop(client.client_id, None)
         if participant is not None:
             participant.close()
+        self.arms.release(client.client_id)  # a real arm this tab held is halted and free again
         if desk is not None:
             desk.close()
 
@@ -182,4 +189,17 @@ class TeachingServer:
             participant.close()
         for desk in desks:
             desk.close()
+        self.arms.close()
         self.viser.stop()
+
+
+def _arms(robot: str) -> ArmFactory:
+    """The arms of a ``--robot`` value: ``"sim"`` or ``"franka:HOST"`` (connected now), else RobotSpecError."""
+    from robot.connect import parse_robot
+
+    kind, _host = parse_robot(robot)
+    if kind == "sim":
+        return sim_arms()
+    from app.web.real_arm import real_arms
+
+    return real_arms(robot)

@@ -82,6 +82,8 @@ class TeachingServer:
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
         Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
         self.arms = _arms(robot)  # a real arm is connected now: an unreachable one fails before the port opens
+        # simulated arms step in processes of their own; a real arm's state streams into this one
+        self._arm_processes = not IN_PROCESS_DEFAULT and self.arms.robot == "sim"
         self.scenario = scenario
         self.participants: dict[int, ParticipantTab] = {}
         self.desks: dict[int, ExperimenterDesk] = {}
@@ -103,7 +105,7 @@ class TeachingServer:
 
     def _warm_up(self) -> None:
         try:
-            if not IN_PROCESS_DEFAULT:
+            if self._arm_processes:
                 start_fork_server()  # the arms' processes come from it
             planner.plan(load_scenario(self.scenario))
         except Exception:  # noqa: BLE001 - a failed warm-up only costs the first plan its build time

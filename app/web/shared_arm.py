@@ -167,11 +167,15 @@ class SharedArm:
             return
         self._reconnecting = True
 
-        def run() -> None:
+        def close_dead() -> None:
             try:
                 dead.close()
             except Exception:  # noqa: BLE001 - the link is gone already
                 pass
+
+        def run() -> None:
+            # closing a dead link may wait on libfranka's timeouts: never let it hold up the reconnection
+            threading.Thread(target=close_dead, name="franka-close-lost", daemon=True).start()
             while not self._closed:
                 time.sleep(RECONNECT_S)
                 try:

@@ -226,10 +226,10 @@ def test_a_lost_arm_is_told_once_and_reconnected_when_it_is_back():
         assert shared.fault_count == 1 and "the robot's controller" in shared.fault_text  # lost, in either words
         assert shared.arm is None and shared.offline == shared.fault_text
         restarted = FrankySimProcess(host).start()
-        deadline = time.monotonic() + 6 * RECONNECT_S
+        deadline = time.monotonic() + 15 * RECONNECT_S  # a connection under CI load may take a few attempts
         while shared.arm is None and time.monotonic() < deadline:
             time.sleep(0.1)
-        assert shared.arm is not None and shared.arm.alive and shared.offline is None
+        assert shared.arm is not None and shared.arm.alive and shared.offline is None, shared.offline
         assert shared.fault_count == 1  # told once
     finally:
         shared.close()

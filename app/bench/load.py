@@ -66,14 +66,17 @@ def run_load(
         futures = [
             pool.submit(participant, url, f"{tag}-{i + 1}", demos, drag_s, timeout, signals) for i in range(tried)
         ]
-        working = sum(signed.get(timeout=timeout) for _ in range(tried))
-        cpu0, t0 = process_tree_cpu(server_pid) if server_pid else {}, time.perf_counter()
-        go.set()
-        for _ in range(working):
-            done.get(timeout=timeout * demos)
-        wall = time.perf_counter() - t0
-        cpu1 = process_tree_cpu(server_pid) if server_pid else {}  # every tab still open: every arm counted
-        leave.set()
+        try:
+            working = sum(signed.get(timeout=timeout) for _ in range(tried))
+            cpu0, t0 = process_tree_cpu(server_pid) if server_pid else {}, time.perf_counter()
+            go.set()
+            for _ in range(working):
+                done.get(timeout=timeout * demos)
+            wall = time.perf_counter() - t0
+            cpu1 = process_tree_cpu(server_pid) if server_pid else {}  # every tab still open: every arm counted
+        finally:
+            go.set()  # whatever went wrong, no client is left waiting
+            leave.set()
         outs = [f.result() for f in futures]
     signed_in = [o for o in outs if o["signed_in"]]
     return {

@@ -23,7 +23,6 @@ from viser import _messages
 
 from app.client.exceptions import ActionRefusedError, ServerFullError
 from app.client.headless import HeadlessClient
-from app.exceptions import AppError
 
 ARM_PREFIX = "/panda"  # the app's URDF root: a pose message under it means the arm moved
 _POSE_MESSAGES = (_messages.SetPositionMessage, _messages.SetOrientationMessage)
@@ -76,11 +75,12 @@ def participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, s
     signed, go, done, leave = signals
     probe = LatencyProbe()
     out: dict[str, Any] = {"pid": pid, "signed_in": False, "full": False, "error": None, "demos": []}
+    told = False  # the bench waits for one word on `signed` and, once signed in, one on `done`
     try:
         with HeadlessClient(url, pid, timeout=timeout) as client:
-            out["signed_in"] = True
+            out["signed_in"] = told = True
             signed.put(True)
-            go.wait()
+            go.wait(timeout)
             conn = client.connection
             conn.add_listener(probe.on_message)
             conn.add_listener(probe.on_send, sent=True)
@@ -98,16 +98,15 @@ def participant(url: str, pid: str, demos: int, drag_s: float, timeout: float, s
             out["session_s"] = time.perf_counter() - started
             out["cpu"] = (time.process_time() - cpu_started) / out["session_s"]  # this client's share of a core
             done.put(pid)
-            leave.wait()
+            leave.wait(timeout)
     except ServerFullError:
         out["full"] = True
-        signed.put(False)
-    except AppError as exc:
+    except Exception as exc:  # noqa: BLE001 - any failure is a figure of the bench, not its end
         out["error"] = f"{type(exc).__name__}: {exc}"
-        if not out["signed_in"]:
-            signed.put(False)
-        elif "session_s" not in out:
-            done.put(pid)
+    if not told:
+        signed.put(False)
+    elif "session_s" not in out:
+        done.put(pid)
     out["latencies"] = probe.latencies
     out["updates_sent"] = len(probe.sent)
     return out

@@ -25,6 +25,7 @@ from app.web.arm_process import start_fork_server
 from app.web.browser_arm import IN_PROCESS_DEFAULT
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
+from app.web.defaults import DEFAULT_HOST, DEFAULT_MAX_PARTICIPANTS, DEFAULT_PORT, DEFAULT_SCENARIO
 from app.web.exceptions import ServerConfigError
 from app.web.gui.study_pages import refused_link_page
 from app.web.tab import ParticipantTab
@@ -33,18 +34,6 @@ from planner import load_scenario
 
 # A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.
 warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
-
-DEFAULT_HOST = "127.0.0.1"
-DEFAULT_PORT = 8080
-DEFAULT_SCENARIO = "scenario-1"
-# Signed in at once on this 2-core machine with every figure of the load bench met (app.bench.load).
-DEFAULT_MAX_PARTICIPANTS = 8
-
-
-def default_db_path() -> Path:
-    """``$XDG_DATA_HOME/prefteach/study.sqlite`` (default ``~/.local/share/prefteach/study.sqlite``)."""
-    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"), ".local", "share")
-    return Path(base) / "prefteach" / "study.sqlite"
 
 
 class TeachingServer:

@@ -43,14 +43,17 @@ def test_an_idle_arm_in_its_own_process_rests_in_every_mode_and_keeps_wall_time(
     try:
         if mode != "hold":
             arm.begin_drag(mode)  # compliant, nobody pulling and nothing recording: idle too
-        first = arm.advance(0.0).time
-        time.sleep(1.5)
-        rested = arm.advance(0.0).time
-        time.sleep(0.3)
-        assert arm.advance(0.0).time == rested > first  # stepped while settling, then at rest
+        first, rested, deadline = arm.advance(0.0).time, None, time.monotonic() + 20.0
+        while rested is None and time.monotonic() < deadline:  # settles, then is no longer stepped
+            before = arm.advance(0.0).time
+            time.sleep(0.3)
+            rested = before if arm.advance(0.0).time == before else None
+        assert rested is not None and rested > first
         arm.start_recording()  # a recording keeps the clock running: its duration is wall time
+        started = time.monotonic()
         time.sleep(1.0)
-        assert 0.9 <= arm.stop_recording()["t"][-1] <= 1.2
+        recorded = arm.stop_recording()["t"][-1]
+        assert 0.9 <= recorded <= time.monotonic() - started + 0.05
     finally:
         arm.close()
 

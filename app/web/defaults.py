@@ -1,4 +1,4 @@
-"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database.
+"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database, capacity.
 
 Kept apart from the server so the command line can show them in ``--help`` without importing viser.
 """
@@ -11,7 +11,8 @@ from pathlib import Path
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 DEFAULT_SCENARIO = "scenario-1"
-# Signed in at once on this 2-core machine with every figure of the load bench met (app.bench.load).
+# Signed in at once: at 8 the web server and the arms' processes took 1.2 of this 2-core machine's
+# cores (README, "Many participants at once"); the load bench (app.bench.load) checks what they feel.
 DEFAULT_MAX_PARTICIPANTS = 8
 
 

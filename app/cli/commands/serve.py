@@ -15,7 +15,13 @@ HELP = (
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from app.web.defaults import DEFAULT_HOST, DEFAULT_MAX_PARTICIPANTS, DEFAULT_PORT, DEFAULT_SCENARIO, default_db_path
+    from app.web.defaults import (
+        DEFAULT_HOST,
+        DEFAULT_MAX_PARTICIPANTS,
+        DEFAULT_PORT,
+        DEFAULT_SCENARIO,
+        default_db_path,
+    )
 
     parser.add_argument(
         "--host", default=DEFAULT_HOST, help=f"address to bind (default {DEFAULT_HOST}: this machine only)"

@@ -76,6 +76,8 @@ class TabArm(Protocol):
 
     def advance(self, dt: float) -> ArmSnapshot: ...
 
+    def close(self) -> None: ...
+
 
 def _nothing(*_args: object) -> None:
     return None

@@ -237,6 +237,9 @@ class RealArm:
         self.panel.show(wording.arm_notice(holder, shared.offline))
         return ArmSnapshot(q=np.append(q, FINGER_OPENING_M), tcp=tcp, time=t, executing=not self.execution_finished)
 
+    def close(self) -> None:
+        """The tab closed: nothing of its own to end (the server releases the shared arm it held)."""
+
     # ---- what only a real arm has -----------------------------------------------------------
     def stop(self) -> None:
         """Stop robot was pressed (any tab, viser's event loop): halt the arm in a hold, say so once."""

@@ -171,8 +171,7 @@ class ParticipantTab:
         self.live.stop()
         with contextlib.suppress(ArmProcessStoppedError):
             self.arm.cancel_recording()
-        if hasattr(self.arm, "close"):  # a simulated arm's process ends with its tab
-            self.arm.close()
+        self.arm.close()  # a simulated arm's process ends with its tab
         self._worker.shutdown(wait=False, cancel_futures=False)
         if hasattr(self, "editor"):
             self.editor.stop()

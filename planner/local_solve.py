@@ -5,9 +5,9 @@ samples): J with its gradient and the 3N constraint rows g(p) ≥ 0 (tool and fo
 TCP floor, gripper-down reach) with their Jacobian, plus the search region's box and reach ball.
 casadi evaluates all of them in ONE call per point, as one dense vector written straight into a
 numpy buffer (two calls and four DM-to-numpy conversions cost 2.6× as much), and the value is
-memoised for SLSQP's repeated requests at the same point. The answer is re-checked by
-:func:`planner.objective.evaluate_candidates` (numpy, the same feasibility every other part of the
-planner uses): an infeasible end is −inf.
+memoised for SLSQP's repeated requests at the same point. The answer is checked on those same
+rows (:func:`planner.objective.constraint_values`, the feasibility every other part of the planner
+uses, within ``FEASIBILITY_TOL``) and the region: an infeasible end is −inf.
 
 Why ``LOCAL_FTOL`` = 1e-8: J is O(1), so SLSQP stops within ≈ 1e-8 of a local optimum, far below
 the 0.5 % optimality budget; ``MAX_ITER`` = 60 is never reached from a refined seed (≈ 8–15).
@@ -35,7 +35,7 @@ from planner._scene import SCENE_SIZE, scene_vector
 from planner.arrays import FloatArray
 from planner.context import Context
 from planner.features import path_size
-from planner.objective import casadi_functions, evaluate_candidates
+from planner.objective import FEASIBILITY_TOL, casadi_functions
 from planner.trajectory import N_SAMPLES
 from planner.weights import Weights
 
@@ -123,6 +123,7 @@ def solve_local(
             "jac": lambda u: -2 * SCALE * (start + SCALE * u - centre)[None, :],
         },
     ]
+    seeded = at(start)  # SLSQP's first request, kept for the final comparison
     res = minimize(
         lambda u: -at(start + SCALE * u)[0],
         np.zeros(3),
@@ -132,10 +133,12 @@ def solve_local(
         constraints=constraints,
         options={"maxiter": max_iter, "ftol": LOCAL_FTOL},
     )
-    end = start + SCALE * res.x
-    ends = np.stack([start, np.clip(end, lo, hi)])
-    values, feasible = evaluate_candidates(context, weights, ends)
+    # the seed and the end, checked on casadi's own rows (the same constraint_values, to ≈ 1e-15, as
+    # evaluate_candidates, which cost 2 ms per solve, a third of it): an infeasible end is −inf
+    ends = np.stack([start, np.clip(start + SCALE * res.x, lo, hi)])
+    rows = np.stack([seeded, at(ends[1])])
+    feasible = np.all(rows[:, 4 : 4 + _ROWS] >= -FEASIBILITY_TOL, axis=1)
     feasible &= region.contains(ends, context.table_height, context.robot_base)
-    values = np.where(feasible, values, -np.inf)
+    values = np.where(feasible, rows[:, 0], -np.inf)
     k = int(np.argmax(values))  # the seed itself if SLSQP made it worse (or left the feasible set)
     return LocalSolution(ends[k], float(values[k]), calls[0])

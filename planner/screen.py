@@ -38,7 +38,7 @@ import numpy as np
 
 from planner._ops import NumpyOps
 from planner._scene import NumericScene, numeric_scene, scene_vector
-from planner.arm import ARM
+from planner.arm import ARM, WRIST_BACK, WRIST_UP
 from planner.arrays import FloatArray, IntArray
 from planner.context import Context
 from planner.features import (
@@ -60,11 +60,28 @@ SAMPLES = 24  # samples per candidate path (module doc)
 TABLE_STEP = 0.001  # m between table entries: linear interpolation of 25 mm RBFs errs by ≈ 4e-4 of a weight
 CLOSE, OVER, FAR = 0, 1, 2  # passing classes
 OVER_COSINE = 0.7  # closest sample within ≈ 45° of straight above the centre: the path goes over
-# m: every point of the tool's boxes lies within this of the TCP (the wrist flange's far corner,
-# ‖(0.046, 0.090, 0.160)‖ = 0.19), and of the arm's (the forearm box's far corner from the wrist
-# joint, 0.32, plus the joint's 0.23 from the TCP); tests/planner/test_screen.py checks both
-TOOL_EXTENT = 0.2
-ARM_EXTENT = 0.55
+
+
+def _ball(low: FloatArray, high: FloatArray, centre: FloatArray) -> float:
+    """Radius (m) of the ball about ``centre`` that holds the box [low, high] (same frame)."""
+    return float(np.linalg.norm(np.maximum(np.abs(low - centre), np.abs(high - centre))))
+
+
+# Balls that hold every point of the boxes, for a cheap lower bound on the boxes' distance from the
+# obstacle centre: the boxes are evaluated only at samples where that bound does not clear the
+# margin. The tool's boxes lie within TOOL_BALL of the TCP raised by TOOL_BALL_Z (0.13 m; a ball
+# about the TCP itself needs 0.19); the forearm box within FOREARM_BALL (0.32 m) of the wrist joint
+# W = TCP + (−WRIST_BACK ρ̂, WRIST_UP ẑ); the wrist box within WRIST_BALL (0.13 m) of its own centre.
+# Against the former bound (every arm box within 0.55 m of the TCP) a third as many samples pay
+# for the arm's boxes, the most expensive part of the screen. tests/planner/test_screen.py checks
+# the bounds on random samples.
+_TOOL_LOW = np.array([[-p.half_x, -p.half_y, p.z_low] for p in TOOL.parts])
+_TOOL_HIGH = np.array([[p.half_x, p.half_y, p.z_high] for p in TOOL.parts])
+TOOL_BALL_Z = float(0.5 * (_TOOL_LOW[:, 2].min() + _TOOL_HIGH[:, 2].max()))
+TOOL_BALL = max(_ball(lo, hi, np.array([0.0, 0.0, TOOL_BALL_Z])) for lo, hi in zip(_TOOL_LOW, _TOOL_HIGH, strict=True))
+FOREARM_BALL = _ball(np.array(ARM.forearm.low), np.array(ARM.forearm.high), np.zeros(3))
+WRIST_CENTRE = 0.5 * (np.array(ARM.wrist.low) + np.array(ARM.wrist.high))  # in (−ρ̂, lateral, ẑ) at the TCP
+WRIST_BALL = _ball(np.array(ARM.wrist.low), np.array(ARM.wrist.high), WRIST_CENTRE)
 
 
 @dataclass(frozen=True)
@@ -150,22 +167,28 @@ class Screen:
     def margins(self, points: tuple[Any, Any, Any]) -> Any:
         """Per sample, the least of the three constraints (m, hard minima; ≥ 0 feasible).
 
-        A box whose every point lies within E of the TCP is at least d − E from the obstacle centre
-        (d: the TCP's distance to it): where that bound already clears the margin the boxes are not
-        evaluated, and the bound stands in (only the sign of a positive margin is ever read).
+        Where a ball that holds a set of boxes already clears the margin (module constants) the boxes
+        are not evaluated and the ball's distance stands in (only the sign of a positive margin is
+        ever read).
         """
         scene = self.scene
         c = scene.center
-        d = np.sqrt((points[0] - c[0]) ** 2 + (points[1] - c[1]) ** 2 + (points[2] - c[2]) ** 2)
+        rel = relative(points, scene.base)
+        tool = _distance(points, (c[0], c[1], c[2] - TOOL_BALL_Z)) - TOOL_BALL
+        rho = np.sqrt(rel[0] ** 2 + rel[1] ** 2)
+        ux, uy = rel[0] / rho, rel[1] / rho
+        forearm = _distance(points, (c[0] + WRIST_BACK * ux, c[1] + WRIST_BACK * uy, c[2] - WRIST_UP)) - FOREARM_BALL
+        a, b, h = (float(v) for v in WRIST_CENTRE)  # python floats keep the samples float32
+        wrist = _distance(points, (c[0] + a * ux + b * uy, c[1] + a * uy - b * ux, c[2] - h)) - WRIST_BALL
         body = np.minimum(
-            self._nearby(points, d, TOOL_EXTENT, self._tool), self._nearby(points, d, ARM_EXTENT, self._arm)
+            self._nearby(points, tool, self._tool), self._nearby(points, np.minimum(forearm, wrist), self._arm)
         )
-        reach = np.minimum.reduce(GRIPPER_DOWN_REACH.terms(NumpyOps, relative(points, scene.base))) + self._slack
+        reach = np.minimum.reduce(GRIPPER_DOWN_REACH.terms(NumpyOps, rel)) + self._slack
         return np.minimum(np.minimum(body - self._clearance, points[2] - self._floor), reach)
 
-    def _nearby(self, points: tuple[Any, Any, Any], d: Any, extent: float, distances: Any) -> Any:
-        """The boxes' least distance to the obstacle centre where it can matter, else the bound d − extent."""
-        out = d - extent
+    def _nearby(self, points: tuple[Any, Any, Any], bound: Any, distances: Any) -> Any:
+        """The boxes' least distance to the obstacle centre where it can matter, else the ``bound`` (≤ it)."""
+        out = bound
         near = np.nonzero(out < self._clearance)
         if near[0].size:
             out[near] = distances((points[0][near], points[1][near], points[2][near]))
@@ -177,6 +200,11 @@ class Screen:
     def _arm(self, points: tuple[Any, Any, Any]) -> Any:
         base, c = self.scene.base, self.scene.center
         return np.minimum.reduce(ARM.distances(NumpyOps, relative(points, base), relative(c, base)))
+
+
+def _distance(points: tuple[Any, Any, Any], shifted: tuple[Any, Any, Any]) -> Any:
+    """‖points − shifted‖ per sample: the distance from each sample to its shifted obstacle centre."""
+    return np.sqrt((points[0] - shifted[0]) ** 2 + (points[1] - shifted[1]) ** 2 + (points[2] - shifted[2]) ** 2)
 
 
 _H_LOW = -0.1  # m: the height table starts below the table (a path may dip under a start that low)

@@ -46,3 +46,29 @@ def test_a_waypoint_deep_in_the_obstacle_has_a_deeply_negative_margin():
     inside, clear = CTX.obstacle_center, CTX.obstacle_center + [0.0, 0.0, 0.4]
     margins = waypoint_margin(screen, np.stack([inside, clear]))
     assert margins[0] < -CTX.obstacle_radius and margins[1] > 0
+
+
+def test_the_balls_bound_the_boxes_so_the_screen_skips_only_samples_that_clear():
+    # every box point lies inside its ball, so the ball's distance from the obstacle centre is a
+    # lower bound of the boxes': where it clears the margin, the boxes do too
+    from planner._ops import NumpyOps
+    from planner.arm import ARM, WRIST_BACK, WRIST_UP
+    from planner.screen import FOREARM_BALL, TOOL_BALL, TOOL_BALL_Z, WRIST_BALL, WRIST_CENTRE
+    from planner.tool import TOOL
+
+    rng = np.random.default_rng(3)
+    p = rng.uniform([0.1, -0.7, 0.0], [0.8, 0.7, 0.7], (5000, 3))
+    c = rng.uniform([0.2, -0.5, 0.0], [0.7, 0.5, 0.5], (5000, 3))
+    pts, cen = (p[:, 0], p[:, 1], p[:, 2]), (c[:, 0], c[:, 1], c[:, 2])
+    tool = np.min(TOOL.part_distances(NumpyOps, pts, cen), axis=0)
+    forearm, wrist = ARM.distances(NumpyOps, pts, cen)
+    rho_hat = p[:, :2] / np.linalg.norm(p[:, :2], axis=1, keepdims=True)
+    joint = p + np.column_stack([-WRIST_BACK * rho_hat, np.full(len(p), WRIST_UP)])
+    lateral = np.column_stack([-rho_hat[:, 1], rho_hat[:, 0], np.zeros(len(p))])
+    a, b, h = WRIST_CENTRE
+    centre = p + np.column_stack([-a * rho_hat, np.full(len(p), h)]) + b * lateral
+    assert np.all(np.linalg.norm(c - p - [0, 0, TOOL_BALL_Z], axis=1) - TOOL_BALL <= tool + 1e-9)
+    assert np.all(np.linalg.norm(c - joint, axis=1) - FOREARM_BALL <= forearm + 1e-9)
+    assert np.all(np.linalg.norm(c - centre, axis=1) - WRIST_BALL <= wrist + 1e-9)
+    # and they are tight: some samples come within 2 cm of each bound
+    assert min(np.min(tool - np.linalg.norm(c - p - [0, 0, TOOL_BALL_Z], axis=1) + TOOL_BALL), 1.0) < 0.02

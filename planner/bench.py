@@ -1,10 +1,13 @@
 """Planner benchmarks for ``prefteach bench``: plan latency, global optimality, acceptance targets.
 
-- ``planning``: wall-clock p50 / p90 / p99 (and CPU) of a full ``plan()`` (path + velocity, casadi
-  functions already built) over ``CASES`` random cases (:mod:`planner.bench_cases`: random scenes,
-  weights learned from random people, some asking for less clearance than the held object allows
-  and for heights at the edge of the reach) and the study cases; and of a live re-plan
-  (``warm_start``) after the obstacle moved 1 cm. Targets: p50 ≤ 30 ms, p90 ≤ 60 ms.
+- ``planning``: wall-clock p50 / p90 / p99 (and the process's CPU time, which other work on the
+  shared machine does not inflate) of a full ``plan()`` (path + velocity, casadi functions already
+  built; each case's median of ``REPEATS``) over ``CASES`` random cases (:mod:`planner.bench_cases`:
+  random scenes, weights learned from random people, some asking for less clearance than the held
+  object allows and for heights at the edge of the reach) and the study cases; and of a live
+  re-plan (``warm_start``) after the obstacle moved 1 cm; with the load average before and after.
+  Targets: p50 ≤ 30 ms, p90 ≤ 60 ms. ``summary.targets`` states each target PASS or FAIL with its
+  figure (also printed to stderr).
 - ``global_optimality``: over the same cases, how many plans fall more than 0.5 % of J's spread
   below the best feasible point of a 2 cm grid over the search region, polished
   (:mod:`planner.optimality`). Target: none.
@@ -53,6 +56,7 @@ TARGET_MS = 50.0  # the median over the scenarios (plan_ms), kept from the first
 TARGET_P50_MS = 30.0  # planning: over the random and study cases
 TARGET_P90_MS = 60.0
 TARGET_GAP = MISS
+REPEATS = 3  # plans per case in ``planning``: the median of three shrugs off a passing burst of load
 CASES = 200  # random cases of the full bench (quick: QUICK_CASES at QUICK_SPACING)
 QUICK_CASES = 16
 QUICK_SPACING = 0.04
@@ -112,17 +116,29 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
             ),
         },
     }
+    out["summary"]["targets"] = _verdicts(
+        planning, optimal, out["corrections"]["summary"][DEFAULT_LEARNER], out["summary"]["targets_met"]
+    )
+    for line in out["summary"]["targets"]:
+        _log(f"planner: {line}")
     return out
 
 
 def _planning(cases: list[BenchCase]) -> dict[str, Any]:
-    """Plan every case once (and re-plan it warm after a 1 cm obstacle move): latency percentiles."""
+    """Plan every case REPEATS times (and re-plan it warm after a 1 cm obstacle move): latency
+    percentiles over the cases of each case's median, wall-clock and the process's CPU time (other
+    work on a shared machine inflates the one, not the other), and the load around the run."""
     wall, cpu, path, velocity, warm, values = [], [], [], [], [], []
+    load_before = os.getloadavg()[0]
     for case in cases:
-        t0, c0 = time.perf_counter(), time.process_time()
-        p = plan(case.context, case.weights)
-        wall.append(1000 * (time.perf_counter() - t0))
-        cpu.append(1000 * (time.process_time() - c0))
+        runs = []
+        for _ in range(REPEATS):
+            t0, c0 = time.perf_counter(), time.process_time()
+            p = plan(case.context, case.weights)
+            runs.append((1000 * (time.perf_counter() - t0), 1000 * (time.process_time() - c0), p))
+        wall.append(float(np.median([r[0] for r in runs])))
+        cpu.append(float(np.median([r[1] for r in runs])))
+        p = runs[0][2]
         path.append(1000 * p.timings["path"])
         velocity.append(1000 * p.timings["velocity"])
         values.append(p.path_value)
@@ -136,19 +152,39 @@ def _planning(cases: list[BenchCase]) -> dict[str, Any]:
 
     return {
         "cases": len(cases),
+        "repeats": REPEATS,
         "p50_ms": pct(wall, 50),
         "p90_ms": pct(wall, 90),
         "p99_ms": pct(wall, 99),
         "max_ms": max(wall),
         "cpu_p50_ms": pct(cpu, 50),
         "cpu_p90_ms": pct(cpu, 90),
+        "cpu_p99_ms": pct(cpu, 99),
         "path_p50_ms": pct(path, 50),
         "path_p90_ms": pct(path, 90),
         "velocity_p50_ms": pct(velocity, 50),
         "warm_replan_p50_ms": pct(warm, 50),
         "warm_replan_p90_ms": pct(warm, 90),
+        "load_average_1min": [load_before, os.getloadavg()[0]],
         "values": values,
     }
+
+
+def _verdicts(
+    planning: dict[str, Any], optimal: dict[str, Any], corrections: dict[str, Any], met: dict[str, bool]
+) -> list[str]:
+    """One line per target: whether it passed, with the measured figure beside it."""
+    load = "/".join(f"{v:.1f}" for v in planning["load_average_1min"])
+    figures = [
+        f"{planning['p50_ms']:.1f} ms (CPU {planning['cpu_p50_ms']:.1f} ms, load {load})",
+        f"{planning['p90_ms']:.1f} ms (CPU {planning['cpu_p90_ms']:.1f} ms; p99 {planning['p99_ms']:.1f} ms)",
+        f"{optimal['misses']} misses, worst shortfall {100 * optimal['worst_shortfall']:.2f} %",
+        f"{sum(corrections['side_flips'].values())} side flips, largest error rise "
+        f"{max(corrections['max_error_rise'].values()):.3f}",
+    ]
+    return [
+        f"{'PASS' if ok else 'FAIL'} {name}: {figure}" for (name, ok), figure in zip(met.items(), figures, strict=True)
+    ]
 
 
 def _global_optimality(cases: list[BenchCase], values: list[float], spacing: float) -> dict[str, Any]:

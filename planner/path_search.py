@@ -8,16 +8,21 @@ the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.
 
 1. **Lattice.** The search region at ``GRID_SPACING``, less the points whose waypoint itself lies
    more than one step inside a constraint (every path passes its waypoint, so no feasible path, nor
-   a near-feasible seed, starts there).
+   a near-feasible seed, starts there); and, where τ clips, a finer lattice: the balls of
+   ``END_RADIUS`` about the start and the goal at ``END_SPACING``. A waypoint a few cm from the
+   goal sets the path's velocity there (v₁ ∝ τ/(1−τ)·(p_g − p_m), ×9 at the clip), so it bends
+   the whole path: J's values 6 cm apart differ by up to 1.5 and say nothing of the narrow basins
+   between them.
 2. **Seeds per passing class.** With the penalty merit M = J − μ·min(margin, 0)², the best
    ``FEASIBLE_SEEDS`` local maxima (26-neighbour) of M over the feasible points and the best
    ``NEAR_SEEDS`` of J + s·min(margin, 0) (a gentle s = ``NEAR_SLOPE``) over the points within one
    step of feasibility, each separately for the paths
    passing on the close side, over and on the far side: a narrow corridor on one side is never
-   outranked by a broad basin on the other.
+   outranked by a broad basin on the other. From each end's lattice, ``END_SEEDS`` of each kind.
 3. **Refinement.** All seeds at once, a compass search on M: poll the six axis neighbours at step
-   h/2, move to the best if it improves, up to ``POLLS`` times, halve the step, ``LEVELS`` times
-   (to h/32 ≈ 2 mm). A seed in a narrow basin climbs into it here; the exact solve then polishes.
+   h/2 (h: the seed's lattice), move to the best if it improves, up to ``POLLS`` times, halve the
+   step, down to the main lattice's h/32 ≈ 2 mm (``LEVELS``). A seed in a narrow basin climbs into
+   it here; the exact solve then polishes.
 
 Values the paper leaves open, tested in tests/planner/test_global_optimality.py and, against a 2 cm
 grid over ≥ 200 random cases, by ``prefteach bench``: h = 6 cm (at 8 cm the refinement missed the
@@ -29,9 +34,12 @@ basins 2 % apart; 1e3 let one optimum slip); 5 levels × 2 polls (6 × 4 found n
 random cases); s = 10 /m for the near seeds (ranked by M, a point 3 cm past the rim of the best
 basin lost to shallow violations of poor ones; ranked by J alone, to deep ones).
 
-Known limit: the lattice decides which narrow basins get a seed. Over the 160 cases a 5.5 cm
-lattice missed 5 that the 6 cm one finds; a lattice adapted to the path's sensitivity (finer
-radially where τ nears its clip) would remove that dependence.
+The end lattices (3 cm within 12 cm, 3 + 3 seeds each): with the default learner's weights case
+random-22 of ``random_cases(24, seed=7)`` has its optimum 6 cm from the goal, on a sliver of the
+feasible set about 1 × 2 × 1 cm where J beats the next basin by 8 % of its spread; no 6 cm lattice
+point near it ranks among the seeds (they score −1.5 to 0.4), while the 3 cm lattice's best
+near-feasible point there refines into it. Known limit: the lattices still decide which narrow
+basins get a seed (over 160 cases a 5.5 cm main lattice missed 5 that the 6 cm one finds).
 
 Example:
     >>> from planner import Weights, load_scenario
@@ -51,7 +59,7 @@ from scipy.ndimage import maximum_filter
 
 from planner.arrays import BoolArray, FloatArray, IntArray
 from planner.context import Context
-from planner.screen import CLOSE, FAR, OVER, Screen, Screened, waypoint_margin
+from planner.screen import CLOSE, FAR, OVER, SAMPLES, Screen, Screened, waypoint_margin
 from planner.weights import Weights
 
 if TYPE_CHECKING:
@@ -62,6 +70,10 @@ PENALTY = 1e4  # μ, 1/m² (module doc)
 FEASIBLE_SEEDS = 5  # per passing class
 NEAR_SEEDS = 3  # per passing class, within one step of feasibility
 NEAR_SLOPE = 10.0  # 1/m: J's typical slope into a boundary it climbs into (module doc)
+LATTICE_SAMPLES = SAMPLES  # samples per path on the lattices (the refinement always takes SAMPLES)
+END_SPACING = 0.03  # m: the lattice about the start and the goal (module doc)
+END_RADIUS = 0.12  # m
+END_SEEDS = 3  # feasible and near-feasible seeds from each end's lattice
 LEVELS = 5  # halvings of the compass step: h/2 … h/32 (≈ 2 mm)
 POLLS = 2  # moves per level at most
 _DIRECTIONS = np.concatenate([np.eye(3), -np.eye(3)])
@@ -95,32 +107,59 @@ class SearchResult:
 def search(context: Context, weights: Weights, region: SearchRegion, spacing: float = GRID_SPACING) -> SearchResult:
     """Lattice, seeds per passing class, batched compass refinement (module doc); empty if no seed."""
     screen = Screen(context, weights)
-    pts, inside = region.lattice(context.table_height, context.robot_base, spacing)
-    inside = inside.copy()
-    inside[inside] = waypoint_margin(screen, pts[inside]) >= -spacing
-    grid = pts[inside]
-    screened = screen(grid)
-    seeds = _seeds(inside, screened, spacing)
-    if not seeds.size:
-        return SearchResult(np.zeros((0, 3)), np.zeros(0), np.zeros(0), len(grid), 0)
-    x, found, polled = _compass(screen, region, grid[seeds], spacing)
+    coarse = screen.with_samples(LATTICE_SAMPLES) if LATTICE_SAMPLES != SAMPLES else screen
+    lattice = region.lattice(context.table_height, context.robot_base, spacing)
+    inside, grid, screened = _screened_lattice(coarse, *lattice, spacing)
+    seeds, steps = [grid[_seeds(inside, screened, spacing, FEASIBLE_SEEDS, NEAR_SEEDS, True)]], [spacing]
+    lattice_points, values = len(grid), [screened.value]
+    for end in (context.start, context.goal):  # the finer lattices where τ clips (module doc)
+        inside, grid, screened = _screened_lattice(coarse, *_end_lattice(region, context, end))
+        seeds.append(grid[_seeds(inside, screened, END_SPACING, END_SEEDS, END_SEEDS, False)])
+        steps.append(END_SPACING)
+        lattice_points += len(grid)
+    step = np.concatenate([np.full(len(x), h) for x, h in zip(seeds, steps, strict=True)])
+    median = float(np.median(np.concatenate(values)))
+    if not step.size:
+        return SearchResult(np.zeros((0, 3)), np.zeros(0), np.zeros(0), lattice_points, 0, median)
+    x, found, polled = _compass(screen, region, np.concatenate(seeds), step)
     merit = found.merit(PENALTY)
     order = np.argsort(-merit)
-    return SearchResult(x[order], merit[order], found.value[order], len(grid), polled, float(np.median(screened.value)))
+    return SearchResult(x[order], merit[order], found.value[order], lattice_points, polled, median)
 
 
-def _seeds(inside: BoolArray, screened: Screened, spacing: float) -> IntArray:
-    """Indices (into the lattice's inner points) of the seeds of every passing class (module doc)."""
+def _screened_lattice(
+    screen: Screen, points: FloatArray, inside: BoolArray, spacing: float
+) -> tuple[BoolArray, FloatArray, Screened]:
+    """The lattice's useful points (less those whose waypoint lies over a step inside a constraint), screened."""
+    inside = inside.copy()
+    inside[inside] = waypoint_margin(screen, points[inside]) >= -spacing
+    grid = points[inside]
+    return inside, grid, screen(grid)
+
+
+def _end_lattice(region: SearchRegion, context: Context, end: FloatArray) -> tuple[FloatArray, BoolArray, float]:
+    """A cube lattice at END_SPACING about ``end`` and which of its points lie in the region within END_RADIUS."""
+    axis = np.arange(-END_RADIUS, END_RADIUS + 1e-9, END_SPACING)
+    pts = end + np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), axis=-1)
+    inside = region.contains(pts, context.table_height, context.robot_base)
+    return pts, inside & (np.linalg.norm(pts - end, axis=-1) <= END_RADIUS + 1e-9), END_SPACING
+
+
+def _seeds(
+    inside: BoolArray, screened: Screened, spacing: float, n_feasible: int, n_near: int, per_class: bool
+) -> IntArray:
+    """Indices (into the lattice's inner points) of the best feasible and near-feasible local maxima,
+    of every passing class separately when ``per_class`` (module doc)."""
     merit = screened.merit(PENALTY)
+    # near-feasible seeds rank by J less a gentle NEAR_SLOPE per metre of violation: the point of
+    # them is a high J just past a thin rim, which the merit's whole-step penalty would bury
+    near_rank = screened.value + NEAR_SLOPE * np.minimum(screened.margin, 0.0)
     chosen: list[IntArray] = []
-    for passing in (CLOSE, OVER, FAR):
-        same = screened.passing == passing
+    for passing in (CLOSE, OVER, FAR) if per_class else (None,):
+        same = screened.passing == passing if passing is not None else np.ones(len(merit), dtype=bool)
         feasible = same & (screened.margin >= 0)
         near = same & (screened.margin < 0) & (screened.margin >= -spacing)
-        # near-feasible seeds rank by J less a gentle NEAR_SLOPE per metre of violation: the point of
-        # them is a high J just past a thin rim, which the merit's whole-step penalty would bury
-        near_rank = screened.value + NEAR_SLOPE * np.minimum(screened.margin, 0.0)
-        for mask, rank, n in ((feasible, merit, FEASIBLE_SEEDS), (near, near_rank, NEAR_SEEDS)):
+        for mask, rank, n in ((feasible, merit, n_feasible), (near, near_rank, n_near)):
             if mask.any():
                 chosen.append(_best_peaks(inside, np.where(mask, rank, -np.inf), n))
     if not chosen:
@@ -140,21 +179,23 @@ def _best_peaks(inside: BoolArray, values: FloatArray, n: int) -> IntArray:
 
 
 def _compass(
-    screen: Screen, region: SearchRegion, seeds: FloatArray, spacing: float
+    screen: Screen, region: SearchRegion, seeds: FloatArray, spacing: FloatArray
 ) -> tuple[FloatArray, Screened, int]:
-    """Batched compass ascent of the merit from every seed (module doc): (ends, their screen, polls)."""
+    """Batched compass ascent of the merit from every seed, each from half its lattice's ``spacing``
+    (module doc): (ends, their screen, polls)."""
     lo, hi = region.bounds(screen.context.table_height)
     x = seeds.copy()
     start = screen(x)
     value, margin, passing = start.value.copy(), start.margin.copy(), start.passing.copy()
     current = start.merit(PENALTY)
     polled = len(x)
-    step = spacing / 2
+    step = spacing[:, None, None] / 2
+    finest = 0.99 * spacing.max() / 2**LEVELS  # a finer lattice's seeds stop at the same resolution
     n_dir = len(_DIRECTIONS)
     for _ in range(LEVELS):
-        active = np.arange(len(x))
+        active = np.flatnonzero(step[:, 0, 0] >= finest)
         for _ in range(POLLS):
-            probes = np.clip(x[active, None, :] + step * _DIRECTIONS[None], lo, hi).reshape(-1, 3)
+            probes = np.clip(x[active, None, :] + step[active] * _DIRECTIONS[None], lo, hi).reshape(-1, 3)
             got = screen(probes)
             polled += len(probes)
             merit = got.merit(PENALTY).reshape(len(active), n_dir)
@@ -165,5 +206,5 @@ def _compass(
                 break
             x[active], current[active] = probes[pick], got.merit(PENALTY)[pick]
             value[active], margin[active], passing[active] = got.value[pick], got.margin[pick], got.passing[pick]
-        step /= 2
+        step = step / 2
     return x, Screened(value, margin, passing), polled

@@ -9,8 +9,9 @@ import pathlib
 import numpy as np
 import pytest
 
-from planner import Context, InvalidInputError, Weights, plan
+from planner import Context, InvalidInputError, Weights, path_search, plan
 from planner.bench_cases import random_cases
+from planner.learning import LEARNERS
 from planner.optimality import MISS, grid_optimum
 from planner.path_optimizer import optimize_path
 
@@ -18,11 +19,13 @@ SPACING = 0.025
 NARROW = json.loads((pathlib.Path(__file__).parent / "data" / "narrow_basins.json").read_text())
 
 
-def test_no_random_case_falls_short_of_the_grid():
-    # 24 cases drawn from fixed seeds: random scenes, weights learned from random people by the paper's
-    # rule (the bench also measures the default learner's weights, where one case still falls short)
+@pytest.mark.parametrize("learner", LEARNERS)
+def test_no_random_case_falls_short_of_the_grid(learner):
+    # 24 cases drawn from fixed seeds: random scenes, weights learned from random people by either
+    # learner (with the default one, case random-22's optimum is a sliver of the feasible set 6 cm
+    # from the goal, where τ clips: only the finer lattice about the goal seeds it)
     shortfalls = {}
-    for case in random_cases(24, seed=7, learner="paper"):
+    for case in random_cases(24, seed=7, learner=learner):
         ref = grid_optimum(case.context, case.weights, SPACING)
         shortfalls[f"{case.context.name} ({case.person})"] = ref.shortfall(plan(case.context, case.weights).path_value)
     missed = {name: s for name, s in shortfalls.items() if s > MISS}
@@ -30,12 +33,13 @@ def test_no_random_case_falls_short_of_the_grid():
 
 
 @pytest.mark.parametrize("case", NARROW, ids=lambda c: c["what"][:40])
-def test_narrow_basins_the_old_9_cm_screen_missed_are_found(case):
+def test_narrow_basins_the_old_9_cm_screen_missed_are_found(case, monkeypatch):
     # learned weights whose optimum lies in a basin a few cm across (near the tau clip, or on the
-    # thin rim of the feasible set); the same search on a 9 cm lattice still misses each of them
+    # thin rim of the feasible set); the old search, a 9 cm lattice and no end lattices, misses each
     ctx, weights = Context.from_dict(case["context"]), Weights.from_dict(case["weights"])
     ref = grid_optimum(ctx, weights, SPACING)
     assert not ref.missed(optimize_path(ctx, weights).value), case["what"]
+    monkeypatch.setattr(path_search, "END_SEEDS", 0)
     assert ref.missed(optimize_path(ctx, weights, spacing=0.09).value)
 
 

@@ -1,21 +1,22 @@
 """Global path optimisation: p_m* = argmax J(p_m) over the search region, collision-free.
 
-Two stages. Global (:mod:`planner.path_search`): a lattice over the search region screened with the
-cheap model (:mod:`planner.screen`), seeds from every passing class (close side, over, far side),
-all refined at once by a compass search on an exact-penalty merit. Local
+Two stages. Global (:mod:`planner.path_search`): a lattice over the search region, and finer ones
+about the start and the goal, screened with the cheap model (:mod:`planner.screen`), seeds from
+every passing class (close side, over, far side), all refined at once by a compass search on a
+penalty merit. Local
 (:mod:`planner.local_solve`): SLSQP on the exact J and the exact per-sample constraints from the
 ``N_EXACT`` best distinct refined candidates, and from the previous plan's waypoint when
-re-planning (``warm_start``). The answer is the best feasible end; every one is checked by
-:func:`planner.objective.evaluate_candidates`.
+re-planning (``warm_start``). The answer is the best feasible end; every one is checked on the
+exact constraints (:func:`planner.objective.constraint_values`).
 
-Why ``N_EXACT`` = 2, ``N_TIES`` = 2, ``TIE`` = 3 %: the refinement ranks basins to within the
-screen's error (≈ 1e-2 of J), and many refined candidates climb into one basin. So the best
-candidate is solved, then the next ones not within ``DISTINCT`` = 1 cm of a solved seed or
-``SAME_BASIN`` = 3 cm of a solved end (the same basin, measured), up to two; up to two more while a
-candidate's merit is within 3 % of J's lattice spread of the best (near-ties the screen cannot
-order: on a flat landscape, four basins 0.014–0.031 apart, the winner ranked fourth). Over the 160
-development cases and the bench's five former misses this finds every best basin, at 3.4 solves
-on average.
+Why ``N_EXACT`` = 2: the refinement ranks basins to within the screen's error (≈ 1e-2 of J), and
+many refined candidates climb into one basin. So the best candidate is solved, then the next one
+not within ``DISTINCT`` = 1 cm of a solved seed or ``SAME_BASIN`` = 3 cm of a solved end (the same
+basin, measured); a solve that ends infeasible does not count, up to ``MAX_SOLVES``. Over the
+bench's 242 cases and the 48 of ``random_cases(24, seed=7)`` under both learners, solving every
+refined candidate finds no better basin than these two (one alone missed one case; near-tie
+solves, up to two more within 3 % of J's spread, were needed before the lattices about the ends
+existed and now find nothing, at 1.6 more solves a plan).
 """
 
 from __future__ import annotations
@@ -87,11 +88,10 @@ class SearchRegion:
 
 
 DEFAULT_REGION = SearchRegion()
-N_EXACT = 2  # exact local solves from the refined candidates (module doc)
+N_EXACT = 2  # feasible exact local solves from the refined candidates (module doc)
+MAX_SOLVES = 4  # however many of them end infeasible
 DISTINCT = 0.01  # m (module doc)
 SAME_BASIN = 0.03  # m (module doc)
-N_TIES = 2  # extra exact solves for near-ties (module doc)
-TIE = 0.03  # share of J's spread over the lattice (module doc)
 
 
 @dataclass(frozen=True)
@@ -105,7 +105,7 @@ class PathSolution:
     Example:
         >>> from planner import load_scenario
         >>> sol = optimize_path(load_scenario("scenario-1"), Weights())
-        >>> sol.waypoint.shape, sol.local_solves <= N_EXACT + N_TIES
+        >>> sol.waypoint.shape, sol.local_solves <= MAX_SOLVES
         ((3,), True)
     """
 
@@ -134,20 +134,17 @@ def optimize_path(
     queue: list[FloatArray] = list(found.waypoints)
     if warm_start is not None:
         queue.insert(0, as_array(np.ravel(np.asarray(warm_start, dtype=object)), "warm_start", (3,), InvalidInputError))
-    solves = N_EXACT + (warm_start is not None)
-    # near-ties: candidates within TIE of the best merit (as a share of J's spread over the lattice)
-    # get up to N_TIES more solves, since the screen cannot order basins that close
-    tie = found.merit[0] - TIE * (found.merit[0] - found.lattice_median) if found.merit.size else np.inf
-    merits = [np.inf] * (len(queue) - len(found.merit)) + list(found.merit)
+    wanted = N_EXACT + (warm_start is not None)  # feasible ends, each from a basin not yet solved
     seen: list[tuple[FloatArray, float]] = []  # (point, radius): solved seeds and their ends
-    best_w, best_v, n = np.zeros(3), -np.inf, 0
-    for seed, merit in zip(queue, merits, strict=True):
-        if n >= solves + N_TIES or (n >= solves and merit < tie):
+    best_w, best_v, n, feasible = np.zeros(3), -np.inf, 0, 0
+    for seed in queue:
+        if feasible >= wanted or n >= MAX_SOLVES:
             break
         if any(np.linalg.norm(seed - q) < r for q, r in seen):
             continue  # in a basin already solved
         end = solve_local(context, weights, region, seed)
         n += 1
+        feasible += end.feasible
         seen += [(seed, DISTINCT), (end.waypoint, SAME_BASIN)]
         if end.value > best_v:
             best_w, best_v = end.waypoint, end.value

@@ -25,16 +25,18 @@ the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.
    it here; the exact solve then polishes.
 
 Values the paper leaves open, tested in tests/planner/test_global_optimality.py and, against a 2 cm
-grid over ≥ 200 random cases, by ``prefteach bench``: h = 6 cm (at 8 cm the refinement missed the
-best basin in 7 of 20 hard cases, at 6 cm in none of them); 5 + 3 seeds per class (with 3 + 2 the
-bench's 242 cases missed four basins whose lattice values rank low); μ = 1e4 /m² (the merit's
-maximiser lies ≈ slope/2μ ≈ 0.3 mm past a boundary J climbs into at ≈ 5 /m; an exact penalty
-μ·min(margin, 0) made the compass stall where the boundary runs diagonally to the axes and misrank
-basins 2 % apart; 1e3 let one optimum slip); 5 levels × 2 polls (6 × 4 found nothing more over 160
-random cases); s = 10 /m for the near seeds (ranked by M, a point 3 cm past the rim of the best
-basin lost to shallow violations of poor ones; ranked by J alone, to deep ones).
+grid over ≥ 200 random cases, by ``prefteach bench``: h = 7 cm and 3 + 2 seeds per class, 2 + 2
+per end (without the end lattices, 8 cm missed the best basin in 7 of 20 hard cases, and 6 cm with
+5 + 3 seeds was needed; with them, 7 cm and these fewer seeds miss none of the bench's 242 cases
+nor the 48 of ``random_cases(24, seed=7)`` under both learners, at a quarter less screening);
+μ = 1e4 /m² (the merit's maximiser lies ≈ slope/2μ ≈ 0.3 mm past a boundary J climbs into at
+≈ 5 /m; an exact penalty μ·min(margin, 0) made the compass stall where the boundary runs
+diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip); 5 levels × 2
+polls (6 × 4 found nothing more over 160 random cases); s = 10 /m for the near seeds (ranked by
+M, a point 3 cm past the rim of the best basin lost to shallow violations of poor ones; ranked by
+J alone, to deep ones).
 
-The end lattices (3 cm within 12 cm, 3 + 3 seeds each): with the default learner's weights case
+The end lattices (3 cm within 12 cm): with the default learner's weights case
 random-22 of ``random_cases(24, seed=7)`` has its optimum 6 cm from the goal, on a sliver of the
 feasible set about 1 × 2 × 1 cm where J beats the next basin by 8 % of its spread; no 6 cm lattice
 point near it ranks among the seeds (they score −1.5 to 0.4), while the 3 cm lattice's best
@@ -65,15 +67,15 @@ from planner.weights import Weights
 if TYPE_CHECKING:
     from planner.path_optimizer import SearchRegion
 
-GRID_SPACING = 0.06  # m (module doc)
+GRID_SPACING = 0.07  # m (module doc)
 PENALTY = 1e4  # μ, 1/m² (module doc)
-FEASIBLE_SEEDS = 5  # per passing class
-NEAR_SEEDS = 3  # per passing class, within one step of feasibility
+FEASIBLE_SEEDS = 3  # per passing class
+NEAR_SEEDS = 2  # per passing class, within one step of feasibility
 NEAR_SLOPE = 10.0  # 1/m: J's typical slope into a boundary it climbs into (module doc)
 LATTICE_SAMPLES = SAMPLES  # samples per path on the lattices (the refinement always takes SAMPLES)
 END_SPACING = 0.03  # m: the lattice about the start and the goal (module doc)
 END_RADIUS = 0.12  # m
-END_SEEDS = 3  # feasible and near-feasible seeds from each end's lattice
+END_SEEDS = 2  # feasible and near-feasible seeds from each end's lattice
 LEVELS = 5  # halvings of the compass step: h/2 … h/32 (≈ 2 mm)
 POLLS = 2  # moves per level at most
 _DIRECTIONS = np.concatenate([np.eye(3), -np.eye(3)])

@@ -61,7 +61,7 @@ from scipy.ndimage import maximum_filter
 
 from planner.arrays import BoolArray, FloatArray, IntArray
 from planner.context import Context
-from planner.screen import CLOSE, FAR, OVER, SAMPLES, Screen, Screened, waypoint_margin
+from planner.screen import CLOSE, FAR, OVER, Screen, Screened, waypoint_margin
 from planner.weights import Weights
 
 if TYPE_CHECKING:
@@ -72,7 +72,6 @@ PENALTY = 1e4  # μ, 1/m² (module doc)
 FEASIBLE_SEEDS = 3  # per passing class
 NEAR_SEEDS = 2  # per passing class, within one step of feasibility
 NEAR_SLOPE = 10.0  # 1/m: J's typical slope into a boundary it climbs into (module doc)
-LATTICE_SAMPLES = SAMPLES  # samples per path on the lattices (the refinement always takes SAMPLES)
 END_SPACING = 0.03  # m: the lattice about the start and the goal (module doc)
 END_RADIUS = 0.12  # m
 END_SEEDS = 2  # feasible and near-feasible seeds from each end's lattice
@@ -109,13 +108,12 @@ class SearchResult:
 def search(context: Context, weights: Weights, region: SearchRegion, spacing: float = GRID_SPACING) -> SearchResult:
     """Lattice, seeds per passing class, batched compass refinement (module doc); empty if no seed."""
     screen = Screen(context, weights)
-    coarse = screen.with_samples(LATTICE_SAMPLES) if LATTICE_SAMPLES != SAMPLES else screen
     lattice = region.lattice(context.table_height, context.robot_base, spacing)
-    inside, grid, screened = _screened_lattice(coarse, *lattice, spacing)
+    inside, grid, screened = _screened_lattice(screen, *lattice, spacing)
     seeds, steps = [grid[_seeds(inside, screened, spacing, FEASIBLE_SEEDS, NEAR_SEEDS, True)]], [spacing]
     lattice_points, values = len(grid), [screened.value]
     for end in (context.start, context.goal):  # the finer lattices where τ clips (module doc)
-        inside, grid, screened = _screened_lattice(coarse, *_end_lattice(region, context, end))
+        inside, grid, screened = _screened_lattice(screen, *_end_lattice(region, context, end))
         seeds.append(grid[_seeds(inside, screened, END_SPACING, END_SEEDS, END_SEEDS, False)])
         steps.append(END_SPACING)
         lattice_points += len(grid)

@@ -31,7 +31,6 @@ Example:
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 from typing import Any
 
@@ -143,12 +142,6 @@ class Screen:
         self._clearance = radius + float(clearance_margin(NumpyOps, exact))
         self._floor = float(tcp_floor(NumpyOps, exact))
         self._slack = float(reach_slack(NumpyOps, exact))
-
-    def with_samples(self, samples: int) -> Screen:
-        """The same model on ``samples`` samples per path (the tables are shared, not rebuilt)."""
-        out = copy.copy(self)
-        out.s = np.linspace(0.0, 1.0, samples, dtype=np.float32)
-        return out
 
     def paths(self, waypoints: FloatArray) -> tuple[Any, Any, Any]:
         """The candidates' sample positions (three K×S float32 arrays, m)."""

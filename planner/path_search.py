@@ -11,8 +11,8 @@ the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.
    a near-feasible seed, starts there); and, where τ clips, a finer lattice: the balls of
    ``END_RADIUS`` about the start and the goal at ``END_SPACING``. A waypoint a few cm from the
    goal sets the path's velocity there (v₁ ∝ τ/(1−τ)·(p_g − p_m), ×9 at the clip), so it bends
-   the whole path: J's values 6 cm apart differ by up to 1.5 and say nothing of the narrow basins
-   between them.
+   the whole path: J's values a main lattice step apart differ by up to 1.5 and say nothing of
+   the narrow basins between them.
 2. **Seeds per passing class.** With the penalty merit M = J − μ·min(margin, 0)², the best
    ``FEASIBLE_SEEDS`` local maxima (26-neighbour) of M over the feasible points and the best
    ``NEAR_SEEDS`` of J + s·min(margin, 0) (a gentle s = ``NEAR_SLOPE``) over the points within one
@@ -25,10 +25,11 @@ the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.
    it here; the exact solve then polishes.
 
 Values the paper leaves open, tested in tests/planner/test_global_optimality.py and, against a 2 cm
-grid over ≥ 200 random cases, by ``prefteach bench``: h = 7 cm and 3 + 2 seeds per class, 2 + 2
-per end (without the end lattices, 8 cm missed the best basin in 7 of 20 hard cases, and 6 cm with
-5 + 3 seeds was needed; with them, 7 cm and these fewer seeds miss none of the bench's 242 cases
-nor the 48 of ``random_cases(24, seed=7)`` under both learners, at a quarter less screening);
+grid over ≥ 200 random cases, by ``prefteach bench``: h = 6 cm and 3 + 2 seeds per class, 2 + 2
+per end (without the end lattices, 8 cm missed the best basin in 7 of 20 hard cases and 6 cm
+needed 5 + 3 seeds; with them these fewer seeds miss none of the bench's 242 cases nor the 48 of
+``random_cases(24, seed=7)`` under both learners; 7 cm missed none of those either, but one of
+the three narrow-basin cases of the tests, a pass 4 cm above the table 15 cm from the goal);
 μ = 1e4 /m² (the merit's maximiser lies ≈ slope/2μ ≈ 0.3 mm past a boundary J climbs into at
 ≈ 5 /m; an exact penalty μ·min(margin, 0) made the compass stall where the boundary runs
 diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip); 5 levels × 2
@@ -67,7 +68,7 @@ from planner.weights import Weights
 if TYPE_CHECKING:
     from planner.path_optimizer import SearchRegion
 
-GRID_SPACING = 0.07  # m (module doc)
+GRID_SPACING = 0.06  # m (module doc)
 PENALTY = 1e4  # μ, 1/m² (module doc)
 FEASIBLE_SEEDS = 3  # per passing class
 NEAR_SEEDS = 2  # per passing class, within one step of feasibility

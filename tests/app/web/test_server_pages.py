@@ -81,7 +81,6 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
         ctx = load_scenario("scenario-1")
         before = len(plans)
         conn.send(_messages.TransformControlsDragStartMessage("/edit/obstacle", owner=gizmo.owner))
-        started = time.perf_counter()
         for k in range(1, 31):  # 1.5 s at the browser's 20 Hz, 12 cm toward the robot
             time.sleep(0.05)
             position = ctx.obstacle_center + np.array([-0.004 * k, 0.0, 0.0])
@@ -99,7 +98,7 @@ def test_dragging_the_obstacle_replans_live_and_stores_the_scene(server):
             30,
         )
         previews = len(plans) - before
-        assert previews / (time.perf_counter() - started) >= 5  # live: most drag updates got a plan (bench: rate)
+        assert previews >= 3  # re-planned live while the obstacle moved (how often: the bench's preview rate)
         plan = client.conn.wait_for(
             lambda m: (
                 ((m.state or {}).get("plan") or {}).get("id") not in (None, first["id"]) and (m.state or {})["plan"]

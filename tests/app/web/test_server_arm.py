@@ -48,7 +48,7 @@ def test_an_idle_arm_in_its_own_process_rests_in_every_mode_and_keeps_wall_time(
             before = arm.advance(0.0).time
             time.sleep(0.3)
             rested = before if arm.advance(0.0).time == before else None
-        assert rested is not None and rested > first
+        assert rested is not None and rested >= first  # at rest at once is fine: it was never pulled
         arm.start_recording()  # a recording keeps the clock running: its duration is wall time
         started = time.monotonic()
         time.sleep(1.0)

@@ -28,9 +28,17 @@ SETTLE_TOLERANCE_M = 0.01  # before "Stop demonstration", wait until the arm is 
 SETTLE_MAX_S = 3.0  # ... but no longer than this
 
 
-def drag_gizmo(conn: ViserConnection, points: np.ndarray, times: np.ndarray | float, owner: str, rate_hz: float) -> int:
+def drag_gizmo(
+    conn: ViserConnection,
+    points: np.ndarray,
+    times: np.ndarray | float,
+    owner: str,
+    rate_hz: float,
+    release: bool = True,
+) -> int:
     """Drag the gizmo through ``points`` (world frame, m) at ``times`` (s from now, or a total duration);
-    ``owner`` echoes the node's owner as viser requires. Returns the number of updates sent."""
+    ``owner`` echoes the node's owner as viser requires. With ``release=False`` the hand stays on the
+    gizmo at the last point until :func:`release_gizmo`. Returns the number of updates sent."""
     points = np.asarray(points, dtype=float)
     times = (
         np.linspace(0.0, float(times), len(points))
@@ -50,8 +58,14 @@ def drag_gizmo(conn: ViserConnection, points: np.ndarray, times: np.ndarray | fl
         local = rotation.T @ (points[k] - origin)  # viser poses are T_parent_local
         position = (float(local[0]), float(local[1]), float(local[2]))
         conn.send(_messages.TransformControlsUpdateMessage(ui_labels.HANDLE_NODE, wxyz, position, owner=owner))
-    conn.send(_messages.TransformControlsDragEndMessage(ui_labels.HANDLE_NODE, owner=owner))
+    if release:
+        release_gizmo(conn, owner)
     return len(keep)
+
+
+def release_gizmo(conn: ViserConnection, owner: str) -> None:
+    """Let go of the gizmo (ends the drag :func:`drag_gizmo` began with ``release=False``)."""
+    conn.send(_messages.TransformControlsDragEndMessage(ui_labels.HANDLE_NODE, owner=owner))
 
 
 def settle(conn: ViserConnection, target: np.ndarray) -> None:

@@ -14,7 +14,7 @@ import pytest
 
 from app import ui_labels
 from app.client.exceptions import ActionRefusedError
-from app.client.gizmo import drag_gizmo
+from app.client.gizmo import drag_gizmo, release_gizmo
 from app.client.headless import HeadlessClient
 from app.web.server import TeachingServer
 from planner import Trajectory, demonstrators, load_scenario
@@ -124,7 +124,14 @@ def test_each_tab_has_its_own_arm_and_scene(server):
         arms = {p.session.participant: p.arm for p in server.participants.values() if p.session is not None}
         start = load_scenario("scenario-1").start
         feel = np.array([start + [0.0, -0.01 * k, 0.01 * k] for k in range(10)])
-        drag_gizmo(a.connection, feel, 0.5, owner_a, a.drag_rate_hz)  # feel the arm
+        # feel the arm, keeping the hand on the gizmo until the arm has followed (a busy server may
+        # handle the whole drag late, in one burst)
+        drag_gizmo(a.connection, feel, 0.5, owner_a, a.drag_rate_hz, release=False)
+        deadline = time.time() + 20
+        while np.linalg.norm(arms["T-one"].advance(0.0).tcp - start) < 0.03 and time.time() < deadline:
+            time.sleep(0.05)
+        assert arms["T-one"].mode == "kinesthetic"  # compliant while held
+        release_gizmo(a.connection, owner_a)
         deadline = time.time() + 10
         while arms["T-one"].mode != "hold" and time.time() < deadline:
             time.sleep(0.05)

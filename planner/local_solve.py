@@ -111,18 +111,16 @@ def solve_local(
     # SLSQP starts from an identity Hessian: in metres J's curvature is ≈ 1e2, so its first steps
     # overshoot and the line search pays for it. In units of SCALE (p = start + SCALE·u) the
     # curvature is ≈ 1 and a solve takes about half the evaluations.
-    constraints = [
-        {
-            "type": "ineq",
-            "fun": lambda u: at(start + SCALE * u)[4 : 4 + _ROWS],
-            "jac": lambda u: SCALE * at(start + SCALE * u)[4 + _ROWS :].reshape(_ROWS, 3),
-        },
-        {
-            "type": "ineq",
-            "fun": lambda u: np.array([region.reach**2 - np.sum((start + SCALE * u - centre) ** 2)]),
-            "jac": lambda u: -2 * SCALE * (start + SCALE * u - centre)[None, :],
-        },
-    ]
+    # one constraint block (casadi's rows, then the reach ball): scipy wraps each block separately
+    constraints = {
+        "type": "ineq",
+        "fun": lambda u: np.append(
+            at(start + SCALE * u)[4 : 4 + _ROWS], region.reach**2 - np.sum((start + SCALE * u - centre) ** 2)
+        ),
+        "jac": lambda u: np.vstack(
+            (SCALE * at(start + SCALE * u)[4 + _ROWS :].reshape(_ROWS, 3), -2 * SCALE * (start + SCALE * u - centre))
+        ),
+    }
     seeded = at(start)  # SLSQP's first request, kept for the final comparison
     res = minimize(
         lambda u: -at(start + SCALE * u)[0],

@@ -32,6 +32,7 @@ Example:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 from typing import Any
 
 import numpy as np
@@ -131,12 +132,11 @@ class Screen:
         self.s = np.linspace(0.0, 1.0, samples, dtype=np.float32)
         height_idx, distance_idx, side_idx = term_groups(weights.feature_set)
         theta = weights.path
-        h_grid = np.arange(_H_LOW, 1.6, TABLE_STEP)  # height above the table (m)
-        d_grid = np.arange(0.0, 2.5, TABLE_STEP)
         radius = float(exact.radius)
-        g_h = theta[height_idx] @ np.stack(height_terms(NumpyOps, h_grid, weights.feature_set))
-        g_d = theta[distance_idx] @ np.stack(distance_terms(NumpyOps, d_grid, radius, weights.feature_set))
-        self._g_h, self._g_d = g_h.astype(np.float32), g_d.astype(np.float32)
+        d_grid = np.arange(0.0, 2.5, TABLE_STEP)  # distance from the obstacle centre (m)
+        distances = np.stack(distance_terms(NumpyOps, d_grid, radius, weights.feature_set))
+        self._g_h = (theta[height_idx] @ _height_table(weights.feature_set)).astype(np.float32)
+        self._g_d = (theta[distance_idx] @ distances).astype(np.float32)
         self._theta_side = float(theta[side_idx])
         self._theta_pass = float(theta[-1]) if weights.feature_set == "rbf" else 0.0
         self._clearance = radius + float(clearance_margin(NumpyOps, exact))
@@ -208,6 +208,17 @@ def _distance(points: tuple[Any, Any, Any], shifted: tuple[Any, Any, Any]) -> An
 
 
 _H_LOW = -0.1  # m: the height table starts below the table (a path may dip under a start that low)
+
+
+@cache
+def _height_table(feature_set: str) -> FloatArray:
+    """The height feature terms tabulated every TABLE_STEP from _H_LOW (rows: terms; read-only).
+
+    They depend on the feature set alone, so every screen shares them and only weighs them by θ
+    (tabulating them was a third of a screen's set-up)."""
+    heights = np.stack(height_terms(NumpyOps, np.arange(_H_LOW, 1.6, TABLE_STEP), feature_set))
+    heights.flags.writeable = False
+    return heights
 
 
 def _lookup(table: FloatArray, x: Any) -> Any:

@@ -221,7 +221,7 @@ def _height_table(feature_set: str) -> FloatArray:
     return heights
 
 
-def _lookup(table: FloatArray, x: Any) -> Any:
+def _lookup(table: np.ndarray, x: Any) -> Any:
     """Linear interpolation in a table sampled every TABLE_STEP from 0 (clamped at both ends)."""
     u = np.clip(x * (1.0 / TABLE_STEP), 0.0, table.size - 1.001)
     i = u.astype(np.intp)

@@ -21,7 +21,7 @@ the thin rim of the feasible set. Three steps, all on the cheap :class:`planner.
    outranked by a broad basin on the other. From each end's lattice, ``END_SEEDS`` of each kind.
 3. **Refinement.** All seeds at once, a compass search on M: poll the six axis neighbours at step
    h/2 (h: the seed's lattice), move to the best if it improves, up to ``POLLS`` times, halve the
-   step, down to the main lattice's h/32 ≈ 2 mm (``LEVELS``). A seed in a narrow basin climbs into
+   step, down to the main lattice's h/16 ≈ 4 mm (``LEVELS``). A seed in a narrow basin climbs into
    it here; the exact solve then polishes.
 
 Values the paper leaves open, tested in tests/planner/test_global_optimality.py and, against a 2 cm
@@ -32,9 +32,11 @@ needed 5 + 3 seeds; with them these fewer seeds miss none of the bench's 242 cas
 the three narrow-basin cases of the tests, a pass 4 cm above the table 15 cm from the goal);
 μ = 1e4 /m² (the merit's maximiser lies ≈ slope/2μ ≈ 0.3 mm past a boundary J climbs into at
 ≈ 5 /m; an exact penalty μ·min(margin, 0) made the compass stall where the boundary runs
-diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip); 5 levels × 2
-polls (6 × 4 found nothing more over 160 random cases); s = 10 /m for the near seeds (ranked by
-M, a point 3 cm past the rim of the best basin lost to shallow violations of poor ones; ranked by
+diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip); 4 levels × 2
+polls (6 × 4 found nothing more over 160 random cases, nor 5 × 2 over the bench's 242 and the
+tests' cases, at 4 % more plan time: below 4 mm the exact solve polishes; with 1 poll a level
+one bench case fell 0.40 % of the spread short, near the 0.5 % bound); s = 10 /m for the near
+seeds (ranked by M, a point 3 cm past the rim of the best basin lost to shallow violations of poor ones; ranked by
 J alone, to deep ones).
 
 The end lattices (3 cm within 12 cm): with the default learner's weights case
@@ -76,7 +78,7 @@ NEAR_SLOPE = 10.0  # 1/m: J's typical slope into a boundary it climbs into (modu
 END_SPACING = 0.03  # m: the lattice about the start and the goal (module doc)
 END_RADIUS = 0.12  # m
 END_SEEDS = 2  # feasible and near-feasible seeds from each end's lattice
-LEVELS = 5  # halvings of the compass step: h/2 … h/32 (≈ 2 mm)
+LEVELS = 4  # halvings of the compass step: h/2 … h/16 (≈ 4 mm)
 POLLS = 2  # moves per level at most
 _DIRECTIONS = np.concatenate([np.eye(3), -np.eye(3)])
 _NEIGHBOURS = np.ones((3, 3, 3), dtype=bool)

@@ -12,6 +12,7 @@ import pytest
 from planner import Context, InvalidInputError, Weights, path_search, plan
 from planner.bench_cases import random_cases
 from planner.learning import LEARNERS
+from planner.local_solve import LOCAL_FTOL
 from planner.optimality import MISS, grid_optimum
 from planner.path_optimizer import optimize_path
 
@@ -49,7 +50,7 @@ def test_a_warm_start_re_plans_a_dragged_obstacle_at_least_as_well():
     for dx in (0.005, 0.02, 0.05):
         moved = case.context.replace(obstacle_center=case.context.obstacle_center + [dx, -dx, 0.0])
         cold, warm = plan(moved, case.weights), plan(moved, case.weights, warm_start=first)
-        assert warm.path_value >= cold.path_value - 1e-9, dx
+        assert warm.path_value >= cold.path_value - LOCAL_FTOL, dx  # both solves stop within SLSQP's ftol
         assert set(warm.timings) == {"path", "velocity"} and warm.trajectory.x.shape == (80, 3)
     same = plan(case.context, case.weights, warm_start=first)
     assert np.allclose(same.waypoints, first.waypoints, atol=1e-4)

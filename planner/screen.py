@@ -19,7 +19,8 @@ normalised times (the exact objective uses N = 80) and returns, per candidate,
 Why S = 24: on a path of ≈ 1 m, 4 cm apart; the screen only ranks (a graze between samples is
 caught by the exact check that every answer passes), and the table and the fewer samples keep its
 error to ≈ 1e-2 of J where the exact local solve takes over (tests/planner/test_screen.py). S = 20
-saved 5 % of a plan but misranked the tests' narrow basin 4 cm above the table (6 % short).
+saved 5 % of a plan, and 16 on the lattices alone 3 %, but either misranked the tests' narrow
+basin 4 cm above the table (6 % short).
 
 Example:
     >>> import numpy as np

@@ -102,9 +102,7 @@ def test_a_tab_closed_mid_demonstration_loses_nothing_confirmed(server):
             client.drag_rate_hz,
         )
     # the tab is gone mid-recording; the server drops its arm and nothing was stored
-    deadline = time.time() + 10
-    while len(server.participants) and time.time() < deadline:
-        time.sleep(0.1)
+    _wait(lambda: not server.participants, 10)
     assert not server.participants
     with HeadlessClient(url, "T-close", timeout=60) as again:  # a reload resumes at the same step
         assert again.state()["step"] == "e1-scenario-1-path"
@@ -127,14 +125,10 @@ def test_each_tab_has_its_own_arm_and_scene(server):
         # feel the arm, keeping the hand on the gizmo until the arm has followed (a busy server may
         # handle the whole drag late, in one burst)
         drag_gizmo(a.connection, feel, 0.5, owner_a, a.drag_rate_hz, release=False)
-        deadline = time.time() + 20
-        while np.linalg.norm(arms["T-one"].advance(0.0).tcp - start) < 0.03 and time.time() < deadline:
-            time.sleep(0.05)
+        _wait(lambda: np.linalg.norm(arms["T-one"].advance(0.0).tcp - start) >= 0.03, 20)
         assert arms["T-one"].mode == "kinesthetic"  # compliant while held
         release_gizmo(a.connection, owner_a)
-        deadline = time.time() + 10
-        while arms["T-one"].mode != "hold" and time.time() < deadline:
-            time.sleep(0.05)
+        _wait(lambda: arms["T-one"].mode == "hold", 10)
         moved = np.linalg.norm(arms["T-one"].advance(0.0).tcp - start)
         assert arms["T-one"].mode == "hold" and moved > 0.03  # followed the hand, stiff again on release
         assert np.linalg.norm(arms["T-two"].advance(0.0).tcp - start) < 0.005  # the other tab's arm did not move
@@ -153,3 +147,10 @@ def test_a_refused_learn_keeps_the_demonstration_for_another_try(server):
         assert "path" in client.status() and client.state()["demonstrations"] == []
         state = client.learn("path")  # the same recording, learned once the part is right
         assert state["step"] == "e1-scenario-1-velocity" and len(state["demonstrations"]) == 1
+
+
+def _wait(condition, seconds: float) -> None:
+    """Poll ``condition`` until it holds or ``seconds`` pass (the caller asserts what it needs)."""
+    deadline = time.monotonic() + seconds
+    while not condition() and time.monotonic() < deadline:
+        time.sleep(0.05)

@@ -90,7 +90,7 @@ class SearchResult:
     """Refined candidates (K×3, m) best merit first, their screened merit and J, and the lattice size.
 
     Example:
-        >>> r = SearchResult(np.zeros((1, 3)), np.zeros(1), np.zeros(1), 800, 300, -1.0)
+        >>> r = SearchResult(np.zeros((1, 3)), np.zeros(1), np.zeros(1), 800, 300)
         >>> r.screened
         1100
     """
@@ -100,7 +100,6 @@ class SearchResult:
     value: FloatArray
     lattice_points: int
     refinement_points: int
-    lattice_median: float = 0.0  # the median screened J over the lattice: the landscape's scale
 
     @property
     def screened(self) -> int:
@@ -114,20 +113,19 @@ def search(context: Context, weights: Weights, region: SearchRegion, spacing: fl
     lattice = region.lattice(context.table_height, context.robot_base, spacing)
     inside, grid, screened = _screened_lattice(screen, *lattice, spacing)
     seeds, steps = [grid[_seeds(inside, screened, spacing, FEASIBLE_SEEDS, NEAR_SEEDS, True)]], [spacing]
-    lattice_points, values = len(grid), [screened.value]
+    lattice_points = len(grid)
     for end in (context.start, context.goal):  # the finer lattices where τ clips (module doc)
         inside, grid, screened = _screened_lattice(screen, *_end_lattice(region, context, end))
         seeds.append(grid[_seeds(inside, screened, END_SPACING, END_SEEDS, END_SEEDS, False)])
         steps.append(END_SPACING)
         lattice_points += len(grid)
     step = np.concatenate([np.full(len(x), h) for x, h in zip(seeds, steps, strict=True)])
-    median = float(np.median(np.concatenate(values)))
     if not step.size:
-        return SearchResult(np.zeros((0, 3)), np.zeros(0), np.zeros(0), lattice_points, 0, median)
+        return SearchResult(np.zeros((0, 3)), np.zeros(0), np.zeros(0), lattice_points, 0)
     x, found, polled = _compass(screen, region, np.concatenate(seeds), step)
     merit = found.merit(PENALTY)
     order = np.argsort(-merit)
-    return SearchResult(x[order], merit[order], found.value[order], lattice_points, polled, median)
+    return SearchResult(x[order], merit[order], found.value[order], lattice_points, polled)
 
 
 def _screened_lattice(

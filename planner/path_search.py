@@ -36,8 +36,8 @@ diagonally to the axes and misrank basins 2 % apart; 1e3 let one optimum slip); 
 polls (6 × 4 found nothing more over 160 random cases, nor 5 × 2 over the bench's 242 and the
 tests' cases, at 4 % more plan time: below 4 mm the exact solve polishes; with 1 poll a level
 one bench case fell 0.40 % of the spread short, near the 0.5 % bound); s = 10 /m for the near
-seeds (ranked by M, a point 3 cm past the rim of the best basin lost to shallow violations of poor ones; ranked by
-J alone, to deep ones).
+seeds (ranked by M, a point 3 cm past the rim of the best basin lost to shallow violations of
+poor ones; ranked by J alone, to deep ones).
 
 The end lattices (3 cm within 12 cm): with the default learner's weights case
 random-22 of ``random_cases(24, seed=7)`` has its optimum 6 cm from the goal, on a sliver of the

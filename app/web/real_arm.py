@@ -93,6 +93,7 @@ class RealArm:
         self._faults_seen = shared.fault_count
         self._clock = shared.pose()[2]
         self.panel = ArmPanel(client.gui, self.stop)
+        self._show_notice()  # from the first frame: the page never shows an empty "Robot arm" line
 
     # ---- what BrowserArm offers -------------------------------------------------------------
     @property
@@ -233,12 +234,17 @@ class RealArm:
         if self._holds():
             self._follow_gizmo(tcp, robot_dt)
             self._tell_faults()
-        holder = "this" if shared.holder == self._tab else "other" if shared.holder is not None else "none"
-        self.panel.show(wording.arm_notice(holder, shared.offline))
+        self._show_notice()
         return ArmSnapshot(q=np.append(q, FINGER_OPENING_M), tcp=tcp, time=t, executing=not self.execution_finished)
 
     def close(self) -> None:
         """The tab closed: nothing of its own to end (the server releases the shared arm it held)."""
+
+    def _show_notice(self) -> None:
+        """Say on the "Robot arm" line whether this tab holds the arm, another does, or it is free."""
+        holder = self._shared.holder
+        who = "this" if holder == self._tab else "other" if holder is not None else "none"
+        self.panel.show(wording.arm_notice(who, self._shared.offline))
 
     # ---- what only a real arm has -----------------------------------------------------------
     def stop(self) -> None:

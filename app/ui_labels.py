@@ -31,9 +31,16 @@ USE_SLIDER_SPEEDS = "Use slider speeds"
 LEARN = "Learn from this demonstration"
 PLAN = "Plan"
 EXECUTE = "Execute"
-EXECUTION_SPEED = (
-    "Execution speed"  # button group "1×" | "2×" | "4×"; once chosen its label reads "Execution speed: 4×"
-)
+EXECUTION_SPEED = "Execution speed"  # button group of EXECUTION_SPEEDS; once chosen it reads "Execution speed: 4×"
+EXECUTION_SPEEDS = ("1×", "2×", "4×")  # a simulated arm's choices: real time, and faster on request
+
+
+def execution_speed_factor(choice: str) -> float:
+    """The factor of real time an "Execution speed" choice names: "4×" -> 4.0 (a trailing "x" too)."""
+    return float(choice.rstrip("×x "))
+
+
+EXECUTION_SPEEDS_OFFERED = ", ".join(f"{execution_speed_factor(c):g}" for c in EXECUTION_SPEEDS)  # "1, 2, 4"
 
 
 def execution_speed_label(choice: str) -> str:

@@ -80,7 +80,7 @@ def _timed_learn(client: Any, part: str) -> float:
 def _preview_rate(seconds: float) -> float:
     """Plans per second for an obstacle dragged across the table (what the scene editor draws)."""
     import planner
-    from app.web.traces import TraceView
+    from app.web.scene import TraceView
 
     class _NullScene:  # the line is built exactly as for a browser; only the sending is skipped
         def add_line_segments(self, *args: Any, **kwargs: Any) -> None: ...

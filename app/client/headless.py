@@ -218,15 +218,13 @@ class HeadlessClient(Page):
         return self.state()
 
     def set_execution_speed(self, speed: float) -> None:
-        """Choose "Execution speed" (the app offers 1×, 2×, 4×); waits until the label shows it."""
+        """Choose "Execution speed" (one of :data:`app.ui_labels.EXECUTION_SPEEDS`); waits until the label shows it."""
         conn = self._conn()
         is_speed = prefix_matcher(ui_labels.EXECUTION_SPEED)
         group = conn.wait_for(
             lambda m: first_shown(m, is_speed, "ButtonGroup"), f"the {ui_labels.EXECUTION_SPEED!r} choice"
         )
-        option = next(
-            (o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None
-        )
+        option = next((o for o in group.props.get("options", ()) if ui_labels.execution_speed_factor(o) == speed), None)
         if option is None:
             raise ActionRefusedError(
                 f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}"

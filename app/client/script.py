@@ -96,7 +96,9 @@ def _parse_step(i: int, item: Any) -> ScriptStep:
         _need(arg, at, ("speed",))
         if isinstance(arg["speed"], bool) or not isinstance(arg["speed"], (int, float)) or not arg["speed"] > 0:
             raise ScriptError(
-                f"{at}.speed", f"must be a positive factor of real time (the app offers 1, 2, 4), got {arg['speed']!r}"
+                f"{at}.speed",
+                f"must be a positive factor of real time (the app offers {ui_labels.EXECUTION_SPEEDS_OFFERED}), "
+                f"got {arg['speed']!r}",
             )
     trajectory = None
     if kind == "demonstrate":

@@ -24,10 +24,10 @@ from planner import Context, Trajectory
 if TYPE_CHECKING:
     import viser
 
-    from app.web.arm_factory import TabArm
+    from app.web.arms import TabArm
     from app.web.gui.plots import LearningPlots
     from app.web.gui.teach_panel import TeachPanel
-    from app.web.traces import TraceView
+    from app.web.scene import TraceView
 
 EXECUTION_GRACE_S = 30.0  # a real-time execution may lag its plan by this much before finishing headless
 

@@ -1,4 +1,5 @@
-"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database, capacity.
+"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database, capacity,
+execution speeds.
 
 Kept apart from the server so the command line can show them in ``--help`` without importing viser.
 """
@@ -8,11 +9,14 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+# what a simulated arm offers (a real one: 1× only); the page's labels are its one definition
+from app.ui_labels import EXECUTION_SPEEDS as EXECUTION_SPEEDS
+
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 DEFAULT_SCENARIO = "scenario-1"
-# Signed in at once: at 8 the web server and the arms' processes took 1.2 of this 2-core machine's
-# cores (README, "Many participants at once"); the load bench (app.bench.load) checks what they feel.
+# Signed in at once: the most a 2-core machine serves at full speed, by what the web server and the
+# arms' processes use (`prefteach bench --only app`, key `client.load`, its `cpu` and `targets`).
 DEFAULT_MAX_PARTICIPANTS = 8
 
 

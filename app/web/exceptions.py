@@ -51,7 +51,7 @@ class ServerFullError(AppError):
 
 
 class ArmInUseError(AppError):
-    """The one real arm is held by another tab (:mod:`app.web.shared_arm`); it is free once that tab is closed."""
+    """The one real arm is held by another tab (:class:`app.web.arms.SharedRealArm`); free once that tab closed."""
 
     def __init__(self, why: str = "") -> None:
         super().__init__(

@@ -2,7 +2,7 @@
 
 Each connection gets its own scene, GUI and simulated arm (``client.scene``, ``client.gui``),
 built on connect and dropped on disconnect (with ``robot="franka:HOST"`` every tab instead sees the
-server's one real arm, held by one tab at a time: :mod:`app.web.real_arm`); a reload is a new
+server's one real arm, held by one tab at a time: :mod:`app.web.arms.tab_real_arm`); a reload is a new
 connection that signs in again and resumes from the session store. A tab opened with the experimenter link
 (:attr:`TeachingServer.experimenter_url`) also gets the dashboard (:mod:`app.web.dashboard`);
 one with a wrong secret gets a page saying so and nothing else.
@@ -22,16 +22,14 @@ import planner
 from app import ui_labels
 from app.domain.store import Store
 from app.web.access import check_token, new_token, opening_path, role_of
-from app.web.arm_factory import ArmFactory, sim_arms
-from app.web.arm_process import start_fork_server
-from app.web.browser_arm import IN_PROCESS_DEFAULT
+from app.web.arms import IN_PROCESS_DEFAULT, ArmFactory, sim_arms, start_fork_server
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
 from app.web.defaults import DEFAULT_HOST, DEFAULT_MAX_PARTICIPANTS, DEFAULT_PORT, DEFAULT_SCENARIO
 from app.web.exceptions import ServerConfigError
 from app.web.gui.study_pages import refused_link_page
+from app.web.scene import camera_pose
 from app.web.tab import ParticipantTab
-from app.web.task_scene import camera_pose
 from planner import load_scenario
 
 # A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.
@@ -202,6 +200,6 @@ def _arms(robot: str) -> ArmFactory:
     kind, _host = parse_robot(robot)
     if kind == "sim":
         return sim_arms()
-    from app.web.real_arm import real_arms
+    from app.web.arms import real_arms
 
     return real_arms(robot)

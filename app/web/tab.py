@@ -27,8 +27,7 @@ from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
 from app.web import wording
 from app.web.actions import Actions
-from app.web.arm_factory import ArmFactory, TabArm, sim_arms
-from app.web.arm_view import ArmView
+from app.web.arms import ArmFactory, TabArm, sim_arms
 from app.web.claims import OpenSessions
 from app.web.exceptions import ArmProcessStoppedError, NotCreatedError, ServerFullError
 from app.web.gui.plots import LearningPlots
@@ -37,9 +36,7 @@ from app.web.gui.study_pages import NoticePage, SignInPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
 from app.web.rating_pages import RatingPages
-from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
-from app.web.task_scene import TaskScene, aim_camera
-from app.web.traces import TraceView
+from app.web.scene import EDITED_SUFFIX, ArmView, SceneEditor, TaskScene, TraceView, aim_camera
 from planner import Context, load_scenario
 
 TRACE_EVERY = 5  # redraw the live trace every 5th tick (6 Hz): a line resend costs more than a pose
@@ -52,7 +49,7 @@ class ParticipantTab:
     charts and the tracking error are shown), built inside ``container`` (its "Free play" tab).
     ``sessions`` keeps one tab per participant ID; ``require_created`` refuses IDs the experimenter
     did not create (:mod:`app.domain.roster`). ``arms`` makes the tab's arm (default: its own simulated
-    Panda; :func:`app.web.real_arm.real_arms`: a view of the server's one real arm).
+    Panda; :func:`app.web.arms.tab_real_arm.real_arms`: a view of the server's one real arm).
 
     Example:
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")

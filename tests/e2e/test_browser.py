@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from app import ui_labels
-from app.web.arm_view import HANDLE_SCALE
+from app.web.scene.arm_view import HANDLE_SCALE
 from app.web.server import TeachingServer
 from planner import load_scenario
 from tests.e2e.chromium import launch_chromium

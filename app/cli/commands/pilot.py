@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from app import ui_labels
 from app.cli.exceptions import CommandError
 from app.cli.io import add_json_flag, write_output
 
@@ -21,7 +22,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--speed", type=float, default=1.0, help="play demonstrations this many times faster (default 1)"
     )
     parser.add_argument(
-        "--execution-speed", type=float, default=None, help="execute plans at this × real time (the app offers 1, 2, 4)"
+        "--execution-speed",
+        type=float,
+        default=None,
+        help=f"execute plans at this × real time (the app offers {ui_labels.EXECUTION_SPEEDS_OFFERED})",
     )
     parser.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for each answer of the server")
     parser.add_argument(

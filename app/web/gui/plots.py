@@ -14,7 +14,7 @@ import numpy as np
 import viser
 import viser.uplot as uplot
 
-from app.web.traces import speeds
+from app.web.scene.traces import speeds
 from planner import Trajectory, cumulative_arc_length
 
 PROFILE_SAMPLES = 60

@@ -14,10 +14,9 @@ import viser
 from app import ui_labels
 from app.domain.speed_sliders import SPEED_RANGE
 from app.web import wording
+from app.web.defaults import EXECUTION_SPEEDS
 from app.web.gui.assets import help_text
 from planner.learning import PARTS
-
-EXECUTION_SPEEDS = ("1×", "2×", "4×")  # "real time, and faster on request"
 
 
 @dataclass

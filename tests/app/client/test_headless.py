@@ -150,7 +150,7 @@ def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(link):
 
 
 def test_a_scenario_change_aims_that_tabs_camera_at_the_new_task_only(link):
-    from app.web.task_scene import camera_pose
+    from app.web.scene.task_scene import camera_pose
 
     def aimed_at(name):
         position, look_at = camera_pose(load_scenario(name))

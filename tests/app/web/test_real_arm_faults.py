@@ -1,4 +1,4 @@
-"""A tab's real arm (RealArm on SharedArm) when the arm faults, stops or is lost: one message, nothing half-kept.
+"""A tab's real arm (TabRealArm on SharedRealArm) when the arm faults, stops or is lost: one message, nothing half-kept.
 
 The connected FrankaArm is replaced by a stand-in that fails the way franky's backend does (its
 ``advance`` raises the fault its control thread kept, once; a lost link raises on every call and
@@ -16,9 +16,9 @@ import viser
 
 from app.client.connection import ViserConnection
 from app.web import wording
+from app.web.arms.shared_real_arm import SharedRealArm
+from app.web.arms.tab_real_arm import TabRealArm
 from app.web.exceptions import ArmInUseError, ArmOfflineError
-from app.web.real_arm import RealArm
-from app.web.shared_arm import SharedArm
 from planner import Trajectory, load_scenario
 from robot.arm import ArmInfo
 from robot.exceptions import ConnectionLostError, ReflexError
@@ -80,9 +80,9 @@ def client():
 
 def _arm(client, tab: int = 1):
     stand_in = StandIn()
-    shared = SharedArm(lambda: stand_in)
+    shared = SharedRealArm(lambda: stand_in)
     tab_client = Notes(client)
-    return stand_in, shared, RealArm(shared, tab_client, load_scenario("scenario-1"), tab=tab), tab_client
+    return stand_in, shared, TabRealArm(shared, tab_client, load_scenario("scenario-1"), tab=tab), tab_client
 
 
 def test_a_reflex_while_recording_drops_the_recording_and_says_so_once(client):
@@ -127,7 +127,7 @@ def test_stop_holds_drops_a_recording_and_tells_the_tab(client):
 
 def test_a_waiting_tab_neither_moves_nor_records_and_is_told_why(client):
     stand_in, shared, mine, _ = _arm(client)
-    theirs = RealArm(shared, Notes(client), load_scenario("scenario-1"), tab=2)
+    theirs = TabRealArm(shared, Notes(client), load_scenario("scenario-1"), tab=2)
     mine.begin_drag("kinesthetic")
     theirs.begin_drag("kinesthetic")  # a gizmo drag in the waiting tab does nothing
     assert theirs.mode == "hold" and stand_in.calls == ["begin_kinesthetic"]
@@ -145,7 +145,7 @@ def test_a_waiting_tab_neither_moves_nor_records_and_is_told_why(client):
 
 def test_a_stop_from_a_waiting_tab_halts_the_arm_and_the_holding_tab_is_told(client):
     stand_in, shared, mine, notes = _arm(client)
-    theirs = RealArm(shared, Notes(client), load_scenario("scenario-1"), tab=2)
+    theirs = TabRealArm(shared, Notes(client), load_scenario("scenario-1"), tab=2)
     mine.begin_drag("kinesthetic")
     mine.start_recording()
     theirs.stop()  # a safety stop is anyone's

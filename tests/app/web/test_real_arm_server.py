@@ -208,13 +208,13 @@ def test_a_stop_from_the_page_halts_the_arm_within_half_a_second_and_nothing_hal
 
 
 def test_a_lost_arm_is_told_once_and_reconnected_when_it_is_back():
-    from app.web.shared_arm import RECONNECT_S, SharedArm
+    from app.web.arms.shared_real_arm import RECONNECT_S, SharedRealArm
     from robot.franka import FrankaArm
     from tests.robot.franky_sim import FrankySimProcess
 
     sim = FrankySimProcess().start()
     host = sim.host
-    shared = SharedArm(lambda: FrankaArm(host))
+    shared = SharedRealArm(lambda: FrankaArm(host))
     restarted = None
     try:
         sim.kill()  # the controller vanishes, as with a pulled cable

@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 import planner
-from app.web.browser_arm import WORKSPACE_HIGH, BrowserArm
+from app.web.arms import WORKSPACE_HIGH, TabSimArm
 from planner import load_scenario
 
 
 @pytest.fixture(scope="module")
 def arm():
-    return BrowserArm(load_scenario("scenario-1"), in_process=True)  # stepped by the ticks' dt, not wall time
+    return TabSimArm(load_scenario("scenario-1"), in_process=True)  # stepped by the ticks' dt, not wall time
 
 
 def test_a_wild_drag_is_clamped_and_the_arm_stays_valid(arm):
@@ -39,7 +39,7 @@ def test_an_arm_at_rest_is_not_stepped(arm):
 
 @pytest.mark.parametrize("mode", ["hold", "kinesthetic"])
 def test_an_idle_arm_in_its_own_process_rests_in_every_mode_and_keeps_wall_time(mode):
-    arm = BrowserArm(load_scenario("scenario-1"))
+    arm = TabSimArm(load_scenario("scenario-1"))
     try:
         if mode != "hold":
             arm.begin_drag(mode)  # compliant, nobody pulling and nothing recording: idle too

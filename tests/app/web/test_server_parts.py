@@ -11,11 +11,11 @@ import pytest
 from app import ui_labels
 from app.domain.snapshot import trajectory_of
 from app.domain.speed_sliders import slider_demonstration
-from app.web.browser_arm import clamp_to_workspace
+from app.web.arms import clamp_to_workspace
 from app.web.gui.plots import flatten_weights, profile
 from app.web.live import MIN_PERIOD_S, LiveLoop
-from app.web.task_scene import camera_pose
-from app.web.traces import MARKER_INTERVAL_S, line_segments, speed_colors, speeds, time_markers
+from app.web.scene.task_scene import camera_pose
+from app.web.scene.traces import MARKER_INTERVAL_S, line_segments, speed_colors, speeds, time_markers
 from planner import NEAR_DISTANCE_M, Trajectory, load_scenario, validate_demonstration
 
 
@@ -171,7 +171,7 @@ def test_the_server_names_a_bad_port_before_opening_anything(tmp_path):
 
 
 def test_a_moved_scene_is_renamed_and_an_impossible_one_refused():
-    from app.web.scene_editing import moved
+    from app.web.scene.editing import moved
     from planner import InvalidContextError
 
     ctx = load_scenario("scenario-1")
@@ -192,7 +192,7 @@ def test_side_by_side_runs_every_job_at_once_and_waits_for_all():
 
 
 def test_drag_targets_are_pulled_into_the_arms_gripper_down_reach_and_reachable_ones_kept():
-    from app.web.browser_arm import WORKSPACE_HIGH, WORKSPACE_LOW
+    from app.web.arms import WORKSPACE_HIGH, WORKSPACE_LOW
     from planner import GRIPPER_DOWN_REACH, scenario_names
 
     wild = np.random.default_rng(0).uniform([-3.0, -3.0, -1.0], [3.0, 3.0, 2.0], size=(300, 3))

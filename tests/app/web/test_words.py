@@ -13,7 +13,7 @@ from app.client.headless import HeadlessClient
 from app.domain.protocol import STUDY_STEPS
 from app.domain.roster import position
 from app.web import wording
-from app.web.task_scene import camera_pose
+from app.web.scene.task_scene import camera_pose
 from planner import load_scenario
 
 STEP_IDS = re.compile("|".join(re.escape(s.id) for s in STUDY_STEPS if s.id != "done"))

@@ -1,7 +1,7 @@
 """One participant's simulated arm in a process of its own, so the 1 kHz loops of many participants
 run on every core instead of under the server's one GIL.
 
-:class:`ArmProcess` starts the process (from a fork server that imported MuJoCo and the planner
+:class:`SimArmProcess` starts the process (from a fork server that imported MuJoCo and the planner
 once, so a start costs a fork and the scene build, ≈ 0.2 s) and calls the arm's methods there:
 ``call("advance", dt)`` sends the name and arguments down a pipe and waits for the answer. An
 exception raised in the process is raised again here with its own class and message. A process
@@ -21,7 +21,7 @@ from app.web.live import PERIOD_S, WallClock
 from planner import Context
 
 # The process's imports are paid once, in the fork server, not at every participant's start.
-_PRELOAD = ["app.web.local_arm"]
+_PRELOAD = ["app.web.arms.sim_arm"]
 _POLL_S = 0.5  # how often a waiting call checks that the process is still alive
 _REST_POLL_S = 0.5  # an arm at rest is only looked at this often (a request wakes it at once)
 _START_LOCK = threading.Lock()
@@ -51,9 +51,9 @@ def _serve(conn: Connection, context: Context) -> None:
     """The arm process: build the arm, then keep it at wall time (stepped at least at 30 Hz unless at
     rest) and answer ``(name, args, answer)`` requests between steps until told to stop. The arm's
     clock is this process's own, so a busy web server cannot slow a recording down."""
-    from app.web.local_arm import LocalArm
+    from app.web.arms.sim_arm import SimArm
 
-    arm = LocalArm(context)
+    arm = SimArm(context)
     clock = WallClock()
     while True:
         try:
@@ -79,12 +79,12 @@ def _serve(conn: Connection, context: Context) -> None:
                 conn.send((False, (type(exc), str(exc))))
 
 
-class ArmProcess:
-    """A :class:`app.web.local_arm.LocalArm` for ``context`` living in its own process.
+class SimArmProcess:
+    """A :class:`app.web.arms.sim_arm.SimArm` for ``context`` living in its own process.
 
     Example:
         >>> from planner import load_scenario
-        >>> process = ArmProcess(load_scenario("scenario-1"))
+        >>> process = SimArmProcess(load_scenario("scenario-1"))
         >>> process.call("mode")
         'hold'
         >>> process.call("advance", 1 / 30).q.shape   # the arm as its process stepped it, 7 joints and the finger

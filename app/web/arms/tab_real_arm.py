@@ -1,11 +1,11 @@
-"""A tab's counterpart of :class:`app.web.browser_arm.BrowserArm` on the server's one real Franka arm.
+"""A tab's counterpart of :class:`app.web.arms.tab_sim_arm.TabSimArm` on the server's one real Franka arm.
 
 Same public methods, so the tab and its actions do not know which arm runs. What differs:
 
-- one tab at a time holds the arm (:mod:`app.web.shared_arm`); it takes it with its first request
+- one tab at a time holds the arm (:mod:`app.web.arms.shared_real_arm`); it takes it with its first request
   to move it and keeps it until it closes. Every tab shows the arm's pose from its streamed state;
   the "Robot arm" line (:class:`app.web.gui.arm_panel.ArmPanel`) says who holds it;
-- nothing moves the arm on its own. Start demonstration (:meth:`RealArm.reset`) first moves it
+- nothing moves the arm on its own. Start demonstration (:meth:`TabRealArm.reset`) first moves it
   slowly (≤ 0.2 m/s, over the obstacle) to the task's start, as Execute does, since a
   demonstration must begin there; then it is made compliant. Pushed by hand (K = 0, gravity
   compensated) it records a kinesthetic demonstration; a gizmo drag moves a virtual hand (a
@@ -31,11 +31,12 @@ import numpy as np
 
 from app.exceptions import expected_errors
 from app.web import wording
-from app.web.arm_factory import ArmFactory
-from app.web.browser_arm import ArmSnapshot, clamp_to_workspace
+from app.web.arms.factory import ArmFactory
+from app.web.arms.shared_real_arm import SharedRealArm
+from app.web.arms.sim_arm import clamp_to_workspace
+from app.web.arms.tab_arm import ArmSnapshot, TabArmBase
 from app.web.exceptions import ActionNotPossibleError
 from app.web.gui.arm_panel import ArmPanel
-from app.web.shared_arm import SharedArm
 from planner import Context, Trajectory
 from robot.franka.approach import AT_START_M
 from robot.model import FINGER_OPENING_M
@@ -52,7 +53,7 @@ def step_toward(point: np.ndarray, target: np.ndarray, dt: float, speed: float =
     return np.asarray(target, dtype=float) if dist <= reach else point + gap * (reach / dist)
 
 
-class RealArm:
+class TabRealArm(TabArmBase):
     """One tab's view of the shared real arm (module doc); ``tab``: who it is (default the viser client id).
 
     ``advance(dt)`` returns the streamed pose (TCP in m, 7 joints in rad and the finger opening,
@@ -65,8 +66,8 @@ class RealArm:
         ...     alive, recording, info = True, False, ArmInfo(robot="franka", model="fr3")
         ...     def pose(self): return np.array([0.45, 0.5, 0.1]), np.zeros(7), 1.5
         ...     def advance(self, seconds): pass
-        >>> shared = SharedArm(Still)
-        >>> arm = RealArm(shared, client, load_scenario("scenario-1"), tab=1)
+        >>> shared = SharedRealArm(Still)
+        >>> arm = TabRealArm(shared, client, load_scenario("scenario-1"), tab=1)
         >>> snap = arm.advance(1 / 30)
         >>> snap.q.shape, snap.tcp.tolist(), snap.time, snap.executing
         ((8,), [0.45, 0.5, 0.1], 1.5, False)
@@ -79,12 +80,11 @@ class RealArm:
         app.web.exceptions.ArmInUseError: the robot arm is held by another tab: ...
     """
 
-    def __init__(self, shared: SharedArm, client: Any, context: Context, tab: int | None = None) -> None:
+    def __init__(self, shared: SharedRealArm, client: Any, context: Context, tab: int | None = None) -> None:
+        super().__init__(context)
         self._shared = shared
         self._client = client
         self._tab: int = client.client_id if tab is None else tab
-        self._context = context
-        self._mode = "hold"
         self._gizmo: np.ndarray | None = None  # where the gizmo is (clamped)
         self._hand: np.ndarray | None = None  # the virtual hand, on its way there
         self._recording = False
@@ -95,15 +95,7 @@ class RealArm:
         self.panel = ArmPanel(client.gui, self.stop)
         self._show_notice()  # from the first frame: the page never shows an empty "Robot arm" line
 
-    # ---- what BrowserArm offers -------------------------------------------------------------
-    @property
-    def mode(self) -> str:
-        return self._mode
-
-    @property
-    def context(self) -> Context:
-        return self._context
-
+    # ---- what every TabArm offers ---------------------------------------------------------
     def check_reachable(self, context: Context) -> None:
         """Raise ``robot.UnreachableTargetError`` if the connected model cannot reach start or goal gripper-down."""
         from robot.franka.limits import joint_limits
@@ -302,9 +294,9 @@ def real_arms(spec: str, **connect: Any) -> ArmFactory:
     from robot.franka import FrankaArm, parse_host
 
     host = parse_host(spec)
-    shared = SharedArm(lambda: FrankaArm(host, **connect))
+    shared = SharedRealArm(lambda: FrankaArm(host, **connect))
     return ArmFactory(
-        make=lambda context, client: RealArm(shared, client, context),
+        make=lambda context, client: TabRealArm(shared, client, context),
         robot="franka",
         execution_speeds=REAL_ARM_SPEEDS,
         release=shared.release,

@@ -3,18 +3,18 @@
 A thin, thread-safe shell around :class:`robot.PandaSim` (the gizmo callbacks run on viser's
 event loop, the paced loop on its own thread): one lock, and hand targets clamped to the
 workspace so a drag far off the table only stretches the virtual spring, never the simulation.
-It runs in the arm's own process (:mod:`app.web.arm_process`); :class:`app.web.browser_arm.BrowserArm`
+It runs in the arm's own process (:mod:`app.web.arms.sim_process`); :class:`app.web.arms.tab_sim_arm.TabSimArm`
 is the server's handle on it.
 """
 
 from __future__ import annotations
 
 import threading
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from app.web.arms.tab_arm import ArmSnapshot, TabArmBase
 from planner import GRIPPER_DOWN_REACH, Context, Trajectory
 from robot import PandaSim
 from robot.exceptions import SimulationError
@@ -60,30 +60,7 @@ def _reachable(point: np.ndarray, base: np.ndarray) -> bool:
     return bool(GRIPPER_DOWN_REACH.contains(point[None], base)[0])
 
 
-@dataclass(frozen=True)
-class ArmSnapshot:
-    """What the browser shows of the arm after one tick: 8 viewer joints, TCP (m), sim time (s).
-
-    ``q`` are the viewer's joint values (7 arm joints in rad, the finger opening in m), ``tcp``
-    the tool centre point in the world frame, ``executing`` whether a plan is still playing.
-
-    Example:
-        >>> from planner import load_scenario
-        >>> context = load_scenario("scenario-1")
-        >>> snap = LocalArm(context).advance(1 / 30)   # one 30 Hz tick of a holding arm
-        >>> snap.q.shape, round(snap.time, 3), snap.executing
-        ((8,), 0.033, False)
-        >>> bool(np.linalg.norm(snap.tcp - context.start) < 0.001)   # held at the task's start
-        True
-    """
-
-    q: np.ndarray
-    tcp: np.ndarray
-    time: float
-    executing: bool
-
-
-class LocalArm:
+class SimArm(TabArmBase):
     """The per-client simulated Panda: modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``.
 
     ``advance(dt)`` steps the 1 kHz physics by ``dt`` wall seconds times the playback speed
@@ -92,7 +69,7 @@ class LocalArm:
 
     Example:
         >>> from planner import load_scenario
-        >>> arm = LocalArm(load_scenario("scenario-1"))
+        >>> arm = SimArm(load_scenario("scenario-1"))
         >>> arm.begin_drag("kinesthetic")
         >>> target = arm.set_hand_target(np.array([0.45, 0.1, 0.25]))
         >>> for _ in range(60):   # two seconds of 30 Hz ticks
@@ -102,26 +79,17 @@ class LocalArm:
     """
 
     def __init__(self, context: Context) -> None:
+        super().__init__(context)
         self._lock = threading.Lock()
-        self._context = context
         self._sim = PandaSim(context)  # starts in "hold" at the context's start
         self._speed = 1.0
-        self._mode = "hold"
         self._resting = False
         self._slow_ticks = 0  # consecutive ticks an idle arm moved slower than REST_SPEED
-
-    @property
-    def mode(self) -> str:
-        return self._mode
 
     @property
     def resting(self) -> bool:
         """Whether the arm is idle and at rest (:meth:`advance` does not step it)."""
         return self._resting
-
-    @property
-    def context(self) -> Context:
-        return self._context
 
     def check_reachable(self, context: Context) -> None:
         """Raise ``robot.UnreachableTargetError`` (naming start or goal) if the arm cannot reach them."""

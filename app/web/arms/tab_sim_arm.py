@@ -1,8 +1,8 @@
 """The server's handle on one participant's simulated arm: drag, demonstrate, play a plan.
 
-The arm itself (:class:`app.web.local_arm.LocalArm`: a :class:`robot.PandaSim` stepped at
-1 kHz) runs in a process of its own (:mod:`app.web.arm_process`), so eight participants' physics
-use every core instead of queueing behind the web server's GIL. :class:`BrowserArm` has the
+The arm itself (:class:`app.web.arms.sim_arm.SimArm`: a :class:`robot.PandaSim` stepped at
+1 kHz) runs in a process of its own (:mod:`app.web.arms.sim_process`), so eight participants' physics
+use every core instead of queueing behind the web server's GIL. :class:`TabSimArm` has the
 arm's methods and forwards each call; a dead arm process raises
 :class:`app.web.exceptions.ArmProcessStoppedError` (only that participant is affected).
 ``in_process=True`` keeps the arm in this process (one participant, or an example).
@@ -15,27 +15,26 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from app.web.arm_process import ArmProcess
-from app.web.local_arm import WORKSPACE_HIGH, WORKSPACE_LOW, ArmSnapshot, LocalArm, clamp_to_workspace
+from app.web.arms.sim_arm import SimArm, clamp_to_workspace
+from app.web.arms.sim_process import SimArmProcess
+from app.web.arms.tab_arm import ArmSnapshot, TabArmBase
 from planner import Context, Trajectory
 
 if TYPE_CHECKING:
     from robot import ExecutionResult
 
-__all__ = ["WORKSPACE_HIGH", "WORKSPACE_LOW", "ArmSnapshot", "BrowserArm", "clamp_to_workspace"]
-
 # PREFTEACH_ARM_PROCESSES=0 keeps every arm in the server process (what the load bench compares against).
 IN_PROCESS_DEFAULT = os.environ.get("PREFTEACH_ARM_PROCESSES", "1") == "0"
 
 
-class BrowserArm:
+class TabSimArm(TabArmBase):
     """One participant's simulated Panda (modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``),
-    stepped in its own process; the methods are :class:`app.web.local_arm.LocalArm`'s.
+    stepped in its own process; the methods are :class:`app.web.arms.sim_arm.SimArm`'s.
 
     Example:
         >>> import time
         >>> from planner import load_scenario
-        >>> arm = BrowserArm(load_scenario("scenario-1"))
+        >>> arm = TabSimArm(load_scenario("scenario-1"))
         >>> arm.begin_drag("kinesthetic")
         >>> target = arm.set_hand_target(np.array([0.45, 0.1, 0.25]))
         >>> for _ in range(60):   # two seconds of 30 Hz ticks (the arm's process keeps wall time)
@@ -47,12 +46,10 @@ class BrowserArm:
     """
 
     def __init__(self, context: Context, *, in_process: bool | None = None) -> None:
-        self._context = context
+        super().__init__(context)  # mode and context mirrored here: no round trip to the arm's process
         local = IN_PROCESS_DEFAULT if in_process is None else in_process
-        self._local: LocalArm | None = LocalArm(context) if local else None
-        self._process: ArmProcess | None = None if local else ArmProcess(context)
-        # mirrored here: the tab reads them on every gizmo event and tick, which need no round trip
-        self._mode = "hold"
+        self._local: SimArm | None = SimArm(context) if local else None
+        self._process: SimArmProcess | None = None if local else SimArmProcess(context)
         self._recording = False
 
     def _call(self, name: str, *args: Any) -> Any:
@@ -66,14 +63,6 @@ class BrowserArm:
     def pid(self) -> int:
         """The id of the process that steps this arm (this one when in process)."""
         return os.getpid() if self._process is None or self._process.pid is None else self._process.pid
-
-    @property
-    def mode(self) -> str:
-        return self._mode
-
-    @property
-    def context(self) -> Context:
-        return self._context
 
     def check_reachable(self, context: Context) -> None:
         """Raise ``robot.UnreachableTargetError`` (naming start or goal) if the arm cannot reach them."""

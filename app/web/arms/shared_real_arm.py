@@ -1,16 +1,16 @@
 """The server's one real arm, shared by its tabs: one tab at a time holds it, the others watch it.
 
-A tab takes the arm (:meth:`SharedArm.claim`) with its first request to move it (Start
-demonstration, a gizmo drag, Execute) and keeps it until it closes (:meth:`SharedArm.release`,
+A tab takes the arm (:meth:`SharedRealArm.claim`) with its first request to move it (Start
+demonstration, a gizmo drag, Execute) and keeps it until it closes (:meth:`SharedRealArm.release`,
 which halts it and leaves it holding where it is); another tab's request meanwhile is refused
 with :class:`app.web.exceptions.ArmInUseError`. Every tab reads the arm's pose from its streamed
-state (:meth:`SharedArm.pose`), so the waiting tabs see it move.
+state (:meth:`SharedRealArm.pose`), so the waiting tabs see it move.
 
-Threads: a tab's worker drives the arm through short calls under :attr:`SharedArm.lock`; a long
-motion (an execution, the approach before a demonstration) runs in :meth:`SharedArm.motion` without
+Threads: a tab's worker drives the arm through short calls under :attr:`SharedRealArm.lock`; a long
+motion (an execution, the approach before a demonstration) runs in :meth:`SharedRealArm.motion` without
 the lock, so the live loops keep showing the pose. Faults that happen outside a motion (a reflex
-while guided, a lost connection) are collected by :meth:`SharedArm.poll` (every tick) and counted
-in :attr:`SharedArm.fault_count`, so the holding tab says each one once; a lost connection is
+while guided, a lost connection) are collected by :meth:`SharedRealArm.poll` (every tick) and counted
+in :attr:`SharedRealArm.fault_count`, so the holding tab says each one once; a lost connection is
 retried every :data:`RECONNECT_S` in the background, and the arm holds again once it is back.
 
 Example (offline: a stand-in for the connected arm, since franky needs a server):
@@ -21,7 +21,7 @@ Example (offline: a stand-in for the connected arm, since franky needs a server)
     ...     def hold(self): pass
     ...     def stop(self): pass
     ...     recording = False
-    >>> shared = SharedArm(lambda: Arm())
+    >>> shared = SharedRealArm(lambda: Arm())
     >>> shared.describe()
     'Franka fr3 at 127.0.0.7 (TCP offset 0 m)'
     >>> shared.claim(1); shared.holder, shared.held_by_other(2)
@@ -45,7 +45,7 @@ RECONNECT_S = 3.0  # s between attempts to reach an arm whose connection was los
 T = TypeVar("T")
 
 
-class SharedArm:
+class SharedRealArm:
     """One connected arm (``open_arm()`` returns a :class:`robot.franka.FrankaArm`) and who holds it."""
 
     def __init__(self, open_arm: Callable[[], Any]) -> None:

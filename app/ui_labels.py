@@ -6,6 +6,8 @@ Change a label here and both sides follow; never type one of these strings elsew
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 # sign-in
 PARTICIPANT_ID = "Participant ID"
 SIGN_IN = "Sign in"
@@ -55,17 +57,46 @@ STOP_ROBOT = "Stop robot"  # halts the real arm in a hold (any tab; mid-executio
 # questionnaires
 LIKERT_NEXT = "Next"  # a Likert item is a button group labelled with the statement, options "1".."7"
 TLX_SUBMIT = "Submit"
-TLX_SCALES = {  # session key -> slider label
-    "mental": "Mental demand",
-    "physical": "Physical demand",
-    "temporal": "Temporal demand",
-    "performance": "Performance",
-    "effort": "Effort",
-    "frustration": "Frustration",
-}
+
+
+@dataclass(frozen=True)
+class TlxScale:
+    """One NASA-TLX subscale (Hart & Staveland 1988): the session's key, the slider's label, the
+    question shown above it and the words at its ends (0 and 100).
+
+    Example:
+        >>> TLX[3].key, TLX[3].low, TLX[3].high
+        ('performance', 'Perfect', 'Failure')
+        >>> list(TLX_SCALES)[:2], TLX_SCALES["mental"]
+        (['mental', 'physical'], 'Mental demand')
+    """
+
+    key: str
+    label: str
+    question: str
+    low: str = "Very low"
+    high: str = "Very high"
+
+
+TLX = (
+    TlxScale("mental", "Mental demand", "How mentally demanding was the task?"),
+    TlxScale("physical", "Physical demand", "How physically demanding was the task?"),
+    TlxScale("temporal", "Temporal demand", "How hurried or rushed was the pace of the task?"),
+    TlxScale(
+        "performance",
+        "Performance",
+        "How successful were you in accomplishing what you were asked to do?",
+        low="Perfect",
+        high="Failure",
+    ),
+    TlxScale("effort", "Effort", "How hard did you have to work to accomplish your level of performance?"),
+    TlxScale("frustration", "Frustration", "How insecure, discouraged, irritated, stressed and annoyed were you?"),
+)
+TLX_SCALES = {scale.key: scale.label for scale in TLX}  # session key -> slider label, in the questionnaire's order
 
 # Likert items: the button group's label is the statement, and shows the choice once one is made.
-LIKERT_OPTIONS = ("1", "2", "3", "4", "5", "6", "7")
+LIKERT_MIN, LIKERT_MAX = 1, 7  # the 7-point agreement scale
+LIKERT_OPTIONS = tuple(str(i) for i in range(LIKERT_MIN, LIKERT_MAX + 1))  # the buttons: "1".."7"
 _LIKERT_CHOICE = " — your answer: "
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from app import ui_labels
 from planner.learning import PARTS  # the demonstration kinds: which reward part a demonstration teaches
 
 SCENARIOS = ("scenario-1", "scenario-2", "scenario-3")
@@ -23,8 +24,8 @@ E1_STATEMENTS = (
     "The robot understood my motion preferences",
 )
 E2_STATEMENTS = ("The robot adhered to the demonstrated preferences",)
-TLX_SCALES = ("mental", "physical", "temporal", "performance", "effort", "frustration")
-LIKERT_MIN, LIKERT_MAX = 1, 7
+TLX_SCALES = tuple(ui_labels.TLX_SCALES)  # the NASA-TLX answers' keys, in the questionnaire's order
+LIKERT_MIN, LIKERT_MAX = ui_labels.LIKERT_MIN, ui_labels.LIKERT_MAX
 GROUND_TRUTH_PER_SCENARIO = 4  # the paper collected four demonstrations per scenario
 REVIEW_TIME_LIMIT_S = 600.0  # the paper allowed corrections for at most 10 minutes per scenario
 ACTIONS = ("set_scenario", "demonstrate", "plan", "execute", "rate", "submit_tlx", "advance")

@@ -1,4 +1,4 @@
-"""Reading the web assets (help text, questionnaire wording) from the one ``static/`` folder.
+"""Reading the web assets (the help texts) from the one ``static/`` folder.
 
 The repository's top-level ``static/`` is the only copy; a regular install ships it as package
 data ``app/static`` (``setup.py`` maps it), an editable install or a checkout reads it in place.
@@ -6,17 +6,15 @@ data ``app/static`` (``setup.py`` maps it), an editable install or a checkout re
 
 from __future__ import annotations
 
-import json
 from functools import cache
 from pathlib import Path
-from typing import Any
 
 from app.web.exceptions import StaticAssetsNotFoundError
 
 _APP = Path(__file__).resolve().parents[2]  # app/ (this file is app/web/gui/assets.py)
 # Installed first: an installed copy must never read a stray checkout next to site-packages.
 STATIC_CANDIDATES = (_APP / "static", _APP.parent / "static")
-_MARKER = "tlx_scales.json"  # a folder without it is some other "static", not ours
+_MARKER = "help/welcome.md"  # a folder without it is some other "static", not ours
 
 
 def static_dir(candidates: tuple[Path, ...] = STATIC_CANDIDATES) -> Path:
@@ -31,10 +29,3 @@ def static_dir(candidates: tuple[Path, ...] = STATIC_CANDIDATES) -> Path:
 def help_text(name: str) -> str:
     """The markdown of ``static/help/<name>.md``."""
     return (static_dir() / "help" / f"{name}.md").read_text(encoding="utf-8")
-
-
-@cache
-def tlx_scales() -> dict[str, dict[str, Any]]:
-    """NASA-TLX wording per session key: ``{"mental": {"question", "low", "high"}, ...}``."""
-    doc = json.loads((static_dir() / _MARKER).read_text(encoding="utf-8"))
-    return {k: v for k, v in doc.items() if not k.startswith("_")}

@@ -14,7 +14,7 @@ import viser
 from viser._gui_handles import GuiModalHandle  # viser does not re-export the modal's handle type
 
 from app import ui_labels
-from app.web.gui.assets import help_text, tlx_scales
+from app.web.gui.assets import help_text
 
 TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper form)
 SIGN_IN_FIRST = "**Welcome.** Enter your participant ID on the page in the middle and press **Sign in** to begin."
@@ -184,19 +184,17 @@ class TlxPage(_Page):
     def __post_init__(self) -> None:
         self.modal = self.gui.add_modal("Workload (NASA-TLX)")
         self.sliders: dict[str, viser.GuiSliderHandle] = {}
-        wording = tlx_scales()
         with self.modal:
             self.gui.add_markdown(help_text("tlx"))
-            for key, label in ui_labels.TLX_SCALES.items():
-                w = wording[key]
-                self.gui.add_markdown(f"**{label}** — {w['question']}")
-                self.sliders[key] = self.gui.add_slider(
-                    label,
+            for scale in ui_labels.TLX:
+                self.gui.add_markdown(f"**{scale.label}** — {scale.question}")
+                self.sliders[scale.key] = self.gui.add_slider(
+                    scale.label,
                     min=0,
                     max=100,
                     step=TLX_STEP,
                     initial_value=50,
-                    marks=((0, w["low"]), (100, w["high"])),
+                    marks=((0, scale.low), (100, scale.high)),
                 )
             self.message = self.gui.add_markdown("")
             button = self.gui.add_button(ui_labels.TLX_SUBMIT)

@@ -61,8 +61,8 @@ def take(out: Path) -> list[Path]:
     from playwright.sync_api import sync_playwright
 
     from app import ui_labels
+    from app.client.chromium import launch_chromium
     from app.web.server import TeachingServer
-    from tests.e2e.chromium import launch_chromium
 
     out.mkdir(parents=True, exist_ok=True)
     shots: list[Path] = []

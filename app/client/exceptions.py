@@ -14,6 +14,16 @@ class ClientError(AppError):
     """The headless client could not do what a participant asked (base of the client's errors)."""
 
 
+class ChromiumNotFoundError(ClientError):
+    """No Chromium on ``PATH`` for the browser tests or the screenshots; says how to install one."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        super().__init__(
+            f"no Chromium on PATH (looked for {', '.join(names)}): install Debian's with "
+            "'sudo apt-get install chromium' (or 'bash scripts/setup --browser'), or put yours on PATH"
+        )
+
+
 class WireFormatError(ClientError):
     """A server frame or URL does not follow viser's wire format (wrong version, truncated frame)."""
 

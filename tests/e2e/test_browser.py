@@ -19,10 +19,10 @@ import numpy as np
 import pytest
 
 from app import ui_labels
+from app.client.chromium import launch_chromium
 from app.web.scene.arm_view import HANDLE_SCALE
 from app.web.server import TeachingServer
 from planner import load_scenario
-from tests.e2e.chromium import launch_chromium
 
 pytestmark = [pytest.mark.browser, pytest.mark.e2e]
 WAIT_MS = 90_000

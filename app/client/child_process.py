@@ -12,6 +12,7 @@ import subprocess
 import threading
 import time
 from collections.abc import Callable
+from typing import Self
 
 from app.client.exceptions import ClientError
 
@@ -21,7 +22,8 @@ class ChildProcess:
 
     :meth:`spawn` returns once ``ready(line)`` is true for a line (a ``ClientError`` with the last
     lines printed if it exits or ``timeout`` s pass first); :meth:`stop` sends ``stop_signal`` and
-    waits up to 10 s before killing it.
+    waits up to 10 s before killing it. A subclass says how it starts (:meth:`start`, which calls
+    :meth:`spawn`) and is then a context manager: started on entry, stopped on leaving.
 
     Example:
         >>> import sys
@@ -70,6 +72,16 @@ class ChildProcess:
             if self.proc.poll() is not None or time.monotonic() > deadline:
                 self.stop()
                 raise ClientError(f"{what} did not start: " + "".join(self.log[-20:]))
+
+    def start(self) -> Self:
+        """Spawn the command and wait until it is ready (a subclass knows its command and its ready line)."""
+        raise NotImplementedError(f"{type(self).__name__} must say how it starts (start() calls spawn())")
+
+    def __enter__(self) -> Self:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
 
     def kill(self) -> None:
         """SIGKILL: the child gets no chance to clean up, as in a crash."""

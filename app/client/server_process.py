@@ -59,9 +59,3 @@ class ServerProcess(ChildProcess):
 
         self.spawn(cmd, ready, what="prefteach serve", timeout=self.startup_s, stderr=True)
         return self
-
-    def __enter__(self) -> ServerProcess:
-        return self.start()
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop()

@@ -1,7 +1,8 @@
 """Starting franky-sim (the FR3 simulation server that speaks libfranka's protocol) for the franka tests.
 
-Either as a subprocess (``FrankySimProcess``: ``franky-sim --simulator mujoco [--hostname 127.x.y.z]``,
-what a separate process such as ``prefteach execute`` connects to, and what a test can kill), or
+Either as a subprocess (``with FrankySimProcess() as server``: ``franky-sim --simulator mujoco
+[--hostname 127.x.y.z]``, what a separate process such as ``prefteach execute`` connects to, and
+what a test can kill), or
 embedded (``embedded_sim``: the MuJoCo model and data in this process, so a test can push the hand).
 Without a host franky-sim binds the first loopback address whose port 1337 is free, so test runs
 of other engineers on the same machine never collide; the server is torn down afterwards.
@@ -50,15 +51,6 @@ class FrankySimProcess(ChildProcess):
         cmd = [_executable(), "--simulator", "mujoco", *(["--hostname", self.host] if self.host else [])]
         self.spawn(cmd, ready, what=f"franky-sim on {self.host or 'a loopback address'}", timeout=timeout)
         return self
-
-
-@contextlib.contextmanager
-def franky_sim_process(host: str | None = None) -> Iterator[FrankySimProcess]:
-    server = FrankySimProcess(host).start()
-    try:
-        yield server
-    finally:
-        server.stop()
 
 
 @contextlib.contextmanager

@@ -14,7 +14,7 @@ import pytest
 
 from planner import Trajectory, load_scenario
 from robot import execute_plan
-from tests.robot.franky_sim import franky_sim_process
+from tests.robot.franky_sim import FrankySimProcess
 
 pytestmark = pytest.mark.franka
 ROOT = Path(__file__).resolve().parents[2]
@@ -29,7 +29,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
 
 def test_execute_on_franky_sim_reports_like_the_simulator_and_ends_at_the_goal():
     ctx = load_scenario("scenario-1")
-    with franky_sim_process() as server:
+    with FrankySimProcess() as server:
         wall = time.perf_counter()
         done = _cli("execute", "--robot", f"franka:{server.host}", "--context", "scenario-1", "--json")
         wall = time.perf_counter() - wall

@@ -22,7 +22,7 @@ from robot.exceptions import (
     WorkspaceExitError,
 )
 from robot.franka import FrankaArm
-from tests.robot.franky_sim import FrankySimProcess, embedded_sim, franky_sim_process
+from tests.robot.franky_sim import FrankySimProcess, embedded_sim
 from tests.robot.helpers import min_jerk
 
 pytestmark = pytest.mark.franka
@@ -83,7 +83,7 @@ def test_a_killed_server_is_a_lost_connection_and_a_new_arm_connects_after_a_res
 
 
 def test_stop_halts_the_arm_within_half_a_second():
-    with franky_sim_process() as server:
+    with FrankySimProcess() as server:
         arm = FrankaArm(server.host)
         try:
             ctx, traj = _task(arm, seconds=4.0)
@@ -113,7 +113,7 @@ def test_stop_halts_the_arm_within_half_a_second():
 def test_a_reflex_mid_execution_is_a_reflex_error_and_the_arm_holds_again():
     import franky
 
-    with franky_sim_process() as server:
+    with FrankySimProcess() as server:
         arm = FrankaArm(server.host)
         try:
             ctx, traj = _task(arm)
@@ -143,7 +143,7 @@ def test_a_reflex_mid_execution_is_a_reflex_error_and_the_arm_holds_again():
 
 
 def test_a_plan_out_of_reach_is_refused_before_the_arm_moves():
-    with franky_sim_process() as server:
+    with FrankySimProcess() as server:
         arm = FrankaArm(server.host)
         try:
             before = arm.current_tcp()

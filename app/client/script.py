@@ -1,13 +1,8 @@
 """JSON client scripts: a list of steps, each one key naming what the participant does.
 
-Kinds (a contract; more may be added): ``{"scenario": "scenario-1"}``,
-``{"demonstrate": "path"|"velocity"|"both", "trajectory": {"t": [...], "x": [...]}}``,
-``{"learn": "path"|"velocity"|"both"}``, ``{"plan": true}``, ``{"execute": true}`` (or
-``{"execute": {"speed": 4}}``),
-``{"rate": {"statement": ..., "value": 1-7}}``, ``{"tlx": {"mental": 0-100, ...}}``, and
-``{"continue": true}``, ``{"speeds": {"near": m/s, "far": m/s}}``, ``{"discard": true}``,
-``{"state": true}`` (records the session state). The whole script is checked before the
-client connects, so a typo never leaves a participant half-way through a protocol step.
+The whole script is checked before the client connects, so a typo never leaves a participant
+half-way through a protocol step. Each kind of step is one row of :data:`KINDS`: its argument's
+shape, its check and what the client does; the list of kinds below is written from that table.
 
 Example:
     >>> steps = parse_script([{"continue": True}, {"plan": True}])
@@ -28,20 +23,6 @@ from app.exceptions import AppError
 from planner.exceptions import PlannerError
 from planner.learning import PARTS
 from planner.trajectory import Trajectory
-
-_KINDS = (
-    "scenario",
-    "demonstrate",
-    "learn",
-    "plan",
-    "execute",
-    "rate",
-    "tlx",
-    "continue",
-    "speeds",
-    "discard",
-    "state",
-)
 
 
 @dataclass(frozen=True)
@@ -66,6 +47,153 @@ class ScriptStep:
     trajectory: Trajectory | None = None
 
 
+@dataclass(frozen=True)
+class StepKind:
+    """One kind of script step: ``{name: argument}`` with the argument shaped as ``shape`` says.
+
+    ``check(item, at)`` raises :class:`ScriptError` naming the field (``at`` is e.g.
+    ``steps[3].rate``) and returns the parsed trajectory of a step that carries one; ``run``
+    does the step with a client and returns its JSON-able result.
+
+    Example:
+        >>> KINDS["rate"].shape
+        '{"rate": {"statement": ..., "value": 1-7}}'
+    """
+
+    name: str
+    shape: str
+    check: Callable[[dict[str, Any], str], Trajectory | None]
+    run: Callable[[HeadlessClient, ScriptStep], Any]
+    also: tuple[str, ...] = ()  # keys the step may carry beside its kind's
+
+
+def _true(item: dict[str, Any], at: str) -> None:
+    if item[at.rsplit(".", 1)[1]] is not True:
+        raise ScriptError(at, "must be true")
+
+
+def _scenario(item: dict[str, Any], at: str) -> None:
+    if not (isinstance(item["scenario"], str) and item["scenario"]):
+        raise ScriptError(at, "must be a scenario name such as 'scenario-1'")
+
+
+def _part(arg: Any, at: str) -> None:
+    if arg not in PARTS:
+        raise ScriptError(at, f"must be one of {', '.join(PARTS)}, got {arg!r}")
+
+
+def _demonstrate(item: dict[str, Any], at: str) -> Trajectory:
+    _part(item["demonstrate"], at)
+    where = at.rsplit(".", 1)[0]
+    if "trajectory" not in item:
+        raise ScriptError(f"{where}.trajectory", "is required with demonstrate")
+    try:
+        return Trajectory.from_dict(item["trajectory"])
+    except PlannerError as exc:
+        raise ScriptError(f"{where}.trajectory", str(exc)) from None
+
+
+def _learn(item: dict[str, Any], at: str) -> None:
+    _part(item["learn"], at)
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _execute(item: dict[str, Any], at: str) -> None:
+    arg = item["execute"]
+    if arg is True:
+        return
+    _need(arg, at, ("speed",))
+    if not (_number(arg["speed"]) and arg["speed"] > 0):
+        raise ScriptError(
+            f"{at}.speed",
+            f"must be a positive factor of real time (the app offers {ui_labels.EXECUTION_SPEEDS_OFFERED}), "
+            f"got {arg['speed']!r}",
+        )
+
+
+def _rate(item: dict[str, Any], at: str) -> None:
+    arg = item["rate"]
+    _need(arg, at, ("statement", "value"))
+    if not isinstance(arg["statement"], str) or not arg["statement"]:
+        raise ScriptError(f"{at}.statement", "must be the statement text")
+    value, lo, hi = arg["value"], ui_labels.LIKERT_MIN, ui_labels.LIKERT_MAX
+    if not (_number(value) and isinstance(value, int) and lo <= value <= hi):
+        raise ScriptError(f"{at}.value", f"must be an integer {lo}..{hi}, got {value!r}")
+
+
+def _tlx(item: dict[str, Any], at: str) -> None:
+    arg = item["tlx"]
+    _need(arg, at, tuple(ui_labels.TLX_SCALES))
+    for key in ui_labels.TLX_SCALES:
+        if not (_number(arg[key]) and 0 <= arg[key] <= 100):
+            raise ScriptError(f"{at}.{key}", f"must be a number 0..100, got {arg[key]!r}")
+
+
+def _speeds(item: dict[str, Any], at: str) -> None:
+    arg = item["speeds"]
+    _need(arg, at, ("near", "far"))
+    for key in ("near", "far"):
+        if not (_number(arg[key]) and arg[key] > 0):
+            raise ScriptError(f"{at}.{key}", f"must be a positive speed in m/s, got {arg[key]!r}")
+
+
+def _run_demonstrate(client: HeadlessClient, step: ScriptStep) -> Any:
+    if step.trajectory is None:  # parse_script gives every demonstrate step its trajectory
+        raise ScriptError(f"steps[{step.index - 1}].demonstrate", "has no trajectory")
+    return client.demonstrate(step.trajectory, step.arg)
+
+
+def _run_plan(client: HeadlessClient, _step: ScriptStep) -> Any:
+    plan = client.plan()
+    return {"id": plan.get("id"), "duration_s": _duration(plan)}
+
+
+def _run_execute(client: HeadlessClient, step: ScriptStep) -> Any:
+    return _brief(client.execute(None if step.arg is True else float(step.arg["speed"])))
+
+
+KINDS: dict[str, StepKind] = {
+    kind.name: kind
+    for kind in (
+        StepKind("scenario", '{"scenario": "scenario-1"}', _scenario, lambda c, s: _brief(c.set_scenario(s.arg))),
+        StepKind(
+            "demonstrate",
+            '{"demonstrate": "path"|"velocity"|"both", "trajectory": {"t": [...], "x": [...]}}',
+            _demonstrate,
+            _run_demonstrate,
+            also=("trajectory",),
+        ),
+        StepKind("learn", '{"learn": "path"|"velocity"|"both"}', _learn, lambda c, s: _brief(c.learn(s.arg))),
+        StepKind("plan", '{"plan": true}', _true, _run_plan),
+        StepKind("execute", '{"execute": true} or {"execute": {"speed": 4}}', _execute, _run_execute),
+        StepKind(
+            "rate",
+            '{"rate": {"statement": ..., "value": 1-7}}',
+            _rate,
+            lambda c, s: c.rate(s.arg["statement"], s.arg["value"]),
+        ),
+        StepKind("tlx", '{"tlx": {"mental": 0-100, ...}}', _tlx, lambda c, s: _brief(c.submit_tlx(s.arg))),
+        StepKind("continue", '{"continue": true}', _true, lambda c, s: _brief(c.continue_())),
+        StepKind(
+            "speeds",
+            '{"speeds": {"near": m/s, "far": m/s}}',
+            _speeds,
+            lambda c, s: c.set_speeds(s.arg["near"], s.arg["far"]),
+        ),
+        StepKind("discard", '{"discard": true}', _true, lambda c, s: {"status": c.discard()}),
+        StepKind("state", '{"state": true} (records the session state)', _true, lambda c, s: c.state()),
+    )
+}
+__doc__ = (
+    (__doc__ or "")
+    + "\nKinds (a contract; more may be added):\n\n"
+    + "\n".join(f"- ``{k.shape}``" for k in KINDS.values())
+)
+
+
 def parse_script(doc: Any) -> list[ScriptStep]:
     """Validate a script document; raises :class:`ScriptError` naming e.g. ``steps[3].rate.value``."""
     if not isinstance(doc, list) or not doc:
@@ -77,56 +205,15 @@ def _parse_step(i: int, item: Any) -> ScriptStep:
     where = f"steps[{i}]"
     if not isinstance(item, dict):
         raise ScriptError(where, f"must be an object with one key, got {type(item).__name__}")
-    keys = [k for k in item if k in _KINDS]
-    extra = set(item) - set(keys) - ({"trajectory"} if keys == ["demonstrate"] else set())
+    keys = [k for k in item if k in KINDS]
+    extra = set(item) - set(keys) - (set(KINDS[keys[0]].also) if len(keys) == 1 else set())
     if len(keys) != 1 or extra:
         raise ScriptError(
-            where, f"needs exactly one of {', '.join(_KINDS)} (got {', '.join(map(str, item)) or 'nothing'})"
+            where, f"needs exactly one of {', '.join(KINDS)} (got {', '.join(map(str, item)) or 'nothing'})"
         )
-    kind = keys[0]
-    arg = item[kind]
-    at = f"{where}.{kind}"
-    if kind == "scenario" and not (isinstance(arg, str) and arg):
-        raise ScriptError(at, "must be a scenario name such as 'scenario-1'")
-    if kind in ("demonstrate", "learn") and arg not in PARTS:
-        raise ScriptError(at, f"must be one of {', '.join(PARTS)}, got {arg!r}")
-    if kind in ("plan", "continue", "discard", "state") and arg is not True:
-        raise ScriptError(at, "must be true")
-    if kind == "execute" and arg is not True:
-        _need(arg, at, ("speed",))
-        if isinstance(arg["speed"], bool) or not isinstance(arg["speed"], (int, float)) or not arg["speed"] > 0:
-            raise ScriptError(
-                f"{at}.speed",
-                f"must be a positive factor of real time (the app offers {ui_labels.EXECUTION_SPEEDS_OFFERED}), "
-                f"got {arg['speed']!r}",
-            )
-    trajectory = None
-    if kind == "demonstrate":
-        if "trajectory" not in item:
-            raise ScriptError(f"{where}.trajectory", "is required with demonstrate")
-        try:
-            trajectory = Trajectory.from_dict(item["trajectory"])
-        except PlannerError as exc:
-            raise ScriptError(f"{where}.trajectory", str(exc)) from None
-    if kind == "rate":
-        _need(arg, at, ("statement", "value"))
-        if not isinstance(arg["statement"], str) or not arg["statement"]:
-            raise ScriptError(f"{at}.statement", "must be the statement text")
-        value = arg["value"]
-        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 7:
-            raise ScriptError(f"{at}.value", f"must be an integer 1..7, got {value!r}")
-    if kind == "tlx":
-        _need(arg, at, tuple(ui_labels.TLX_SCALES))
-        for key in ui_labels.TLX_SCALES:
-            value = arg[key]
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 100:
-                raise ScriptError(f"{at}.{key}", f"must be a number 0..100, got {value!r}")
-    if kind == "speeds":
-        _need(arg, at, ("near", "far"))
-        for key in ("near", "far"):
-            if isinstance(arg[key], bool) or not isinstance(arg[key], (int, float)) or not arg[key] > 0:
-                raise ScriptError(f"{at}.{key}", f"must be a positive speed in m/s, got {arg[key]!r}")
-    return ScriptStep(i + 1, kind, arg, trajectory)
+    kind = KINDS[keys[0]]
+    trajectory = kind.check(item, f"{where}.{kind.name}")
+    return ScriptStep(i + 1, kind.name, item[kind.name], trajectory)
 
 
 def _need(arg: Any, at: str, keys: tuple[str, ...]) -> None:
@@ -144,31 +231,7 @@ def _need(arg: Any, at: str, keys: tuple[str, ...]) -> None:
 
 def run_step(client: HeadlessClient, step: ScriptStep) -> Any:
     """Do one step with ``client``; returns its JSON-able result."""
-    arg = step.arg
-    if step.kind == "scenario":
-        return _brief(client.set_scenario(arg))
-    if step.kind == "demonstrate":
-        if step.trajectory is None:  # parse_script gives every demonstrate step its trajectory
-            raise ScriptError(f"steps[{step.index - 1}].demonstrate", "has no trajectory")
-        return client.demonstrate(step.trajectory, arg)
-    if step.kind == "learn":
-        return _brief(client.learn(arg))
-    if step.kind == "plan":
-        plan = client.plan()
-        return {"id": plan.get("id"), "duration_s": _duration(plan)}
-    if step.kind == "execute":
-        return _brief(client.execute(None if arg is True else float(arg["speed"])))
-    if step.kind == "rate":
-        return client.rate(arg["statement"], arg["value"])
-    if step.kind == "tlx":
-        return _brief(client.submit_tlx(arg))
-    if step.kind == "continue":
-        return _brief(client.continue_())
-    if step.kind == "speeds":
-        return client.set_speeds(arg["near"], arg["far"])
-    if step.kind == "discard":
-        return {"status": client.discard()}
-    return client.state()
+    return KINDS[step.kind].run(client, step)
 
 
 def run_script(

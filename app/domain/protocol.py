@@ -11,7 +11,7 @@ This module is pure: it says which actions a step allows given its progress; the
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from app import ui_labels
 from planner.learning import PARTS  # the demonstration kinds: which reward part a demonstration teaches
@@ -97,89 +97,84 @@ class Progress:
         return self.has_plan and set(self.statements) <= self.rated
 
 
-def _study_steps() -> tuple[Step, ...]:
-    steps = [
-        Step(
-            "familiarisation",
-            "familiarisation",
-            "familiarisation",
-            None,
-            "Get to know the robot: drag the gripper, try a demonstration, plan and execute. "
-            "Nothing here is learned. Press Continue when you are ready.",
-        ),
-        Step(
-            "e1-scenario-1-path",
-            "path",
-            "experiment-1",
-            "scenario-1",
-            "Carry the object from start to goal the way you like (height, side of the obstacle, "
-            "distance to it), then stop the demonstration. Only the path is learned from it.",
-        ),
-        Step(
-            "e1-scenario-1-velocity",
-            "velocity",
-            "experiment-1",
-            "scenario-1",
-            "Now show your preferred speed: the arm only moves along the straight line from start "
-            "to goal. Move it as fast or slow as you like near and far from the obstacle.",
-        ),
-    ]
-    for name in SCENARIOS:
-        steps.append(
-            Step(
-                f"e1-{name}-review",
-                "review",
-                "experiment-1",
-                name,
-                "Plan and execute the robot's trajectory, then rate it. If you are not "
-                "satisfied, correct it with a new path demonstration (speed is trained once); "
-                "press Continue when you are satisfied.",
-            )
-        )
-    steps.append(
-        Step(
-            "e1-tlx",
-            "tlx",
-            "experiment-1",
-            None,
-            "Rate the workload of the first experiment on the six NASA-TLX scales.",
-        )
-    )
-    for name in SCENARIOS:
-        steps.append(
-            Step(
-                f"e2-{name}-ground-truth",
-                "ground-truth",
-                "experiment-2",
-                name,
-                f"Demonstrate {GROUND_TRUTH_PER_SCENARIO} times: pass on the side of the "
-                "obstacle closer to the robot, stay far from the obstacle, keep high above the table. "
-                "How to show these, and how to trade them off, is up to you.",
-            )
-        )
-    for name in SCENARIOS:
-        steps.append(
-            Step(
-                f"e2-{name}-rate",
-                "rate",
-                "experiment-2",
-                name,
-                "The robot shows three trajectories one after another. Execute each and "
-                "rate how well it adhered to the demonstrated preferences.",
-            )
-        )
-    steps.append(Step("done", "done", None, None, "The study is complete. Thank you!"))
-    return tuple(steps)
+_EACH = "{scenario}"  # a row whose scenario is this is one step per scenario, its id formatted with the name
+_STUDY_TABLE = (
+    Step(
+        id="familiarisation",
+        kind="familiarisation",
+        experiment="familiarisation",
+        scenario=None,
+        instructions="Get to know the robot: drag the gripper, try a demonstration, plan and execute. "
+        "Nothing here is learned. Press Continue when you are ready.",
+    ),
+    Step(
+        id="e1-scenario-1-path",
+        kind="path",
+        experiment="experiment-1",
+        scenario="scenario-1",
+        instructions="Carry the object from start to goal the way you like (height, side of the obstacle, "
+        "distance to it), then stop the demonstration. Only the path is learned from it.",
+    ),
+    Step(
+        id="e1-scenario-1-velocity",
+        kind="velocity",
+        experiment="experiment-1",
+        scenario="scenario-1",
+        instructions="Now show your preferred speed: the arm only moves along the straight line from start "
+        "to goal. Move it as fast or slow as you like near and far from the obstacle.",
+    ),
+    Step(
+        id="e1-{scenario}-review",
+        kind="review",
+        experiment="experiment-1",
+        scenario=_EACH,
+        instructions="Plan and execute the robot's trajectory, then rate it. If you are not "
+        "satisfied, correct it with a new path demonstration (speed is trained once); "
+        "press Continue when you are satisfied.",
+    ),
+    Step(
+        id="e1-tlx",
+        kind="tlx",
+        experiment="experiment-1",
+        scenario=None,
+        instructions="Rate the workload of the first experiment on the six NASA-TLX scales.",
+    ),
+    Step(
+        id="e2-{scenario}-ground-truth",
+        kind="ground-truth",
+        experiment="experiment-2",
+        scenario=_EACH,
+        instructions=f"Demonstrate {GROUND_TRUTH_PER_SCENARIO} times: pass on the side of the "
+        "obstacle closer to the robot, stay far from the obstacle, keep high above the table. "
+        "How to show these, and how to trade them off, is up to you.",
+    ),
+    Step(
+        id="e2-{scenario}-rate",
+        kind="rate",
+        experiment="experiment-2",
+        scenario=_EACH,
+        instructions="The robot shows three trajectories one after another. Execute each and "
+        "rate how well it adhered to the demonstrated preferences.",
+    ),
+    Step(id="done", kind="done", experiment=None, scenario=None, instructions="The study is complete. Thank you!"),
+)
 
 
-STUDY_STEPS = _study_steps()
+def _steps_of(row: Step) -> tuple[Step, ...]:
+    """A table row as its steps: one per scenario of :data:`SCENARIOS` if it names :data:`_EACH`."""
+    if row.scenario != _EACH:
+        return (row,)
+    return tuple(replace(row, id=row.id.format(scenario=name), scenario=name) for name in SCENARIOS)
+
+
+STUDY_STEPS = tuple(step for row in _STUDY_TABLE for step in _steps_of(row))
 FREE_STEPS = (
     Step(
-        "free-play",
-        "free",
-        None,
-        None,
-        "Free play: pick any scenario, demonstrate, learn, plan, execute and rate in any order.",
+        id="free-play",
+        kind="free",
+        experiment=None,
+        scenario=None,
+        instructions="Free play: pick any scenario, demonstrate, learn, plan, execute and rate in any order.",
     ),
 )
 MODES = {"study": STUDY_STEPS, "free": FREE_STEPS}

@@ -15,10 +15,10 @@ than to 1 (constant speed), not judged when the path never comes within d_c.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import asdict, dataclass, replace
 from itertools import pairwise
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -209,29 +209,61 @@ def _plan_and_measure(learned: Learned, ctx: Context, demo_metrics: dict[str, An
     return {**metrics, "failed": None, "plan_s": elapsed, "trajectory": traj.to_dict()}
 
 
+class ComparisonJob(NamedTuple):
+    """One method on one repeat's demonstration and scenes: the arguments of :func:`run_method`.
+
+    Example:
+        >>> [(job.method, job.repeat) for job in comparison_jobs(seed=0, repeats=2)][:5]
+        [('ours', 0), ('dmp', 0), ('phi', 0), ('phi_ours', 0), ('ours', 1)]
+    """
+
+    method: str
+    seed: int
+    repeat: int
+    n_random: int
+
+    @property
+    def key(self) -> tuple[str, int]:
+        """(method, repeat): where :func:`assemble_comparison` looks the job's row up."""
+        return self.method, self.repeat
+
+    def run(self) -> dict[str, Any]:
+        return run_method(self.method, self.seed, self.repeat, self.n_random)
+
+
+def comparison_jobs(seed: int, repeats: int = REPEATS, n_random: int = RANDOM_SCENES) -> list[ComparisonJob]:
+    """Every method on every repeat, repeat by repeat: the comparison's work, built once."""
+    return [ComparisonJob(m, seed, r, n_random) for r in range(repeats) for m in METHODS]
+
+
+def assemble_comparison(
+    seed: int, rows: Mapping[tuple[str, int], dict[str, Any]], repeats: int = REPEATS
+) -> dict[str, Any]:
+    """The comparison from every job's row, by :attr:`ComparisonJob.key` (rows may have come in any order).
+
+    ``repeats[m]`` holds every repeat's run; the first is the contract's (:func:`first_runs`).
+    """
+    sets = scene_sets(seed, 0, 0)
+    return {
+        "demonstration": demonstration(seed).to_dict(),
+        "demo_metrics": rows[(METHODS[0], 0)]["demo_metrics"],
+        "demonstrators": [asdict(demonstrator(seed, r)) for r in range(repeats)],
+        "scenes": {_name(ctx): ctx.to_dict() for key in ("training", "new", "same_phase") for ctx in sets[key]},
+        "repeats": {m: [rows[(m, r)] for r in range(repeats)] for m in METHODS},
+    }
+
+
 def run_comparison(
     seed: int,
     map_fn: Callable[..., Iterable[dict[str, Any]]] = map,
     repeats: int = REPEATS,
     n_random: int = RANDOM_SCENES,
 ) -> dict[str, Any]:
-    """Every method on every repeat's demonstration; ``map_fn`` may be a process pool's ``map``.
-
-    ``repeats[m]`` holds every repeat's run; the first is the contract's (:func:`first_runs`).
-    """
-    jobs = [(m, r) for r in range(repeats) for m in METHODS]
-    rows = list(
-        map_fn(run_method, [m for m, _ in jobs], [seed] * len(jobs), [r for _, r in jobs], [n_random] * len(jobs))
-    )
-    by_job = dict(zip(jobs, rows, strict=True))  # map_fn returns one row per job
-    sets = scene_sets(seed, 0, 0)
-    return {
-        "demonstration": demonstration(seed).to_dict(),
-        "demo_metrics": by_job[(METHODS[0], 0)]["demo_metrics"],
-        "demonstrators": [asdict(demonstrator(seed, r)) for r in range(repeats)],
-        "scenes": {_name(ctx): ctx.to_dict() for key in ("training", "new", "same_phase") for ctx in sets[key]},
-        "repeats": {m: [by_job[(m, r)] for r in range(repeats)] for m in METHODS},
-    }
+    """Every method on every repeat's demonstration, in this process unless ``map_fn`` (e.g. a pool's
+    ``map``) runs :meth:`ComparisonJob.run` elsewhere; it returns one row per job, in order."""
+    jobs = comparison_jobs(seed, repeats, n_random)
+    rows = map_fn(ComparisonJob.run, jobs)
+    return assemble_comparison(seed, {job.key: row for job, row in zip(jobs, rows, strict=True)}, repeats)
 
 
 def _counts(rows: list[dict[str, Any]]) -> dict[str, Any]:

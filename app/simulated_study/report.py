@@ -130,8 +130,21 @@ def _fmt(row: dict[str, Any]) -> str:
 
 
 def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
-    cfg, exp1, exp2, cmp = result["config"], result["experiment1"], result["experiment2"], result["comparison"]
-    lines = [
+    """The whole report: how to reproduce it, who took part, the targets, then each study."""
+    return "\n".join(
+        [
+            *_reproduce(result["config"]),
+            *_participants(result["participants"]),
+            *_targets(result),
+            *_experiment2(result["experiment2"], files),
+            *_experiment1(result["experiment1"], files),
+            *comparison_markdown(result, files),
+        ]
+    )
+
+
+def _reproduce(cfg: dict[str, Any]) -> list[str]:
+    return [
         "# prefteach — the paper's studies re-run with simulated participants",
         "",
         f"Seed **{cfg['seed']}**, **{cfg['participants']}** simulated participants. Reproduce with "
@@ -143,6 +156,11 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "its random scenes from `[seed, 31, r]`), "
         "and the same for any `--processes` (each task seeds itself; checked with 1 and 2 workers).",
         "",
+    ]
+
+
+def _participants(people: list[dict[str, Any]]) -> list[str]:
+    return [
         "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
         "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",
         "",
@@ -154,15 +172,25 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
             f"{100 * p['free']['clearance_m']:.0f} cm, {p['speed_style']} | "
             f"{100 * p['predefined']['height_m']:.0f} cm, {100 * p['predefined']['clearance_m']:.0f} cm | "
             f"{p['training_scenario']} |"
-            for p in result["participants"]
+            for p in people
         ],
         "",
+    ]
+
+
+def _targets(result: dict[str, Any]) -> list[str]:
+    return [
         "## Targets",
         "",
         *[f"- {'PASS' if ok else 'FAIL'} — {name.replace('_', ' ')}" for name, ok in targets(result).items()],
         "",
-        _velocity_over_repeats(cmp),
+        _velocity_over_repeats(result["comparison"]),
         "",
+    ]
+
+
+def _experiment2(exp2: dict[str, Any], files: dict[str, str]) -> list[str]:
+    lines = [
         "## Experiment 2 — predefined preferences (close side, far from the obstacle, high)",
         "",
         "Normalised distance error to the mean of four ground-truth demonstrations (80 arc-length samples, "
@@ -173,10 +201,9 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "|---|" + "---|" * len(SCENARIOS),
     ]
     for kind in KINDS:
+        paper = PAPER_TABLE[kind]
         lines.append(
-            markdown.row(
-                LABELS[kind], *(f"{_fmt(exp2[s][kind])} ({PAPER_TABLE[kind][i]})" for i, s in enumerate(SCENARIOS))
-            )
+            markdown.row(LABELS[kind], *(f"{_fmt(exp2[s][kind])} ({paper[i]})" for i, s in enumerate(SCENARIOS)))
         )
     for kind in (PAPER_KIND, PAPER_RULE_KIND):
         lines.append(markdown.row(LABELS[kind], *(_fmt(exp2[s][kind]) for s in SCENARIOS)))
@@ -187,8 +214,6 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "",
         f"{LABELS[PAPER_RULE_KIND]}: the default features learned with the paper's update rule as published "
         "(learner 'paper') instead of the default projected learner; both learn from the one training mean here.",
-    ]
-    lines += [
         "",
         "Mean feature-count error |ΔΦ| per preference (the spider plot; smaller is better):",
         "",
@@ -196,15 +221,13 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     ]
     for s in SCENARIOS:
         for kind in KINDS:
-            lines.append(
-                markdown.row(s, LABELS[kind], *(f"{exp2[s][kind]['feature_errors'][f]:.3f}" for f in PREFERENCES))
-            )
-    lines += [
-        "",
-        f"![spider]({files['spider']})",
-        "",
-        f"![experiment 2 paths]({files['experiment2']})",
-        "",
+            errors = exp2[s][kind]["feature_errors"]
+            lines.append(markdown.row(s, LABELS[kind], *(f"{errors[f]:.3f}" for f in PREFERENCES)))
+    return [*lines, "", f"![spider]({files['spider']})", "", f"![experiment 2 paths]({files['experiment2']})", ""]
+
+
+def _experiment1(exp1: dict[str, Any], files: dict[str, str]) -> list[str]:
+    lines = [
         "## Experiment 1 — free preferences: feedback until satisfied",
         "",
         "Scenario 1 counts the training step (path + separate velocity demonstration) as one feedback, as "
@@ -219,8 +242,7 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
             f"| {s} | {row['feedback_mean']:.2f} | {row['feedback']} | {row['satisfied']}/{row['participants']} | "
             f"{row['first_error_mean']:.3f} | {row['speed_kept']}/{row['speed_preferences']} |"
         )
-    lines += ["", f"![feedback]({files['feedback']})", "", *comparison_markdown(result, files)]
-    return "\n".join(lines)
+    return [*lines, "", f"![feedback]({files['feedback']})", ""]
 
 
 def prepare_out(out: str) -> None:

@@ -74,15 +74,29 @@ def _per_scene(methods: dict[str, Any], set_name: str) -> list[str]:
     return lines
 
 
+_TABLE_HEADER = (
+    "| method |{} side kept | clearance within {:.0f} cm | mean clearance error (cm) "
+    "| velocity kept (not judged) | mean near/far speed ratio | collisions | no plan |"
+)
+
+
 def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[str]:
-    """The comparison section's lines."""
+    """The comparison section's lines: what is counted, the new scenes, the repeats, the random
+    scenes and the control set, each a section of its own."""
     cfg, cmp, raw = result["config"], result["comparison"], result["raw"]["comparison"]
-    methods, demo = first_runs(raw), raw["demo_metrics"]
-    header = (
-        "| method |{} side kept | clearance within {:.0f} cm | mean clearance error (cm) "
-        "| velocity kept (not judged) | mean near/far speed ratio | collisions | no plan |"
-    )
-    lines = [
+    methods = first_runs(raw)
+    return [
+        *_criteria(cfg),
+        *_new_scenes(cmp, methods, files),
+        *_repeats(cfg, cmp, raw["demonstrators"]),
+        *_random_scenes(cfg, cmp, files),
+        *_control_set(cmp, methods, files),
+        *_notes(cfg, raw["demo_metrics"]),
+    ]
+
+
+def _criteria(cfg: dict[str, Any]) -> list[str]:
+    return [
         "## Comparison study — one demonstration: close side, stay close, slow near the obstacle",
         "",
         f"Near = within d_c = {DEFAULT_PARAMS.near_distance * 100:.1f} cm of the obstacle centre. "
@@ -100,14 +114,19 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         "same wherever the obstacle is met at the same point of the motion as in training. Each scene's *phase shift* "
         "is how far (as a fraction of the straight start→goal line) the point nearest the obstacle moved from the "
         "training scene's. The nine new scenes move the goal, the start or the obstacle so that "
-        f"|shift| ≥ {MIN_SHIFT}; the control set — the nine scenes first used, which moved them mostly "
-        "sideways and in height — keeps |shift| ≤ 0.07 "
+        f"|shift| ≥ {MIN_SHIFT}; the control set — nine scenes that move them mostly sideways and in height, "
+        "where slowing near the obstacle and slowing at mid-motion cannot be told apart — keeps |shift| ≤ 0.07 "
         f"for the goal and start moves. {cfg['random_scenes']} random scenes per repeat (a fixed distribution, "
         "`app.simulated_study.scenes.random_scenes`) show the effect of the shift without anyone choosing the scenes.",
         "",
+    ]
+
+
+def _new_scenes(cmp: dict[str, Any], methods: dict[str, Any], files: dict[str, str]) -> list[str]:
+    lines = [
         "### The nine new scenes (the contract's numbers: the first demonstration)",
         "",
-        header.format(" training-scene error |", 100 * CLEARANCE_TOLERANCE)
+        _TABLE_HEADER.format(" training-scene error |", 100 * CLEARANCE_TOLERANCE)
         + " median plan time (s) | learn time (s) |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -127,7 +146,8 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
                 "slows down over most of the demonstration's duration, "
                 "and a small shift leaves the obstacle inside that window."
             )
-    lines += [
+    return [
+        *lines,
         "",
         "Per scene — S: side kept, C: clearance kept, V: slows near (· not judged), ✗: collision, —: no plan:",
         "",
@@ -136,6 +156,11 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         "",
         f"![comparison]({files['comparison']})",
         "",
+    ]
+
+
+def _repeats(cfg: dict[str, Any], cmp: dict[str, Any], demonstrators: list[dict[str, Any]]) -> list[str]:
+    lines = [
         f"### Over {cfg['repeats']} demonstrations (different people, same three preferences)",
         "",
         "Counts over the nine new scenes per demonstration: mean [min, max].",
@@ -152,12 +177,13 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
     people = ", ".join(
         f"{100 * d['height_m']:.0f} cm high / {100 * d['clearance_m']:.1f} cm off / {100 * d['speed_near']:.0f} vs "
         f"{100 * d['speed_far']:.0f} cm/s"
-        for d in raw["demonstrators"]
+        for d in demonstrators
     )
-    lines += [
-        "",
-        f"The demonstrators: {people}.",
-        "",
+    return [*lines, "", f"The demonstrators: {people}.", ""]
+
+
+def _random_scenes(cfg: dict[str, Any], cmp: dict[str, Any], files: dict[str, str]) -> list[str]:
+    lines = [
         f"### Random scenes ({cfg['repeats']} × {cfg['random_scenes']}), velocity kept by absolute phase shift",
         "",
         "Velocity cells: kept / judged (scenes in the bin).",
@@ -177,13 +203,14 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
             + f" | {rnd['side_kept']}/{rnd['scenes']} | {rnd['clearance_kept']}/{rnd['scenes']} "
             f"| {rnd['collisions']} | {rnd['failed']} |"
         )
-    lines += [
+    return [*lines, "", f"![velocity by shift]({files['by_shift']})", ""]
+
+
+def _control_set(cmp: dict[str, Any], methods: dict[str, Any], files: dict[str, str]) -> list[str]:
+    return [
+        "### Control set: nine scenes with small shifts",
         "",
-        f"![velocity by shift]({files['by_shift']})",
-        "",
-        "### Control set: the first nine scenes (small shifts)",
-        "",
-        header.format("", 100 * CLEARANCE_TOLERANCE),
+        _TABLE_HEADER.format("", 100 * CLEARANCE_TOLERANCE),
         "|---|---|---|---|---|---|---|---|",
         *[_count_row(LABELS[m], row["same_phase"]) for m, row in cmp.items()],
         "",
@@ -191,6 +218,11 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         "",
         f"![control set]({files['same_phase']})",
         "",
+    ]
+
+
+def _notes(cfg: dict[str, Any], demo: dict[str, Any]) -> list[str]:
+    return [
         f"The first demonstration: {demo['side']} side, clearance {100 * demo['clearance']:.1f} cm, near/far speed "
         f"ratio {demo['speed_ratio']:.2f}. "
         f"Times are wall-clock on this machine, with {cfg['processes']} worker processes.",
@@ -201,4 +233,3 @@ def comparison_markdown(result: dict[str, Any], files: dict[str, str]) -> list[s
         "Training-scene error: the normalised distance error of each method's reproduction to the demonstration.",
         "",
     ]
-    return lines

@@ -19,11 +19,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from app.simulated_study.comparison import (
-    METHODS,
     RANDOM_SCENES,
     REPEATS,
-    run_comparison,
-    run_method,
+    ComparisonJob,
+    assemble_comparison,
+    comparison_jobs,
     summarise_comparison,
 )
 from app.simulated_study.experiment1 import run_experiment1, summarise_experiment1
@@ -63,8 +63,8 @@ def _task(job: tuple[str, Any]) -> tuple[str, TaskKey, dict[str, Any]]:
         return kind, arg.id, run_experiment1(arg)
     if kind == "exp2":
         return kind, arg.id, run_experiment2(arg)
-    method, seed, repeat, n_random = arg
-    return kind, (method, repeat), run_method(method, seed, repeat, n_random)
+    assert isinstance(arg, ComparisonJob)
+    return kind, arg.key, arg.run()
 
 
 @contextlib.contextmanager
@@ -95,10 +95,10 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
     """
     people: list[SimulatedParticipant] = make_participants(config.participants, config.seed)
     jobs: list[tuple[str, Any]] = [
-        ("cmp", (m, config.seed, r, config.random_scenes)) for r in range(config.repeats) for m in METHODS
+        ("cmp", job) for job in comparison_jobs(config.seed, config.repeats, config.random_scenes)
     ]  # slowest first
     jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
-    results: dict[str, dict[TaskKey, dict[str, Any]]] = {"exp1": {}, "exp2": {}, "cmp": {}}
+    results: dict[str, dict[Any, dict[str, Any]]] = {"exp1": {}, "exp2": {}, "cmp": {}}  # kind -> TaskKey -> row
     started = time.perf_counter()
     with _single_threaded_children():
         pool = multiprocessing.get_context("spawn").Pool(config.processes)
@@ -106,12 +106,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
         for i, (kind, key, value) in enumerate(pool.imap_unordered(_task, jobs), 1):
             results[kind][key] = value
             progress(i, len(jobs), f"{kind} {key}")
-    comparison = run_comparison(
-        config.seed,
-        lambda _f, methods, _s, reps, _n: [results["cmp"][job] for job in zip(methods, reps, strict=True)],
-        config.repeats,
-        config.random_scenes,
-    )
+    comparison = assemble_comparison(config.seed, results["cmp"], config.repeats)
     exp1 = [results["exp1"][p.id] for p in people]
     exp2 = [results["exp2"][p.id] for p in people]
     return {

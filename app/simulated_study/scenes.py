@@ -10,9 +10,9 @@ a large shift can. The scene sets, each built by a rule fixed before the methods
 
 * :func:`new_scenes` — the contract's nine (three goals, three starts, three obstacles moved),
   each moving the obstacle's place along the motion by |shift| ≥ 0.12;
-* :func:`same_phase_scenes` — the nine scenes first used (moves of 15–25 cm sideways and in
-  height, |shift| ≤ 0.07 for the start/goal moves), kept as a control: they test the path
-  preferences but hardly the velocity one;
+* :func:`same_phase_scenes` — the control set: nine moves of 15–25 cm sideways and in height
+  (|shift| ≤ 0.07 for the start/goal moves), which test the path preferences but hardly the
+  velocity one;
 * :func:`random_scenes` — a seeded sample from a fixed distribution, reported by shift bin.
 
 Every scene keeps the obstacle in the way (the straight line passes within the obstacle radius
@@ -88,7 +88,7 @@ def new_scenes() -> list[Context]:
 
 
 def same_phase_scenes() -> list[Context]:
-    """The control set: the nine scenes first used, moves of 15–25 cm that mostly keep the
+    """The control set: nine moves of 15–25 cm that mostly keep the
     obstacle's place along the motion (shifts −0.06…+0.07 for goals and starts)."""
     base = training_scene()
     goals = ([0.62, -0.40, 0.15], [0.30, -0.55, 0.10], [0.50, -0.58, 0.40])

@@ -59,11 +59,6 @@ def encode_client_message(message: _messages.Message) -> bytes:
     return msgspec.msgpack.encode(message.as_serializable_dict())
 
 
-def decode_client_message(data: bytes) -> _messages.Message:
-    """Inverse of :func:`encode_client_message` (viser's own ``deserialize``)."""
-    return cast(_messages.Message, _messages.Message.deserialize(data))  # viser types it as its infra base
-
-
 def encode_server_frame(messages: list[_messages.Message]) -> bytes:
     """A frame as viser's server writes it (used by tests of the decoder)."""
     buffers: list[memoryview] = []

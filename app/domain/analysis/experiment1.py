@@ -34,7 +34,6 @@ from app.domain.analysis.source import StudyData
 from app.domain.protocol import E1_STATEMENTS, SCENARIOS, TLX_SCALES
 
 EXPERIMENT = "experiment-1"
-WHICH_PLANS = ("first", "last")
 
 
 @dataclass(frozen=True)

@@ -96,7 +96,7 @@ def test_a_closed_store_says_so(tmp_path):
 
 def test_open_waits_for_another_process_holding_the_new_file(tmp_path):
     # SQLite refuses the WAL switch at once (no busy handler) while another connection holds a
-    # lock: two processes opening a fresh study database together used to fail "database is locked"
+    # lock: two processes opening a fresh study database together must not fail "database is locked"
     path = str(tmp_path / "study.db")
     other = sqlite3.connect(path, isolation_level=None, check_same_thread=False)
     other.execute("CREATE TABLE scratch (i INTEGER)")

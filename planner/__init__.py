@@ -11,16 +11,18 @@ velocity features, m), ``optimize_path``, ``optimize_velocity``,
 ``ToolPart`` / ``TOOL`` (the gripper + held object the plans keep clear), ``ReachModel`` /
 ``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan sample stays there),
 ``ArmEnvelope`` / ``ARM`` (forearm and wrist boxes the plans also keep clear); modules
-``planner.demonstrators`` (synthetic people), ``planner.metrics`` (evaluation) and
-``planner.corrections`` (the repeated-corrections benchmark, imported by name); array type
+``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation); array type
 aliases ``FloatArray`` / ``BoolArray`` / ``IntArray`` (also used by ``robot``).
 No UI and no simulator imports here.
+
+The wings, one idea each, each with a face (its ``__init__``) that lists its public names, layered
+bottom-up (import-linter checks it): ``model`` (context, trajectory, reach, the spline), ``reward``
+(features, weights, objective, evaluation), ``optimise`` (path, then velocity) beside ``baselines``
+(DMP, PHI), ``learning`` (incremental updates), ``synthetic`` (people), ``bench``. The root keeps
+only what every wing shares: ``arrays``, ``exceptions`` and the private ``_ops`` / ``_validate``.
 """
 
-from planner import demonstrators, metrics
-from planner.arm import ARM, ArmEnvelope
 from planner.arrays import BoolArray, FloatArray, IntArray
-from planner.context import Context, load_scenario, scenario_names
 from planner.exceptions import (
     InvalidContextError,
     InvalidInputError,
@@ -30,25 +32,43 @@ from planner.exceptions import (
     PlannerError,
     UnreachableContextError,
 )
-from planner.features import (
+from planner.learning import LEARNERS, PARTS, coactive_update, learn, validate_demonstration
+from planner.model import (
+    ARM,
+    GRIPPER_DOWN_REACH,
+    N_SAMPLES,
+    TOOL,
+    ArmEnvelope,
+    Context,
+    ReachModel,
+    ToolEnvelope,
+    ToolPart,
+    Trajectory,
+    cumulative_arc_length,
+    load_scenario,
+    scenario_names,
+)
+from planner.optimise import (
+    Plan,
+    SearchRegion,
+    VelocityLimits,
+    optimize_path,
+    optimize_path_multi,
+    optimize_velocity,
+    plan,
+)
+from planner.reward import (
     FEATURE_SETS,
     NEAR_DISTANCE_M,
     FeatureParams,
+    Weights,
     feature_counts,
+    metrics,
     path_features,
+    path_objective,
     velocity_features,
 )
-from planner.learning import LEARNERS, PARTS, coactive_update, learn
-from planner.multi_waypoint import optimize_path_multi
-from planner.objective import path_objective
-from planner.path_optimizer import SearchRegion, optimize_path
-from planner.planning import Plan, plan
-from planner.preprocess import validate_demonstration
-from planner.reach import GRIPPER_DOWN_REACH, ReachModel
-from planner.tool import TOOL, ToolEnvelope, ToolPart
-from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
-from planner.velocity_optimizer import VelocityLimits, optimize_velocity
-from planner.weights import Weights
+from planner.synthetic import demonstrators
 
 __all__ = [
     "Context",

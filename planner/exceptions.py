@@ -57,7 +57,7 @@ class OptimizationError(PlannerError):
 
 
 class UnreachableContextError(InvalidContextError):
-    """The start or goal lies where the Panda cannot hold the gripper down (:mod:`planner.reach`).
+    """The start or goal lies where the Panda cannot hold the gripper down (:mod:`planner.model.reach`).
 
     ``field`` is ``"start"`` or ``"goal"``, ``point`` the offending position (m, world frame);
     the message uses the robot's words for the same refusal.

@@ -5,9 +5,9 @@ an axis-aligned box in the world frame, offset from the TCP. The distance from t
 (c, r) to a box with centre b and half extents h is ‖max(|c − b| − h, 0)‖ − r (negative: overlap).
 The boxes bound the collision meshes, so the figure errs on the safe side, by up to ~2.5 cm at
 the hand's rounded corners (measured against MuJoCo's mesh distances in the tests).
-The planner plans against its own envelope, ``planner.tool.TOOL`` (these parts plus the held
+The planner plans against its own envelope, ``planner.model.tool.TOOL`` (these parts plus the held
 object); ``tests/robot/test_tool_envelope.py`` checks that it contains these boxes and the meshes.
-The forearm and wrist housing (panda_link5/6) are planned against ``planner.arm.ARM``, checked by
+The forearm and wrist housing (panda_link5/6) are planned against ``planner.model.arm.ARM``, checked by
 ``tests/robot/test_arm_envelope.py``; a contact of any link is named in the execution report.
 
 Example:

@@ -45,7 +45,7 @@ def _to_the_likert_page(url: str, participant: str) -> None:
     """Take ``participant`` through experiment 1's demonstrations to its first executed plan."""
     from app.client.headless import HeadlessClient
     from planner import load_scenario
-    from planner.demonstrators import PRESETS
+    from planner.synthetic import PRESETS
 
     demo = PRESETS["far-high"].demonstrate(load_scenario("scenario-1"), np.random.default_rng(1))
     with HeadlessClient(url, participant, timeout=120, speed=4.0) as client:

@@ -20,7 +20,7 @@ from app.client.side_by_side import side_by_side
 from app.domain.protocol import TLX_SCALES
 from app.domain.session import TeachingSession
 from planner import Context, Trajectory
-from planner.demonstrators import Demonstrator
+from planner.synthetic import Demonstrator
 
 _FREE = Demonstrator(side="close", height_m=0.28, clearance_m=0.15)
 _PREDEFINED = Demonstrator(side="close", height_m=0.30, clearance_m=0.15)

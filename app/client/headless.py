@@ -35,7 +35,7 @@ from app.client.gizmo import BROWSER_DRAG_RATE_HZ, drag_gizmo, settle
 from app.client.lookups import answered, button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
 from app.client.mirror import Mirror
 from app.client.page import Page
-from planner.trajectory import Trajectory
+from planner.model import Trajectory
 
 
 class HeadlessClient(Page):

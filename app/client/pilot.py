@@ -1,7 +1,7 @@
 """Simulated participants taking the whole study through the browser protocol, concurrently.
 
 Each participant is a :class:`HeadlessClient` plus a synthetic demonstrator from
-``planner.demonstrators`` (a different preset each, so the server sees different preferences).
+``planner.synthetic.demonstrators`` (a different preset each, so the server sees different preferences).
 The driver reads the published session state and does what the step asks: familiarisation →
 Continue; path and velocity demonstrations; plan → execute → Likert ratings, corrections until
 satisfied; NASA-TLX; experiment 2's ground-truth demonstrations (the predefined preferences:
@@ -34,7 +34,7 @@ from app.domain.snapshot import trajectory_of
 from app.domain.speed_sliders import SPEED_RANGE, slider_demonstration
 from app.exceptions import AppError
 from planner import Context, metrics
-from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
+from planner.synthetic import PRESETS, Demonstrator, mean_demonstration
 
 # experiment 2's predefined preferences: close side, far from the obstacle, high above the table
 E2_PERSON = Demonstrator(side="close", height_m=0.30, clearance_m=0.15, speed_near=0.15, speed_far=0.2)

@@ -27,7 +27,7 @@ from app.client.headless import HeadlessClient
 from app.exceptions import AppError
 from planner.exceptions import PlannerError
 from planner.learning import PARTS
-from planner.trajectory import Trajectory
+from planner.model import Trajectory
 
 _KINDS = (
     "scenario",

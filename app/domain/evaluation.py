@@ -15,9 +15,8 @@ from typing import Any
 import planner
 from app.domain.protocol import DUMMY_SOURCES, PRESENTED, presentation_order
 from planner import Context, Trajectory, Weights
-from planner.demonstrators import mean_demonstration
-from planner.dummies import dummy_trajectory
-from planner.metrics import distance_error
+from planner.reward import distance_error, dummy_trajectory
+from planner.synthetic import mean_demonstration
 
 # feature-count errors use the paper's exact features: one axis per predefined preference
 ERROR_FEATURE_SET = "paper"

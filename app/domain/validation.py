@@ -119,7 +119,7 @@ def check_open_arguments(db_path: Any, mode: Any, executor: Any, feature_set: An
 
 
 def check_demonstration_kind(kind: Any, step: Step, progress: Progress) -> None:
-    """``kind`` is one of :data:`planner.learning.PARTS` and one that ``step`` takes."""
+    """``kind`` is one of :data:`planner.learning.incremental.PARTS` and one that ``step`` takes."""
     if kind not in PARTS:
         raise InvalidSessionInputError("kind", f"must be one of {', '.join(PARTS)}, got {kind!r}")
     if kind not in demo_kinds(step):

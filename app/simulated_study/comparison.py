@@ -32,11 +32,10 @@ from app.simulated_study.scenes import (
     training_scene,
 )
 from planner import Context, PlannerError, Trajectory, Weights, learn, plan, validate_demonstration
-from planner.baselines.dmp import DMP
-from planner.baselines.phi import PhiPlanner, phi_learn, phi_plan
-from planner.baselines.phi_features import original_features, our_features
-from planner.demonstrators import Demonstrator
-from planner.metrics import arclength_points, closest_approach, distance_error, obstacle_side, speed_ratio
+from planner.baselines import DMP, PhiPlanner, original_features, our_features, phi_learn, phi_plan
+from planner.model import arclength_points
+from planner.reward import closest_approach, distance_error, obstacle_side, speed_ratio
+from planner.synthetic import Demonstrator
 
 METHODS = ("ours", "dmp", "phi", "phi_ours")
 # The demonstrated person: close side, 4 cm from the bag, slow (7 cm/s) near it and 22 cm/s away.

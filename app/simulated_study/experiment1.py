@@ -20,8 +20,8 @@ from typing import Any
 from app.domain.protocol import GROUND_TRUTH_PER_SCENARIO, SCENARIOS
 from app.simulated_study.participants import SimulatedParticipant
 from planner import Weights, learn, load_scenario, plan
-from planner.demonstrators import mean_demonstration
-from planner.metrics import distance_error, obstacle_side, speed_ratio
+from planner.reward import distance_error, obstacle_side, speed_ratio
+from planner.synthetic import mean_demonstration
 
 # 0.08 of the start–goal distance (≈ 6–9 cm in the study scenes): the width of a hand, about the
 # tolerance people showed when they accepted the paper's plans (its errors were 0.14–0.20 with

@@ -3,7 +3,7 @@
 Per participant: four ground-truth demonstrations per scenario of "pass on the close side, stay
 far from the obstacle, keep high above the table" (as they interpret it); the learner is trained
 once on the mean of the four in the training scenario (1 or 3); then per scenario the optimised
-trajectory and two dummies (planner.dummies: ``low`` breaks "high", ``far_side`` breaks "close
+trajectory and two dummies (planner.reward.dummies: ``low`` breaks "high", ``far_side`` breaks "close
 side") are compared with that scenario's ground-truth mean.
 """
 
@@ -16,9 +16,8 @@ import numpy as np
 from app.domain.protocol import DUMMY_SOURCES, GROUND_TRUTH_PER_SCENARIO, SCENARIOS
 from app.simulated_study.participants import SimulatedParticipant
 from planner import Trajectory, Weights, feature_counts, learn, load_scenario, plan
-from planner.demonstrators import mean_demonstration
-from planner.dummies import dummy_trajectory
-from planner.metrics import distance_error
+from planner.reward import distance_error, dummy_trajectory
+from planner.synthetic import mean_demonstration
 
 # The paper's two dummies (the protocol's DUMMY_SOURCES), spelt as ``prefteach study --json`` has
 # always spelt them: "dummy1", "dummy2" where the store and the export write "dummy-1", "dummy-2".
@@ -27,7 +26,7 @@ KINDS = ("optimized", *DUMMIES)
 # Also reported: ours with exactly the paper's three path features (no height/clearance RBFs).
 PAPER_KIND = "optimized_paper"
 # And the learner side by side: our features with the paper's own update rule (learner="paper")
-# instead of the default projected one (planner.learning).
+# instead of the default projected one (planner.learning.incremental).
 PAPER_RULE_KIND = "optimized_paper_rule"
 COMPARED = (PAPER_KIND, PAPER_RULE_KIND)
 # The spider plot's axes: the three predefined path preferences, as the paper's features count them.

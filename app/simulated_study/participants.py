@@ -1,6 +1,6 @@
 """Simulated participants: each a person with their own preferences and demonstration habits.
 
-A participant demonstrates through :class:`planner.demonstrators.Demonstrator` — via-point splines
+A participant demonstrates through :class:`planner.synthetic.demonstrators.Demonstrator` — via-point splines
 with a human-like speed profile, NOT the planner's own trajectory model — so the study measures
 generalisation, not self-consistency. Everything a participant does is drawn from a generator
 seeded by ``(study seed, participant index)``: the same seed replays the same study.
@@ -15,7 +15,7 @@ import numpy as np
 
 from app.domain.protocol import training_scenario
 from app.simulated_study.exceptions import StudyConfigError
-from planner.demonstrators import Demonstrator
+from planner.synthetic import Demonstrator
 
 # Experiment 1's free speed styles (m/s, near the obstacle / elsewhere). Most of the paper's
 # participants chose a constant medium speed; slower and faster near it each appeared too.
@@ -28,7 +28,7 @@ SPEED_STYLE_ODDS = (0.5, 0.25, 0.25)
 
 # Experiment 2's predefined preferences ("close side", "far from the obstacle", "high above the
 # table"), interpreted personally: heights and clearances drawn above the thresholds the dummies
-# use (planner.dummies: high ≥ 0.25 m, far ≥ 0.10 m) so every interpretation meets all three.
+# use (planner.reward.dummies: high ≥ 0.25 m, far ≥ 0.10 m) so every interpretation meets all three.
 PREDEFINED_HEIGHT_M = (0.28, 0.40)
 PREDEFINED_CLEARANCE_M = (0.11, 0.18)
 # Experiment 1's free choices.

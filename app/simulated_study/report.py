@@ -143,7 +143,7 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "its random scenes from `[seed, 31, r]`), "
         "and the same for any `--processes` (each task seeds itself; checked with 1 and 2 workers).",
         "",
-        "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
+        "Participants demonstrate through `planner.synthetic.demonstrators` (five-via-point splines with a human-like "
         "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",
         "",
         "| participant | exp. 1: side, height, clearance, speed style "

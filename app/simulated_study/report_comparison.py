@@ -9,7 +9,7 @@ from app.simulated_study import figures, markdown
 from app.simulated_study.comparison import CLEARANCE_TOLERANCE, METHODS, first_runs
 from app.simulated_study.scenes import MIN_SHIFT
 from planner import Context, Trajectory
-from planner.features import DEFAULT_PARAMS
+from planner.reward import DEFAULT_PARAMS
 
 LABELS = {"ours": "Ours", "dmp": "DMP", "phi": "PHI_φorig", "phi_ours": "PHI_φours"}
 FILES = {

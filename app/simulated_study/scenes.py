@@ -32,7 +32,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from planner import Context, InvalidContextError, load_scenario
-from planner.reach import GRIPPER_DOWN_REACH
+from planner.model import GRIPPER_DOWN_REACH
 
 END_CLEARANCE = 0.26  # m from the obstacle centre to start and goal: outside d_c = 0.225 m
 IN_THE_WAY = 0.05  # m beyond the radius the straight line may pass the centre: the hand is ±4 cm wide

@@ -33,7 +33,7 @@ def carried_object() -> ToolPart:
     for part in TOOL.parts:
         if part.name == "object":
             return part
-    raise AppError("planner.TOOL has no 'object' part: name the held object's box 'object' in planner/tool.py")
+    raise AppError("planner.TOOL has no 'object' part: name the held object's box 'object' in planner/model/tool.py")
 
 
 def carried_center(tcp: np.ndarray) -> np.ndarray:

@@ -13,9 +13,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planner.arrays import FloatArray
-from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError
-from planner.trajectory import N_SAMPLES, Trajectory
+from planner.model.context import Context
+from planner.model.trajectory import N_SAMPLES, Trajectory
 
 # Integration step of the transformation system (s); 2 ms keeps Euler stable for K = 150.
 _DT = 0.002
@@ -102,7 +102,7 @@ class DMP:
 
     Example:
         >>> from planner import load_scenario, validate_demonstration
-        >>> from planner.demonstrators import PRESETS
+        >>> from planner.synthetic.demonstrators import PRESETS
         >>> train, new = load_scenario("scenario-1"), load_scenario("scenario-2")
         >>> raw = PRESETS["slow-near"].demonstrate(train, np.random.default_rng(0))
         >>> traj = DMP().fit(validate_demonstration(train, raw)).rollout(new)

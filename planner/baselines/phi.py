@@ -18,10 +18,10 @@ from scipy.optimize import minimize
 from planner._ops import NumpyOps
 from planner.arrays import FloatArray
 from planner.baselines.phi_features import FeatureSet
-from planner.context import Context
 from planner.exceptions import InvalidInputError, InvalidTrajectoryError, OptimizationError
-from planner.objective import chomp_cost, chomp_slope
-from planner.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
+from planner.model.context import Context
+from planner.model.trajectory import N_SAMPLES, Trajectory, cumulative_arc_length
+from planner.reward.objective import chomp_cost, chomp_slope
 
 
 @dataclass(frozen=True)

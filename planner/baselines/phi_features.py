@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner.arrays import FloatArray
-from planner.context import Context
-from planner.features import path_features, path_layout
+from planner.model.context import Context
+from planner.reward.features import path_features, path_layout
 
 # per-sample features: (context, x of shape (N, 3)) -> values of shape (N, F)
 SampleFeatures = Callable[[Context, FloatArray], FloatArray]
@@ -134,7 +134,7 @@ def _our_values(context: Context, x: FloatArray) -> FloatArray:
 
 
 def our_features() -> FeatureSet:
-    """Ours: the paper's height, obstacle-distance and obstacle-side features (:mod:`planner.features`).
+    """Ours: the paper's height, obstacle-distance and obstacle-side features (:mod:`planner.reward.features`).
 
     They are dimensionless already (in [0, 1] or [−1, 1]), so their scale is 1. In PHI they are
     cost features: a learned weight is the negative of the reward weight our learner would use.

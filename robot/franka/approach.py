@@ -5,7 +5,7 @@ up to the travel height, across, down to the start. The travel height is the hig
 arm's height, the start's, and :data:`OBSTACLE_CLEARANCE_M` above the obstacle's top (the carried
 gripper hangs below the TCP), capped at the reach model's ceiling. A leg of length L takes
 T = 1.875 L / v_peak (min-jerk peaks at 1.875× its mean speed), v_peak = :data:`APPROACH_SPEED_M_S`.
-If a leg would leave :data:`planner.reach.GRIPPER_DOWN_REACH` the straight line is tried; if that
+If a leg would leave :data:`planner.model.reach.GRIPPER_DOWN_REACH` the straight line is tried; if that
 leaves it too, the approach is refused before anything moves.
 
 Example:
@@ -27,7 +27,7 @@ import numpy as np
 
 from planner import Context, Trajectory
 from planner.arrays import FloatArray
-from planner.reach import GRIPPER_DOWN_REACH
+from planner.model import GRIPPER_DOWN_REACH
 from robot.exceptions import UnreachableTargetError
 
 APPROACH_SPEED_M_S = 0.2  # peak TCP speed of the approach: slow, a person can step aside

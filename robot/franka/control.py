@@ -35,7 +35,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from planner.arrays import FloatArray
-from planner.reach import GRIPPER_DOWN_REACH
+from planner.model import GRIPPER_DOWN_REACH
 from robot.controller import ImpedanceGains
 from robot.exceptions import ArmFaultError, ConnectionLostError, StopRequestedError, WorkspaceExitError
 from robot.franka.connection import fault_from

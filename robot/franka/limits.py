@@ -1,7 +1,7 @@
 """What differs between a Franka Panda and a Franka Research 3 (FR3) for prefteach: joint and torque limits.
 
 The two arms share their kinematics (the same Denavit–Hartenberg parameters, so the simulated
-Panda's gripper-down IK and :data:`planner.reach.GRIPPER_DOWN_REACH` apply to both), but their
+Panda's gripper-down IK and :data:`planner.model.reach.GRIPPER_DOWN_REACH` apply to both), but their
 joint ranges differ: the FR3's joint 6 starts at 0.5445 rad (the Panda's at −0.0175), its joint 4
 stops at −0.1518 rad (Panda −0.0698), and joints 1, 3, 5, 7 have other ranges. Values in rad, from
 Franka's datasheets (FR3: as franky-sim 1.0.4's ``fr3.xml``; Panda: as ``example-robot-data``'s

@@ -4,10 +4,10 @@ A plan for a real arm is checked against (in this order):
 
 1. the frame: the arm's base is the world origin (``context.robot_base`` must be (0, 0, 0));
 2. :func:`robot.workspace.check_plan_limits`: duration, table, and speed / acceleration no higher
-   than the planner's own bound (``planner.velocity_optimizer.LIMITS.v_max`` = 0.5 m/s, with
+   than the planner's own bound (``planner.optimise.velocity_optimizer.LIMITS.v_max`` = 0.5 m/s, with
    :data:`PLAN_SPEED_TOLERANCE` for the spline between its samples) nor the arm's Cartesian limits
    (1.7 m/s, 13 m/s², or what franky reports for the connected arm);
-3. reach: every point every :data:`REACH_CHECK_PERIOD_S` inside :data:`planner.reach.GRIPPER_DOWN_REACH`
+3. reach: every point every :data:`REACH_CHECK_PERIOD_S` inside :data:`planner.model.reach.GRIPPER_DOWN_REACH`
    (calibrated on the simulated Panda; the FR3 shares its kinematics but not its joint ranges);
 4. the start: gripper-down IK within the connected model's joint ranges
    (:mod:`robot.franka.limits`) must reach it. Only the start is solved for the FR3's ranges: the
@@ -33,8 +33,8 @@ from __future__ import annotations
 import numpy as np
 
 from planner import Context, Trajectory
-from planner.reach import GRIPPER_DOWN_REACH
-from planner.velocity_optimizer import LIMITS
+from planner.model import GRIPPER_DOWN_REACH
+from planner.optimise import LIMITS
 from robot.exceptions import UnreachableTargetError, WorkspaceError
 from robot.franka.limits import MAX_ACCELERATION_M_S2, MAX_SPEED_M_S, joint_limits
 from robot.ik import PandaIK

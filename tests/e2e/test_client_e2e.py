@@ -24,7 +24,7 @@ from app.client.exceptions import ConnectionLostError
 from app.client.headless import HeadlessClient
 from app.client.pilot import ParticipantRun, StudyDriver, simulate_participant
 from app.client.server_process import ServerProcess
-from planner.demonstrators import PRESETS
+from planner.synthetic.demonstrators import PRESETS
 
 pytestmark = pytest.mark.e2e
 SPEED = 5.0

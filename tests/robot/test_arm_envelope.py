@@ -1,4 +1,4 @@
-"""The planner's forearm and wrist boxes (planner.arm.ARM) contain the simulated links, so the two
+"""The planner's forearm and wrist boxes (planner.model.arm.ARM) contain the simulated links, so the two
 cannot drift apart; the plan that once grazed the forearm now keeps it clear.
 
 The planner may not import the robot; here its closed-form elbow and wrist are held against MuJoCo's
@@ -13,9 +13,9 @@ import numpy as np
 
 from planner import Weights, learn, load_scenario, plan
 from planner._ops import NumpyOps
-from planner.arm import ARM, elbow_and_wrist
-from planner.demonstrators import PRESETS, mean_demonstration
-from planner.reach import GRIPPER_DOWN_REACH
+from planner.model.arm import ARM, elbow_and_wrist
+from planner.model.reach import GRIPPER_DOWN_REACH
+from planner.synthetic.demonstrators import PRESETS, mean_demonstration
 from robot import execute_plan
 from robot.ik import PandaIK
 from robot.model import FINGER_OPENING_M

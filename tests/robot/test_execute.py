@@ -26,7 +26,7 @@ CONTRACT_KEYS = {
 }
 
 
-# The planner keeps its tool envelope (planner.tool.TOOL: hand, fingers, wrist, held object) off
+# The planner keeps its tool envelope (planner.model.tool.TOOL: hand, fingers, wrist, held object) off
 # the obstacle and the table, not just the TCP point: scenario-2's plan once passed 4 cm from the
 # sphere with the TCP 2 cm above the table, and the hand dug 4 cm into the sphere's bulge.
 @pytest.mark.parametrize("name", scenario_names())

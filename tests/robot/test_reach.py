@@ -1,19 +1,19 @@
-"""The planner's gripper-down reach model (planner.reach) against the robot's own IK, and the plans
+"""The planner's gripper-down reach model (planner.model.reach) against the robot's own IK, and the plans
 it shapes against the robot's execution checks.
 
 The planner cannot import the simulator, so this is where the two meet: where the model says
 reachable, the IK reaches the point gripper-down within its tolerance and the joint limits; where
 the model says unreachable by more than BAND, the IK fails. Between the two lies the model's 1 cm
-safety margin plus the raw boundary's scatter (planner.reach's module docstring).
+safety margin plus the raw boundary's scatter (planner.model.reach's module docstring).
 """
 
 import numpy as np
 import pytest
 
 from planner import Weights, learn, load_scenario, plan
-from planner.demonstrators import PRESETS, mean_demonstration
-from planner.features import path_size
-from planner.reach import GRIPPER_DOWN_REACH
+from planner.model.reach import GRIPPER_DOWN_REACH
+from planner.reward.features import path_size
+from planner.synthetic.demonstrators import PRESETS, mean_demonstration
 from robot import PandaSim, execute_plan
 from robot.ik import PandaIK
 from robot.scene import build_scene

@@ -1,4 +1,4 @@
-"""The planner's tool envelope (planner.tool.TOOL) contains the simulated gripper, so the two cannot drift apart.
+"""The planner's tool envelope (planner.model.tool.TOOL) contains the simulated gripper, so the two cannot drift apart.
 
 The planner may not import the robot; these tests hold its boxes against the real collision
 geometry of the MuJoCo Panda (hand and wrist meshes, finger boxes) and robot.model.GRIPPER_ENVELOPE.
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from planner import load_scenario
-from planner.tool import TOOL
+from planner.model.tool import TOOL
 from robot import PandaSim
 from robot.model import GRIPPER_ENVELOPE
 from tests.robot.helpers import geom_vertices

@@ -7,7 +7,7 @@ import pytest
 
 from app.cli.main import main
 from planner import Weights, load_scenario
-from planner.demonstrators import PRESETS
+from planner.synthetic.demonstrators import PRESETS
 
 
 def _json(capsys, argv):

@@ -7,7 +7,7 @@ import pytest
 
 from app.cli.main import main
 from planner import Weights, learn, load_scenario
-from planner.demonstrators import PEOPLE
+from planner.synthetic.demonstrators import PEOPLE
 
 
 @pytest.fixture()

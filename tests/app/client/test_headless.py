@@ -11,7 +11,7 @@ from app.cli.main import main
 from app.client.exceptions import ActionRefusedError
 from app.client.headless import HeadlessClient
 from planner import load_scenario
-from planner.demonstrators import PRESETS
+from planner.synthetic.demonstrators import PRESETS
 
 
 @pytest.fixture(scope="module")

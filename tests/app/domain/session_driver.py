@@ -15,7 +15,7 @@ import numpy as np
 from app.domain.protocol import TLX_SCALES
 from app.domain.session import TeachingSession
 from planner import Context, Trajectory
-from planner.demonstrators import PRESETS, Demonstrator
+from planner.synthetic.demonstrators import PRESETS, Demonstrator
 
 FREE = PRESETS["close-high-wide"]  # experiment 1: the participant's own taste
 PREDEFINED = Demonstrator(side="close", height_m=0.30, clearance_m=0.15)  # close side, far, high

@@ -7,8 +7,8 @@ import pytest
 
 from app.domain.protocol import DUMMY_SOURCES
 from planner import load_scenario, scenario_names
-from planner.demonstrators import Demonstrator, mean_demonstration
-from planner.dummies import dummy_trajectory
+from planner.reward.dummies import dummy_trajectory
+from planner.synthetic.demonstrators import Demonstrator, mean_demonstration
 from robot import PandaSim
 
 

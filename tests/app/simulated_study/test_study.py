@@ -21,7 +21,7 @@ from app.simulated_study.scenes import (
     training_scene,
 )
 from planner import Weights, plan
-from planner.metrics import obstacle_side
+from planner.reward.metrics import obstacle_side
 
 
 def _strip_timings(doc):

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from app.web.server import TeachingServer
-from planner.local_solve import combined_function
-from planner.objective import casadi_functions
+from planner.optimise.local_solve import combined_function
+from planner.reward.objective import casadi_functions
 
 
 def test_server_start_warms_up_the_planner(tmp_path):

@@ -1,0 +1,22 @@
+"""Learning the weights from demonstrations, one at a time (incremental IRL).
+
+A demonstration is checked and resampled, then the weights move toward it: the paper's coactive
+update θ ← θ + α(Φ(ξ_demo) − Φ(ξ_robot)) (``learner="paper"``), or the default projected learner,
+which first projects the demonstration onto the trajectory model and keeps a step only if the new
+plan is closer to what was shown. ``PARTS`` says which reward a demonstration teaches.
+"""
+
+from planner.learning.incremental import DEFAULT_LEARNER, LEARNERS, check_learner, learn, weight_change
+from planner.learning.preprocess import validate_demonstration
+from planner.learning.update_rules import PARTS, coactive_update
+
+__all__ = [
+    "DEFAULT_LEARNER",
+    "LEARNERS",
+    "PARTS",
+    "check_learner",
+    "coactive_update",
+    "learn",
+    "validate_demonstration",
+    "weight_change",
+]

@@ -9,7 +9,8 @@ import pathlib
 import numpy as np
 import pytest
 
-from planner import Context, InvalidInputError, Weights, path_search, plan
+from planner import Context, InvalidInputError, Weights, plan
+from planner.optimise import path_search
 from planner.bench.cases import random_cases
 from planner.bench.optimality import MISS, grid_optimum
 from planner.learning.incremental import LEARNERS

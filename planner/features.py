@@ -128,6 +128,9 @@ def side_term(ops: Ops, lateral: Any, params: FeatureParams = DEFAULT_PARAMS, sh
     return 2.0 / (1.0 + ops.exp((params.side_shape if shape is None else shape) * lateral)) - 1.0
 
 
+_PASS_EXPONENT_CAP = 600.0  # e^{-600} ≈ 1e-261: far above float64's smallest normal, so Σ weights > 0
+
+
 def pass_weights(
     ops: Ops, scene: NumericScene, points: tuple[Any, Any, Any], params: FeatureParams = DEFAULT_PARAMS
 ) -> Any:
@@ -140,7 +143,8 @@ def pass_weights(
     on table-top distances).
     """
     _, d, _ = sample_geometry(ops, scene, points)
-    return arc_weights(ops, points) * ops.exp(-(d - scene.radius) / params.pass_scale)
+    # capped exponent: beyond 600 κ (9 m) e^{−q/κ} would underflow to 0 on every sample and Φ_s be 0/0
+    return arc_weights(ops, points) * ops.exp(-ops.minimum((d - scene.radius) / params.pass_scale, _PASS_EXPONENT_CAP))
 
 
 def term_groups(feature_set: str, params: FeatureParams = DEFAULT_PARAMS) -> tuple[list[int], list[int], int]:

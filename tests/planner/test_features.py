@@ -165,3 +165,14 @@ def test_passing_side_counts_the_side_where_the_path_passes():
     a, b = (feature_counts(ctx, tr)["path"] for tr in (close, far))
     assert a["passing_side"] > 0.95 and b["passing_side"] < -0.95  # decisive at the pass
     assert abs(b["obstacle_side"] - a["obstacle_side"]) < 0.6 * abs(b["passing_side"] - a["passing_side"])
+
+
+@pytest.mark.parametrize("obstacle", [[1e6, 0.0, 0.1], [0.5, 0.2, -10.0]], ids=["1e6-m-away", "10-m-below"])
+def test_a_far_obstacle_gives_finite_features_and_plans(obstacle):
+    import planner
+
+    far = load_scenario("scenario-1").replace(obstacle_center=np.array(obstacle))
+    counts = feature_counts(far, planner.plan(far, Weights()).trajectory)
+    flat = [v for part in counts.values() for value in part.values() for v in np.ravel(value)]
+    assert np.all(np.isfinite(flat)), counts  # the side at the pass was 0/0 when every weight underflowed
+    assert -1.0 <= counts["path"]["passing_side"] <= 1.0

@@ -47,8 +47,9 @@ from app.domain.validation import (
     check_demonstration_kind,
     check_open_arguments,
     check_participant_id,
-    check_rating,
     check_rating_target,
+    check_ratings,
+    check_scene,
     check_tlx,
     check_trajectory_id,
 )
@@ -141,7 +142,7 @@ class TeachingSession:
         and familiarisation, elsewhere only to the step's own scenario. Returns the new state."""
         with self._lock:
             p = self._participant()
-            context = as_context(name_or_context)
+            context = check_scene(as_context(name_or_context))  # a far or buried scene is never stored
             if p.step.scenario is not None and context.to_dict() == planner.load_scenario(p.step.scenario).to_dict():
                 return self.state()  # already there: nothing to do
             self._require(p, "set_scenario")
@@ -241,26 +242,33 @@ class TeachingSession:
 
     def rate(self, trajectory_id: int, statement: str, value: int) -> None:
         """Store a 7-point Likert answer (1 = strongly disagree … 7 = strongly agree) about a plan."""
+        self.rate_all(trajectory_id, {statement: value})
+
+    def rate_all(self, trajectory_id: int, answers: Mapping[str, Any]) -> None:
+        """Store a page of Likert answers ``{statement: 1–7}`` about one plan in one commit: every
+        answer is checked first, so one bad answer stores none of them (the page can be sent again)."""
         with self._lock:
             p = self._participant()
             prog = self._require(p, "rate")
             plan_id = check_trajectory_id(
                 trajectory_id, lambda i: plan_document(self._store, self.participant, i) is not None
             )
-            value = check_rating(value)
-            check_rating_target(p, prog, plan_id, statement)
+            values = check_ratings(answers)
+            for statement in values:
+                check_rating_target(p, prog, plan_id, statement)
             now = time.time()
             last = (
                 p.step.kind == "rate"
                 and prog.shown == len(PRESENTED)
-                and len(prog.rated | {statement}) == len(prog.statements)
+                and len(prog.rated | set(values)) == len(prog.statements)
             )
 
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
-                records.insert_likert(conn, p, plan_id, statement, value, now)
+                for statement, value in values.items():
+                    records.insert_likert(conn, p, plan_id, statement, value, now)
                 return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if last else {}
 
-            self._commit(p, work, ("rate", {"plan_id": plan_id, "statement": statement, "value": value}))
+            self._commit(p, work, ("rate", {"plan_id": plan_id, "ratings": values}))
 
     def submit_tlx(self, answers: Mapping[str, Any]) -> None:
         """Store a NASA-TLX questionnaire: mental, physical, temporal, performance, effort, frustration (0–100)."""

@@ -1,5 +1,5 @@
 """Checks of what participants and callers enter: IDs, Likert values, NASA-TLX answers, trajectory ids,
-the session's settings.
+choices among offered options, edited scenes, the session's settings.
 
 Each check returns the clean value or raises :class:`InvalidSessionInputError` naming the field.
 """
@@ -12,6 +12,8 @@ import re
 from collections.abc import Callable, Mapping
 from typing import Any
 
+import numpy as np
+
 import planner
 from app.domain.exceptions import InvalidSessionInputError, ProtocolError, UnknownTrajectoryError
 from app.domain.protocol import LIKERT_MAX, LIKERT_MIN, MODES, TLX_SCALES, Progress, Step, allowed_actions, demo_kinds
@@ -22,6 +24,10 @@ from planner.learning import PARTS
 # an ID, not a name: letters, digits and - _ . only, so it is safe in file names and CSV cells
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
 TLX_MIN, TLX_MAX = 0.0, 100.0
+# An edited scene's points stay within this of the robot base (m): the Panda reaches 0.855 m, so an
+# obstacle farther than this cannot meet any path, and a start or goal there cannot be reached.
+SCENE_EXTENT_M = 1.5
+OBSTACLE_RADIUS_MAX_M = 0.5  # the study's obstacles are 0.1-0.15 m; a larger sphere would fill the table
 
 
 def check_participant_id(value: Any) -> str:
@@ -34,24 +40,45 @@ def check_participant_id(value: Any) -> str:
     return value.strip()
 
 
-def _integer(value: Any, field: str) -> int:
-    """An integer from an int or a digit string ("5" from a button group); bools and 4.5 refused."""
+def _integer(value: Any, field: str, allowed: str = "") -> int:
+    """An integer from an int or a digit string ("5" from a button group); bools and 4.5 refused
+    (the message names the ``allowed`` range, e.g. " from 1 to 7")."""
     if isinstance(value, bool):
-        raise InvalidSessionInputError(field, f"expected an integer, got {value!r}")
+        raise InvalidSessionInputError(field, f"expected an integer{allowed}, got {value!r}")
     if isinstance(value, str) and re.fullmatch(r"\s*-?\d+\s*", value):
         return int(value)
     if isinstance(value, int):
         return value
     if isinstance(value, float) and value.is_integer():
         return int(value)
-    raise InvalidSessionInputError(field, f"expected an integer, got {value!r}")
+    raise InvalidSessionInputError(field, f"expected an integer{allowed}, got {value!r}")
 
 
 def check_rating(value: Any) -> int:
     """A 7-point Likert answer, 1 (strongly disagree) … 7 (strongly agree)."""
-    out = _integer(value, "value")
+    out = _integer(value, "value", f" from {LIKERT_MIN} to {LIKERT_MAX}")
     if not LIKERT_MIN <= out <= LIKERT_MAX:
         raise InvalidSessionInputError("value", f"must be between {LIKERT_MIN} and {LIKERT_MAX}, got {out}")
+    return out
+
+
+def check_ratings(answers: Any) -> dict[str, int]:
+    """A page of Likert answers ``{statement: 1–7}``, each checked; the field names the statement.
+
+    Example:
+        >>> check_ratings({"It was safe.": "6"})
+        {'It was safe.': 6}
+    """
+    if not isinstance(answers, Mapping) or not answers:
+        raise InvalidSessionInputError(
+            "answers", f"expected {{statement: 1–7}} with at least one answer, got {answers!r}"
+        )
+    out = {}
+    for statement, value in answers.items():
+        try:
+            out[str(statement)] = check_rating(value)
+        except InvalidSessionInputError as exc:
+            raise InvalidSessionInputError(exc.field, f"{exc.problem} (for {statement!r})") from None
     return out
 
 
@@ -141,3 +168,43 @@ def check_rating_target(p: ParticipantRecord, progress: Progress, plan_id: int, 
             raise ProtocolError(p.step.id, f"rate the trajectory shown now (id {p.plan_id}), not {plan_id}", ["rate"])
         if statement in progress.rated:
             raise ProtocolError(p.step.id, f"{statement!r} was already rated for trajectory {plan_id}", ["rate"])
+
+
+def check_choice(value: Any, offered: tuple[str, ...], field: str) -> str:
+    """``value`` exactly as one of the options the page ``offered`` (a forged one is refused).
+
+    Example:
+        >>> check_choice("2×", ("1×", "2×", "4×"), "execution speed")
+        '2×'
+    """
+    if not isinstance(value, str) or value not in offered:
+        raise InvalidSessionInputError(field, f"must be one of {', '.join(offered)}, got {value!r}")
+    return value
+
+
+def check_scene(context: Context) -> Context:
+    """An edited scene whose points lie within :data:`SCENE_EXTENT_M` of the robot base, the
+    obstacle not wholly under the table and at most :data:`OBSTACLE_RADIUS_MAX_M` in radius.
+
+    Example:
+        >>> check_scene(load_scenario("scenario-1")).name
+        'scenario-1'
+    """
+    base, table = context.robot_base, context.table_height
+    for field, point in (("start", context.start), ("goal", context.goal), ("obstacle", context.obstacle_center)):
+        if float(np.linalg.norm(point - base)) > SCENE_EXTENT_M:
+            raise InvalidSessionInputError(
+                field, f"must lie within {SCENE_EXTENT_M} m of the robot base, got {np.round(point, 3).tolist()} m"
+            )
+    radius = context.obstacle_radius
+    if not 0.0 < radius <= OBSTACLE_RADIUS_MAX_M:
+        raise InvalidSessionInputError(
+            "obstacle.radius", f"must be between 0 and {OBSTACLE_RADIUS_MAX_M} m, got {radius}"
+        )
+    if context.obstacle_center[2] < table - radius:
+        raise InvalidSessionInputError(
+            "obstacle",
+            f"must not lie wholly under the table (z ≥ {table - radius:.3f} m), got z = "
+            f"{context.obstacle_center[2]:.3f} m",
+        )
+    return context

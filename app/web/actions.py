@@ -157,9 +157,8 @@ class Actions:
 
     def use_slider_speeds(self) -> str:
         self._require("demonstrate")
-        doc = slider_demonstration(
-            self.tab.context, float(self.tab.panel.speed_near.value), float(self.tab.panel.speed_far.value)
-        )
+        # the sliders' values as they came from the page: slider_demonstration checks each (a forged "nan" is refused)
+        doc = slider_demonstration(self.tab.context, self.tab.panel.speed_near.value, self.tab.panel.speed_far.value)
         self.pending, self.pending_kind = doc, "sliders"
         self.tab.traces.show_trace("demo", np.array(doc["x"]))
         return (
@@ -258,13 +257,12 @@ class Actions:
 
     @tells_what_next
     def rate_all(self, plan_id: Any, answers: dict[str, int]) -> str:
-        for statement, value in answers.items():
-            self.tab.session.rate(plan_id, statement, value)  # each answer is committed as it is given
+        self.tab.session.rate_all(plan_id, answers)  # the page is stored at once or not at all
         self.tab.close_likert()
         return "Thank you, your ratings are saved."
 
     @tells_what_next
-    def submit_tlx(self, values: dict[str, int]) -> str:
+    def submit_tlx(self, values: dict[str, float]) -> str:
         self.tab.session.submit_tlx(values)
         return "Thank you, your workload ratings are saved."
 

@@ -28,7 +28,7 @@ class RatingPages:
         self,
         gui: viser.GuiApi,
         rate: Callable[[Any, dict[str, int]], None],
-        submit_tlx: Callable[[dict[str, int]], None],
+        submit_tlx: Callable[[dict[str, float]], None],
     ) -> None:
         self.gui, self._rate, self._submit_tlx = gui, rate, submit_tlx
         self.likert: LikertPage | None = None

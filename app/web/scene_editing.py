@@ -14,6 +14,7 @@ from collections.abc import Callable
 import numpy as np
 import viser
 
+from app.domain.validation import check_scene
 from planner import Context
 
 GIZMO_SCALE = 0.1
@@ -24,19 +25,21 @@ _FIELDS = {"start": "start", "goal": "goal", "obstacle": "obstacle_center"}
 def moved(context: Context, which: str, position: np.ndarray) -> Context:
     """``context`` with ``which`` ("start", "goal" or "obstacle") moved to ``position``.
 
-    Raises :class:`planner.InvalidContextError` when the result is impossible (e.g. the start
-    inside the obstacle): the caller keeps the last valid scene.
+    Raises a ``ValueError`` (:class:`planner.InvalidContextError`, or
+    :class:`app.domain.exceptions.InvalidSessionInputError` for a point far off the table) when the
+    result is impossible: the caller keeps the last valid scene.
     """
     name = context.name or "scene"
     edited = name if name.endswith(EDITED_SUFFIX) else name + EDITED_SUFFIX  # the data must not claim a study scenario
-    return context.replace(**{_FIELDS[which]: np.asarray(position, dtype=float)}, name=edited)
+    return check_scene(context.replace(**{_FIELDS[which]: np.asarray(position, dtype=float)}, name=edited))
 
 
 class SceneEditor:
     """Three transform gizmos under ``/edit`` that move the task's start, goal and obstacle.
 
     ``preview(context)`` runs on the editor's own thread for the latest valid dragged scene;
-    ``commit(context)`` is called once when a drag ends on a valid scene.
+    ``commit(context)`` is called once when a drag ends on a valid scene; ``refuse(why)`` when it
+    ends on an impossible one (the gizmos go back to the last valid scene).
 
     Example:
         >>> from planner import load_scenario
@@ -51,9 +54,14 @@ class SceneEditor:
     """
 
     def __init__(
-        self, scene: viser.SceneApi, preview: Callable[[Context], None], commit: Callable[[Context], None]
+        self,
+        scene: viser.SceneApi,
+        preview: Callable[[Context], None],
+        commit: Callable[[Context], None],
+        refuse: Callable[[str], None] = print,
     ) -> None:
         self.scene = scene
+        self._refuse = refuse  # a release on an impossible scene: the reason, in one line
         self._preview = preview
         self._commit = commit
         self._context: Context | None = None
@@ -100,8 +108,11 @@ class SceneEditor:
                 return
             try:
                 candidate = moved(self._context, which, np.asarray(event.target.position))
-            except ValueError:
-                return  # an impossible scene mid-drag: keep previewing the last valid one
+            except ValueError as exc:  # an impossible scene mid-drag: keep previewing the last valid one
+                if event.phase == "end":  # released there: back to the last valid scene, and say why
+                    self.place(self._context)
+                    self._refuse(str(exc))
+                return
             with self._wake:
                 self._latest = candidate
                 self._wake.notify()

@@ -221,7 +221,12 @@ class ParticipantTab:
             rate=lambda plan_id, answers: self.submit(self.actions.rate_all, plan_id, answers),
             submit_tlx=lambda values: self.submit(self.actions.submit_tlx, values),
         )
-        self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
+        self.editor = SceneEditor(
+            self.client.scene,
+            self.actions.preview_context,
+            self.actions.commit_context,
+            refuse=lambda why: self.panel.set_status(ui_labels.refused("Scene edit", why)),
+        )
         self._wire()
         self.refresh()
         return wording.joined(ui_labels.signed_in(session.participant), wording.what_now(self.state))
@@ -338,8 +343,10 @@ class ParticipantTab:
             self._dragging = True
             if self.arm.mode == "hold":
                 self.arm.begin_drag("kinesthetic")  # outside a demonstration the arm can still be felt
-        self.arm.set_hand_target(np.asarray(event.target.position, dtype=float))
-        self.live.wake()
+        target = np.asarray(event.target.position, dtype=float)
+        if target.shape == (3,) and np.all(np.isfinite(target)):  # a forged NaN or inf pose is dropped
+            self.arm.set_hand_target(target)  # a finite one is clamped into the workspace there
+            self.live.wake()
         if event.phase == "end":
             self._dragging = False
             if not self.arm.recording and self.arm.mode == "kinesthetic":

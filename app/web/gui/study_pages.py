@@ -14,6 +14,8 @@ import viser
 from viser._gui_handles import GuiModalHandle  # viser does not re-export the modal's handle type
 
 from app import ui_labels
+from app.domain.exceptions import InvalidSessionInputError
+from app.domain.validation import check_rating, check_tlx
 from app.web.gui.assets import help_text, tlx_scales
 
 TLX_STEP = 5  # NASA-TLX: 0–100 in steps of 5 (21 gradations, as on the paper form)
@@ -149,9 +151,13 @@ class LikertPage(_Page):
 
     def _chooser(self, statement: str, group: viser.GuiButtonGroupHandle) -> Callable:
         async def choose(event: viser.GuiEvent) -> None:
-            value = str(event.target.value)
-            self.answers[statement] = int(value)
-            group.label = ui_labels.likert_label(statement, value)
+            try:  # the wire may carry any value, not only the buttons' "1".."7"
+                value = check_rating(event.target.value)
+            except InvalidSessionInputError as exc:
+                self.refuse(f"{statement}: {exc.problem}")
+                return
+            self.answers[statement] = value
+            group.label = ui_labels.likert_label(statement, str(value))
 
         return choose
 
@@ -179,7 +185,7 @@ class TlxPage(_Page):
     """
 
     gui: viser.GuiApi
-    on_submit: Callable[[dict[str, int]], None]
+    on_submit: Callable[[dict[str, float]], None]
 
     def __post_init__(self) -> None:
         self.modal = self.gui.add_modal("Workload (NASA-TLX)")
@@ -202,9 +208,14 @@ class TlxPage(_Page):
             button = self.gui.add_button(ui_labels.TLX_SUBMIT)
         button.on_click(self._submit)
 
-    def values(self) -> dict[str, int]:
-        """The current slider values per session key."""
-        return {key: int(s.value) for key, s in self.sliders.items()}
+    def values(self) -> dict[str, float]:
+        """The current slider values per session key, as the page sent them (unchecked)."""
+        return {key: s.value for key, s in self.sliders.items()}
 
     async def _submit(self, _event: viser.GuiEvent) -> None:
-        self.on_submit(self.values())
+        try:  # the wire may carry any slider value: a page with a bad one is refused whole
+            answers = check_tlx(self.values())
+        except InvalidSessionInputError as exc:
+            self.refuse(str(exc))
+            return
+        self.on_submit(answers)

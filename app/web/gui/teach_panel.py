@@ -12,7 +12,9 @@ from typing import Any
 import viser
 
 from app import ui_labels
+from app.domain.exceptions import InvalidSessionInputError
 from app.domain.speed_sliders import SPEED_RANGE
+from app.domain.validation import check_choice
 from app.web import wording
 from app.web.gui.assets import help_text
 from planner.learning import PARTS
@@ -74,8 +76,13 @@ class TeachPanel:
         self.execution_speed.on_click(self._speed_chosen)
 
     async def _speed_chosen(self, event: viser.GuiEvent) -> None:
-        self.speed_factor = float(str(event.target.value).rstrip("×"))
-        self.execution_speed.label = ui_labels.execution_speed_label(str(event.target.value))
+        try:  # only a speed this page offers: a forged "0", "-5" or "1e9" would reach the arm
+            choice = check_choice(event.target.value, self.speeds, "execution speed")
+        except InvalidSessionInputError as exc:
+            self.set_status(ui_labels.refused("Execution speed", exc))
+            return
+        self.speed_factor = float(choice.rstrip("×"))
+        self.execution_speed.label = ui_labels.execution_speed_label(choice)
 
     def set_status(self, text: str) -> None:
         """Show ``text`` as the latest outcome; the same text twice is sent twice (blank between), as it is news."""

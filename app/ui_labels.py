@@ -149,6 +149,11 @@ def server_full(capacity: int) -> str:
     )
 
 
+def recording_capped(seconds: float) -> str:
+    """Status when a demonstration stopped by itself at the longest a recording may run."""
+    return f"The demonstration stopped by itself after {seconds:g} s, the longest a recording may run."
+
+
 def refused(action: str, why: object) -> str:
     """An expected refusal of ``action`` (a title, e.g. "Learn"): "Learn refused: why"."""
     return f"{action}{_REFUSED}{why}"

@@ -33,6 +33,7 @@ from app.domain.protocol import (
     demo_purpose,
     next_step,
 )
+from app.domain.recording_limits import check_recording_size
 from app.domain.snapshot import (
     ParticipantRecord,
     demonstration_document,
@@ -159,6 +160,7 @@ class TeachingSession:
         Raises :class:`DemonstrationRejectedError` (nothing stored) if it fails validation and
         :class:`LearningFailedError` (stored, weights unchanged) if learning from it fails.
         """
+        check_recording_size(trajectory)  # before the lock: an oversized one must not hold up this session
         with self._lock:
             p = self._participant()
             prog = self._require(p, "demonstrate")

@@ -8,6 +8,7 @@ to refuse; the tab shows it in "Status".
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -94,6 +95,7 @@ class Actions:
         self.tab = tab
         self.pending: dict[str, Any] | None = None  # recorded (or slider-made), not yet learned
         self.pending_kind = "path"
+        self._recording_since: float | None = None  # monotonic time the recording started, until its stop is queued
 
     def _require(self, action: str) -> None:
         allowed = self.tab.state.get("allowed", ())
@@ -115,12 +117,14 @@ class Actions:
         line = np.stack([self.tab.context.start, self.tab.context.goal]) if kind == "velocity" else np.zeros((0, 3))
         self.tab.traces.show_trace("guide", line)  # a velocity demonstration moves along this line only
         self.tab.arm.start_recording()
+        self._recording_since = time.monotonic()
         where = "along the straight line" if kind == "velocity" else "from start to goal"
         return (
             f"Recording a {kind} demonstration: drag the arrows at the gripper {where}, then press Stop demonstration."
         )
 
     def stop_demo(self) -> str:
+        self._recording_since = None
         if not self.tab.arm.recording:
             raise ActionNotPossibleError("no demonstration is being recorded; press Start demonstration first")
         try:
@@ -142,12 +146,25 @@ class Actions:
             "Press Learn from this demonstration, or Discard demonstration."
         )
 
+    def stop_if_too_long(self, cap_s: float) -> None:
+        """Queue the stop of a recording that has run ``cap_s`` seconds (the arm loop asks at 6 Hz)."""
+        since = self._recording_since
+        if since is not None and time.monotonic() - since >= cap_s:
+            self._recording_since = None  # queued once: the loop keeps asking until the stop runs
+            self.tab.submit(self._stop_at_cap, cap_s)
+
+    def _stop_at_cap(self, cap_s: float) -> str:
+        if not self.tab.arm.recording:  # stopped or discarded meanwhile
+            return ""
+        return wording.joined(self.stop_demo(), ui_labels.recording_capped(cap_s))  # the outcome first, as always
+
     def _validate(self, doc: dict[str, Any]) -> Trajectory:
         import planner
 
         return planner.validate_demonstration(self.tab.context, Trajectory.from_dict(doc))
 
     def discard_demo(self) -> str:
+        self._recording_since = None
         self.tab.arm.cancel_recording()
         self.tab.arm.hold()
         self.pending = None

@@ -20,6 +20,7 @@ import viser
 
 import planner
 from app import ui_labels
+from app.domain.recording_limits import MAX_RECORDING_S
 from app.domain.store import Store
 from app.web.access import check_token, new_token, opening_path, role_of
 from app.web.arm_factory import ArmFactory, sim_arms
@@ -47,6 +48,7 @@ class TeachingServer:
     ``require_created_ids`` lets participants sign in only with IDs the experimenter created;
     ``max_participants`` bounds how many are signed in at once (a sign-in beyond it gets the "full" page).
     ``robot`` is ``"sim"`` (each tab its simulated Panda) or ``"franka:HOST"`` (one real arm).
+    ``max_recording_s`` is when a demonstration stops by itself (tests shorten it).
 
     Example:
         >>> import contextlib, io
@@ -70,6 +72,7 @@ class TeachingServer:
         require_created_ids: bool = False,
         max_participants: int | None = DEFAULT_MAX_PARTICIPANTS,
         robot: str = "sim",
+        max_recording_s: float = MAX_RECORDING_S,
     ) -> None:
         if max_participants is not None and (isinstance(max_participants, bool) or max_participants < 1):
             raise ServerConfigError(f"max_participants: must be a positive integer or None, got {max_participants!r}")
@@ -77,6 +80,7 @@ class TeachingServer:
             raise ServerConfigError(f"port: must be an integer between 0 and 65535, got {port!r}")
         self.experimenter_token = new_token() if experimenter_token is None else check_token(experimenter_token)
         self.require_created_ids = require_created_ids
+        self.max_recording_s = max_recording_s
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
@@ -145,6 +149,7 @@ class TeachingServer:
                 require_created=self.require_created_ids,
                 container=desk.free_play_tab if desk is not None else None,
                 arms=self.arms,
+                max_recording_s=self.max_recording_s,
             )
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
             traceback.print_exc()

@@ -23,6 +23,7 @@ import numpy as np
 import viser
 
 from app import ui_labels
+from app.domain.recording_limits import MAX_RECORDING_S
 from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
 from app.web import wording
@@ -52,7 +53,8 @@ class ParticipantTab:
     charts and the tracking error are shown), built inside ``container`` (its "Free play" tab).
     ``sessions`` keeps one tab per participant ID; ``require_created`` refuses IDs the experimenter
     did not create (:mod:`app.domain.roster`). ``arms`` makes the tab's arm (default: its own simulated
-    Panda; :func:`app.web.real_arm.real_arms`: a view of the server's one real arm).
+    Panda; :func:`app.web.real_arm.real_arms`: a view of the server's one real arm). A recording stops
+    by itself after ``max_recording_s`` (default :data:`app.domain.recording_limits.MAX_RECORDING_S`).
 
     Example:
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
@@ -79,8 +81,10 @@ class ParticipantTab:
         require_created: bool = False,
         container: Any = None,
         arms: ArmFactory | None = None,
+        max_recording_s: float = MAX_RECORDING_S,
     ) -> None:
         self.client = client
+        self.max_recording_s = max_recording_s  # a recording stops by itself after this long
         self.db_path = db_path
         self.experimenter = experimenter
         self.sessions = sessions or OpenSessions(alive=lambda _client_id: False)
@@ -333,9 +337,10 @@ class ParticipantTab:
             self.executed_trace.append(snap.tcp)
         if self._ticks % TRACE_EVERY == 0:
             if self.arm.recording:
-                self.traces.show_trace("demo", self.arm.recorded_points())
+                self.traces.extend_trace("demo", self.arm.recorded_points())
+                self.actions.stop_if_too_long(self.max_recording_s)
             elif snap.executing:
-                self.traces.show_trace("executed", np.array(self.executed_trace))
+                self.traces.extend_trace("executed", np.array(self.executed_trace))
 
     async def _on_handle(self, event: viser.TransformControlsEvent) -> None:
         """Gizmo drags (≈ 20 Hz, in order on the event loop): move the hand target, wake the loop."""

@@ -6,7 +6,8 @@ A plan is drawn as in the paper's figures: a line whose colour runs from blue (s
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import viser
@@ -61,10 +62,13 @@ class TraceView:
         >>> view = TraceView(client.scene)
         >>> view.show_plan(plan(context, Weights()).trajectory)   # blue (slow) to red (fast), dots every 0.25 s
         >>> view.show_trace("demo", np.stack([context.start, context.goal]))
+        >>> view.extend_trace("executed", np.stack([context.start, context.goal]))   # live: only new points are sent
         >>> view.hide_plan()
     """
 
     scene: viser.SceneApi
+    _live: dict[str, list[Any]] = field(default_factory=dict)  # per trace: the handles of its appended pieces
+    _drawn: dict[str, int] = field(default_factory=dict)  # per trace: how many of its points are drawn
 
     def show_plan(self, traj: Trajectory) -> None:
         """Draw the plan coloured by speed (per segment: the mean of its end speeds) with time markers."""
@@ -84,9 +88,31 @@ class TraceView:
 
     def show_trace(self, which: str, points: np.ndarray) -> None:
         """Draw ``which`` ("demo", "executed" or "guide") as a thin polyline; fewer than 2 points clears it."""
+        self._clear_live(which)
         color = _COLORS[which]
         name = f"/traces/{which}"
         if len(points) < 2:
             self.scene.add_frame(name, show_axes=False)
             return
         self.scene.add_line_segments(name, line_segments(points), color, thickness=0.005)
+
+    def extend_trace(self, which: str, points: np.ndarray) -> None:
+        """Draw a growing trace live: ``points`` is the whole trace so far, and only the segments
+        after the points already drawn are sent, as one new piece (a 2-minute recording at 6 Hz sends
+        each point once, not the whole line 720 times). Fewer points than drawn starts it anew."""
+        drawn = self._drawn.get(which, 0)
+        if len(points) < drawn:
+            self._clear_live(which)
+            drawn = 0
+        if len(points) < 2 or len(points) == drawn:
+            return
+        new = np.asarray(points[max(drawn - 1, 0) :], dtype=float)  # from the last drawn point on: no gap
+        pieces = self._live.setdefault(which, [])
+        name = f"/traces/{which}-live/{len(pieces)}"
+        pieces.append(self.scene.add_line_segments(name, line_segments(new), _COLORS[which], thickness=0.005))
+        self._drawn[which] = len(points)
+
+    def _clear_live(self, which: str) -> None:
+        for piece in self._live.pop(which, []):
+            piece.remove()
+        self._drawn.pop(which, None)

@@ -111,6 +111,7 @@ EXPORT_ALL = "Export all participants' data"  # downloads prefteach-study.zip: e
 RUN_ANALYSIS = "Run the analysis"  # downloads prefteach-analysis.zip: report.md, figures, statistics as CSV
 INVALID_LINK = "This experimenter link is not valid"  # title of the only page a wrong secret gets
 SERVER_FULL = "The study server is full"  # title of the page a sign-in beyond --max-participants gets
+DATA_NOT_SAVED = "Data can no longer be saved"  # title of the page every tab gets when the database file is lost
 ARM_STOPPED = "Your arm's process stopped; sign in again to resume."  # title of the page a lost arm leaves
 
 

@@ -59,6 +59,18 @@ class StoreError(AppError):
     """The study database cannot be opened or used (wrong file, newer schema, locked, ...)."""
 
 
+class StoreFileLostError(StoreError):
+    """The study database file was deleted, replaced or made unwritable while in use: nothing more
+    can be saved. ``path`` is the file, ``problem`` what happened to it."""
+
+    def __init__(self, path: str, problem: str) -> None:
+        self.path, self.problem = path, problem
+        super().__init__(
+            f"the study database {path} {problem}: data can no longer be saved; please fetch the experimenter "
+            "(who restores the file and restarts prefteach serve)"
+        )
+
+
 class LearningFailedError(AppError):
     """The demonstration was stored but learning from it failed (the weights are unchanged)."""
 

@@ -91,15 +91,17 @@ class TeachingSession:
         mode: str | None = None,
         executor: Executor | None = None,
         feature_set: str | None = None,
+        create: bool = True,
     ) -> TeachingSession:
         """Create the participant's session or resume it; ``mode`` is ``"study"`` (default) or ``"free"``.
 
         ``executor(context, trajectory)`` runs plans (default: :func:`robot.execute_plan`, headless,
-        faster than real time); the browser app passes one that animates its scene.
+        faster than real time); the browser app passes one that animates its scene. ``create=False``
+        (a server's sign-in) refuses a database file that is missing instead of starting a new one.
         """
         participant = check_participant_id(participant)
         check_open_arguments(db_path, mode, executor, feature_set)
-        store = Store.open(os.fspath(db_path))
+        store = Store.open(os.fspath(db_path), create=create)
         session = cls(store, participant, executor)
         existing = load_participant(store, participant)
         if existing is None:

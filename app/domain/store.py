@@ -4,15 +4,25 @@ from __future__ import annotations
 
 import contextlib
 import json
+import logging
+import os
 import sqlite3
 import threading
 import time
+import weakref
 from collections.abc import Iterator, Mapping
 from typing import Any
 
-from app.domain.exceptions import StoreError
+from app.domain.exceptions import StoreError, StoreFileLostError
+from app.domain.private_files import create_private_file
 
 BUSY_TIMEOUT_S = 30.0  # how long a connection waits for another process's write lock
+# How often a server re-checks its database file between commits (every commit checks it too): a
+# page says within seconds that nothing more can be saved, for one stat() per interval.
+FILE_CHECK_INTERVAL_S = 2.0
+_log = logging.getLogger("prefteach.store")
+_OPEN: dict[str, weakref.WeakSet[Store]] = {}  # open stores by absolute path: a lost file is not silently remade
+_TOLD: set[tuple[str, str]] = set()  # (path, problem) already logged: once per file, not once per tab
 
 # Migration i (0-based) moves the file from user_version i to i + 1. Append, never edit.
 MIGRATIONS: tuple[str, ...] = (
@@ -131,10 +141,25 @@ class Store:
         self._lock = threading.RLock()
         self._closed = False
         self.path = path
+        self.lost: str | None = None  # what happened to the file, once it is gone, replaced or unwritable
+        self._identity = _identity(path)
 
     @classmethod
-    def open(cls, path: str, *, migrations: tuple[str, ...] = MIGRATIONS) -> Store:
-        """Open (creating if needed) and migrate the database at ``path``."""
+    def open(cls, path: str, *, migrations: tuple[str, ...] = MIGRATIONS, create: bool = True) -> Store:
+        """Open and migrate the database at ``path``, creating it (0600) if ``create``.
+
+        Refused (:class:`StoreFileLostError`) when another store of this process has the file open
+        and it was deleted or replaced meanwhile: a fresh file must not silently take its place.
+        """
+        key = os.path.abspath(path) if path != ":memory:" else ""
+        for other in [o for o in _OPEN.get(key, ()) if not o._closed]:
+            problem = other.file_problem()
+            if problem is not None:
+                raise StoreFileLostError(path, problem)
+        if key and not create and not os.path.exists(path):
+            raise StoreFileLostError(path, "does not exist")
+        if key:
+            create_private_file(path)
         try:
             # isolation_level=None: no implicit transactions, ours are explicit
             conn = sqlite3.connect(path, timeout=BUSY_TIMEOUT_S, isolation_level=None, check_same_thread=False)
@@ -147,7 +172,28 @@ class Store:
             raise StoreError(f"cannot open study database {path!r}: {exc}") from None
         store = cls(conn, path)
         store._migrate(migrations)
+        if key:
+            _OPEN.setdefault(key, weakref.WeakSet()).add(store)
         return store
+
+    def file_problem(self) -> str | None:
+        """Why the file opened is no longer the one written to (deleted, replaced by another file, or
+        unwritable), or None. Logged once per file; once lost, it stays lost for this store."""
+        if self.lost is None and self._identity is not None:
+            try:
+                now = _identity(self.path)
+            except OSError:
+                now = None
+            if now is None:
+                self.lost = "was deleted"
+            elif now != self._identity:
+                self.lost = "was replaced by another file"
+            elif not os.access(self.path, os.W_OK):
+                self.lost = "is no longer writable"
+            if self.lost is not None and (self.path, self.lost) not in _TOLD:
+                _TOLD.add((self.path, self.lost))
+                _log.error("study database %s %s while in use: nothing more can be saved", self.path, self.lost)
+        return self.lost
 
     def _migrate(self, migrations: tuple[str, ...]) -> None:
         try:
@@ -174,6 +220,7 @@ class Store:
             version = self._conn.execute("PRAGMA user_version").fetchone()[0]
             if self.path == ":memory:" or version == 0 or version >= target:
                 return
+            create_private_file(f"{self.path}.v{version}.bak")  # the backup holds the same data: 0600 too
             backup = sqlite3.connect(f"{self.path}.v{version}.bak")
             try:
                 self._conn.backup(backup)
@@ -188,12 +235,19 @@ class Store:
 
     @contextlib.contextmanager
     def transaction(self) -> Iterator[sqlite3.Connection]:
-        """Hold the write lock; commit on success, roll back on any exception."""
+        """Hold the write lock; commit on success, roll back on any exception.
+
+        The file is checked before the commit: into a deleted or replaced file nothing is committed
+        (:class:`StoreFileLostError`), so nothing is confirmed that a restart would not find.
+        """
         with self._lock:
             self._check_open()
             self._conn.execute("BEGIN IMMEDIATE")
             try:
                 yield self._conn
+                problem = self.file_problem()
+                if problem is not None:
+                    raise StoreFileLostError(self.path, problem)
             except BaseException:
                 self._conn.execute("ROLLBACK")
                 raise
@@ -225,6 +279,14 @@ class Store:
     def _check_open(self) -> None:
         if self._closed:
             raise StoreError(f"the connection to {self.path!r} was closed; open the session again")
+
+
+def _identity(path: str) -> tuple[int, int] | None:
+    """(device, inode) of the file at ``path``; None for an in-memory database. Raises OSError if gone."""
+    if path == ":memory:" or path.startswith("file:"):
+        return None
+    st = os.stat(path)
+    return st.st_dev, st.st_ino
 
 
 def _enable_wal(conn: sqlite3.Connection) -> None:

@@ -63,7 +63,7 @@ class ExperimenterDesk:
     ) -> None:
         self.client, self.db_path = client, db_path
         self._online, self._moved_on = online, moved_on
-        self._store = Store.open(db_path)
+        self._store = Store.open(db_path, create=False)  # the server made it: a missing file is a fault
         self._closed = threading.Event()
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-desk-{client.client_id}")
         tabs = client.gui.add_tab_group()

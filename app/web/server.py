@@ -20,8 +20,11 @@ import viser
 
 import planner
 from app import ui_labels
+from app.domain.exceptions import StoreFileLostError
+from app.domain.private_files import make_private_folders
 from app.domain.recording_limits import MAX_RECORDING_S
-from app.domain.store import Store
+from app.domain.store import FILE_CHECK_INTERVAL_S, Store
+from app.web import wording
 from app.web.access import check_token, new_token, opening_path, role_of
 from app.web.arm_factory import ArmFactory, sim_arms
 from app.web.arm_process import start_fork_server
@@ -30,7 +33,7 @@ from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
 from app.web.defaults import DEFAULT_HOST, DEFAULT_MAX_PARTICIPANTS, DEFAULT_PORT, DEFAULT_SCENARIO
 from app.web.exceptions import ServerConfigError
-from app.web.gui.study_pages import refused_link_page
+from app.web.gui.study_pages import NoticePage, refused_link_page
 from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
 from planner import load_scenario
@@ -83,8 +86,12 @@ class TeachingServer:
         self.max_recording_s = max_recording_s
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
         self.db_path = str(db_path)
-        Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
-        Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
+        make_private_folders(Path(self.db_path).parent)  # a folder made here is 0700; an existing one is left
+        # Opened now: a wrong or newer database fails before the port opens; kept open, it is the file every
+        # page's data goes to, watched for a deletion or replacement (_watch_file) that no commit may miss.
+        self._file = Store.open(self.db_path)
+        self.data_lost: str | None = None  # why nothing can be saved any more, once the file is lost
+        self._stopped = threading.Event()
         self.arms = _arms(robot)  # a real arm is connected now: an unreachable one fails before the port opens
         # simulated arms step in processes of their own; a real arm's state streams into this one
         self._arm_processes = not IN_PROCESS_DEFAULT and self.arms.robot == "sim"
@@ -106,6 +113,21 @@ class TeachingServer:
         # a process's first plan builds the planner's CasADi functions (0.1–0.4 s): now, not at the first Learn
         self.warmed_up = threading.Event()
         threading.Thread(target=self._warm_up, name="planner-warm-up", daemon=True).start()
+        threading.Thread(target=self._watch_file, name="prefteach-db-watch", daemon=True).start()
+
+    def _watch_file(self) -> None:
+        """Every FILE_CHECK_INTERVAL_S: if the database file is gone, replaced or unwritable, every
+        tab (the dashboard's too) gets the page saying nothing more can be saved (the store logs it)."""
+        while not self._stopped.wait(FILE_CHECK_INTERVAL_S):
+            problem = self._file.file_problem()
+            if problem is None:
+                continue
+            self.data_lost = str(StoreFileLostError(self.db_path, problem))
+            with self._lock:
+                tabs = list(self.participants.values())
+            for tab in tabs:
+                tab.show_data_lost(self.data_lost)
+            return
 
     def _warm_up(self) -> None:
         try:
@@ -135,6 +157,9 @@ class TeachingServer:
         role = role_of(opening_path(self.viser, client), self.experimenter_token)
         if role == "refused":
             refused_link_page(client.gui)
+            return
+        if self.data_lost is not None:  # no sign-in may start on a lost file: the page says why
+            NoticePage(client.gui, ui_labels.DATA_NOT_SAVED, wording.data_not_saved(self.data_lost))
             return
         desk: ExperimenterDesk | None = None
         try:
@@ -197,6 +222,8 @@ class TeachingServer:
         for desk in desks:
             desk.close()
         self.arms.close()
+        self._stopped.set()
+        self._file.close()
         self.viser.stop()
 
 

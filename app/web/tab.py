@@ -23,6 +23,7 @@ import numpy as np
 import viser
 
 from app import ui_labels
+from app.domain.exceptions import StoreFileLostError
 from app.domain.recording_limits import MAX_RECORDING_S
 from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
@@ -99,6 +100,8 @@ class ParticipantTab:
         self._dragging = False
         self._ticks = 0
         self.executed_trace: list[np.ndarray] = []
+        self._data_lost_lock = threading.Lock()
+        self._data_lost_page: NoticePage | None = None
         self._aimed_at = _scenario_of(self.context)  # the server's initial camera frames this one
         self._aimed_step: Any = None
 
@@ -136,6 +139,8 @@ class ParticipantTab:
         except expected_errors() as exc:
             message = ui_labels.refused(_title(action), exc)
             self.notify(message, error=True)
+            if isinstance(exc, StoreFileLostError):
+                self.show_data_lost(str(exc))
         except Exception as exc:  # noqa: BLE001 - a bug must not take the participant's page down
             traceback.print_exc()
             message = ui_labels.failed_unexpectedly(_title(action), exc)
@@ -180,6 +185,15 @@ class ParticipantTab:
         if hasattr(self, "editor"):
             self.editor.stop()
 
+    def show_data_lost(self, why: str) -> None:
+        """The database file is gone or unwritable: a page over everything says that nothing more can
+        be saved and asks for the experimenter (shown once; the tab stays, nothing is confirmed)."""
+        with self._data_lost_lock:
+            if self._data_lost_page is None:
+                self._data_lost_page = NoticePage(
+                    self.client.gui, ui_labels.DATA_NOT_SAVED, wording.data_not_saved(why)
+                )
+
     def _arm_lost(self) -> None:
         """The arm's process died: this tab ends with a page saying so; a reload signs in and resumes
         (every confirmed action is in the database; only a pending demonstration is gone)."""
@@ -200,7 +214,11 @@ class ParticipantTab:
             participant = self._claim(text)
             try:
                 session = TeachingSession.open(
-                    self.db_path, participant, mode="free" if free_play else None, executor=self.actions.execute_on_arm
+                    self.db_path,
+                    participant,
+                    mode="free" if free_play else None,
+                    executor=self.actions.execute_on_arm,
+                    create=False,  # the server made the file at start: a missing one is a fault, not a new study
                 )
             except BaseException:
                 self.sessions.release(self.client.client_id)
@@ -243,7 +261,7 @@ class ParticipantTab:
 
         participant = check_participant_id(text)
         if self.require_created and not self.experimenter:
-            store = Store.open(self.db_path)
+            store = Store.open(self.db_path, create=False)
             try:
                 if not is_known(store, participant):
                     raise NotCreatedError(ui_labels.not_created(participant))

@@ -173,3 +173,12 @@ def arm_fault(why: str, dropped_recording: bool) -> str:
     """The one message for a fault of the real arm outside an execution (a reflex, a lost connection)."""
     dropped = " The demonstration being recorded was dropped." if dropped_recording else ""
     return f"The robot arm stopped: {why}.{dropped}"
+
+
+def data_not_saved(why: str) -> str:
+    """The text of the page every tab shows once the study database cannot be written (its title is
+    ``ui_labels.DATA_NOT_SAVED``): stop, nothing from now on is kept, fetch the experimenter."""
+    return (
+        "**Please stop and fetch the experimenter.** From now on nothing you do on this page can be saved. "
+        f"For the experimenter: {why}"
+    )

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import threading
 
 from app.cli.exceptions import CommandError
+
+TOKEN_ENV = "PREFTEACH_EXPERIMENTER_TOKEN"  # the secret from the environment: not in /proc/PID/cmdline
 
 HELP = (
     "Start the browser teaching app (viser) on http://HOST:PORT; one participant session per tab. "
@@ -35,7 +38,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--experimenter-token",
         default=None,
         metavar="TOKEN",
-        help="secret of the experimenter link (16-128 letters, digits, '-', '_'; default: a new one at every start)",
+        help="secret of the experimenter link (16-128 letters, digits, '-', '_'; default: a new one at every "
+        "start); visible to every user of this machine in the process list: prefer --experimenter-token-file",
+    )
+    parser.add_argument(
+        "--experimenter-token-file",
+        default=None,
+        metavar="FILE",
+        help=f"read the experimenter link's secret from FILE (or set {TOKEN_ENV}); it stays out of the process list",
     )
     parser.add_argument(
         "--robot",
@@ -74,12 +84,13 @@ def run(args: argparse.Namespace) -> int:
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
     parse_robot(args.robot)  # a malformed --robot ends here, before anything connects
     db = args.db or str(default_db_path())
-    if args.experimenter_token is not None:
+    token, source = _experimenter_token(args)
+    if token is not None:
         try:
-            check_token(args.experimenter_token)
+            check_token(token)
         except ServerConfigError:
             raise CommandError(
-                "--experimenter-token: must be 16-128 letters, digits, '-' or '_' (leave it out for a new one)"
+                f"{source}: must be 16-128 letters, digits, '-' or '_' (leave it out for a new one)"
             ) from None
     try:
         server = TeachingServer(
@@ -87,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
             host=args.host,
             port=args.port,
             scenario=args.scenario,
-            experimenter_token=args.experimenter_token,
+            experimenter_token=token,
             require_created_ids=args.require_created_ids,
             max_participants=args.max_participants,
             robot=args.robot,
@@ -112,3 +123,29 @@ def run(args: argparse.Namespace) -> int:
     finally:
         server.stop()
     return 0
+
+
+def _experimenter_token(args: argparse.Namespace) -> tuple[str | None, str]:
+    """The experimenter secret and where it came from: --experimenter-token-file, the environment,
+    or --experimenter-token (still accepted, with a one-line warning: others can read it in the
+    process list); None for a new one at every start."""
+    if args.experimenter_token is not None and args.experimenter_token_file is not None:
+        raise CommandError("give --experimenter-token-file or --experimenter-token, not both")
+    if args.experimenter_token_file is not None:
+        try:
+            with open(args.experimenter_token_file, encoding="utf-8") as f:
+                return f.read().strip(), "--experimenter-token-file"
+        except OSError as exc:
+            raise CommandError(
+                f"--experimenter-token-file: cannot read {args.experimenter_token_file}: {exc.strerror or exc}"
+            ) from None
+    if args.experimenter_token is not None:
+        print(
+            "prefteach: warning: --experimenter-token shows the secret in the process list; "
+            f"use --experimenter-token-file FILE or {TOKEN_ENV}",
+            file=sys.stderr,
+            flush=True,
+        )
+        return args.experimenter_token, "--experimenter-token"
+    env = os.environ.get(TOKEN_ENV)
+    return (env.strip(), TOKEN_ENV) if env else (None, "")

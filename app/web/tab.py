@@ -23,6 +23,8 @@ import numpy as np
 import viser
 
 from app import ui_labels
+from app.domain.exceptions import StoreFileLostError
+from app.domain.recording_limits import MAX_RECORDING_S
 from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
 from app.web import wording
@@ -52,7 +54,8 @@ class ParticipantTab:
     charts and the tracking error are shown), built inside ``container`` (its "Free play" tab).
     ``sessions`` keeps one tab per participant ID; ``require_created`` refuses IDs the experimenter
     did not create (:mod:`app.domain.roster`). ``arms`` makes the tab's arm (default: its own simulated
-    Panda; :func:`app.web.real_arm.real_arms`: a view of the server's one real arm).
+    Panda; :func:`app.web.real_arm.real_arms`: a view of the server's one real arm). A recording stops
+    by itself after ``max_recording_s`` (default :data:`app.domain.recording_limits.MAX_RECORDING_S`).
 
     Example:
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
@@ -79,8 +82,10 @@ class ParticipantTab:
         require_created: bool = False,
         container: Any = None,
         arms: ArmFactory | None = None,
+        max_recording_s: float = MAX_RECORDING_S,
     ) -> None:
         self.client = client
+        self.max_recording_s = max_recording_s  # a recording stops by itself after this long
         self.db_path = db_path
         self.experimenter = experimenter
         self.sessions = sessions or OpenSessions(alive=lambda _client_id: False)
@@ -95,6 +100,8 @@ class ParticipantTab:
         self._dragging = False
         self._ticks = 0
         self.executed_trace: list[np.ndarray] = []
+        self._data_lost_lock = threading.Lock()
+        self._data_lost_page: NoticePage | None = None
         self._aimed_at = _scenario_of(self.context)  # the server's initial camera frames this one
         self._aimed_step: Any = None
 
@@ -132,6 +139,8 @@ class ParticipantTab:
         except expected_errors() as exc:
             message = ui_labels.refused(_title(action), exc)
             self.notify(message, error=True)
+            if isinstance(exc, StoreFileLostError):
+                self.show_data_lost(str(exc))
         except Exception as exc:  # noqa: BLE001 - a bug must not take the participant's page down
             traceback.print_exc()
             message = ui_labels.failed_unexpectedly(_title(action), exc)
@@ -176,6 +185,15 @@ class ParticipantTab:
         if hasattr(self, "editor"):
             self.editor.stop()
 
+    def show_data_lost(self, why: str) -> None:
+        """The database file is gone or unwritable: a page over everything says that nothing more can
+        be saved and asks for the experimenter (shown once; the tab stays, nothing is confirmed)."""
+        with self._data_lost_lock:
+            if self._data_lost_page is None:
+                self._data_lost_page = NoticePage(
+                    self.client.gui, ui_labels.DATA_NOT_SAVED, wording.data_not_saved(why)
+                )
+
     def _arm_lost(self) -> None:
         """The arm's process died: this tab ends with a page saying so; a reload signs in and resumes
         (every confirmed action is in the database; only a pending demonstration is gone)."""
@@ -196,7 +214,11 @@ class ParticipantTab:
             participant = self._claim(text)
             try:
                 session = TeachingSession.open(
-                    self.db_path, participant, mode="free" if free_play else None, executor=self.actions.execute_on_arm
+                    self.db_path,
+                    participant,
+                    mode="free" if free_play else None,
+                    executor=self.actions.execute_on_arm,
+                    create=False,  # the server made the file at start: a missing one is a fault, not a new study
                 )
             except BaseException:
                 self.sessions.release(self.client.client_id)
@@ -221,7 +243,12 @@ class ParticipantTab:
             rate=lambda plan_id, answers: self.submit(self.actions.rate_all, plan_id, answers),
             submit_tlx=lambda values: self.submit(self.actions.submit_tlx, values),
         )
-        self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
+        self.editor = SceneEditor(
+            self.client.scene,
+            self.actions.preview_context,
+            self.actions.commit_context,
+            refuse=lambda why: self.panel.set_status(ui_labels.refused("Scene edit", why)),
+        )
         self._wire()
         self.refresh()
         return wording.joined(ui_labels.signed_in(session.participant), wording.what_now(self.state))
@@ -234,7 +261,7 @@ class ParticipantTab:
 
         participant = check_participant_id(text)
         if self.require_created and not self.experimenter:
-            store = Store.open(self.db_path)
+            store = Store.open(self.db_path, create=False)
             try:
                 if not is_known(store, participant):
                     raise NotCreatedError(ui_labels.not_created(participant))
@@ -328,9 +355,10 @@ class ParticipantTab:
             self.executed_trace.append(snap.tcp)
         if self._ticks % TRACE_EVERY == 0:
             if self.arm.recording:
-                self.traces.show_trace("demo", self.arm.recorded_points())
+                self.traces.extend_trace("demo", self.arm.recorded_points())
+                self.actions.stop_if_too_long(self.max_recording_s)
             elif snap.executing:
-                self.traces.show_trace("executed", np.array(self.executed_trace))
+                self.traces.extend_trace("executed", np.array(self.executed_trace))
 
     async def _on_handle(self, event: viser.TransformControlsEvent) -> None:
         """Gizmo drags (≈ 20 Hz, in order on the event loop): move the hand target, wake the loop."""
@@ -338,8 +366,10 @@ class ParticipantTab:
             self._dragging = True
             if self.arm.mode == "hold":
                 self.arm.begin_drag("kinesthetic")  # outside a demonstration the arm can still be felt
-        self.arm.set_hand_target(np.asarray(event.target.position, dtype=float))
-        self.live.wake()
+        target = np.asarray(event.target.position, dtype=float)
+        if target.shape == (3,) and np.all(np.isfinite(target)):  # a forged NaN or inf pose is dropped
+            self.arm.set_hand_target(target)  # a finite one is clamped into the workspace there
+            self.live.wake()
         if event.phase == "end":
             self._dragging = False
             if not self.arm.recording and self.arm.mode == "kinesthetic":

@@ -1,4 +1,4 @@
-"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database, capacity.
+"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database, capacities.
 
 Kept apart from the server so the command line can show them in ``--help`` without importing viser.
 """
@@ -14,6 +14,9 @@ DEFAULT_SCENARIO = "scenario-1"
 # Signed in at once: at 8 the web server and the arms' processes took 1.2 of this 2-core machine's
 # cores (README, "Many participants at once"); the load bench (app.bench.load) checks what they feel.
 DEFAULT_MAX_PARTICIPANTS = 8
+# Websockets open at once: the seats' tabs, the experimenter's and reloads in flight with room to
+# spare; beyond it a flood of sockets is refused at the handshake instead of costing the server.
+DEFAULT_MAX_CONNECTIONS = 64
 
 
 def default_db_path() -> Path:

@@ -14,6 +14,7 @@ import os
 import threading
 import traceback
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
 
 import viser
@@ -27,8 +28,15 @@ from app.web.arm_process import start_fork_server
 from app.web.browser_arm import IN_PROCESS_DEFAULT
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
-from app.web.defaults import DEFAULT_HOST, DEFAULT_MAX_PARTICIPANTS, DEFAULT_PORT, DEFAULT_SCENARIO
+from app.web.defaults import (
+    DEFAULT_HOST,
+    DEFAULT_MAX_CONNECTIONS,
+    DEFAULT_MAX_PARTICIPANTS,
+    DEFAULT_PORT,
+    DEFAULT_SCENARIO,
+)
 from app.web.exceptions import ServerConfigError
+from app.web.guard import guarded_viser, parse_origin
 from app.web.gui.study_pages import refused_link_page
 from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
@@ -47,6 +55,9 @@ class TeachingServer:
     ``require_created_ids`` lets participants sign in only with IDs the experimenter created;
     ``max_participants`` bounds how many are signed in at once (a sign-in beyond it gets the "full" page).
     ``robot`` is ``"sim"`` (each tab its simulated Panda) or ``"franka:HOST"`` (one real arm).
+    ``allow_origins`` are the pages' origins besides the server's own that may connect (a reverse
+    proxy's, e.g. ``https://study.lab.example``); ``max_connections`` bounds the websockets open at
+    once (:mod:`app.web.guard`: :attr:`guard` counts them, :attr:`gate` drops the messages the study does not use).
 
     Example:
         >>> import contextlib, io
@@ -70,11 +81,17 @@ class TeachingServer:
         require_created_ids: bool = False,
         max_participants: int | None = DEFAULT_MAX_PARTICIPANTS,
         robot: str = "sim",
+        allow_origins: Sequence[str] = (),
+        max_connections: int = DEFAULT_MAX_CONNECTIONS,
     ) -> None:
         if max_participants is not None and (isinstance(max_participants, bool) or max_participants < 1):
             raise ServerConfigError(f"max_participants: must be a positive integer or None, got {max_participants!r}")
         if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
             raise ServerConfigError(f"port: must be an integer between 0 and 65535, got {port!r}")
+        if isinstance(max_connections, bool) or not isinstance(max_connections, int) or max_connections < 1:
+            raise ServerConfigError(f"max_connections: must be a positive integer, got {max_connections!r}")
+        for origin in allow_origins:
+            parse_origin(origin)  # a malformed origin fails here, before the port opens
         self.experimenter_token = new_token() if experimenter_token is None else check_token(experimenter_token)
         self.require_created_ids = require_created_ids
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
@@ -89,7 +106,9 @@ class TeachingServer:
         self.desks: dict[int, ExperimenterDesk] = {}
         self._lock = threading.Lock()
         self.host = host
-        self.viser = viser.ViserServer(host=host, port=port, label="prefteach", verbose=verbose)
+        self.viser, self.guard, self.gate = guarded_viser(
+            host, port, allow_origins=allow_origins, max_connections=max_connections, label="prefteach", verbose=verbose
+        )
         self.viser.gui.configure_theme(control_width="large", show_share_button=False)
         position, look_at = camera_pose(load_scenario(scenario))
         self.viser.initial_camera.position = tuple(position)
@@ -99,6 +118,7 @@ class TeachingServer:
         )
         self.viser.on_client_connect(self._connected)
         self.viser.on_client_disconnect(self._disconnected)
+        self.guard.open_doors()  # tabs connect only now that their connect callback is in place
         # a process's first plan builds the planner's CasADi functions (0.1–0.4 s): now, not at the first Learn
         self.warmed_up = threading.Event()
         threading.Thread(target=self._warm_up, name="planner-warm-up", daemon=True).start()

@@ -17,6 +17,7 @@ HELP = (
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from app.web.defaults import (
         DEFAULT_HOST,
+        DEFAULT_MAX_CONNECTIONS,
         DEFAULT_MAX_PARTICIPANTS,
         DEFAULT_PORT,
         DEFAULT_SCENARIO,
@@ -57,12 +58,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help=f"at most N signed in at once; beyond it a sign-in gets 'The study server is full' (default "
         f"{DEFAULT_MAX_PARTICIPANTS}: 8 took 1.2 of a 2-core machine's cores, see the README)",
     )
+    parser.add_argument(
+        "--max-connections",
+        type=int,
+        default=DEFAULT_MAX_CONNECTIONS,
+        metavar="N",
+        help=f"at most N websockets (tabs) open at once, signed in or not; beyond it a connection is refused "
+        f"at the handshake (default {DEFAULT_MAX_CONNECTIONS})",
+    )
+    parser.add_argument(
+        "--allow-origin",
+        action="append",
+        default=[],
+        metavar="ORIGIN",
+        help="a page origin besides the server's own whose tabs may connect, e.g. https://study.lab.example "
+        "for a reverse proxy (repeatable; see docs/security.md)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     from app.web.access import check_token
     from app.web.defaults import default_db_path
     from app.web.exceptions import ServerConfigError
+    from app.web.guard import OriginError, parse_origin
     from app.web.server import TeachingServer
     from planner import load_scenario
     from robot.connect import parse_robot
@@ -71,6 +89,13 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--port: must be between 0 and 65535, got {args.port}")
     if args.max_participants < 1:
         raise CommandError(f"--max-participants: must be at least 1, got {args.max_participants}")
+    if args.max_connections < 1:
+        raise CommandError(f"--max-connections: must be at least 1, got {args.max_connections}")
+    for origin in args.allow_origin:
+        try:
+            parse_origin(origin)
+        except OriginError as exc:
+            raise CommandError(f"--allow-origin: {exc}") from None
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
     parse_robot(args.robot)  # a malformed --robot ends here, before anything connects
     db = args.db or str(default_db_path())
@@ -91,6 +116,8 @@ def run(args: argparse.Namespace) -> int:
             require_created_ids=args.require_created_ids,
             max_participants=args.max_participants,
             robot=args.robot,
+            allow_origins=args.allow_origin,
+            max_connections=args.max_connections,
         )
     except OSError as exc:
         raise CommandError(f"cannot serve on {args.host}:{args.port}: {exc.strerror or exc}") from None

@@ -272,7 +272,11 @@ class TeachingSession:
                     records.insert_likert(conn, p, plan_id, statement, value, now)
                 return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if last else {}
 
-            self._commit(p, work, ("rate", {"plan_id": plan_id, "ratings": values}))
+            detail: dict[str, Any] = {"plan_id": plan_id, "ratings": values}
+            if len(values) == 1:  # one answer keeps the event's single-answer keys (statement, value)
+                statement, value = next(iter(values.items()))
+                detail |= {"statement": statement, "value": value}
+            self._commit(p, work, ("rate", detail))
 
     def submit_tlx(self, answers: Mapping[str, Any]) -> None:
         """Store a NASA-TLX questionnaire: mental, physical, temporal, performance, effort, frustration (0–100)."""

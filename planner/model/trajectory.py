@@ -100,7 +100,8 @@ def arclength_points(trajectory: Trajectory, n: int = N_SAMPLES) -> FloatArray:
     """n positions evenly spaced in arc length along the trajectory's polyline (m; no filtering).
 
     Example:
-        >>> arclength_points(Trajectory(t=[0, 1, 2], x=[[0, 0, 0], [0.1, 0, 0], [0.3, 0, 0]]), 4)[:, 0].round(3).tolist()
+        >>> bent = Trajectory(t=[0, 1, 2], x=[[0, 0, 0], [0.1, 0, 0], [0.3, 0, 0]])
+        >>> arclength_points(bent, 4)[:, 0].round(3).tolist()
         [0.0, 0.1, 0.2, 0.3]
     """
     x = trajectory.x

@@ -62,7 +62,7 @@ class SimulationError(RobotError):
 
 
 class ModelError(RobotError):
-    """The Panda description files (package ``example-robot-data``) are missing or unreadable."""
+    """The Panda description files shipped in ``robot/assets/panda`` are missing or unreadable."""
 
 
 class RobotSpecError(InvalidRobotInputError):

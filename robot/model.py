@@ -1,4 +1,4 @@
-"""The Franka Panda from ``example-robot-data``: asset paths, the yourdfpy URDF and the MuJoCo arm.
+"""The Franka Panda shipped in ``robot/assets/panda``: asset paths, the yourdfpy URDF and the MuJoCo arm.
 
 The same URDF feeds both the browser (yourdfpy → ``viser.extras.ViserUrdf``) and the simulator
 (``mujoco.MjSpec``), so both show the same kinematics. MuJoCo ignores URDF effort limits, so the
@@ -17,7 +17,7 @@ Example:
 
 from __future__ import annotations
 
-import importlib.metadata
+import re
 from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -58,43 +58,51 @@ GRIPPER_ENVELOPE: tuple[tuple[str, float, float, float, float], ...] = (
     ("wrist", 0.104, 0.158, 0.044, 0.088),
 )
 
-_PACKAGE_PREFIX = "package://example-robot-data/"
+# The shipped copy of example-robot-data's panda_description (see its NOTICE); the URDF is unmodified, so
+# its meshes keep their package:// names and are mapped here.
+ASSET_DIR = Path(__file__).resolve().parent / "assets" / "panda"
+_PACKAGE_PREFIX = "package://example-robot-data/robots/panda_description/"
+_MESH_REFERENCE = re.compile(r'filename="([^"]+)"')
 
 
-@lru_cache(maxsize=1)
-def _share_dir() -> Path:
-    try:
-        dist = importlib.metadata.distribution("example-robot-data")
-    except importlib.metadata.PackageNotFoundError:
-        raise ModelError(
-            "the Python package 'example-robot-data' is not installed; run `pip install example-robot-data`"
-        ) from None
-    share = Path(str(dist.locate_file("cmeel.prefix/share/example-robot-data")))
-    if not share.is_dir():
-        raise ModelError(f"example-robot-data is installed but has no share folder at {share}; reinstall it")
-    return share
+def _missing(path: Path) -> ModelError:
+    return ModelError(
+        f"the Panda's file {path} is missing: this prefteach checkout or wheel is incomplete; "
+        "restore robot/assets/panda (git checkout -- robot/assets) or reinstall prefteach"
+    )
+
+
+def _asset(relative: str) -> Path:
+    """The shipped file ``robot/assets/panda/<relative>``, or a ModelError naming it."""
+    path = ASSET_DIR / relative
+    if not path.is_file():
+        raise _missing(path)
+    return path
 
 
 def panda_description_dir() -> Path:
-    """The installed ``panda_description`` folder (urdf/, meshes/visual/*.dae, meshes/collision/*.stl)."""
-    path = _share_dir() / "robots" / "panda_description"
-    if not path.is_dir():
-        raise ModelError(f"example-robot-data has no panda_description at {path}; reinstall it")
-    return path
+    """The shipped Panda folder ``robot/assets/panda`` (urdf/, meshes/visual/*.dae, meshes/collision/*.stl)."""
+    if not ASSET_DIR.is_dir():
+        raise _missing(ASSET_DIR)
+    return ASSET_DIR
 
 
 def panda_urdf_path() -> Path:
-    """Path of ``panda.urdf`` (meshes referenced as ``package://example-robot-data/...``)."""
-    path = panda_description_dir() / "urdf" / "panda.urdf"
-    if not path.is_file():
-        raise ModelError(f"missing {path}; reinstall example-robot-data")
-    return path
+    """Path of ``panda.urdf`` (meshes referenced as ``package://example-robot-data/robots/panda_description/...``)."""
+    panda_description_dir()
+    return _asset("urdf/panda.urdf")
 
 
 def resolve_package_uri(fname: str) -> str:
-    """Map ``package://example-robot-data/<rest>`` to the installed file; other names pass unchanged."""
+    """Map ``package://example-robot-data/robots/panda_description/<rest>`` to the shipped file; others pass unchanged.
+
+    Example:
+        >>> uri = "package://example-robot-data/robots/panda_description/meshes/visual/hand.dae"
+        >>> resolve_package_uri(uri) == str(ASSET_DIR / "meshes/visual/hand.dae")
+        True
+    """
     if fname.startswith(_PACKAGE_PREFIX):  # parameter name fixed by yourdfpy (it calls fname=...)
-        return str(_share_dir() / fname[len(_PACKAGE_PREFIX) :])
+        return str(_asset(fname[len(_PACKAGE_PREFIX) :]))
     return fname
 
 
@@ -116,7 +124,7 @@ def load_panda_urdf(load_meshes: bool = True) -> yourdfpy.URDF:  # import kept l
 @lru_cache(maxsize=1)
 def _urdf_text_for_mujoco() -> str:
     # strippath is off for URDF import here, so meshdir alone does not help: rewrite each path.
-    return panda_urdf_path().read_text().replace(_PACKAGE_PREFIX, str(_share_dir()) + "/")
+    return _MESH_REFERENCE.sub(lambda m: f'filename="{resolve_package_uri(m.group(1))}"', panda_urdf_path().read_text())
 
 
 def panda_spec() -> mujoco.MjSpec:

@@ -1,29 +1,60 @@
-"""The Panda model: assets found through the installed package, MuJoCo and yourdfpy agree."""
+"""The Panda model: assets shipped in robot/assets/panda, MuJoCo and yourdfpy agree."""
 
 from __future__ import annotations
 
-import importlib.metadata
+from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 
+import robot.model
+from robot.exceptions import ModelError
 from robot.model import (
     HOME_Q,
     JOINT_NAMES,
     TORQUE_LIMITS,
     load_panda_urdf,
     panda_description_dir,
+    panda_spec,
     panda_urdf_path,
+    resolve_package_uri,
 )
 from robot.scene import build_model, build_scene
 
 
-def test_assets_come_from_the_installed_distribution():
-    dist = importlib.metadata.distribution("example-robot-data")
-    root = dist.locate_file("")
-    assert panda_description_dir().is_relative_to(root)
-    assert panda_urdf_path().name == "panda.urdf" and panda_urdf_path().is_file()
+def test_assets_come_from_the_shipped_folder():
+    shipped = Path(robot.model.__file__).parent / "assets" / "panda"
+    assert panda_description_dir() == shipped.resolve()
+    assert panda_urdf_path() == shipped.resolve() / "urdf" / "panda.urdf" and panda_urdf_path().is_file()
+    for name in ("LICENSE", "NOTICE"):
+        assert (shipped / name).is_file(), name
+    assert "Apache License" in (shipped / "LICENSE").read_text()
+
+
+def test_a_missing_mesh_names_the_file_and_says_the_install_is_incomplete(tmp_path, monkeypatch):
+    # a copy of the folder without one collision mesh
+    for path in panda_description_dir().rglob("*"):
+        if path.is_file() and path.name != "link3.stl":
+            target = tmp_path / path.relative_to(panda_description_dir())
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_bytes(path.read_bytes())
+    monkeypatch.setattr(robot.model, "ASSET_DIR", tmp_path)
+    robot.model._urdf_text_for_mujoco.cache_clear()
+    try:
+        with pytest.raises(ModelError, match=r"collision/link3\.stl is missing: this prefteach checkout or wheel"):
+            panda_spec()
+        uri = "package://example-robot-data/robots/panda_description/meshes/collision/link3.stl"
+        with pytest.raises(ModelError, match="incomplete"):
+            resolve_package_uri(uri)
+    finally:
+        robot.model._urdf_text_for_mujoco.cache_clear()
+
+
+def test_a_missing_asset_folder_is_a_model_error(tmp_path, monkeypatch):
+    monkeypatch.setattr(robot.model, "ASSET_DIR", tmp_path / "panda")
+    with pytest.raises(ModelError, match="panda is missing"):
+        panda_urdf_path()
 
 
 def test_mujoco_model_has_torque_motors_with_panda_limits(scenario1):

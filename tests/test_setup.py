@@ -84,7 +84,7 @@ def test_serve_installs_the_app_only_and_test_adds_the_test_extra_once(tmp_path)
     log = _fake_venv(checkout)
 
     first = _setup(checkout)
-    assert first.returncode == 0, first.stderr
+    assert first.returncode == 0 and "No such file" not in first.stderr, first.stderr
     assert log.read_text().splitlines() == ["-m pip install -q -e ."]
     assert "setup: installing the app's packages into .venv" in first.stderr
 
@@ -103,3 +103,12 @@ def test_serve_installs_the_app_only_and_test_adds_the_test_extra_once(tmp_path)
     changed = _setup(checkout)  # a changed pyproject reinstalls what was there, test extra included
     assert changed.returncode == 0
     assert log.read_text().splitlines() == ["-m pip install -q -e .", "-m pip install -q -e .[test]"]
+
+
+def test_an_older_setup_s_empty_stamp_means_install_again(tmp_path):
+    checkout = _checkout(tmp_path)
+    log = _fake_venv(checkout)
+    (checkout / ".venv" / ".prefteach-installed").touch()
+    result = _setup(checkout)
+    assert result.returncode == 0, result.stderr
+    assert log.read_text().splitlines() == ["-m pip install -q -e ."] and "No such file" not in result.stderr

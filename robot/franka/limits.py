@@ -4,8 +4,8 @@ The two arms share their kinematics (the same Denavit–Hartenberg parameters, s
 Panda's gripper-down IK and :data:`planner.model.reach.GRIPPER_DOWN_REACH` apply to both), but their
 joint ranges differ: the FR3's joint 6 starts at 0.5445 rad (the Panda's at −0.0175), its joint 4
 stops at −0.1518 rad (Panda −0.0698), and joints 1, 3, 5, 7 have other ranges. Values in rad, from
-Franka's datasheets (FR3: as franky-sim 1.0.4's ``fr3.xml``; Panda: as ``example-robot-data``'s
-URDF). Torque limits (Nm) are the same: 87 for joints 1–4, 12 for 5–7. Cartesian limits: 1.7 m/s
+Franka's datasheets (FR3: as franky-sim 1.0.4's ``fr3.xml``; Panda: as the shipped
+``robot/assets/panda`` URDF). Torque limits (Nm) are the same: 87 for joints 1–4, 12 for 5–7. Cartesian limits: 1.7 m/s
 and 13 m/s² for both (franky reports its own as ``translation_velocity_limit.max``).
 
 Example:

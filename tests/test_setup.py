@@ -12,6 +12,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -50,27 +52,25 @@ def test_a_missing_interpreter_is_one_line_that_says_what_to_install(tmp_path):
     assert result.stderr.splitlines()[-1].startswith("setup: no '") and "Python 3.11 or newer" in result.stderr
 
 
-def test_an_old_python_is_refused_before_anything_is_created(tmp_path):
-    checkout = _checkout(tmp_path)
-    old = _executable(
-        tmp_path / "python3.9",
-        f"#!/bin/sh\nexec {sys.executable} -c 'import sys; sys.version_info = (3, 9, 18); exec(sys.argv[1])' \"$2\"\n",
-    )
-    result = _setup(checkout, python=str(old))
-    assert result.returncode == 1 and "is Python 3.9; prefteach needs 3.11 or newer" in result.stderr
-    assert not (checkout / ".venv").exists()
+# stand-in interpreters: one that says it is 3.9, one whose ensurepip is missing (Debian without python3-venv)
+_REFUSED = {
+    "old": (
+        f"exec {sys.executable} -c 'import sys; sys.version_info = (3, 9, 18); exec(sys.argv[1])' \"$2\"",
+        "is Python 3.9; prefteach needs 3.11 or newer",
+    ),
+    "no-ensurepip": (
+        f'case "$*" in *ensurepip*) exit 1;; esac; exec {sys.executable} "$@"',
+        "no working venv module (ensurepip is missing): on Debian/Ubuntu install python3-venv",
+    ),
+}
 
 
-def test_a_python_without_ensurepip_names_python3_venv(tmp_path):
+@pytest.mark.parametrize("kind", _REFUSED)
+def test_an_unfit_python_is_refused_in_one_line_before_anything_is_created(tmp_path, kind):
+    body, says = _REFUSED[kind]
     checkout = _checkout(tmp_path)
-    no_venv = _executable(
-        tmp_path / "python3",
-        f'#!/bin/sh\ncase "$*" in *ensurepip*) exit 1;; esac\nexec {sys.executable} "$@"\n',
-    )
-    result = _setup(checkout, python=str(no_venv))
-    assert result.returncode == 1
-    last = result.stderr.splitlines()[-1]
-    assert "no working venv module" in last and "python3-venv" in last
+    result = _setup(checkout, python=str(_executable(tmp_path / "python3", f"#!/bin/sh\n{body}\n")))
+    assert result.returncode == 1 and says in result.stderr.splitlines()[-1], result.stderr
     assert not (checkout / ".venv").exists()
 
 

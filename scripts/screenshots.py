@@ -32,6 +32,13 @@ def _row(page, label: str):
     return page.locator("div.mantine-Flex-root", has=page.locator("label", has_text=label)).first
 
 
+def _new_page(browser):
+    """A page in a context of its own (as ``browser.new_page``), whose every wait, click and shot has WAIT_MS."""
+    context = browser.new_context(viewport=VIEWPORT)
+    context.set_default_timeout(WAIT_MS)  # software WebGL on a busy machine: 30 s was seen to run out
+    return context.new_page()
+
+
 def _wait_status(page, label: str, starts: str) -> None:
     page.wait_for_function(
         "([label, starts]) => [...document.querySelectorAll('label')].some((l) => l.textContent === label"
@@ -82,7 +89,7 @@ def take(out: Path) -> list[Path]:
                     page.screenshot(path=str(path))
                     shots.append(path)
 
-                page = browser.new_page(viewport=VIEWPORT)
+                page = _new_page(browser)
                 page.goto(server.url)
                 _row(page, ui_labels.PARTICIPANT_ID).locator("input").fill("P01", timeout=WAIT_MS)
                 shot(page, "1-sign-in.png")
@@ -92,7 +99,7 @@ def take(out: Path) -> list[Path]:
                 _wait_status(page, ui_labels.STATUS, "Step 1 of 13 done")
                 shot(page, "2-step.png")  # P01's tab stays open: the dashboard shows it as open
 
-                likert = browser.new_page(viewport=VIEWPORT)
+                likert = _new_page(browser)
                 likert.goto(server.url)
                 _row(likert, ui_labels.PARTICIPANT_ID).locator("input").fill("P02", timeout=WAIT_MS)
                 likert.get_by_role("button", name=ui_labels.SIGN_IN).click()
@@ -104,7 +111,7 @@ def take(out: Path) -> list[Path]:
                 shot(likert, "3-likert.png")
                 likert.close()
 
-                desk = browser.new_page(viewport=VIEWPORT)
+                desk = _new_page(browser)
                 desk.goto(server.experimenter_url)
                 _row(desk, ui_labels.NEW_IDS_COUNT).locator("input").fill("3", timeout=WAIT_MS)
                 desk.get_by_role("button", name=ui_labels.CREATE_IDS).click(timeout=WAIT_MS)

@@ -14,22 +14,34 @@ import os
 import threading
 import traceback
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
 
 import viser
 
 import planner
 from app import ui_labels
-from app.domain.store import Store
+from app.domain.exceptions import StoreFileLostError
+from app.domain.private_files import make_private_folders
+from app.domain.recording_limits import MAX_RECORDING_S
+from app.domain.store import FILE_CHECK_INTERVAL_S, Store
+from app.web import wording
 from app.web.access import check_token, new_token, opening_path, role_of
 from app.web.arm_factory import ArmFactory, sim_arms
 from app.web.arm_process import start_fork_server
 from app.web.browser_arm import IN_PROCESS_DEFAULT
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
-from app.web.defaults import DEFAULT_HOST, DEFAULT_MAX_PARTICIPANTS, DEFAULT_PORT, DEFAULT_SCENARIO
+from app.web.defaults import (
+    DEFAULT_HOST,
+    DEFAULT_MAX_CONNECTIONS,
+    DEFAULT_MAX_PARTICIPANTS,
+    DEFAULT_PORT,
+    DEFAULT_SCENARIO,
+)
 from app.web.exceptions import ServerConfigError
-from app.web.gui.study_pages import refused_link_page
+from app.web.guard import guarded_viser, parse_origin
+from app.web.gui.study_pages import NoticePage, refused_link_page
 from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
 from planner import load_scenario
@@ -47,6 +59,10 @@ class TeachingServer:
     ``require_created_ids`` lets participants sign in only with IDs the experimenter created;
     ``max_participants`` bounds how many are signed in at once (a sign-in beyond it gets the "full" page).
     ``robot`` is ``"sim"`` (each tab its simulated Panda) or ``"franka:HOST"`` (one real arm).
+    ``max_recording_s`` is when a demonstration stops by itself (tests shorten it).
+    ``allow_origins`` are the pages' origins besides the server's own that may connect (a reverse
+    proxy's, e.g. ``https://study.lab.example``); ``max_connections`` bounds the websockets open at
+    once (:mod:`app.web.guard`: :attr:`guard` counts them, :attr:`gate` drops the messages the study does not use).
 
     Example:
         >>> import contextlib, io
@@ -70,17 +86,29 @@ class TeachingServer:
         require_created_ids: bool = False,
         max_participants: int | None = DEFAULT_MAX_PARTICIPANTS,
         robot: str = "sim",
+        max_recording_s: float = MAX_RECORDING_S,
+        allow_origins: Sequence[str] = (),
+        max_connections: int = DEFAULT_MAX_CONNECTIONS,
     ) -> None:
         if max_participants is not None and (isinstance(max_participants, bool) or max_participants < 1):
             raise ServerConfigError(f"max_participants: must be a positive integer or None, got {max_participants!r}")
         if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
             raise ServerConfigError(f"port: must be an integer between 0 and 65535, got {port!r}")
+        if isinstance(max_connections, bool) or not isinstance(max_connections, int) or max_connections < 1:
+            raise ServerConfigError(f"max_connections: must be a positive integer, got {max_connections!r}")
+        for origin in allow_origins:
+            parse_origin(origin)  # a malformed origin fails here, before the port opens
         self.experimenter_token = new_token() if experimenter_token is None else check_token(experimenter_token)
         self.require_created_ids = require_created_ids
+        self.max_recording_s = max_recording_s
         load_scenario(scenario)  # an unknown scenario fails here, before the port opens
         self.db_path = str(db_path)
-        Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
-        Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
+        make_private_folders(Path(self.db_path).parent)  # a folder made here is 0700; an existing one is left
+        # Opened now: a wrong or newer database fails before the port opens; kept open, it is the file every
+        # page's data goes to, watched for a deletion or replacement (_watch_file) that no commit may miss.
+        self._file = Store.open(self.db_path)
+        self.data_lost: str | None = None  # why nothing can be saved any more, once the file is lost
+        self._stopped = threading.Event()
         self.arms = _arms(robot)  # a real arm is connected now: an unreachable one fails before the port opens
         # simulated arms step in processes of their own; a real arm's state streams into this one
         self._arm_processes = not IN_PROCESS_DEFAULT and self.arms.robot == "sim"
@@ -89,7 +117,9 @@ class TeachingServer:
         self.desks: dict[int, ExperimenterDesk] = {}
         self._lock = threading.Lock()
         self.host = host
-        self.viser = viser.ViserServer(host=host, port=port, label="prefteach", verbose=verbose)
+        self.viser, self.guard, self.gate = guarded_viser(
+            host, port, allow_origins=allow_origins, max_connections=max_connections, label="prefteach", verbose=verbose
+        )
         self.viser.gui.configure_theme(control_width="large", show_share_button=False)
         position, look_at = camera_pose(load_scenario(scenario))
         self.viser.initial_camera.position = tuple(position)
@@ -99,9 +129,25 @@ class TeachingServer:
         )
         self.viser.on_client_connect(self._connected)
         self.viser.on_client_disconnect(self._disconnected)
+        self.guard.open_doors()  # tabs connect only now that their connect callback is in place
         # a process's first plan builds the planner's CasADi functions (0.1–0.4 s): now, not at the first Learn
         self.warmed_up = threading.Event()
         threading.Thread(target=self._warm_up, name="planner-warm-up", daemon=True).start()
+        threading.Thread(target=self._watch_file, name="prefteach-db-watch", daemon=True).start()
+
+    def _watch_file(self) -> None:
+        """Every FILE_CHECK_INTERVAL_S: if the database file is gone, replaced or unwritable, every
+        tab (the dashboard's too) gets the page saying nothing more can be saved (the store logs it)."""
+        while not self._stopped.wait(FILE_CHECK_INTERVAL_S):
+            problem = self._file.file_problem()
+            if problem is None:
+                continue
+            self.data_lost = str(StoreFileLostError(self.db_path, problem))
+            with self._lock:
+                tabs = list(self.participants.values())
+            for tab in tabs:
+                tab.show_data_lost(self.data_lost)
+            return
 
     def _warm_up(self) -> None:
         try:
@@ -132,6 +178,9 @@ class TeachingServer:
         if role == "refused":
             refused_link_page(client.gui)
             return
+        if self.data_lost is not None:  # no sign-in may start on a lost file: the page says why
+            NoticePage(client.gui, ui_labels.DATA_NOT_SAVED, wording.data_not_saved(self.data_lost))
+            return
         desk: ExperimenterDesk | None = None
         try:
             if role == "experimenter":
@@ -145,6 +194,7 @@ class TeachingServer:
                 require_created=self.require_created_ids,
                 container=desk.free_play_tab if desk is not None else None,
                 arms=self.arms,
+                max_recording_s=self.max_recording_s,
             )
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
             traceback.print_exc()
@@ -192,6 +242,8 @@ class TeachingServer:
         for desk in desks:
             desk.close()
         self.arms.close()
+        self._stopped.set()
+        self._file.close()
         self.viser.stop()
 
 

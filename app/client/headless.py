@@ -35,7 +35,7 @@ from app.client.gizmo import BROWSER_DRAG_RATE_HZ, drag_gizmo, settle
 from app.client.lookups import answered, button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
 from app.client.mirror import Mirror
 from app.client.page import Page
-from planner.trajectory import Trajectory
+from planner.model import Trajectory
 
 
 class HeadlessClient(Page):
@@ -257,8 +257,9 @@ class HeadlessClient(Page):
     # -- questionnaires ----------------------------------------------------------------------
     def rate(self, statement: str, value: int) -> dict[str, Any]:
         """Answer one Likert item on the open page; presses "Next" once every item is answered."""
-        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 7:
-            raise ScriptError("rate.value", f"must be an integer 1..7, got {value!r}")
+        lo, hi = ui_labels.LIKERT_MIN, ui_labels.LIKERT_MAX
+        if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+            raise ScriptError("rate.value", f"must be an integer {lo}..{hi}, got {value!r}")
         conn = self._conn()
         conn.wait_for(likert_items, f"a Likert page (to rate {statement!r})")
         group = conn.read(lambda m: first_shown(m, likert_matcher(statement), "ButtonGroup"))
@@ -276,7 +277,7 @@ class HeadlessClient(Page):
         return {"statement": statement, "value": value, "page_submitted": page_done}
 
     def rate_all(self, answers: dict[str, int]) -> dict[str, Any]:
-        """Answer every item of the open Likert page (``statement -> 1..7``)."""
+        """Answer every item of the open Likert page (``statement -> LIKERT_MIN..LIKERT_MAX``)."""
         return {"answers": [self.rate(s, v) for s, v in answers.items()]}
 
     def pending_statements(self) -> list[str]:

@@ -161,7 +161,7 @@ def _reproduce(cfg: dict[str, Any]) -> list[str]:
 
 def _participants(people: list[dict[str, Any]]) -> list[str]:
     return [
-        "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
+        "Participants demonstrate through `planner.synthetic.demonstrators` (five-via-point splines with a human-like "
         "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",
         "",
         "| participant | exp. 1: side, height, clearance, speed style "

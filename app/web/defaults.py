@@ -1,4 +1,4 @@
-"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database, capacity,
+"""What ``prefteach serve`` uses when it is not told otherwise: address, port, scene, database, capacities,
 execution speeds.
 
 Kept apart from the server so the command line can show them in ``--help`` without importing viser.
@@ -18,6 +18,9 @@ DEFAULT_SCENARIO = "scenario-1"
 # Signed in at once: the most a 2-core machine serves at full speed, by what the web server and the
 # arms' processes use (`prefteach bench --only app`, key `client.load`, its `cpu` and `targets`).
 DEFAULT_MAX_PARTICIPANTS = 8
+# Websockets open at once: the seats' tabs, the experimenter's and reloads in flight with room to
+# spare; beyond it a flood of sockets is refused at the handshake instead of costing the server.
+DEFAULT_MAX_CONNECTIONS = 64
 
 
 def default_db_path() -> Path:

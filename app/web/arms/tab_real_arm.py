@@ -35,6 +35,7 @@ from app.web.arms.factory import ArmFactory
 from app.web.arms.shared_real_arm import SharedRealArm
 from app.web.arms.sim_arm import clamp_to_workspace
 from app.web.arms.tab_arm import ArmSnapshot, TabArmBase
+from app.web.defaults import EXECUTION_SPEEDS
 from app.web.exceptions import ActionNotPossibleError
 from app.web.gui.arm_panel import ArmPanel
 from planner import Context, Trajectory
@@ -42,7 +43,7 @@ from robot.franka.approach import AT_START_M
 from robot.model import FINGER_OPENING_M
 
 TELEOP_SPEED_M_S = 0.25  # the gizmo's virtual hand moves at most this fast: the arm follows slowly
-REAL_ARM_SPEEDS = ("1×",)  # a real arm runs its plan at real time only
+REAL_ARM_SPEEDS = EXECUTION_SPEEDS[:1]  # a real arm runs its plan at real time ("1×") only
 
 
 def step_toward(point: np.ndarray, target: np.ndarray, dt: float, speed: float = TELEOP_SPEED_M_S) -> np.ndarray:

@@ -1,7 +1,7 @@
 """Running a package's docstring examples: every module is searched, none may be skipped.
 
-Used by tests/planner/test_docs.py, tests/robot/test_docs.py and tests/app/test_examples.py, so an
-example added anywhere is run, and an example marked to be skipped (one nobody checks) fails.
+Used by tests/test_docs.py (planner, robot) and tests/app/test_examples.py (app), so an example
+added anywhere is run, and an example marked to be skipped (one nobody checks) fails.
 """
 
 from __future__ import annotations

@@ -18,6 +18,7 @@ def test_docstring_examples(name):
     assert result.attempted > 0 and result.failed == 0, f"{result.failed} example(s) failed in {name}"
 
 
-@pytest.mark.parametrize("name", MODULES)
-def test_no_example_is_skipped(name):
-    assert not skips_an_example(name)
+@pytest.mark.parametrize("package", [planner, robot], ids=lambda package: package.__name__)
+def test_no_example_is_skipped(package):
+    skipping = [name for name in modules_of(package) if skips_an_example(name)]
+    assert not skipping, f"these modules mark an example to be skipped (run it, or drop it): {skipping}"

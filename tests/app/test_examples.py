@@ -38,13 +38,14 @@ def example_globals(tmp_path_factory):
         viser_server.stop()
 
 
-@pytest.mark.parametrize("name", MODULES)
+@pytest.mark.slow  # the fixture starts a viser server and a teaching app
+@pytest.mark.parametrize("name", [name for name in MODULES if has_examples(name)])
 def test_docstring_examples_run(name, example_globals):
     result = run_examples(name, example_globals)
     assert result.failed == 0, f"{result.failed} example(s) failed in {name}"
-    assert result.attempted > 0 or not has_examples(name), f"{name} has examples that were not run"
+    assert result.attempted > 0, f"{name} has examples that were not run"
 
 
-@pytest.mark.parametrize("name", MODULES)
-def test_no_example_is_skipped(name):
-    assert not skips_an_example(name)
+def test_no_example_is_skipped():
+    skipping = [name for name in MODULES if skips_an_example(name)]
+    assert not skipping, f"these modules mark an example to be skipped (run it, or drop it): {skipping}"

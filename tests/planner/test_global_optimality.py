@@ -19,6 +19,8 @@ from planner.path_optimizer import optimize_path
 SPACING = 0.025
 NARROW = json.loads((pathlib.Path(__file__).parent / "data" / "narrow_basins.json").read_text())
 
+pytestmark = pytest.mark.slow  # dense grids over the search region: about two minutes on 2 cores
+
 
 @pytest.mark.parametrize("learner", LEARNERS)
 def test_no_random_case_falls_short_of_the_grid(learner):

@@ -35,6 +35,7 @@ def test_multi_gradient_matches_finite_differences():
     assert np.allclose(np.asarray(grad).ravel(), fd, rtol=1e-5, atol=1e-6)
 
 
+@pytest.mark.slow  # plans two waypoints in every scenario: half a minute on 2 cores
 def test_two_waypoint_plans_are_feasible_and_keep_the_preference():
     person = PRESETS["far-high"]
     rng = np.random.default_rng(0)

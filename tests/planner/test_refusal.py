@@ -61,6 +61,7 @@ def _cli(*args):
     return subprocess.run([sys.executable, "-m", "app.cli.main", *args], capture_output=True, text=True, timeout=300)
 
 
+@pytest.mark.slow  # starts the CLI in subprocesses
 def test_the_cli_plan_and_learn_refuse_with_one_line_and_exit_2(tmp_path):
     context = TRAIN.replace(start=np.array([3.0, 0.0, 0.2]))
     (tmp_path / "c.json").write_text(json.dumps(context.to_dict()))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from planner import Weights, learn, validate_demonstration
 from robot import PandaSim
@@ -19,6 +20,7 @@ def _drag(sim: PandaSim, waypoints: np.ndarray, seconds: float) -> None:
         sim.step(0.05)
 
 
+@pytest.mark.slow  # drags a whole demonstration through the 1 kHz simulation, then learns and plans
 def test_a_dragged_path_demonstration_teaches_the_planner(scenario1):
     sim = PandaSim(scenario1)
     sim.set_mode("kinesthetic")

@@ -21,6 +21,8 @@ from robot.scene import build_scene
 BAND = 0.025  # m outside the model beyond which the IK must fail (1 cm margin + ≤ 1.3 cm scatter)
 SCENARIOS = [load_scenario(f"scenario-{i}") for i in (1, 2, 3)]
 
+pytestmark = pytest.mark.slow  # executes dozens of learned plans on the simulated arm: minutes on 2 cores
+
 
 def test_the_model_is_inside_what_the_ik_reaches_and_tight_around_it():
     ctx = SCENARIOS[0]

@@ -1,9 +1,12 @@
 import subprocess
 import sys
 
+import pytest
+
 from app.cli.main import COMMANDS, build_parser
 
 
+@pytest.mark.slow  # starts the CLI in a subprocess
 def test_cli_output_into_a_closed_pipe_is_quiet():
     # like `prefteach plan ... | head`: the reader is gone before the JSON is written
     proc = subprocess.Popen(
@@ -25,6 +28,7 @@ def test_every_listed_command_is_built():
     assert sorted(choices) == sorted(COMMANDS)
 
 
+@pytest.mark.slow  # starts the CLI in a subprocess
 def test_missing_input_file_is_one_line_and_exit_2(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "app.cli.main", "plan", "--context", str(tmp_path / "nope.json")],

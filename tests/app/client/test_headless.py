@@ -86,6 +86,7 @@ def test_cli_script_prints_each_step_and_names_the_failing_one(url, tmp_path, ca
     assert "step 4 (plan) failed" in err.strip().splitlines()[-1]
 
 
+@pytest.mark.slow  # several simulated participants through the study on a running server
 def test_pilot_runs_concurrent_participants_and_reports_what_was_stored(url, capsys):
     code = main(
         [

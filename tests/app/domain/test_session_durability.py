@@ -69,6 +69,7 @@ def _check_nothing_lost(db: str, participant: str, last: dict, strict: bool) -> 
     return now
 
 
+@pytest.mark.slow  # kills and restarts driver processes
 def test_sigkill_at_any_point_loses_nothing_confirmed_and_resumes(tmp_path):
     db, rng, target = str(tmp_path / "study.db"), random.Random(7), "done"
     confirmations = 0
@@ -94,6 +95,7 @@ def test_sigkill_at_any_point_loses_nothing_confirmed_and_resumes(tmp_path):
     _check_nothing_lost(db, "P1", final.lines[-1], strict=True)
 
 
+@pytest.mark.slow  # two driver processes through the study
 def test_two_participants_in_two_processes_never_see_each_other(tmp_path):
     db = str(tmp_path / "study.db")
     children = {p: Child(db, p, seed, "--until", "e2-scenario-1-ground-truth") for seed, p in enumerate(("A", "B"))}

@@ -13,6 +13,8 @@ from app.domain.session import TeachingSession
 from planner import Context, Weights
 from tests.app.domain.session_driver import FREE, RATING, TLX, run_until, step_once
 
+pytestmark = pytest.mark.slow  # the module's fixture runs a participant through the whole study
+
 
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory):

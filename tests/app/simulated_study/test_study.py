@@ -68,6 +68,7 @@ def test_an_unusable_out_folder_is_refused_before_the_run(tmp_path, capsys):
     assert "out:" in err and "study: 1/" not in err
 
 
+@pytest.mark.slow  # runs experiment 2 twice
 def test_experiment2_is_reproducible_and_the_optimised_path_beats_the_dummies():
     person = make_participants(2, seed=5)[1]
     first, again = run_experiment2(person), run_experiment2(person)
@@ -106,6 +107,7 @@ def test_repeats_are_other_people_with_the_same_three_preferences():
     assert demonstrator(0, 2) == demonstrator(0, 2) != demonstrator(1, 2)
 
 
+@pytest.mark.slow  # runs the comparison twice
 def test_dmp_in_the_comparison_is_reproducible_and_replays_the_demonstrated_slowdown():
     row, again = run_method("dmp", 0, n_random=3), run_method("dmp", 0, n_random=3)
     assert _strip_timings(row) == _strip_timings(again)
@@ -115,6 +117,7 @@ def test_dmp_in_the_comparison_is_reproducible_and_replays_the_demonstrated_slow
     assert all(r["trajectory"] is None and "phase_shift" in r for r in row["scene_sets"]["random"].values())
 
 
+@pytest.mark.slow  # runs a whole simulated study
 def test_study_command_writes_the_report_and_prints_the_contract(tmp_path, capsys):
     out = tmp_path / "study"
     assert (
@@ -196,6 +199,7 @@ def test_the_scenes_docstring_example_runs():
     assert result.attempted > 0 and result.failed == 0
 
 
+@pytest.mark.slow  # runs a whole simulated study
 def test_the_study_bench_times_a_small_study_with_its_targets():
     from app.bench.simulated_study import QUICK, run_benchmarks
     from app.simulated_study.runner import StudyConfig

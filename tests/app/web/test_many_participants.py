@@ -34,6 +34,7 @@ def test_four_participants_at_once_each_record_as_long_as_they_demonstrated(tmp_
     assert figures["distorted"] == 0, figures["duration_error"]  # each within 10 % of the time it was held
 
 
+@pytest.mark.slow  # kills an arm process and waits for the resumed sign-in
 def test_a_killed_arm_process_stops_only_its_participant_who_resumes_by_signing_in_again(server):
     with HeadlessClient(server.url, "K-lost", timeout=60) as lost, HeadlessClient(server.url, "K-other") as other:
         _demonstrate(lost, 1.0)  # confirmed: stored before the page said so

@@ -29,6 +29,7 @@ def _demo() -> Trajectory:
     return demonstrators.PRESETS["far-high"].demonstrate(load_scenario("scenario-1"), np.random.default_rng(1))
 
 
+@pytest.mark.slow  # a whole scenario through the page: demonstrations, learning, execution, ratings
 def test_a_participant_teaches_executes_and_rates_through_the_page(server):
     with HeadlessClient(server.url, "T-flow", timeout=60, speed=2.0) as client:
         assert client.state()["step"] == "familiarisation"

@@ -139,7 +139,7 @@ def test_a_server_can_require_the_ids_the_experimenter_created(tmp_path):
         strict.stop()
 
 
-@pytest.mark.slow  # a participant through experiment 1, then the analysis
+@pytest.mark.slow  # the analysis of a whole study database, its figures drawn, through the dashboard
 def test_the_experimenter_runs_the_analysis_and_downloads_its_report(server):
     with HeadlessClient(server.url, "acc-dora", timeout=60):
         with ExperimenterClient(server.experimenter_url, timeout=120) as desk:

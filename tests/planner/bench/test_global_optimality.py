@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from planner import Context, InvalidInputError, Weights, plan
-from planner.optimise import path_search
 from planner.bench.cases import random_cases
 from planner.bench.optimality import MISS, grid_optimum
 from planner.learning.incremental import LEARNERS
+from planner.optimise import path_search
 from planner.optimise.local_solve import LOCAL_FTOL
 from planner.optimise.path_optimizer import optimize_path
 

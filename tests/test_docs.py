@@ -10,9 +10,13 @@ import robot
 from tests.doctests import has_examples, modules_of, run_examples, skips_an_example
 
 MODULES = modules_of(planner) + modules_of(robot)
+SLOW_EXAMPLES = {"robot.bench"}  # its example runs the robot's quick benchmark
 
 
-@pytest.mark.parametrize("name", [name for name in MODULES if has_examples(name)])
+@pytest.mark.parametrize(
+    "name",
+    [pytest.param(name, marks=[pytest.mark.slow] * (name in SLOW_EXAMPLES)) for name in MODULES if has_examples(name)],
+)
 def test_docstring_examples(name):
     result = run_examples(name)
     assert result.attempted > 0 and result.failed == 0, f"{result.failed} example(s) failed in {name}"

@@ -48,7 +48,7 @@ def import_franky() -> ModuleType:
     except ImportError as exc:  # pragma: no cover - CI installs it through the test extra
         raise BackendUnavailableError(
             f"the Franka backend needs franky ({exc}); install it with pip install 'prefteach[franka]' "
-            "(a Panda needs a franky built for its libfranka: see the README's 'Real arms' section)"
+            "(a Panda needs a franky built for its libfranka: see docs/real-arms.md)"
         ) from exc
     return franky
 
@@ -87,7 +87,7 @@ def connect(host: str, realtime: bool | None = None) -> tuple[Any, str, bool]:
     except franky.IncompatibleVersionException as exc:
         raise ArmConnectionError(
             f"the arm at {host} refuses franky's libfranka ({exc}); install a franky built for the arm's "
-            "robot server version (README, 'Real arms': Panda labs need an older libfranka)"
+            "robot server version (docs/real-arms.md: Panda labs need an older libfranka)"
         ) from exc
     except Exception as exc:  # franky raises NetworkException, RealtimeException, RuntimeError
         raise ArmConnectionError(

@@ -2,7 +2,8 @@
 
 Public API (a contract other tools use): ``Context``, ``Trajectory`` (``N_SAMPLES`` states per plan,
 ``cumulative_arc_length(x)``), ``Weights``, ``plan`` /
-``Plan``, ``learn``, ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
+``Plan``, ``learn``, ``Belief`` / ``Question`` (posterior samples over the weights and the comparison
+question they ask), ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
 ``"velocity"`` or ``"both"``), ``LEARNERS`` (the update rules ``learn`` offers: ``"projected"``,
 the default, and ``"paper"``), ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``NEAR_DISTANCE_M`` (d_c: the near/far split of the
@@ -24,15 +25,17 @@ only what every wing shares: ``arrays``, ``exceptions`` and the private ``_ops``
 
 from planner.arrays import BoolArray, FloatArray, IntArray
 from planner.exceptions import (
+    InvalidBeliefError,
     InvalidContextError,
     InvalidInputError,
+    InvalidQuestionError,
     InvalidTrajectoryError,
     InvalidWeightsError,
     OptimizationError,
     PlannerError,
     UnreachableContextError,
 )
-from planner.learning import LEARNERS, PARTS, coactive_update, learn, validate_demonstration
+from planner.learning import LEARNERS, PARTS, Belief, Question, coactive_update, learn, validate_demonstration
 from planner.model import (
     ARM,
     GRIPPER_DOWN_REACH,
@@ -79,6 +82,8 @@ __all__ = [
     "Plan",
     "plan",
     "learn",
+    "Belief",
+    "Question",
     "coactive_update",
     "PARTS",
     "LEARNERS",
@@ -114,6 +119,8 @@ __all__ = [
     "InvalidContextError",
     "InvalidTrajectoryError",
     "InvalidWeightsError",
+    "InvalidBeliefError",
+    "InvalidQuestionError",
     "OptimizationError",
     "UnreachableContextError",
 ]

@@ -52,6 +52,14 @@ class InvalidWeightsError(InvalidInputError):
     """A weights document has unknown keys, wrong lengths or non-finite values."""
 
 
+class InvalidBeliefError(InvalidInputError):
+    """A belief document (:meth:`planner.Belief.from_dict`) has unknown keys, wrong shapes or non-unit samples."""
+
+
+class InvalidQuestionError(InvalidInputError):
+    """A question document or an answer to it cannot be used (unknown part, answer not a, b or same, ...)."""
+
+
 class OptimizationError(PlannerError):
     """The optimiser found no feasible (collision-free, in-bounds) solution."""
 

@@ -3,14 +3,20 @@
 A demonstration is checked and resampled, then the weights move toward it: the paper's coactive
 update θ ← θ + α(Φ(ξ_demo) − Φ(ξ_robot)) (``learner="paper"``), or the default projected learner,
 which first projects the demonstration onto the trajectory model and keeps a step only if the new
-plan is closer to what was shown. ``PARTS`` says which reward a demonstration teaches.
+plan is closer to what was shown. ``PARTS`` says which reward a demonstration teaches. ``Belief``
+keeps posterior samples of the path and velocity weights instead, asks the comparison ``Question``
+that tells it most and says what it is unsure of.
 """
 
+from planner.learning.belief import Belief
 from planner.learning.incremental import DEFAULT_LEARNER, LEARNERS, check_learner, learn, weight_change
 from planner.learning.preprocess import validate_demonstration
+from planner.learning.questions import Question
 from planner.learning.update_rules import PARTS, coactive_update
 
 __all__ = [
+    "Belief",
+    "Question",
     "DEFAULT_LEARNER",
     "LEARNERS",
     "PARTS",

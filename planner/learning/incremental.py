@@ -4,6 +4,9 @@ Two learners (``learner`` of :func:`learn`, ``--learner`` of ``prefteach learn``
 
 - ``"paper"``: the paper's eq. (5) exactly, once per demonstration
   (:func:`planner.learning.update_rules.coactive_update`, Φ_H the demonstration's own counts).
+- ``"belief"``: the posterior mean of a :class:`planner.learning.belief.Belief` started from the
+  demonstration, at the projected learner's scale; it learns one demonstration on untrained weights
+  (a belief, not weights, carries what further evidence needs: keep a ``Belief`` for that).
 - ``"projected"`` (default, :mod:`planner.learning.projected_learner`): the same step taken against what the
   robot can fly of the demonstration, its projection onto the feasible plans
   (:mod:`planner.learning.projection`). The residual the robot can never close (a clearance below what the
@@ -25,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from planner.exceptions import InvalidInputError
+from planner.learning.belief import Belief
 from planner.learning.preprocess import validate_demonstration
 from planner.learning.projected_learner import projected_learn
 from planner.learning.update_rules import ALPHA, PARTS, check_alpha, check_part, coactive_update
@@ -47,7 +51,7 @@ __all__ = [
 ]
 
 # what stands for the human in the update (module doc); "projected" unless asked for the paper's
-LEARNERS = ("projected", "paper")
+LEARNERS = ("projected", "paper", "belief")
 DEFAULT_LEARNER = "projected"
 
 
@@ -64,8 +68,8 @@ def learn(
 
     ``part`` selects which weights the demonstration teaches: ``"path"`` (positions only),
     ``"velocity"`` (speeds where they were observed) or ``"both"``. ``n_waypoints`` is the path
-    model the robot plans with (see :func:`planner.plan`). ``learner``: ``"projected"`` (default)
-    or ``"paper"`` (module doc); the paper's step is applied once, not iterated to exact feature
+    model the robot plans with (see :func:`planner.plan`). ``learner``: ``"projected"`` (default),
+    ``"paper"`` or ``"belief"`` (module doc); the paper's step is applied once, not iterated to exact feature
     matching (its unattainable residual would grow the weights without bound). Anything else
     raises :class:`planner.InvalidInputError` naming ``learner``.
 
@@ -80,7 +84,7 @@ def learn(
         >>> learn(ctx, demo, learner="coactive")
         Traceback (most recent call last):
         ...
-        planner.exceptions.InvalidInputError: learner: must be one of projected, paper, got 'coactive'
+        planner.exceptions.InvalidInputError: learner: must be one of projected, paper, belief, got 'coactive'
     """
     check_part(part)
     check_alpha(alpha)
@@ -89,6 +93,12 @@ def learn(
     human = validate_demonstration(context, demonstration)
     if learner == "projected":
         return projected_learn(context, human, weights, part, alpha, n_waypoints)
+    if learner == "belief":
+        if np.any(weights.path) or np.any(weights.velocity):
+            raise InvalidInputError(
+                "weights", "the 'belief' learner starts from untrained weights; keep a Belief to add more evidence"
+            )
+        return Belief.from_demonstration(context, demonstration, part, weights.feature_set).weights()
     robot = remembered_plan(context, weights, n_waypoints).trajectory
     h = feature_counts(context, human, weights.feature_set)
     r = feature_counts(context, robot, weights.feature_set)

@@ -34,4 +34,4 @@ def test_an_unknown_learner_is_one_line_naming_the_field(capsys, demo_file):
         main(["learn", "--context", "scenario-1", "--demo", str(demo_file[0]), "--learner", "perceptron"])
     assert info.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["prefteach: error: learner: must be one of projected, paper, got 'perceptron'"]
+    assert err == ["prefteach: error: learner: must be one of projected, paper, belief, got 'perceptron'"]

@@ -12,7 +12,6 @@ import pytest
 from planner import Context, InvalidInputError, Weights, path_search, plan
 from planner.bench.cases import random_cases
 from planner.bench.optimality import MISS, grid_optimum
-from planner.learning.incremental import LEARNERS
 from planner.optimise.local_solve import LOCAL_FTOL
 from planner.optimise.path_optimizer import optimize_path
 
@@ -20,7 +19,8 @@ SPACING = 0.025
 NARROW = json.loads((pathlib.Path(__file__).parent / "data" / "narrow_basins.json").read_text())
 
 
-@pytest.mark.parametrize("learner", LEARNERS)
+# the learners that step trained weights on, as random_cases teaches (the belief learner starts untrained)
+@pytest.mark.parametrize("learner", ["projected", "paper"])
 def test_no_random_case_falls_short_of_the_grid(learner):
     # 24 cases drawn from fixed seeds: random scenes, weights learned from random people by either
     # learner (with the default one, case random-22's optimum is a sliver of the feasible set 6 cm

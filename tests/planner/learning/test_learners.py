@@ -121,7 +121,7 @@ def test_the_paper_learner_is_the_papers_update_rule_and_selectable():
     got = learn(CTX, raw, start, learner="paper", alpha=0.5)
     assert np.allclose(got.path, coactive_update(start, h, r, alpha=0.5).path)
     assert got.to_dict().keys() == learn(CTX, raw).to_dict().keys()  # one JSON shape for both
-    assert set(LEARNERS) == {"projected", "paper"}
+    assert set(LEARNERS) == {"projected", "paper", "belief"}
 
 
 @pytest.mark.parametrize("bad", ["coactive", "", None, 1])

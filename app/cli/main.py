@@ -16,6 +16,8 @@ from collections.abc import Sequence
 COMMANDS: dict[str, str] = {
     "plan": "plan",
     "learn": "learn",
+    "ask": "ask",
+    "tell": "tell",
     "features": "features",
     "bench": "bench",
     "execute": "execute",

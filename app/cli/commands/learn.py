@@ -1,8 +1,9 @@
-"""``prefteach learn``: update the weights from one demonstration (``--learner``: projected or paper)."""
+"""``prefteach learn``: update the weights from one demonstration (``--learner``), optionally start a belief."""
 
 from __future__ import annotations
 
 import argparse
+import json
 
 from app.cli.commands._weights import add_weights_arguments, load_weights
 from app.cli.context_arg import add_context_argument, load_context
@@ -28,6 +29,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         ),
     )
     add_output_arguments(parser, "the new weights", " (feed it back with --weights)")
+    parser.add_argument(
+        "--belief-out",
+        help=(
+            "also start a belief from the demonstration (as from untrained weights of the same feature set) "
+            "and write its JSON here, for prefteach ask / tell"
+        ),
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the belief's sampler (with --belief-out)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -49,5 +58,13 @@ def run(args: argparse.Namespace) -> int:
         f"updated the {args.part} weights ({after.feature_set} features, {args.learner} learner): "
         f"|Δθ| = {weight_change(before, after):.3f}"
     )
+    if args.belief_out:
+        from planner import Belief
+
+        belief = Belief.from_demonstration(
+            context, read_json(args.demo, "demonstration"), args.part, after.feature_set, args.seed
+        )
+        with open(args.belief_out, "w", encoding="utf-8") as fh:
+            json.dump(belief.to_dict(), fh)
     write_output(after.to_dict(), as_json=args.json, out=args.out, summary=summary if args.out else None)
     return 0

@@ -24,6 +24,8 @@
   (planner.model.tool.TOOL, not just the TCP) and of the forearm boxes (planner.model.arm.ARM) from the
   obstacle, and the least gripper-down reach margin (planner.model.reach; < 0 would be refused by the
   arm, beyond its 1 cm margin) — for both feature sets.
+- ``questions``: comparison questions after one demonstration (:mod:`planner.bench.questions`):
+  information gain vs random vs none, poor first demonstrations repaired, question latency.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from planner import metrics
 from planner.bench.cases import BenchCase, random_cases, study_cases
 from planner.bench.corrections import run_corrections
 from planner.bench.optimality import MISS, REFERENCE_SPACING, grid_optimum
+from planner.bench.questions import run_questions
 from planner.learning.incremental import DEFAULT_LEARNER, learn
 from planner.model.arm import ARM
 from planner.model.context import Context, load_scenario, scenario_names
@@ -92,6 +95,8 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
         }
     _log("planner: corrections (10 fresh demonstrations per synthetic person, both learners)")
     out["corrections"] = run_corrections(quick)
+    _log("planner: questions (a belief asks after one demonstration; information gain, random, none)")
+    out["questions"] = run_questions(quick)
     planning, optimal = out["planning"], out["global_optimality"]
     out["summary"] = {
         "plan_median_ms": out["plan_ms"]["rbf"]["median"],
@@ -119,6 +124,8 @@ def run_benchmarks(quick: bool = False) -> dict[str, Any]:
     out["summary"]["targets"] = _verdicts(
         planning, optimal, out["corrections"]["summary"][DEFAULT_LEARNER], out["summary"]["targets_met"]
     )
+    out["summary"]["targets_met"].update(out["questions"]["summary"]["targets_met"])
+    out["summary"]["targets"] += out["questions"]["summary"]["targets"]
     for line in out["summary"]["targets"]:
         _log(f"planner: {line}")
     return out

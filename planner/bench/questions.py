@@ -18,9 +18,11 @@ must be repaired within 10 questions: the plan in scenario 1 passes on their sid
 approach within ``REPAIR_HEIGHT_M`` of their height. Question latency: from an answer to the next
 question (the belief's update and the question's planning), p90 over every question asked.
 
-Example:
-    >>> sorted(run_questions(quick=True, people=[("far-high", 0, None)], checkpoints=(1,))["summary"])[:2]
-    ['latency_p90_s', 'mean_error']
+Example (a person's cost of their own motion is nothing):
+    >>> ctx = load_scenario("scenario-1")
+    >>> own = PRESETS["far-high"].demonstrate(ctx, np.random.default_rng(0))
+    >>> _cost(ctx, own, own)
+    0.0
 """
 
 from __future__ import annotations

@@ -11,12 +11,14 @@ that tells it most and says what it is unsure of.
 from planner.learning.belief import Belief
 from planner.learning.incremental import DEFAULT_LEARNER, LEARNERS, check_learner, learn, weight_change
 from planner.learning.preprocess import validate_demonstration
-from planner.learning.questions import Question
+from planner.learning.questions import QUESTION_PARTS, STRATEGIES, Question
 from planner.learning.update_rules import PARTS, coactive_update
 
 __all__ = [
     "Belief",
     "Question",
+    "QUESTION_PARTS",
+    "STRATEGIES",
     "DEFAULT_LEARNER",
     "LEARNERS",
     "PARTS",

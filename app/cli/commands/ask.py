@@ -6,16 +6,17 @@ import argparse
 
 from app.cli.context_arg import add_context_argument, load_context
 from app.cli.io import add_output_arguments, read_json, write_output
+from planner.learning import QUESTION_PARTS, STRATEGIES
 
 HELP = "Print the comparison question that tells the belief most in a context (two motions A and B)."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_context_argument(parser)
     parser.add_argument("--belief", required=True, help="belief JSON (prefteach learn --belief-out, prefteach tell)")
-    parser.add_argument("--part", choices=("path", "velocity"), default="path", help="what the question is about")
+    add_context_argument(parser)
+    parser.add_argument("--part", choices=QUESTION_PARTS, default="path", help="what the question is about")
     parser.add_argument(
-        "--strategy", choices=("information_gain", "random"), default="information_gain", help="how the pair is chosen"
+        "--strategy", choices=STRATEGIES, default=STRATEGIES[0], help="how the pair of motions is chosen"
     )
     parser.add_argument("--seed", type=int, default=None, help="seed of the random strategy")
     add_output_arguments(parser, "the question (null past the stop rule)", " (answer it with prefteach tell)")

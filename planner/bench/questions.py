@@ -10,8 +10,10 @@ plus ``SPEED_WEIGHT`` × the mean relative difference of its 16 segment speeds f
 say "about the same" when the costs differ by less than ``SAME_BELOW``, else pick A with
 probability σ(``BETA_PERSON``·(cost_B − cost_A)) (Boltzmann noise, seeded by (seed, question)).
 
-Figures, per strategy, after 0 (the demonstration alone), 5 and 10 questions: the mean normalised
-distance error of the belief's plans over the three study scenes and ``NEW_SCENES`` generated ones
+Figures, per strategy, after 0 (the demonstration alone; also today's ``projected`` learner on the
+same demonstration, the bar the belief must meet before it becomes the app's default), 5 and 10
+questions: the mean normalised distance error of the plans over the three study scenes and
+``NEW_SCENES`` generated ones
 (:func:`planner.bench.cases.random_scene`, fixed seed ``SCENE_SEED``, never used to tune anything).
 People whose first demonstration is poor (``POOR``: 8 cm too low, or on the wrong side by mistake)
 must be repaired within 10 questions: the plan in scenario 1 passes on their side, its closest
@@ -36,12 +38,14 @@ import numpy as np
 
 from planner.bench.cases import random_scene
 from planner.learning.belief import Belief
+from planner.learning.incremental import learn
 from planner.learning.questions import Question
 from planner.model.context import Context, load_scenario, scenario_names
 from planner.model.trajectory import Trajectory
 from planner.optimise.planning import plan
 from planner.reward.features import segments
 from planner.reward.metrics import closest_approach, distance_error, obstacle_side
+from planner.reward.weights import Weights
 from planner.synthetic.demonstrators import PRESETS, Demonstrator, mean_demonstration
 
 BETA_PERSON = 100.0  # per unit of cost: motions 0.01 apart in distance error are told apart 73:27
@@ -102,8 +106,11 @@ def _run_person(
         shown = replace(person, height_m=max(person.height_m - 0.08, 0.02))
     elif flaw == "side":
         shown = replace(person, side="far" if person.side == "close" else "close")
-    start = Belief.from_demonstration(scenes[0], shown.demonstrate(scenes[0], rng), seed=seed)
-    out: dict[str, Any] = {"errors": {"none": _errors(start, scenes, truths)}, "repair": {}}
+    demo = shown.demonstrate(scenes[0], rng)
+    start = Belief.from_demonstration(scenes[0], demo, seed=seed)
+    today = learn(scenes[0], demo)  # today's default learner on the same demonstration, for comparison
+    errors = {"none": _errors(start.weights(), scenes, truths), "projected": _errors(today, scenes, truths)}
+    out: dict[str, Any] = {"errors": errors, "repair": {}}
     latencies: list[float] = []
     for strategy in STRATEGIES:
         belief, asked, stopped = start, 0, set[str]()
@@ -116,7 +123,7 @@ def _run_person(
             question = _ask(belief, scenes[0], q + 1, strategy, seed, stopped)
             latencies.append(time.perf_counter() - t0 if question is not None else float("nan"))
             if q in checkpoints:
-                out["errors"][f"{strategy}@{q}"] = _errors(belief, scenes, truths)
+                out["errors"][f"{strategy}@{q}"] = _errors(belief.weights(), scenes, truths)
                 got = plan(scenes[0], belief.weights()).trajectory
                 out["repair"][f"{strategy}@{q}"] = {
                     "side_kept": obstacle_side(scenes[0], got) == person.side,
@@ -154,14 +161,13 @@ def _cost(context: Context, motion: Trajectory, truth: Trajectory) -> float:
     return distance_error(context, motion, truth) + SPEED_WEIGHT * speed
 
 
-def _errors(belief: Belief, scenes: list[Context], truths: list[Trajectory]) -> dict[str, float]:
-    weights = belief.weights()
+def _errors(weights: Weights, scenes: list[Context], truths: list[Trajectory]) -> dict[str, float]:
     errors = [distance_error(c, plan(c, weights).trajectory, t) for c, t in zip(scenes, truths, strict=True)]
     return {"study": float(np.mean(errors[:3])), "new": float(np.mean(errors[3:])), "all": float(np.mean(errors))}
 
 
 def _summary(rows: list[dict[str, Any]], latencies: list[float], checkpoints: tuple[int, ...]) -> dict[str, Any]:
-    keys = ["none"] + [f"{s}@{q}" for q in checkpoints for s in STRATEGIES]
+    keys = ["projected", "none"] + [f"{s}@{q}" for q in checkpoints for s in STRATEGIES]
     mean = {
         key: {part: float(np.mean([r["errors"][key][part] for r in rows])) for part in ("study", "new", "all")}
         for key in keys

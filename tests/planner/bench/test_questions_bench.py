@@ -20,7 +20,7 @@ def test_the_person_answers_by_closeness_to_their_own_motion_not_by_a_reward():
 
 
 def _row(flaw, none, ig, rnd, side_kept, dh):
-    errors = {"none": none, "information_gain@10": ig, "random@10": rnd}
+    errors = {"projected": none, "none": none, "information_gain@10": ig, "random@10": rnd}
     return {
         "flaw": flaw,
         "errors": {k: {"study": v, "new": v, "all": v} for k, v in errors.items()},

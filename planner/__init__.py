@@ -5,7 +5,7 @@ Public API (a contract other tools use): ``Context``, ``Trajectory`` (``N_SAMPLE
 ``Plan``, ``learn``, ``Belief`` / ``Question`` (posterior samples over the weights and the comparison
 question they ask), ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
 ``"velocity"`` or ``"both"``), ``LEARNERS`` (the update rules ``learn`` offers: ``"projected"``,
-the default, and ``"paper"``), ``path_objective``, ``feature_counts``,
+the default, ``"paper"`` and ``"belief"``), ``path_objective``, ``feature_counts``,
 ``path_features``, ``velocity_features``, ``NEAR_DISTANCE_M`` (d_c: the near/far split of the
 velocity features, m), ``optimize_path``, ``optimize_velocity``,
 ``validate_demonstration``, ``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` /

@@ -25,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="{" + ",".join(LEARNERS) + "}",
         help=(
             "update rule: 'projected' (default) compares the plan with the nearest plan the arm can fly to the "
-            "demonstration, stable under repeated corrections; 'paper' is the paper's coactive step as published"
+            "demonstration, stable under repeated corrections; 'paper' is the paper's coactive step as published; "
+            "'belief' plans with the posterior mean of a belief started from the demonstration (untrained weights only)"
         ),
     )
     add_output_arguments(parser, "the new weights", " (feed it back with --weights)")

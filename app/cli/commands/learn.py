@@ -1,8 +1,9 @@
-"""``prefteach learn``: update the weights from one demonstration (``--learner``: projected or paper)."""
+"""``prefteach learn``: update the weights from one demonstration (``--learner``), optionally start a belief."""
 
 from __future__ import annotations
 
 import argparse
+import json
 
 from app.cli.commands._weights import add_weights_arguments, load_weights
 from app.cli.context_arg import add_context_argument, load_context
@@ -24,10 +25,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="{" + ",".join(LEARNERS) + "}",
         help=(
             "update rule: 'projected' (default) compares the plan with the nearest plan the arm can fly to the "
-            "demonstration, stable under repeated corrections; 'paper' is the paper's coactive step as published"
+            "demonstration, stable under repeated corrections; 'paper' is the paper's coactive step as published; "
+            "'belief' plans with the posterior mean of a belief started from the demonstration (untrained weights only)"
         ),
     )
     add_output_arguments(parser, "the new weights", " (feed it back with --weights)")
+    parser.add_argument(
+        "--belief-out",
+        help=(
+            "also start a belief from the demonstration (as from untrained weights of the same feature set) "
+            "and write its JSON here, for prefteach ask / tell"
+        ),
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the belief's sampler (with --belief-out)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -49,5 +59,13 @@ def run(args: argparse.Namespace) -> int:
         f"updated the {args.part} weights ({after.feature_set} features, {args.learner} learner): "
         f"|Δθ| = {weight_change(before, after):.3f}"
     )
+    if args.belief_out:
+        from planner import Belief
+
+        belief = Belief.from_demonstration(
+            context, read_json(args.demo, "demonstration"), args.part, after.feature_set, args.seed
+        )
+        with open(args.belief_out, "w", encoding="utf-8") as fh:
+            json.dump(belief.to_dict(), fh)
     write_output(after.to_dict(), as_json=args.json, out=args.out, summary=summary if args.out else None)
     return 0

@@ -192,5 +192,9 @@ class DMP:
 
 
 def dmp_plan(context: Context, demonstration: Trajectory, n: int = N_SAMPLES) -> Trajectory:
-    """Fit a DMP to ``demonstration`` and roll it out in ``context`` (the comparison's entry point)."""
+    """Fit a DMP to ``demonstration`` and roll it out in ``context``, in one call.
+
+    The simulated study's comparison fits once and rolls out per scene (``DMP().fit(demo).rollout``),
+    so that fitting is not counted as planning time.
+    """
     return DMP().fit(demonstration).rollout(context, n=n)

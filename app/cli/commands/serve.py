@@ -67,7 +67,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=DEFAULT_MAX_PARTICIPANTS,
         metavar="N",
         help=f"at most N signed in at once; beyond it a sign-in gets 'The study server is full' (default "
-        f"{DEFAULT_MAX_PARTICIPANTS}: 8 took 1.2 of a 2-core machine's cores, see the README)",
+        f"{DEFAULT_MAX_PARTICIPANTS}: its cost is measured by `prefteach bench --only app`, key client.load; "
+        "docs/benchmarks.md)",
     )
     parser.add_argument(
         "--max-connections",

@@ -37,9 +37,10 @@ def test_no_random_case_falls_short_of_the_grid(learner):
 
 
 @pytest.mark.parametrize("case", NARROW, ids=lambda c: c["what"][:40])
-def test_narrow_basins_the_old_9_cm_screen_missed_are_found(case, monkeypatch):
+def test_narrow_basins_a_coarse_lattice_without_end_seeds_misses_are_found(case, monkeypatch):
     # learned weights whose optimum lies in a basin a few cm across (near the tau clip, or on the
-    # thin rim of the feasible set); the old search, a 9 cm lattice and no end lattices, misses each
+    # thin rim of the feasible set): a 9 cm lattice without the end lattices misses each, so each
+    # case shows what the finer lattice and the end lattices are for
     ctx, weights = Context.from_dict(case["context"]), Weights.from_dict(case["weights"])
     ref = grid_optimum(ctx, weights, SPACING)
     assert not ref.missed(optimize_path(ctx, weights).value), case["what"]

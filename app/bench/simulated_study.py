@@ -14,6 +14,7 @@ import tempfile
 import time
 from typing import Any
 
+from app.progress import TaskProgress
 from app.simulated_study.report import targets, write_report
 from app.simulated_study.runner import StudyConfig, run_study
 
@@ -35,7 +36,7 @@ def run_benchmarks(quick: bool, config: StudyConfig | None = None) -> dict[str, 
     """
     config = config or (QUICK if quick else StudyConfig())
     t0, c0 = time.perf_counter(), time.process_time()
-    result = run_study(config, progress=_progress)
+    result = run_study(config, progress=TaskProgress("bench: study", fallback=_progress))
     study_s = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as out:
         t1 = time.perf_counter()

@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from collections.abc import Sequence
+from collections.abc import Container, Sequence
 
 # command name -> its module under app.cli.commands
 COMMANDS: dict[str, str] = {
@@ -28,25 +28,42 @@ COMMANDS: dict[str, str] = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(options_for: Container[str] | None = None) -> argparse.ArgumentParser:
+    """The whole parser; with ``options_for``, every command is listed but only those get their options.
+
+    A command's options may name the planner's or the study's defaults, which import scipy or
+    MuJoCo: building only the command being run keeps ``prefteach --help`` and a mistyped command
+    instant.
+    """
+    from app.provenance import prefteach_version
+
     parser = argparse.ArgumentParser(
         prog="prefteach", description="Teach a simulated Panda how you like objects carried."
     )
+    parser.add_argument("--version", action="version", version=f"prefteach {prefteach_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, module_name in COMMANDS.items():
         # every listed command must import: a renamed module fails loudly here instead of vanishing
         module = importlib.import_module(f"app.cli.commands.{module_name}")
         cmd = sub.add_parser(name, help=module.HELP, description=module.HELP)
-        module.add_arguments(cmd)
+        if options_for is None or name in options_for:
+            module.add_arguments(cmd)
         cmd.set_defaults(_run=module.run)
     return parser
+
+
+def _command_named(argv: Sequence[str]) -> str | None:
+    """The command word of ``argv``: its first argument not an option (the top level has flags only)."""
+    return next((arg for arg in argv if not arg.startswith("-")), None)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
     from app.cli.io import report_errors  # local: keeps `prefteach --help` import-light
 
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = _command_named(argv)
+    args = build_parser(options_for=() if command is None else (command,)).parse_args(argv)
     with report_errors():  # exits 2 with one line on stderr for expected errors
         return int(args._run(args) or 0)
 

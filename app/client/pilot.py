@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from collections import defaultdict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,6 +34,7 @@ from app.client.side_by_side import side_by_side
 from app.domain.snapshot import trajectory_of
 from app.domain.speed_sliders import SPEED_RANGE, slider_demonstration
 from app.exceptions import AppError
+from app.progress import move, progress_bar
 from planner import Context, metrics
 from planner.demonstrators import PRESETS, Demonstrator, mean_demonstration
 
@@ -105,8 +107,10 @@ class StudyDriver:
         slider_velocity: bool = False,
         max_corrections: int = MAX_CORRECTIONS,
         execution_speed: float | None = None,
+        on_state: Callable[[dict[str, Any]], None] | None = None,
     ) -> None:
         self.client, self.person, self.rng, self.run = client, person, rng, run
+        self.on_state = on_state  # hears every state the driver acts on (pilot's progress)
         self.slider_velocity = slider_velocity
         self.max_corrections = max_corrections
         self.execution_speed = execution_speed  # None: the app's default (real time)
@@ -121,6 +125,8 @@ class StudyDriver:
         """
         for _ in range(MAX_ACTIONS):
             state = self.client.state()
+            if self.on_state is not None:
+                self.on_state(state)
             if state.get("step") == last_step or state.get("step_kind") == "done":
                 return
             try:
@@ -240,8 +246,12 @@ def simulate_participant(
     last_step: str = "done",
     max_corrections: int = MAX_CORRECTIONS,
     execution_speed: float | None = None,
+    on_state: Callable[[dict[str, Any]], None] | None = None,
 ) -> ParticipantRun:
-    """One participant from sign-in to ``last_step``; errors are recorded, never raised."""
+    """One participant from sign-in to ``last_step``; errors are recorded, never raised.
+
+    ``on_state`` hears each session state the participant acts on (``step_index`` of ``steps``).
+    """
     run = ParticipantRun(participant, preset)
     t0 = time.perf_counter()
     try:
@@ -255,6 +265,7 @@ def simulate_participant(
                 slider_velocity=seed % 2 == 1,
                 max_corrections=max_corrections,
                 execution_speed=execution_speed,
+                on_state=on_state,
             )
             try:
                 driver.run_to(last_step)
@@ -279,25 +290,37 @@ def run_pilot(
     last_step: str = "done",
     execution_speed: float | None = None,
 ) -> dict[str, Any]:
-    """Run ``participants`` simulated participants at once (one thread each); returns the summary."""
+    """Run ``participants`` simulated participants at once (one thread each); returns the summary.
+
+    On a terminal each participant has a bar on stderr (its step of the protocol's, the time left)
+    moved as its session advances.
+    """
     if participants < 1:
         raise ClientError(f"participants: must be at least 1, got {participants}")
     presets = sorted(PRESETS)
     runs: list[ParticipantRun | None] = [None] * participants
+    ids = [f"{prefix}-{seed}-{i + 1}" for i in range(participants)]
+    bars = [progress_bar(None, pid, unit="step", position=i) for i, pid in enumerate(ids)]
 
     def one(i: int) -> None:
         runs[i] = simulate_participant(
             url,
-            f"{prefix}-{seed}-{i + 1}",
+            ids[i],
             presets[i % len(presets)],
             seed * 1000 + i,
             speed=speed,
             timeout=timeout,
             last_step=last_step,
             execution_speed=execution_speed,
+            # the last step is "done": reaching it is the whole protocol
+            on_state=lambda s: move(bars[i], s["step_index"], len(s["steps"]) - 1, s["step"]),
         )
 
-    elapsed = side_by_side(participants, one, "pilot")
+    try:
+        elapsed = side_by_side(participants, one, "pilot")
+    finally:
+        for bar in bars:
+            bar.close()
     done = [r for r in runs if r is not None]
     timings: dict[str, list[float]] = defaultdict(list)
     for r in done:

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from app.simulated_study.defaults import RANDOM_SCENES, REPEATS
 from app.simulated_study.scenes import (
     SHIFT_BINS,
     new_scenes,
@@ -45,8 +46,6 @@ DEMONSTRATOR = Demonstrator(
 )
 # "Stays close" holds when the clearance is within 5 cm of the demonstrated one.
 CLEARANCE_TOLERANCE = 0.05
-REPEATS = 5  # demonstrations: DEMONSTRATOR's, then four people drawn from REPEAT_RANGES
-RANDOM_SCENES = 30  # per repeat, from scenes.random_scenes
 # Other people with the same three preferences: height, clearance and speeds drawn uniformly.
 REPEAT_RANGES = {
     "height_m": (0.15, 0.25),

@@ -7,6 +7,7 @@ import os
 from typing import Any
 
 from app.domain.protocol import SCENARIOS
+from app.provenance import describe, provenance_of
 from app.simulated_study import figures, markdown
 from app.simulated_study.exceptions import StudyConfigError
 from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PAPER_RULE_KIND, PREFERENCES
@@ -47,6 +48,7 @@ def public_summary(result: dict[str, Any]) -> dict[str, Any]:
         "targets": targets(result),
         "seed": result["config"]["seed"],
         "participants": result["config"]["participants"],
+        **provenance_of(result),
     }
 
 
@@ -142,6 +144,8 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
         "`[seed, 7919]`, repeat r's person and demonstration from `[seed, 7919, r, 1]` and `[seed, 7919, r]`, "
         "its random scenes from `[seed, 31, r]`), "
         "and the same for any `--processes` (each task seeds itself; checked with 1 and 2 workers).",
+        "",
+        f"Made by {describe(provenance_of(result))}.",
         "",
         "Participants demonstrate through `planner.demonstrators` (five-via-point splines with a human-like "
         "speed profile, irregular 20–100 Hz samples and noise), not through the planner's own trajectory model.",

@@ -18,20 +18,14 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from app.simulated_study.comparison import (
-    METHODS,
-    RANDOM_SCENES,
-    REPEATS,
-    run_comparison,
-    run_method,
-    summarise_comparison,
-)
+from app.progress import TaskProgress
+from app.provenance import provenance
+from app.simulated_study.comparison import METHODS, run_comparison, run_method, summarise_comparison
+from app.simulated_study.defaults import DEFAULT_PARTICIPANTS, DEFAULT_SEED, RANDOM_SCENES, REPEATS
 from app.simulated_study.experiment1 import run_experiment1, summarise_experiment1
 from app.simulated_study.experiment2 import run_experiment2, summarise_experiment2
 from app.simulated_study.participants import SimulatedParticipant, make_participants
 
-DEFAULT_PARTICIPANTS = 14  # as many as the paper's user study
-DEFAULT_SEED = 0
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 # A task's result is keyed by the participant's ID (experiments) or by (method, repeat) (comparison).
 TaskKey = str | tuple[str, int]
@@ -87,11 +81,15 @@ def _progress_to_stderr(done: int, total: int, label: str) -> None:
     print(f"study: {done}/{total} {label}", file=sys.stderr, flush=True)
 
 
-def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _progress_to_stderr) -> dict[str, Any]:
+def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] | None = None) -> dict[str, Any]:
     """Experiments 1 and 2 for every participant and the comparison study; raw and summarised.
 
-    Returns ``{"config", "participants", "experiment1", "experiment2", "comparison", "raw"}``:
-    summaries in the ``prefteach study --json`` shapes, ``raw`` with every trajectory.
+    ``progress(done, total, label)`` hears of each finished task (default: a bar with the time left
+    on a terminal's stderr, else one line per task).
+
+    Returns ``{"config", "prefteach_version", "git_commit", "participants", "experiment1", "experiment2",
+    "comparison", "raw"}``: summaries in the ``prefteach study --json`` shapes, ``raw`` with every
+    trajectory.
     """
     people: list[SimulatedParticipant] = make_participants(config.participants, config.seed)
     jobs: list[tuple[str, Any]] = [
@@ -99,6 +97,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
     ]  # slowest first
     jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
     results: dict[str, dict[TaskKey, dict[str, Any]]] = {"exp1": {}, "exp2": {}, "cmp": {}}
+    progress = progress or TaskProgress("study", fallback=_progress_to_stderr)
     started = time.perf_counter()
     with _single_threaded_children():
         pool = multiprocessing.get_context("spawn").Pool(config.processes)
@@ -123,6 +122,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
             "random_scenes": config.random_scenes,
         },
         "wall_time_s": time.perf_counter() - started,
+        **provenance(),
         "participants": [p.to_dict() for p in people],
         "experiment1": summarise_experiment1(exp1),
         "experiment2": summarise_experiment2(exp2),

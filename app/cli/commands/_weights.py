@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from app.cli.io import read_json
-from planner import FEATURE_SETS, Weights
+
+if TYPE_CHECKING:
+    from planner import Weights
 
 
 def add_weights_arguments(parser: argparse.ArgumentParser) -> None:
+    from planner import FEATURE_SETS  # here, not at the top: the planner imports scipy, which --help must not wait for
+
     parser.add_argument("--weights", help="weights JSON (default: the untrained learner)")
     parser.add_argument(
         "--feature-set",
@@ -21,6 +26,8 @@ def add_weights_arguments(parser: argparse.ArgumentParser) -> None:
 
 def load_weights(args: argparse.Namespace) -> Weights:
     """The weights named by ``--weights``, else the untrained ones of ``--feature-set``."""
+    from planner import Weights
+
     if args.weights:
         return Weights.from_dict(read_json(args.weights, "weights"))
     return Weights.default(args.feature_set) if args.feature_set else Weights()

@@ -1,15 +1,15 @@
 """``prefteach bench``: speed, optimality and accuracy figures of every package that has a bench module.
 
 Calls ``run_benchmarks(quick) -> dict`` of ``planner.bench``, ``robot.bench`` and ``app.bench``
-and merges their dicts under the package names. With ``--json`` stdout holds the
-JSON alone; progress goes to stderr.
+and merges their dicts under the package names, beside ``prefteach_version`` and ``git_commit``
+(which code measured them). With ``--json`` stdout holds the JSON alone; progress goes to stderr
+(a bar with the time left when stderr is a terminal).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
-import sys
 import time
 
 from app.cli.io import add_output_arguments, write_output
@@ -27,12 +27,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    results: dict[str, object] = {}
-    for package in args.only or PACKAGES:
-        module = importlib.import_module(f"{package}.bench")
-        print(f"bench: {package} ...", file=sys.stderr, flush=True)
-        t0 = time.perf_counter()
-        results[package] = module.run_benchmarks(args.quick)
-        print(f"bench: {package} done in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    from app.progress import progress_bar, say
+    from app.provenance import provenance
+
+    results: dict[str, object] = dict(provenance())
+    packages = args.only or PACKAGES
+    with progress_bar(len(packages), "bench", unit="package") as bar:
+        for package in packages:
+            module = importlib.import_module(f"{package}.bench")
+            say(f"bench: {package} ...")
+            bar.set_postfix_str(package)
+            t0 = time.perf_counter()
+            results[package] = module.run_benchmarks(args.quick)
+            say(f"bench: {package} done in {time.perf_counter() - t0:.1f} s")
+            bar.update()
     write_output(results, as_json=args.json, out=args.out)
     return 0

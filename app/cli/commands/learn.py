@@ -7,12 +7,13 @@ import argparse
 from app.cli.commands._weights import add_weights_arguments, load_weights
 from app.cli.context_arg import add_context_argument, load_context
 from app.cli.io import add_output_arguments, read_json, write_output
-from planner.learning import DEFAULT_LEARNER, LEARNERS, PARTS
 
 HELP = "Update the weights from one demonstration (plan with the current weights, compare, update)."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from planner.learning import DEFAULT_LEARNER, LEARNERS, PARTS
+
     add_context_argument(parser)
     parser.add_argument("--demo", required=True, help="demonstration JSON {t, x}: timestamped positions at any rate")
     add_weights_arguments(parser)

@@ -13,8 +13,7 @@ HELP = "Re-run the paper's experiments 1 and 2 and the DMP/PHI comparison with s
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from app.simulated_study.comparison import RANDOM_SCENES, REPEATS
-    from app.simulated_study.runner import DEFAULT_PARTICIPANTS, DEFAULT_SEED
+    from app.simulated_study.defaults import DEFAULT_PARTICIPANTS, DEFAULT_SEED, RANDOM_SCENES, REPEATS
 
     parser.add_argument("--out", required=True, help="folder for report.md, the PNG figures, summary.json and raw.json")
     add_json_flag(parser, "the summary")

@@ -4,7 +4,9 @@ Tables (names are a contract): ``participants``, ``demonstrations``, ``plans``, 
 ``likert``, ``tlx``, ``events``; plus ``feedback`` (experiment 1's effort per scenario) and
 ``executions``. Every table has a ``participant`` column; times are ``created_at`` (Unix seconds,
 for durations) and ``created_at_utc`` (ISO 8601); nested data (trajectories, details) is one
-JSON-encoded cell.
+JSON-encoded cell. ``meta`` is ``key,value`` rows: ``prefteach_version`` and ``git_commit`` of the
+exporting prefteach, the schema version, and as ``database_*`` the file's own record of the
+prefteach that made it; each participant's row names the prefteach that ran their session.
 
 Example:
     >>> tables = export_tables(":memory:")
@@ -26,6 +28,7 @@ from typing import Any
 from app.domain.exceptions import StoreError
 from app.domain.protocol import TLX_SCALES
 from app.domain.store import Store
+from app.provenance import provenance
 
 TABLE_NAMES = (
     "participants",
@@ -48,7 +51,8 @@ def export_tables(db_path: str, participant: str | None = None) -> dict[str, lis
     store = Store.open(db_path)
     try:
         with store.snapshot():
-            return {name: _ROWS[name](store, participant) for name in TABLE_NAMES}
+            tables = {name: _ROWS[name](store, participant) for name in TABLE_NAMES}
+            return {**tables, "meta": _meta(store)}
     finally:
         store.close()
 
@@ -102,6 +106,13 @@ def _stamp(row: dict[str, Any]) -> dict[str, Any]:
         if key not in out:
             out[key[:-5] if key.endswith("_json") else key] = value
     return out
+
+
+def _meta(store: Store) -> list[dict[str, Any]]:
+    """``key,value`` rows: the exporting prefteach, the schema, and the database's own meta as ``database_*``."""
+    rows: dict[str, Any] = {**provenance(), "schema_version": str(store.version)}
+    rows.update({f"database_{key}": value for key, value in store.meta().items()})
+    return [{"key": key, "value": value} for key, value in rows.items()]
 
 
 def _participants(store: Store, participant: str | None) -> list[dict[str, Any]]:
@@ -251,6 +262,7 @@ _EMPTY_COLUMNS = {
     ],
     "tlx": _BASE + ["experiment", "step", *TLX_SCALES, "raw_tlx"],
     "events": _BASE + ["step", "scenario", "kind", "detail"],
+    "meta": ["key", "value"],
 }
 
 

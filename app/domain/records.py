@@ -17,6 +17,7 @@ from app.domain.exceptions import ConcurrentUpdateError
 from app.domain.protocol import SCENARIOS, Step, next_step, steps_for, training_scenario
 from app.domain.snapshot import ParticipantRecord
 from app.domain.store import Store, insert
+from app.provenance import provenance
 from planner import Context, Trajectory, Weights
 
 # A session action's writes: given the open connection, its result and the participant columns it changes.
@@ -106,6 +107,7 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
             "step_started_at": now,
             "revision": 1,
             "updated_at": now,
+            **provenance(),  # which code ran this session: a resumed one keeps its first
         },
     )
     insert(

@@ -8,9 +8,11 @@ import sqlite3
 import threading
 import time
 from collections.abc import Iterator, Mapping
+from datetime import UTC, datetime
 from typing import Any
 
 from app.domain.exceptions import StoreError
+from app.provenance import provenance
 
 BUSY_TIMEOUT_S = 30.0  # how long a connection waits for another process's write lock
 
@@ -96,8 +98,15 @@ MIGRATIONS: tuple[str, ...] = (
         training_scenario TEXT
     );
     """,
+    # v4: which prefteach made the file (meta) and each participant's session
+    """
+    CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT);
+    ALTER TABLE participants ADD COLUMN prefteach_version TEXT;
+    ALTER TABLE participants ADD COLUMN git_commit TEXT;
+    """,
 )
 SCHEMA_VERSION = len(MIGRATIONS)
+META_SCHEMA = 4  # the schema version that added the meta table
 
 TABLES = (
     "participants",
@@ -110,7 +119,7 @@ TABLES = (
     "events",
     "feedback",
     "roster",
-)
+)  # the tables with a participant column; the file's own ``meta`` (key, value) is not one
 
 
 class Store:
@@ -163,6 +172,8 @@ class Store:
                     for statement in _statements(migrations[i]):
                         conn.execute(statement)
                     conn.execute(f"PRAGMA user_version = {i + 1}")
+                if version < META_SCHEMA <= len(migrations):
+                    _record_meta(conn, version)
         except sqlite3.DatabaseError as exc:
             self.close()
             raise StoreError(f"{self.path!r} is not a usable study database: {exc}") from None
@@ -179,6 +190,11 @@ class Store:
                 self._conn.backup(backup)
             finally:
                 backup.close()
+
+    def meta(self) -> dict[str, str | None]:
+        """The ``meta`` table: ``prefteach_version`` and ``git_commit`` of the prefteach that made the file
+        (or upgraded it: then ``upgraded_from_schema`` names the version it had), and ``created_at_utc``."""
+        return {row["key"]: row["value"] for row in self.rows("SELECT key, value FROM meta ORDER BY key")}
 
     @property
     def version(self) -> int:
@@ -243,6 +259,14 @@ def _enable_wal(conn: sqlite3.Connection) -> None:
             if getattr(exc, "sqlite_errorcode", None) != sqlite3.SQLITE_BUSY or time.monotonic() > deadline:
                 raise
             time.sleep(0.01)
+
+
+def _record_meta(conn: sqlite3.Connection, old_version: int) -> None:
+    """Record which prefteach made (``old_version`` 0) or upgraded the file, once."""
+    rows: dict[str, str | None] = {**provenance(), "created_at_utc": datetime.now(UTC).isoformat(timespec="seconds")}
+    if old_version:
+        rows["upgraded_from_schema"] = str(old_version)
+    conn.executemany("INSERT OR IGNORE INTO meta (key, value) VALUES (?, ?)", rows.items())
 
 
 def insert(conn: sqlite3.Connection, table: str, row: Mapping[str, Any]) -> int:

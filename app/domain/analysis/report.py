@@ -25,6 +25,7 @@ from app.domain.analysis.inference import TestResult
 from app.domain.analysis.study import Analysis
 from app.domain.export import PATH_PREFERENCES
 from app.domain.protocol import E1_STATEMENTS, PRESENTED, SCENARIOS, TLX_SCALES
+from app.provenance import describe, provenance, provenance_of
 
 SOURCE_NAMES = {"optimized": "Optimized", "dummy-1": "Dummy 1 (low)", "dummy-2": "Dummy 2 (far side)"}
 
@@ -69,6 +70,9 @@ def _participants(analysis: Analysis) -> list[str]:
         f"{d['study']} in the study protocol, {d['free_play']} in free play. Experiment 1 analyses "
         f"**n = {len(analysis.cohort.experiment1)}**, experiment 2 **n = {len(analysis.cohort.experiment2)}** "
         "(each participant is left out only of a part they did not finish).",
+        "",
+        f"Analysed by {describe(provenance())}; the database was made by "
+        f"{describe(provenance_of(analysis.data.meta))}.",
         "",
     ]
     if d["excluded"]:

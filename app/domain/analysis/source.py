@@ -20,7 +20,8 @@ from __future__ import annotations
 import json
 import os
 import sqlite3
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
 from app.domain.analysis.exceptions import (
@@ -154,7 +155,8 @@ class StudyData:
     """Everything the analysis reads from one database, in id order per table.
 
     ``forced`` lists the steps the experimenter skipped with a forced Continue, as
-    (participant, step).
+    (participant, step); ``meta`` is the file's own record of the prefteach that made it
+    (``prefteach_version``, ``git_commit``, ...).
 
     Example:
         >>> StudyData.empty().participants
@@ -170,6 +172,7 @@ class StudyData:
     tlx: tuple[TlxAnswer, ...]
     feedback: tuple[Feedback, ...]
     forced: tuple[tuple[str, str], ...]
+    meta: Mapping[str, str | None] = field(default_factory=dict)
 
     @classmethod
     def empty(cls, path: str = "study.sqlite", participants: tuple[Participant, ...] = ()) -> StudyData:
@@ -204,6 +207,7 @@ def load_study(path: str) -> StudyData:
                 if r["experiment"] == "experiment-1"
             ),
             forced=tuple(_forced(conn)),
+            meta={r["key"]: r["value"] for r in _rows(conn, "meta", "key")},
         )
     except sqlite3.OperationalError as exc:  # SQLite could not read it: says nothing about what the file is
         raise DatabaseUnreadableError(path, str(exc)) from None

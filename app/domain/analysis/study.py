@@ -28,6 +28,7 @@ from app.domain.analysis.exceptions import EmptyStudyError
 from app.domain.analysis.experiment1 import Experiment1, analyse_experiment1
 from app.domain.analysis.experiment2 import Experiment2, analyse_experiment2
 from app.domain.analysis.source import StudyData, load_study
+from app.provenance import provenance
 
 
 @dataclass(frozen=True)
@@ -51,7 +52,12 @@ class Analysis:
         """The JSON document: only JSON types, no NaN (``json.dumps(..., allow_nan=False)`` holds)."""
         study = [p for p in self.data.participants if p.mode == "study"]
         doc = {
-            "database": {"path": self.data.path, "schema_version": self.data.schema_version},
+            **provenance(),  # the prefteach that analysed; the database's own record is under "database"
+            "database": {
+                "path": self.data.path,
+                "schema_version": self.data.schema_version,
+                "meta": dict(self.data.meta),
+            },
             "participants": {
                 "total": len(self.data.participants),
                 "study": len(study),

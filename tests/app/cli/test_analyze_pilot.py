@@ -29,6 +29,7 @@ from scipy import stats
 
 from app.client.headless import HeadlessClient
 from app.client.server_process import ServerProcess
+from app.provenance import describe, provenance
 
 pytestmark = pytest.mark.e2e
 
@@ -332,8 +333,15 @@ def _recompute(tables, db: Path) -> dict[str, Any]:
         if r["kind"] == "advance" and json.loads(r["detail"]).get("forced")
     ]
     study = [r for r in tables["participants"] if r["mode"] == "study"]
+    meta = {r["key"]: r["value"] or None for r in tables["meta"]}  # the exporting and the recording prefteach
     return {
-        "database": {"path": str(db), "schema_version": _user_version(db)},
+        "prefteach_version": meta["prefteach_version"],
+        "git_commit": meta["git_commit"],
+        "database": {
+            "path": str(db),
+            "schema_version": _user_version(db),
+            "meta": {k.removeprefix("database_"): v for k, v in meta.items() if k.startswith("database_")},
+        },
         "participants": {
             "total": len(tables["participants"]),
             "study": len(study),
@@ -402,6 +410,8 @@ def test_report_figures_and_tables_are_written(study):
     out = study["out"]
     report = (out / "report.md").read_text(encoding="utf-8")
     assert "stopped-1-1" in report and "free play" in report and f"n = {COMPLETE}" in report
+    made_by = describe(provenance())  # analysed by this code, and the database made by it too
+    assert f"Analysed by {made_by}; the database was made by {made_by}." in report
     pngs = sorted(out.glob("*.png"))
     assert len(pngs) >= 5
     for png in pngs:

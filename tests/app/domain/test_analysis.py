@@ -183,3 +183,17 @@ def test_tlx_and_raw_tlx_are_experiment_1s_questionnaire_only():
     assert summary["raw_tlx"]["n"] == 2 and summary["raw_tlx"]["mean"] == pytest.approx((35 + 20) / 2)
     assert summary["mental"] == describe([10.0, 20.0]).to_dict()
     assert set(summary) == {*TLX_SCALES, "raw_tlx"}
+
+
+def test_the_analysis_names_the_prefteach_that_made_it_and_the_database(tmp_path):
+    from app.domain.analysis.output import write_analysis
+    from app.provenance import describe, provenance
+
+    meta = {"prefteach_version": "0.0.9", "git_commit": None, "created_at_utc": "2024-01-01T00:00:00+00:00"}
+    data = replace(StudyData.empty(participants=(_finished("A", 0),)), meta=meta)
+    written = write_analysis(analyse(data), str(tmp_path))
+    doc = json.loads(open(written.json, encoding="utf-8").read())
+    assert {k: doc[k] for k in ("prefteach_version", "git_commit")} == provenance()
+    assert doc["database"]["meta"] == meta
+    report = open(written.report, encoding="utf-8").read()
+    assert f"Analysed by {describe(provenance())}; the database was made by prefteach 0.0.9 (no git commit" in report

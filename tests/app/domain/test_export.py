@@ -110,7 +110,9 @@ def test_participant_filter_and_json_output_match_the_csv(study, tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     tables = json.loads(proc.stdout)  # stdout holds the JSON alone
-    assert all(r["participant"] == "B" for rows in tables.values() for r in rows)
+    assert all(r["participant"] == "B" for name, rows in tables.items() if name != "meta" for r in rows)
+    meta_csv = {r["key"]: r["value"] for r in _read(tmp_path / "meta.csv")}
+    assert {r["key"]: r["value"] or "" for r in tables["meta"]} == meta_csv  # JSON's null is CSV's empty cell
     assert len(tables["tlx"]) == 1 and tables["likert"] == []
     assert len(_read(tmp_path / "events.csv")) == len(tables["events"])
     assert _read(tmp_path / "likert.csv") == []  # header only, still readable
@@ -123,3 +125,16 @@ def test_missing_database_is_one_clear_error(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("prefteach: error: study database") and "does not exist" in err
     assert not (tmp_path / "nope.db").exists()  # exporting never creates an empty database
+
+
+def test_meta_csv_names_the_exporting_and_the_recording_prefteach(study, exported):
+    from app.domain.store import SCHEMA_VERSION
+    from app.provenance import provenance
+
+    meta = {row["key"]: row["value"] for row in exported["meta"]}
+    assert meta["prefteach_version"] == provenance()["prefteach_version"]
+    assert meta["git_commit"] == (provenance()["git_commit"] or "")  # a null commit is an empty cell
+    assert meta["database_prefteach_version"] == provenance()["prefteach_version"]  # this code made the file
+    assert meta["schema_version"] == str(SCHEMA_VERSION)
+    # each session names the code that ran it
+    assert {row["prefteach_version"] for row in exported["participants"]} == {provenance()["prefteach_version"]}

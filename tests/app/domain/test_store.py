@@ -55,6 +55,29 @@ def test_old_file_is_migrated_and_keeps_its_rows(tmp_path):
     backup.close()
 
 
+def test_the_file_records_the_prefteach_that_made_or_upgraded_it(tmp_path):
+    from app.provenance import provenance
+
+    new = Store.open(str(tmp_path / "new.db"))
+    meta = new.meta()
+    assert {k: meta[k] for k in ("prefteach_version", "git_commit")} == provenance()
+    assert "upgraded_from_schema" not in meta and meta["created_at_utc"].endswith("+00:00")
+    new.close()
+    assert Store.open(str(tmp_path / "new.db")).meta() == meta  # reopening records nothing new
+    path = str(tmp_path / "v3.db")
+    old = Store.open(path, migrations=MIGRATIONS[:3])
+    with old.transaction() as conn:
+        _participant(conn, "p1")
+    old.close()
+    upgraded = Store.open(path)
+    assert upgraded.meta()["upgraded_from_schema"] == "3" and upgraded.meta()["prefteach_version"]
+    # a session begun before its prefteach recorded itself has no version, rather than a wrong one
+    assert upgraded.rows("SELECT prefteach_version, git_commit FROM participants") == [
+        {"prefteach_version": None, "git_commit": None}
+    ]
+    assert sqlite3.connect(f"{path}.v3.bak").execute("PRAGMA user_version").fetchone()[0] == 3
+
+
 def test_newer_schema_is_refused_with_advice(tmp_path):
     path = str(tmp_path / "future.db")
     conn = sqlite3.connect(path)

@@ -8,9 +8,9 @@ it) and after each dashboard action; the actions run one at a time on the desk's
 from __future__ import annotations
 
 import io
+import logging
 import tempfile
 import threading
-import traceback
 import zipfile
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -27,6 +27,8 @@ from app.exceptions import expected_errors
 from app.web import wording
 from app.web.exceptions import ActionNotPossibleError
 from app.web.gui.dashboard import NOBODY, DashboardPanel
+
+log = logging.getLogger(__name__)
 
 POLL_S = 2.0
 EXPORT_NAME = "prefteach-study.zip"
@@ -152,14 +154,14 @@ class ExperimenterDesk:
         except expected_errors() as exc:
             message = ui_labels.refused(title, exc)
         except Exception as exc:  # noqa: BLE001 - a bug must not take the dashboard down
-            traceback.print_exc()
+            log.exception("experimenter action %r failed", title)
             message = ui_labels.failed_unexpectedly(title, exc)
         if self._closed.is_set():
             return
         try:
             self.refresh()
         except Exception:  # noqa: BLE001 - keep the page; the log has the traceback
-            traceback.print_exc()
+            log.exception("refreshing the dashboard after %r failed", title)
         self.panel.say(message)
 
     def _poll(self) -> None:
@@ -168,7 +170,7 @@ class ExperimenterDesk:
                 self.refresh()
             except Exception:  # noqa: BLE001 - a failed poll is retried at the next one
                 if not self._closed.is_set():
-                    traceback.print_exc()
+                    log.exception("polling the dashboard failed")
 
     def close(self) -> None:
         """Stop polling and the worker and close the database connection (without waiting: called on disconnect)."""

@@ -7,10 +7,12 @@ every :data:`PERIOD_S`, and woken early by a gizmo update so the arm answers a d
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
-import traceback
 from collections.abc import Callable
+
+log = logging.getLogger(__name__)
 
 PERIOD_S = 1 / 30  # 30 Hz: smooth motion in the browser, half of viser's drop threshold
 MIN_PERIOD_S = 1 / 45  # an early wake-up never pushes faster than 45 Hz (below the ≈ 50 Hz drop)
@@ -97,6 +99,6 @@ class LiveLoop:
                 last_error = ""
             except Exception as exc:  # noqa: BLE001 - keep the arm alive; the traceback goes to the log
                 if repr(exc) != last_error:  # once per run of the same failure, not 30 times a second
-                    traceback.print_exc()
+                    log.exception("the arm loop's tick failed (logged once while it fails the same way)")
                 last_error = repr(exc)
             self.ticks += 1

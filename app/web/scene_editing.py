@@ -7,14 +7,16 @@ instead of falling behind. On release the edited context is committed once.
 
 from __future__ import annotations
 
+import logging
 import threading
-import traceback
 from collections.abc import Callable
 
 import numpy as np
 import viser
 
 from planner import Context
+
+log = logging.getLogger(__name__)
 
 GIZMO_SCALE = 0.1
 EDITED_SUFFIX = "-edited"  # an edited scenario is stored as e.g. "scenario-1-edited"
@@ -124,4 +126,4 @@ class SceneEditor:
             try:
                 self._preview(context)
             except Exception:  # noqa: BLE001 - an unplannable preview scene is skipped, not fatal
-                traceback.print_exc()
+                log.exception("the edited scene's preview plan failed")

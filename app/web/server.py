@@ -10,9 +10,9 @@ one with a wrong secret gets a page saying so and nothing else.
 
 from __future__ import annotations
 
+import logging
 import os
 import threading
-import traceback
 import warnings
 from pathlib import Path
 
@@ -33,6 +33,8 @@ from app.web.gui.study_pages import refused_link_page
 from app.web.tab import ParticipantTab
 from app.web.task_scene import camera_pose
 from planner import load_scenario
+
+log = logging.getLogger(__name__)
 
 # A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.
 warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
@@ -109,7 +111,7 @@ class TeachingServer:
                 start_fork_server()  # the arms' processes come from it
             planner.plan(load_scenario(self.scenario))
         except Exception:  # noqa: BLE001 - a failed warm-up only costs the first plan its build time
-            traceback.print_exc()
+            log.exception("the planner's warm-up failed (the first plan builds its functions instead)")
         finally:
             self.warmed_up.set()
 
@@ -147,7 +149,7 @@ class TeachingServer:
                 arms=self.arms,
             )
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
-            traceback.print_exc()
+            log.exception("setting up a tab failed")
             if desk is not None:
                 desk.close()
             client.add_notification("Error", "This page could not be set up; reload it.", color="red")

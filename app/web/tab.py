@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import contextlib
 import json
+import logging
 import threading
-import traceback
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -36,11 +36,14 @@ from app.web.gui.scene_panel import ScenePanel
 from app.web.gui.study_pages import NoticePage, SignInPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
+from app.web.logs import participant_context
 from app.web.rating_pages import RatingPages
 from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
 from app.web.task_scene import TaskScene, aim_camera
 from app.web.traces import TraceView
 from planner import Context, load_scenario
+
+log = logging.getLogger(__name__)
 
 TRACE_EVERY = 5  # redraw the live trace every 5th tick (6 Hz): a line resend costs more than a pose
 
@@ -126,6 +129,11 @@ class ParticipantTab:
             self._worker.submit(self._run, action, *args)
 
     def _run(self, action: Callable[..., str | None], *args: Any) -> None:
+        participant = self.session.participant if self.session is not None else None
+        with participant_context(participant, self.state.get("step")):  # every record it logs names them
+            self._act(action, *args)
+
+    def _act(self, action: Callable[..., str | None], *args: Any) -> None:
         step_before = self.state.get("step")
         try:
             message = action(*args)
@@ -133,7 +141,7 @@ class ParticipantTab:
             message = ui_labels.refused(_title(action), exc)
             self.notify(message, error=True)
         except Exception as exc:  # noqa: BLE001 - a bug must not take the participant's page down
-            traceback.print_exc()
+            log.exception("%s failed", _title(action))
             message = ui_labels.failed_unexpectedly(_title(action), exc)
             self.notify(message, error=True)
         if self.session is None or self.closed.is_set():
@@ -142,7 +150,7 @@ class ParticipantTab:
             self.panel.busy(False)
             self.refresh()
         except Exception:  # noqa: BLE001 - keep the page; the log has the traceback
-            traceback.print_exc()
+            log.exception("refreshing the page after %s failed", _title(action))
         if message and step_before is not None and self.state.get("step") != step_before:
             message = wording.joined(message, wording.moved_on(self.state))  # what the new step asks
         elif message and getattr(action, "tells_what_next", False) and not ui_labels.is_refusal(message):
@@ -224,6 +232,11 @@ class ParticipantTab:
         self.editor = SceneEditor(self.client.scene, self.actions.preview_context, self.actions.commit_context)
         self._wire()
         self.refresh()
+        log.info(
+            "signed in (%s)",
+            self.state.get("mode"),
+            extra={"participant": session.participant, "step": self.state["step"]},
+        )
         return wording.joined(ui_labels.signed_in(session.participant), wording.what_now(self.state))
 
     def _claim(self, text: str) -> str:

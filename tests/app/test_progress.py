@@ -65,8 +65,9 @@ def _run(code: str, terminal: bool) -> tuple[int, str, str]:
 
 def test_task_progress_draws_a_bar_with_the_time_left_on_a_terminal_only():
     code = """
+    import sys
     from app.progress import TaskProgress
-    progress = TaskProgress("study", fallback=lambda d, t, label: print(f"line {d}/{t}", flush=True, file=__import__("sys").stderr))
+    progress = TaskProgress("study", fallback=lambda d, t, label: print(f"line {d}/{t}", flush=True, file=sys.stderr))
     for i in range(1, 5):
         progress(i, 4, f"task {i}")
     """

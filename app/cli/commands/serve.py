@@ -22,6 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         DEFAULT_SCENARIO,
         default_db_path,
     )
+    from app.web.logs import DEFAULT_LEVEL, LEVELS
 
     parser.add_argument(
         "--host", default=DEFAULT_HOST, help=f"address to bind (default {DEFAULT_HOST}: this machine only)"
@@ -57,12 +58,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help=f"at most N signed in at once; beyond it a sign-in gets 'The study server is full' (default "
         f"{DEFAULT_MAX_PARTICIPANTS}: 8 took 1.2 of a 2-core machine's cores, see the README)",
     )
+    parser.add_argument(
+        "--log-file",
+        default=None,
+        metavar="FILE",
+        help="append the server's log here (created owner-only, 0600; default: stderr); it never holds the secret",
+    )
+    parser.add_argument(
+        "--log-level",
+        type=str.upper,
+        choices=LEVELS,
+        default=DEFAULT_LEVEL,
+        metavar="LEVEL",
+        help=f"least severe records logged: {', '.join(LEVELS)} (default {DEFAULT_LEVEL})",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.web.access import check_token
+    from app.web.access import check_token, new_token
     from app.web.defaults import default_db_path
     from app.web.exceptions import ServerConfigError
+    from app.web.logs import configure_logging
     from app.web.server import TeachingServer
     from planner import load_scenario
     from robot.connect import parse_robot
@@ -81,13 +97,18 @@ def run(args: argparse.Namespace) -> int:
             raise CommandError(
                 "--experimenter-token: must be 16-128 letters, digits, '-' or '_' (leave it out for a new one)"
             ) from None
+    token = args.experimenter_token or new_token()  # made here: the log must know what to leave out
+    try:
+        configure_logging(level=args.log_level, log_file=args.log_file, secrets=(token,))
+    except OSError as exc:
+        raise CommandError(f"--log-file: cannot open {args.log_file!r}: {exc.strerror or exc}") from None
     try:
         server = TeachingServer(
             db,
             host=args.host,
             port=args.port,
             scenario=args.scenario,
-            experimenter_token=args.experimenter_token,
+            experimenter_token=token,
             require_created_ids=args.require_created_ids,
             max_participants=args.max_participants,
             robot=args.robot,

@@ -166,6 +166,12 @@ def test_study_command_writes_the_report_and_prints_the_contract(tmp_path, capsy
         assert img.shape[0] > 200 and float((img.min(axis=-1) < 0.9).mean()) > 0.01, png
         assert png in report
     assert json.loads((out / "summary.json").read_text())["seed"] == 1
+    # the code that made the numbers, in the report and both JSON documents
+    from app.provenance import describe, provenance
+
+    assert f"Made by {describe(provenance())}." in report
+    for summary in (doc, json.loads((out / "summary.json").read_text())):
+        assert {k: summary[k] for k in ("prefteach_version", "git_commit")} == provenance()
 
 
 def test_a_scene_without_a_plan_is_recorded_and_the_comparison_goes_on(monkeypatch):

@@ -35,12 +35,10 @@ def build_parser(options_for: Container[str] | None = None) -> argparse.Argument
     MuJoCo: building only the command being run keeps ``prefteach --help`` and a mistyped command
     instant.
     """
-    from app.provenance import prefteach_version
-
     parser = argparse.ArgumentParser(
         prog="prefteach", description="Teach a simulated Panda how you like objects carried."
     )
-    parser.add_argument("--version", action="version", version=f"prefteach {prefteach_version()}")
+    parser.add_argument("--version", action=_VersionAction, help="print prefteach's version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, module_name in COMMANDS.items():
         # every listed command must import: a renamed module fails loudly here instead of vanishing
@@ -50,6 +48,19 @@ def build_parser(options_for: Container[str] | None = None) -> argparse.Argument
             module.add_arguments(cmd)
         cmd.set_defaults(_run=module.run)
     return parser
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: reads the package metadata only when asked (importlib.metadata costs --help 60 ms)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, help: str | None = None) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, help=help)
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: object) -> None:
+        from app.provenance import prefteach_version
+
+        sys.stdout.write(f"prefteach {prefteach_version()}\n")
+        parser.exit()
 
 
 def _command_named(argv: Sequence[str]) -> str | None:

@@ -410,8 +410,10 @@ def test_report_figures_and_tables_are_written(study):
     out = study["out"]
     report = (out / "report.md").read_text(encoding="utf-8")
     assert "stopped-1-1" in report and "free play" in report and f"n = {COMPLETE}" in report
-    made_by = describe(provenance())  # analysed by this code, and the database made by it too
-    assert f"Analysed by {made_by}; the database was made by {made_by}." in report
+    doc = study["doc"]  # the analysing and the recording prefteach, as analysis.json names them
+    assert doc["prefteach_version"] == provenance()["prefteach_version"] and len(doc["git_commit"]) == 40
+    assert doc["database"]["meta"]["prefteach_version"] == doc["prefteach_version"]
+    assert f"Analysed by {describe(doc)}; the database was made by {describe(doc['database']['meta'])}." in report
     pngs = sorted(out.glob("*.png"))
     assert len(pngs) >= 5
     for png in pngs:

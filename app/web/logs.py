@@ -31,6 +31,8 @@ import re
 import sys
 from collections.abc import Iterable, Iterator
 
+from app.domain.private_files import FILE_MODE
+
 LEVELS = ("DEBUG", "INFO", "WARNING", "ERROR", "CRITICAL")
 DEFAULT_LEVEL = "INFO"
 FORMAT = "%(asctime)s %(levelname)s %(name)s [participant=%(participant)s step=%(step)s] %(message)s"
@@ -39,7 +41,7 @@ _participant: contextvars.ContextVar[str] = contextvars.ContextVar("participant"
 _step: contextvars.ContextVar[str] = contextvars.ContextVar("step", default=UNKNOWN)
 _EXPERIMENTER_PATH = re.compile(r"(/experimenter/)[^\s?#'\"&/]+")
 # the loggers whose records the server's handler takes: the app's, the robot's, and the web stack's
-LOGGERS = ("app", "robot", "planner", "viser", "websockets")
+LOGGERS = ("app", "prefteach", "robot", "planner", "viser", "websockets")
 
 
 @contextlib.contextmanager
@@ -78,8 +80,8 @@ class ScrubbingFormatter(logging.Formatter):
 
 def open_log_file(path: str) -> logging.StreamHandler:
     """A handler appending to ``path``, created (or narrowed to) owner read/write only (0600)."""
-    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
-    os.fchmod(fd, 0o600)  # an existing file too: it names participants
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, FILE_MODE)
+    os.fchmod(fd, FILE_MODE)  # an existing file too: it names participants
     return logging.StreamHandler(os.fdopen(fd, "a", encoding="utf-8", buffering=1))
 
 

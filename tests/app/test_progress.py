@@ -31,7 +31,7 @@ def fake(url, participant, preset, seed, *, on_state, **kw):
     steps = ["familiarisation", "e1-scenario-1-path", "done"]
     for i, step in enumerate(steps):
         on_state({"step": step, "step_index": i, "steps": steps})
-        time.sleep(0.05)
+        time.sleep(0.3)  # longer than tqdm's 0.1 s between redraws: each step is drawn
     return pilot.ParticipantRun(participant, preset)
 pilot.simulate_participant = fake
 from app.cli.main import main

@@ -7,6 +7,7 @@ import os
 from typing import Any
 
 from app.domain.protocol import SCENARIOS
+from app.provenance import describe, provenance_of
 from app.simulated_study import figures, markdown
 from app.simulated_study.exceptions import StudyConfigError
 from app.simulated_study.experiment2 import DUMMIES, KINDS, PAPER_KIND, PAPER_RULE_KIND, PREFERENCES
@@ -47,6 +48,7 @@ def public_summary(result: dict[str, Any]) -> dict[str, Any]:
         "targets": targets(result),
         "seed": result["config"]["seed"],
         "participants": result["config"]["participants"],
+        **provenance_of(result),
     }
 
 
@@ -134,6 +136,8 @@ def _markdown(result: dict[str, Any], files: dict[str, str]) -> str:
     return "\n".join(
         [
             *_reproduce(result["config"]),
+            f"Made by {describe(provenance_of(result))}.",
+            "",
             *_participants(result["participants"]),
             *_targets(result),
             *_experiment2(result["experiment2"], files),

@@ -15,7 +15,7 @@ from planner.arrays import FloatArray
 from planner.exceptions import InvalidContextError
 
 _KEYS = ("start", "goal", "obstacle", "table_height", "robot_base")
-_OPTIONAL = ("name",)
+_OPTIONAL = ("name", "start_velocity")
 
 
 @dataclass(frozen=True, init=False)
@@ -24,7 +24,9 @@ class Context:
 
     World frame: robot base on the table top at the origin, x forward, y left, z up. The
     obstacle is a sphere ``(obstacle_center, obstacle_radius)``; its *close side* is the one
-    nearer the robot base. Construction validates: start ≠ goal, neither inside the obstacle nor
+    nearer the robot base. ``start_velocity`` (m/s) is the TCP's velocity at the start: zero (at
+    rest, every study scenario) unless the motion is re-planned while the arm moves
+    (:func:`planner.replan`). Construction validates: start ≠ goal, neither inside the obstacle nor
     below the table, every number finite.
 
     Example:
@@ -42,6 +44,7 @@ class Context:
     table_height: float
     robot_base: FloatArray
     name: str | None
+    start_velocity: FloatArray
 
     def __init__(
         self,
@@ -52,8 +55,15 @@ class Context:
         table_height: float = 0.0,
         robot_base: ArrayLike = (0.0, 0.0, 0.0),
         name: str | None = None,
+        start_velocity: ArrayLike = (0.0, 0.0, 0.0),
     ) -> None:
-        points = {"start": start, "goal": goal, "obstacle_center": obstacle_center, "robot_base": robot_base}
+        points = {
+            "start": start,
+            "goal": goal,
+            "obstacle_center": obstacle_center,
+            "robot_base": robot_base,
+            "start_velocity": start_velocity,
+        }
         for attr, value in points.items():
             arr = as_array(value, _FIELD[attr], (3,), InvalidContextError)
             arr.setflags(write=False)
@@ -95,10 +105,11 @@ class Context:
             table_height=doc["table_height"],
             robot_base=doc["robot_base"],
             name=name,
+            start_velocity=doc.get("start_velocity", (0.0, 0.0, 0.0)),
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON shape (``name`` only when set)."""
+        """The JSON shape (``name`` only when set, ``start_velocity`` only when moving)."""
         out: dict[str, Any] = {
             "start": self.start.tolist(),
             "goal": self.goal.tolist(),
@@ -108,7 +119,14 @@ class Context:
         }
         if self.name is not None:
             out["name"] = self.name
+        if np.any(self.start_velocity):
+            out["start_velocity"] = self.start_velocity.tolist()
         return out
+
+    @property
+    def moving(self) -> bool:
+        """Whether the motion starts with a non-zero velocity (a re-plan while the arm moves)."""
+        return bool(np.any(self.start_velocity))
 
     def replace(self, **changes: Any) -> Context:
         """A validated copy with some fields changed (e.g. a dragged obstacle)."""
@@ -117,7 +135,13 @@ class Context:
         return Context(**values)
 
 
-_FIELD = {"start": "start", "goal": "goal", "obstacle_center": "obstacle.center", "robot_base": "robot_base"}
+_FIELD = {
+    "start": "start",
+    "goal": "goal",
+    "obstacle_center": "obstacle.center",
+    "robot_base": "robot_base",
+    "start_velocity": "start_velocity",
+}
 
 
 def scenario_names() -> list[str]:

@@ -15,6 +15,13 @@ distance between consecutive points (ε = ``KNOT_FLOOR`` = 1 cm keeps pieces fro
 two waypoints meet). The interior knot velocities solve the clamped spline's tridiagonal C² system
 (Thomas algorithm, written once for numpy and casadi), with v = 0 at start and goal.
 
+A moving start (a re-plan while the arm moves: the context's ``start_velocity`` v₀ ≠ 0) clamps the
+spline's start tangent instead, dx/ds(0) = m₀ = v₀·D/max(‖v₀‖, ``TANGENT_SPEED``) (s: normalised
+time, D = ‖goal − start‖): the path leaves along the arm's motion, which the velocity stage then
+times to start at ‖v₀‖, so position and velocity carry on without a jump. A motion at constant
+speed over about D has ‖dx/ds‖ ≈ D; slower starts get a shorter tangent, so a creeping arm bends the
+path less. With a start tangent the middle knot's velocity gains −(1 − τ)m₀/2 (the C² condition).
+
 Example:
     >>> from planner import load_scenario
     >>> x = sample_path_multi(load_scenario("scenario-2"), [[0.4, 0.1, 0.3], [0.5, -0.1, 0.3]])
@@ -38,6 +45,7 @@ from planner.model.trajectory import N_SAMPLES
 TAU_MIN, TAU_MAX = 0.1, 0.9  # keeps both spline pieces at least 10 % of the duration
 TAU_BAND = 0.05  # half-width of the rounded corners of the clip
 KNOT_FLOOR = 0.01  # m added to every chord length of the m-waypoint spline (ε above)
+TANGENT_SPEED = 0.15  # m/s: a start this fast gets the full-length tangent (the arm's default carrying speed)
 
 
 def time_fraction(ops: Ops, scene: NumericScene, waypoint: tuple[Any, Any, Any]) -> Any:
@@ -65,8 +73,39 @@ def spline_points(ops: Ops, scene: NumericScene, waypoint: tuple[Any, Any, Any],
     so for a given τ every sample is a fixed blend c₀p₀ + c₁p₁ + c₂p₂ of the three waypoints: the
     blend weights are computed once and shared by the three coordinates.
     """
-    c0, c1, c2 = spline_basis(ops, time_fraction(ops, scene, waypoint), s)
-    return tuple(c0 * p0 + c1 * p1 + c2 * p2 for p0, p1, p2 in zip(scene.start, waypoint, scene.goal, strict=True))
+    tau = time_fraction(ops, scene, waypoint)
+    c0, c1, c2 = spline_basis(ops, tau, s)
+    out = tuple(c0 * p0 + c1 * p1 + c2 * p2 for p0, p1, p2 in zip(scene.start, waypoint, scene.goal, strict=True))
+    tangent = start_tangent(ops, scene)
+    if tangent is None:
+        return out
+    ct = tangent_basis(ops, tau, s)
+    return out[0] + ct * tangent[0], out[1] + ct * tangent[1], out[2] + ct * tangent[2]
+
+
+def start_tangent(ops: Ops, scene: NumericScene) -> tuple[Any, Any, Any] | None:
+    """m₀ = v₀·D/max(‖v₀‖, TANGENT_SPEED) (m per unit normalised time), or None for a numeric start at rest.
+
+    Example:
+        >>> from planner import load_scenario
+        >>> ctx = load_scenario("scenario-1").replace(start_velocity=[0.3, 0.0, 0.0])
+        >>> [round(float(c), 2) for c in start_tangent(NumpyOps, numeric_scene(ctx))]
+        [1.08, 0.0, 0.0]
+    """
+    v = scene.velocity
+    if all(isinstance(c, (int, float, np.floating)) and c == 0 for c in v):
+        return None  # at rest: the paper's spline, with nothing added
+    scale = scene.span / ops.maximum(safe_norm(ops, *v), TANGENT_SPEED)
+    return v[0] * scale, v[1] * scale, v[2] * scale
+
+
+def tangent_basis(ops: Ops, tau: Any, s: Any) -> Any:
+    """Blend weight of the start tangent m₀ at times ``s``: directly in the first piece, and through
+    the middle knot's velocity (∂v₁/∂m₀ = −(1 − τ)/2) in both."""
+    b = -0.5 * (1.0 - tau)
+    first = s < tau
+    u = ops.where(first, s / tau, (s - tau) / (1.0 - tau))
+    return ops.where(first, tau * (_h10(u) + _h11(u) * b), _h10(u) * (1.0 - tau) * b)
 
 
 def spline_basis(ops: Ops, tau: Any, s: Any) -> tuple[Any, Any, Any]:
@@ -132,7 +171,8 @@ def spline_points_multi(
     for hi in h[:-1]:
         knots.append(knots[-1] + hi)
     m = len(waypoints)
-    # Thomas algorithm for h_i v_{i-1} + 2(h_{i-1} + h_i) v_i + h_{i-1} v_{i+1} = rhs_i, v_0 = v_{m+1} = 0
+    tangent = start_tangent(ops, scene)
+    # Thomas algorithm for h_i v_{i-1} + 2(h_{i-1} + h_i) v_i + h_{i-1} v_{i+1} = rhs_i, v_0 = m₀, v_{m+1} = 0
     cp: list[Any] = []
     denoms: list[Any] = []
     for i in range(1, m + 1):
@@ -142,11 +182,12 @@ def spline_points_multi(
     out = []
     for axis in range(3):
         p = [q[axis] for q in pts]
+        v0 = 0.0 if tangent is None else tangent[axis]
         dp: list[Any] = []
         for i in range(1, m + 1):
             rhs = 3 * (h[i] * (p[i] - p[i - 1]) / h[i - 1] + h[i - 1] * (p[i + 1] - p[i]) / h[i])
-            dp.append((rhs - (h[i] * dp[-1] if dp else 0.0)) / denoms[i - 1])
-        v = [0.0] * (m + 2)
+            dp.append((rhs - (h[i] * dp[-1] if dp else h[1] * v0)) / denoms[i - 1])
+        v = [v0] + [0.0] * (m + 1)
         for i in range(m, 0, -1):
             v[i] = dp[i - 1] - cp[i - 1] * v[i + 1]
         result = None

@@ -14,7 +14,8 @@ import numpy as np
 from planner.arrays import FloatArray
 from planner.model.context import Context
 
-SCENE_SIZE = 17  # start 3, goal 3, centre 3, radius, table, side normal 2, start–goal distance, base 3
+# start 3, goal 3, centre 3, radius, table, side normal 2, start–goal distance, base 3, start velocity 3
+SCENE_SIZE = 20
 
 
 @dataclass(frozen=True)
@@ -23,7 +24,8 @@ class NumericScene:
 
     World frame, metres: ``start``, ``goal``, obstacle ``center`` and robot ``base`` (3 values
     each), obstacle ``radius``, ``table`` height, the unit horizontal ``normal`` n of the side
-    plane (:func:`side_normal`, 2 values, dimensionless) and ``span`` = ‖goal − start‖. Not the
+    plane (:func:`side_normal`, 2 values, dimensionless), ``span`` = ‖goal − start‖ and the start
+    ``velocity`` (m/s, 3 values; zero at rest). Not the
     simulated world (that is ``robot.scene.Scene``): one casadi function built over these symbols
     serves every context.
 
@@ -42,6 +44,7 @@ class NumericScene:
     normal: tuple[Any, Any]
     span: Any  # ‖goal − start‖, the paper's D(p_g)
     base: tuple[Any, Any, Any] = (0.0, 0.0, 0.0)  # robot base: the reach model is relative to it
+    velocity: tuple[Any, Any, Any] = (0.0, 0.0, 0.0)  # TCP velocity at the start: the spline's start tangent
 
     @classmethod
     def from_vector(cls, v: Any) -> NumericScene:
@@ -56,6 +59,7 @@ class NumericScene:
             (e[11], e[12]),
             e[13],
             (e[14], e[15], e[16]),
+            (e[17], e[18], e[19]),
         )
 
 
@@ -87,6 +91,7 @@ def scene_vector(context: Context) -> FloatArray:
             side_normal(context),
             [context.start_goal_distance],
             context.robot_base,
+            context.start_velocity,
         ]
     )
 

@@ -27,7 +27,8 @@ _DENSE = 801  # path samples used for timing: 1–2 mm apart on a one-metre path
 class Plan:
     """A planned trajectory ξ_R = f(p*, t*) with what produced it.
 
-    ``trajectory``: N = N_SAMPLES samples (t in s, x in m, v in m/s), at rest at both ends.
+    ``trajectory``: N = N_SAMPLES samples (t in s, x in m, v in m/s), at rest at the goal and at
+    the start, unless the context's ``start_velocity`` starts it moving (:func:`planner.replan`).
     ``waypoints``: (m+2)×3 [start, p_m*, goal] (m = 1 in the paper's model).
     ``segment_times``: the M + 1 optimised timestamps t* (s); ``segment_speeds``: the M mean speeds (m/s).
     ``timings``: wall-clock seconds of the two stages, ``{"path": …, "velocity": …}``.

@@ -2,18 +2,18 @@
 
 Public API (a contract other tools use): ``Context``, ``Trajectory`` (``N_SAMPLES`` states per plan,
 ``cumulative_arc_length(x)``), ``Weights``, ``plan`` / ``Plan``, ``replan`` (a plan from the arm's
-moving state), ``learn``, ``Belief`` / ``Question`` (posterior samples over the weights and the
-comparison question they ask), ``coactive_update``, ``PARTS`` (what a demonstration teaches:
-``"path"``, ``"velocity"`` or ``"both"``), ``LEARNERS`` (the update rules ``learn`` offers:
-``"projected"``, the default, ``"paper"`` and ``"belief"``), ``path_objective``, ``feature_counts``,
-``path_features``, ``velocity_features``, ``NEAR_DISTANCE_M`` (d_c: the near/far split of the
-velocity features, m), ``optimize_path``, ``optimize_velocity``, ``validate_demonstration``,
-``optimize_path_multi`` (m middle waypoints), ``ToolEnvelope`` / ``ToolPart`` / ``TOOL`` (the
-gripper + held object the plans keep clear), ``ReachModel`` / ``GRIPPER_DOWN_REACH`` (where the arm
-reaches gripper-down: every plan sample stays there), ``ArmEnvelope`` / ``ARM`` (forearm and wrist
-boxes the plans also keep clear); modules ``planner.demonstrators`` (synthetic people) and
-``planner.metrics`` (evaluation); array type aliases ``FloatArray`` / ``BoolArray`` / ``IntArray``
-(also used by ``robot``).
+moving state), ``learn``, ``Push`` / ``learn_from_push`` (a push during execution, read as a
+deformation), ``Belief`` / ``Question`` (posterior samples over the weights and the comparison
+question they ask), ``coactive_update``, ``PARTS`` (what a demonstration teaches: ``"path"``,
+``"velocity"`` or ``"both"``), ``LEARNERS`` (the update rules ``learn`` offers: ``"projected"``, the
+default, ``"paper"`` and ``"belief"``), ``path_objective``, ``feature_counts``, ``path_features``,
+``velocity_features``, ``NEAR_DISTANCE_M`` (d_c: the near/far split of the velocity features, m),
+``optimize_path``, ``optimize_velocity``, ``validate_demonstration``, ``optimize_path_multi`` (m
+middle waypoints), ``ToolEnvelope`` / ``ToolPart`` / ``TOOL`` (the gripper + held object the plans
+keep clear), ``ReachModel`` / ``GRIPPER_DOWN_REACH`` (where the arm reaches gripper-down: every plan
+sample stays there), ``ArmEnvelope`` / ``ARM`` (forearm and wrist boxes the plans also keep clear);
+modules ``planner.demonstrators`` (synthetic people) and ``planner.metrics`` (evaluation); array
+type aliases ``FloatArray`` / ``BoolArray`` / ``IntArray`` (also used by ``robot``).
 No UI and no simulator imports here.
 
 The wings, one idea each, each with a face (its ``__init__``) that lists its public names, layered
@@ -35,7 +35,17 @@ from planner.exceptions import (
     PlannerError,
     UnreachableContextError,
 )
-from planner.learning import LEARNERS, PARTS, Belief, Question, coactive_update, learn, validate_demonstration
+from planner.learning import (
+    LEARNERS,
+    PARTS,
+    Belief,
+    Push,
+    Question,
+    coactive_update,
+    learn,
+    learn_from_push,
+    validate_demonstration,
+)
 from planner.model import (
     ARM,
     GRIPPER_DOWN_REACH,
@@ -84,6 +94,8 @@ __all__ = [
     "plan",
     "replan",
     "learn",
+    "Push",
+    "learn_from_push",
     "Belief",
     "Question",
     "coactive_update",

@@ -86,6 +86,7 @@ def test_cli_script_prints_each_step_and_names_the_failing_one(url, tmp_path, ca
     assert "step 4 (plan) failed" in err.strip().splitlines()[-1]
 
 
+@pytest.mark.slow  # several simulated participants through the study on a running server
 def test_pilot_runs_concurrent_participants_and_reports_what_was_stored(url, capsys):
     code = main(
         [
@@ -150,7 +151,7 @@ def test_the_carried_object_drawn_is_the_planners_box_at_the_tcp(link):
 
 
 def test_a_scenario_change_aims_that_tabs_camera_at_the_new_task_only(link):
-    from app.web.task_scene import camera_pose
+    from app.web.scene.task_scene import camera_pose
 
     def aimed_at(name):
         position, look_at = camera_pose(load_scenario(name))

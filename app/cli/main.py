@@ -24,6 +24,7 @@ COMMANDS: dict[str, str] = {
     "serve": "serve",
     "client": "client",
     "pilot": "pilot",
+    "check-study": "check_study",
     "study": "study",
 }
 

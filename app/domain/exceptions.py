@@ -81,3 +81,18 @@ class PlanningFailedError(AppError):
 
 class ExecutionFailedError(AppError):
     """The simulated arm could not execute the plan (unreachable, unsafe); the plan is kept."""
+
+
+class StudyFileError(AppError, ValueError):
+    """A study file is unreadable or wrong: ``key`` is the key path (e.g. ``parts[2].scenes[0]``),
+    ``problem`` what is wrong there and how to fix it.
+
+    Example:
+        >>> str(StudyFileError("my.toml", "design.conditions", "a within design needs at least 2 conditions, got 1"))
+        'study file my.toml: design.conditions: a within design needs at least 2 conditions, got 1'
+    """
+
+    def __init__(self, path: str, key: str, problem: str) -> None:
+        self.path, self.key, self.problem = path, key, problem
+        where = f"{key}: " if key else ""
+        super().__init__(f"study file {path}: {where}{problem}")

@@ -6,65 +6,47 @@ path demonstrations until satisfied, then NASA-TLX); experiment 2 (predefined pr
 ground-truth demonstrations per scenario, training on the mean of scenario 1 or 3, then per
 scenario three trajectories — optimised and two dummies, counterbalanced — each rated once).
 
-This module is pure: it says which actions a step allows given its progress; the session does them.
+The steps, statements, scenarios, counts and dummies are the data of ``studies/paper.toml``
+(read by :mod:`app.domain.study_file`); this module keeps the rules of each step kind. It is pure:
+it says which actions a step allows given its progress; the session does them.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 from app import ui_labels
+from app.domain import study_file
+from app.domain.study_file.schema import EvaluationBlock, GeneralisationBlock, TeachingBlock
 from planner.learning import PARTS  # the demonstration kinds: which reward part a demonstration teaches
+from planner.reward import DUMMY_KINDS, PREFERENCES
 
-SCENARIOS = ("scenario-1", "scenario-2", "scenario-3")
+Step = study_file.Step  # one protocol step (built from a study file's parts)
 
-E1_STATEMENTS = (
-    "The robot accomplished the task well",
-    "The robot understood my path preferences",
-    "The robot understood my motion preferences",
-)
-E2_STATEMENTS = ("The robot adhered to the demonstrated preferences",)
+# The paper's study is studies/paper.toml: its scenes, statements and counts are read from there.
+PAPER = study_file.paper_study()
+_REVIEW = next(p for p in PAPER.parts if isinstance(p, GeneralisationBlock))
+_GROUND_TRUTH = next(p for p in PAPER.parts if isinstance(p, TeachingBlock) and p.given is not None)
+_RATE = next(p for p in PAPER.parts if isinstance(p, EvaluationBlock))
+
+SCENARIOS = tuple(PAPER.scenes)
+E1_STATEMENTS = tuple(PAPER.items[name].statement for name in _REVIEW.items)
+E2_STATEMENTS = tuple(PAPER.items[name].statement for name in _RATE.items)
 TLX_SCALES = tuple(ui_labels.TLX_SCALES)  # the NASA-TLX answers' keys, in the questionnaire's order
 LIKERT_MIN, LIKERT_MAX = ui_labels.LIKERT_MIN, ui_labels.LIKERT_MAX
-GROUND_TRUTH_PER_SCENARIO = 4  # the paper collected four demonstrations per scenario
-REVIEW_TIME_LIMIT_S = 600.0  # the paper allowed corrections for at most 10 minutes per scenario
+GROUND_TRUTH_PER_SCENARIO = _GROUND_TRUTH.demonstrations
+REVIEW_TIME_LIMIT_S = 60.0 * (_REVIEW.minutes or 0.0)  # corrections allowed per scenario (paper: 10 minutes)
 ACTIONS = ("set_scenario", "demonstrate", "plan", "execute", "rate", "submit_tlx", "advance")
 
-# the two dummies of the paper's Fig. "trajs": each breaks one predefined preference. The one
-# definition of their names: the store and export write these; ``prefteach study`` drops the dash.
-DUMMY_SOURCES = {"dummy-1": "low", "dummy-2": "far_side"}
-PRESENTED = ("optimized", *DUMMY_SOURCES)
-# two 3×3 Latin squares over PRESENTED: within one participant every trajectory takes every position once
-_SQUARES = tuple(
-    tuple(tuple(PRESENTED[i] for i in row) for row in square)
-    for square in (((0, 1, 2), (1, 2, 0), (2, 0, 1)), ((0, 2, 1), (2, 1, 0), (1, 0, 2)))
-)
-
-
-@dataclass(frozen=True)
-class Step:
-    """One protocol step: ``kind`` selects its rules, ``scenario`` is fixed unless ``None``.
-
-    Example:
-        >>> review = find_step("study", "e1-scenario-2-review")
-        >>> review.kind, review.experiment, review.fixed_scenario
-        ('review', 'experiment-1', 'scenario-2')
-        >>> find_step("study", "e1-tlx").scenario is None   # the questionnaire is about no one scenario
-        True
-    """
-
-    id: str
-    kind: str  # familiarisation | path | velocity | review | tlx | ground-truth | rate | done | free
-    experiment: str | None
-    scenario: str | None
-    instructions: str
-
-    @property
-    def fixed_scenario(self) -> str:
-        """The scenario this step fixes; asking a step that fixes none is a bug."""
-        if self.scenario is None:
-            raise ValueError(f"step {self.id!r} fixes no scenario")
-        return self.scenario
+# the dummies of the paper's Fig. "trajs" (named in paper.toml; the store and export write these names,
+# ``prefteach study`` drops the dash) -> the planner's dummy kind that breaks the one preference it drops
+_BREAKS = {broken: kind for kind, broken in DUMMY_KINDS.items()}
+DUMMY_SOURCES = {
+    m.name: _BREAKS[next(p for p in PREFERENCES if p not in (m.keeps or ()))]
+    for m in _RATE.motions
+    if m.kind == "dummy"
+}
+PRESENTED = tuple(m.name for m in _RATE.motions)
 
 
 @dataclass(frozen=True)
@@ -97,77 +79,7 @@ class Progress:
         return self.has_plan and set(self.statements) <= self.rated
 
 
-_EACH = "{scenario}"  # a row whose scenario is this is one step per scenario, its id formatted with the name
-_STUDY_TABLE = (
-    Step(
-        id="familiarisation",
-        kind="familiarisation",
-        experiment="familiarisation",
-        scenario=None,
-        instructions="Get to know the robot: drag the gripper, try a demonstration, plan and execute. "
-        "Nothing here is learned. Press Continue when you are ready.",
-    ),
-    Step(
-        id="e1-scenario-1-path",
-        kind="path",
-        experiment="experiment-1",
-        scenario="scenario-1",
-        instructions="Carry the object from start to goal the way you like (height, side of the obstacle, "
-        "distance to it), then stop the demonstration. Only the path is learned from it.",
-    ),
-    Step(
-        id="e1-scenario-1-velocity",
-        kind="velocity",
-        experiment="experiment-1",
-        scenario="scenario-1",
-        instructions="Now show your preferred speed: the arm only moves along the straight line from start "
-        "to goal. Move it as fast or slow as you like near and far from the obstacle.",
-    ),
-    Step(
-        id="e1-{scenario}-review",
-        kind="review",
-        experiment="experiment-1",
-        scenario=_EACH,
-        instructions="Plan and execute the robot's trajectory, then rate it. If you are not "
-        "satisfied, correct it with a new path demonstration (speed is trained once); "
-        "press Continue when you are satisfied.",
-    ),
-    Step(
-        id="e1-tlx",
-        kind="tlx",
-        experiment="experiment-1",
-        scenario=None,
-        instructions="Rate the workload of the first experiment on the six NASA-TLX scales.",
-    ),
-    Step(
-        id="e2-{scenario}-ground-truth",
-        kind="ground-truth",
-        experiment="experiment-2",
-        scenario=_EACH,
-        instructions=f"Demonstrate {GROUND_TRUTH_PER_SCENARIO} times: pass on the side of the "
-        "obstacle closer to the robot, stay far from the obstacle, keep high above the table. "
-        "How to show these, and how to trade them off, is up to you.",
-    ),
-    Step(
-        id="e2-{scenario}-rate",
-        kind="rate",
-        experiment="experiment-2",
-        scenario=_EACH,
-        instructions="The robot shows three trajectories one after another. Execute each and "
-        "rate how well it adhered to the demonstrated preferences.",
-    ),
-    Step(id="done", kind="done", experiment=None, scenario=None, instructions="The study is complete. Thank you!"),
-)
-
-
-def _steps_of(row: Step) -> tuple[Step, ...]:
-    """A table row as its steps: one per scenario of :data:`SCENARIOS` if it names :data:`_EACH`."""
-    if row.scenario != _EACH:
-        return (row,)
-    return tuple(replace(row, id=row.id.format(scenario=name), scenario=name) for name in SCENARIOS)
-
-
-STUDY_STEPS = tuple(step for row in _STUDY_TABLE for step in _steps_of(row))
+STUDY_STEPS = study_file.participant_steps(PAPER, 0)[1]  # the same steps for every participant
 FREE_STEPS = (
     Step(
         id="free-play",
@@ -257,18 +169,14 @@ def demo_purpose(step: Step) -> str:
 
 def statements(step: Step) -> tuple[str, ...]:
     """Likert statements asked about each trajectory in this step."""
-    if step.kind == "review":
-        return E1_STATEMENTS
-    if step.kind == "rate":
-        return E2_STATEMENTS
     if step.kind == "free":
         return E1_STATEMENTS + E2_STATEMENTS
-    return ()
+    return step.statements
 
 
 def training_scenario(number: int) -> str:
     """Experiment 2 trains on scenario 1 for even participant numbers, scenario 3 for odd ones."""
-    return SCENARIOS[0] if number % 2 == 0 else SCENARIOS[2]
+    return study_file.training_scene(_GROUND_TRUTH.train_on or list(SCENARIOS), number)
 
 
 def presentation_order(number: int, scenario: str) -> tuple[str, ...]:
@@ -279,5 +187,4 @@ def presentation_order(number: int, scenario: str) -> tuple[str, ...]:
     alternates every two participants so it is crossed with the training scenario. Every 12
     participants, each of the six orders occurs equally often in each scenario.
     """
-    square = _SQUARES[(number // 2) % 2]
-    return square[(SCENARIOS.index(scenario) + number) % 3]
+    return study_file.presentation_order(PRESENTED, number, SCENARIOS.index(scenario))

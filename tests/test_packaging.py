@@ -96,4 +96,6 @@ def test_the_wheel_carries_the_licence_the_panda_the_web_assets_and_the_type_mar
     assert len(shipped) == 22 and shipped <= names  # 20 model files, LICENSE, NOTICE
     static = {"app/" + str(p.relative_to(ROOT)) for p in (ROOT / "static").rglob("*") if p.is_file()}
     assert static and static <= names
+    studies = {"app/" + str(p.relative_to(ROOT)) for p in (ROOT / "studies").rglob("*") if p.is_file()}
+    assert "app/studies/paper.toml" in studies and studies <= names  # the default study of prefteach serve
     assert {"planner/py.typed", "robot/py.typed"} <= names

@@ -17,12 +17,21 @@ from __future__ import annotations
 import re
 import tomllib
 from pathlib import Path
+from typing import Any, TypeVar
 
 import msgspec
 
 from app.domain.exceptions import StudyFileError
 from app.domain.study_file.checks import check_study
-from app.domain.study_file.schema import StudyFile
+from app.domain.study_file.schema import Condition, GivenPreferences, LikertItem, Scene, StudyFile
+
+T = TypeVar("T")
+_NAMED: dict[str, type[msgspec.Struct]] = {
+    "scenes": Scene,
+    "conditions": Condition,
+    "items": LikertItem,
+    "given": GivenPreferences,
+}  # name -> entry
 
 _AT = re.compile(r"^(?P<what>.*?)(?: - at `\$(?P<path>[^`]*)`)?$", re.S)
 _WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
@@ -46,13 +55,21 @@ def parse_study(text: str, path: str) -> StudyFile:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise StudyFileError(path, "", f"is not valid TOML: {exc}") from None
-    try:
-        study = msgspec.convert(doc, StudyFile)
-    except msgspec.ValidationError as exc:
-        key, problem = _explain(str(exc))
-        raise StudyFileError(path, key, problem) from None
+    for field, kind in _NAMED.items():  # msgspec names a bad table entry "[...]": try each by its name
+        entries = doc.get(field)
+        for name, value in entries.items() if isinstance(entries, dict) else ():
+            _convert(value, kind, f"{field}.{name}", path)
+    study = _convert(doc, StudyFile, "", path)
     check_study(study, path)
     return study
+
+
+def _convert(value: Any, kind: type[T], key: str, path: str) -> T:
+    try:
+        return msgspec.convert(value, kind)
+    except msgspec.ValidationError as exc:
+        inner, problem = _explain(str(exc))
+        raise StudyFileError(path, _join(key, inner) if inner else key, problem) from None
 
 
 def _explain(message: str) -> tuple[str, str]:
@@ -72,4 +89,4 @@ def _explain(message: str) -> tuple[str, str]:
 
 
 def _join(key: str, name: str) -> str:
-    return f"{key}.{name}" if key else name
+    return f"{key}.{name}" if key and not name.startswith("[") else key + name

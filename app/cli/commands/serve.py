@@ -34,6 +34,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT}; 0 = any free port)"
     )
     parser.add_argument("--db", default=None, help=f"study database (default {default_db_path()})")
+    parser.add_argument(
+        "--study", default=None, metavar="FILE", help="the study file (TOML; default the paper's, studies/paper.toml)"
+    )
     parser.add_argument("--scenario", default=DEFAULT_SCENARIO, help="scene shown before sign-in and in free play")
     parser.add_argument(
         "--experimenter-token",
@@ -106,6 +109,7 @@ def run(args: argparse.Namespace) -> int:
             parse_origin(origin)
         except OriginError as exc:
             raise CommandError(f"--allow-origin: {exc}") from None
+    _check_study(args.study)  # a bad study file ends here, before the database or the port opens
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
     parse_robot(args.robot)  # a malformed --robot ends here, before anything connects
     db = args.db or str(default_db_path())
@@ -176,3 +180,16 @@ def _experimenter_token(args: argparse.Namespace) -> tuple[str | None, str]:
         return args.experimenter_token, "--experimenter-token"
     env = os.environ.get(TOKEN_ENV)
     return (env.strip(), TOKEN_ENV) if env else (None, "")
+
+
+def _check_study(path: str | None) -> None:
+    """Check the study file; the server runs the paper's protocol, so another study is refused for now."""
+    from app.domain import protocol
+    from app.domain.study_file import load_study, paper_study_path, participant_steps
+
+    study = load_study(path or paper_study_path())
+    if any(participant_steps(study, n)[1] != protocol.STUDY_STEPS for n in range(2)):
+        raise CommandError(
+            f"--study: {path} is a valid study, but serving any study other than the paper's is not available "
+            "yet; prefteach check-study shows its steps"
+        )

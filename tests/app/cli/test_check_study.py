@@ -143,3 +143,37 @@ def test_a_missing_file_and_a_bad_count_are_one_line_each(tmp_path, capsys) -> N
     assert code == 2 and "does not exist" in err
     code, _, err = _run(capsys, "check-study", _write(tmp_path, VALID), "--participants", "0")
     assert code == 2 and "--participants needs at least 1, got 0" in err
+
+
+@pytest.mark.parametrize("name", ["paper", "within-learners", "between-example"])
+def test_every_shipped_study_is_valid(capsys, name: str) -> None:
+    assert main(["check-study", str(ROOT / "studies" / f"{name}.toml"), "--json"]) == 0
+    people = json.loads(capsys.readouterr().out)["participants"]
+    assert len(people) == 6 and all(p["steps"][-1]["id"] == "done" for p in people)
+
+
+def test_the_between_example_alternates_its_conditions_over_the_roster(capsys) -> None:
+    assert main(["check-study", str(ROOT / "studies" / "between-example.toml"), "--json"]) == 0
+    people = json.loads(capsys.readouterr().out)["participants"]
+    assert [p["conditions"] for p in people] == [["path-only"], ["path-and-speed"]] * 3
+    assert "scenario-1-velocity" not in [s["id"] for s in people[0]["steps"]]
+
+
+@pytest.mark.parametrize("study", ["bad", "within-learners"])
+def test_serve_refuses_a_bad_or_unservable_study_before_the_database_opens(tmp_path, capsys, study: str) -> None:
+    path = (
+        _write(tmp_path, VALID.replace("scale = 5", "scale = 1"))
+        if study == "bad"
+        else str(ROOT / "studies" / f"{study}.toml")
+    )
+    db = tmp_path / "s.sqlite"
+    code, out, err = _run(capsys, "serve", "--study", path, "--db", str(db), "--port", "0")
+    assert code == 2 and len(err.strip().splitlines()) == 1 and not db.exists(), err
+    assert ("items.liked.scale" if study == "bad" else "not available yet") in err
+
+
+def test_serve_accepts_the_paper_study_by_default_and_by_path() -> None:
+    from app.cli.commands.serve import _check_study
+
+    _check_study(None)  # refusing raises CommandError
+    _check_study(str(ROOT / "studies" / "paper.toml"))

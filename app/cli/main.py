@@ -26,6 +26,7 @@ COMMANDS: dict[str, str] = {
     "serve": "serve",
     "client": "client",
     "pilot": "pilot",
+    "check-study": "check_study",
     "study": "study",
 }
 

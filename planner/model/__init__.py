@@ -9,7 +9,7 @@ middle waypoints. Everything above (reward, optimise, learning, …) is built on
 from planner.model.arm import ARM, ArmEnvelope
 from planner.model.context import Context, load_scenario, scenario_names
 from planner.model.path_model import sample_path, sample_path_multi
-from planner.model.reach import GRIPPER_DOWN_REACH, ReachModel
+from planner.model.reach import GRIPPER_DOWN_REACH, ReachModel, require_reachable
 from planner.model.tool import TOOL, ToolEnvelope, ToolPart
 from planner.model.trajectory import N_SAMPLES, Trajectory, arclength_points, cumulative_arc_length
 
@@ -27,6 +27,7 @@ __all__ = [
     "arclength_points",
     "cumulative_arc_length",
     "load_scenario",
+    "require_reachable",
     "sample_path",
     "sample_path_multi",
     "scenario_names",

@@ -1,8 +1,8 @@
 """The checks a study file needs beyond its keys' types: names that must exist, counts, reach.
 
-Each failure is one :class:`StudyFileError` naming the key path. A scene's start and goal must lie
-inside the planner's gripper-down reach model (metres outside it: refused), so a study never
-reaches a participant with a task the arm cannot do.
+Each failure is one :class:`StudyFileError` naming the key path. A scene's start and goal are
+refused exactly where the planner would refuse to plan them (``planner.model.require_reachable``),
+so a study never reaches a participant with a task the arm cannot do.
 
 Example:
     >>> from app.domain.study_file.schema import Design
@@ -31,6 +31,7 @@ from app.domain.study_file.schema import (
     TeachingBlock,
 )
 from app.domain.study_file.steps import expand
+from planner.model import require_reachable
 from planner.reward import DUMMY_KINDS, PREFERENCES
 
 
@@ -97,12 +98,10 @@ def _check_scene(scene: Scene, key: str, path: str) -> None:
         context = planner.Context.from_dict(doc)
     except planner.InvalidContextError as exc:
         raise StudyFileError(path, f"{key}.{exc.field}", exc.problem) from None
-    for name in ("start", "goal"):
-        far, why = planner.GRIPPER_DOWN_REACH.shortfall(getattr(context, name), context.robot_base)
-        if far > 0:
-            raise StudyFileError(
-                path, f"{key}.{name}", f"is out of the arm's reach ({100 * far:.1f} cm {why}); move it nearer the arm"
-            )
+    try:
+        require_reachable(context)  # the planner's own refusal: a scene it would refuse to plan is refused here
+    except planner.UnreachableContextError as exc:
+        raise StudyFileError(path, f"{key}.{exc.field}", exc.problem) from None
 
 
 def _check_design(design: Design, conditions: Mapping[str, object], path: str) -> None:

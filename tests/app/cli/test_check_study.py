@@ -104,7 +104,7 @@ CATALOGUE = {
     ),
     "unreachable scene": (
         ("goal = [0.5, -0.4, 0.15]", "goal = [1.5, -0.4, 0.15]"),
-        "scenes.desk.goal: is out of the arm's reach",
+        "scenes.desk.goal: (1.500, -0.400, 0.150) m is out of the Panda's gripper-down reach",
     ),
     "within design with one condition": (
         ('kind = "within"', 'kind = "within"\nconditions = ["paper"]'),

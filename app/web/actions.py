@@ -49,8 +49,9 @@ class TabParts(Protocol):
         >>> def where_the_arm_waits(tab: TabParts) -> str:   # reads only what TabParts declares
         ...     return f"{tab.arm.mode} at {tab.context.start.round(2).tolist()} m, signed in: {bool(tab.session)}"
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
+        >>> _ = tab.sign_in("PARTS-01")   # a tab has its arm once signed in
         >>> where_the_arm_waits(tab)
-        'hold at [0.45, 0.5, 0.1] m, signed in: False'
+        'hold at [0.45, 0.5, 0.1] m, signed in: True'
         >>> tab.close()
     """
 
@@ -83,6 +84,7 @@ class Actions:
     Example:
         >>> from app.web.tab import ParticipantTab
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
+        >>> _ = tab.sign_in("ACTIONS-01")
         >>> tab.actions.discard_demo()
         'Demonstration discarded. Press Start demonstration to record a new one.'
         >>> tab.actions.pending is None

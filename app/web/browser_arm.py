@@ -11,6 +11,7 @@ arm's methods and forwards each call; a dead arm process raises
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -30,7 +31,8 @@ IN_PROCESS_DEFAULT = os.environ.get("PREFTEACH_ARM_PROCESSES", "1") == "0"
 
 class BrowserArm:
     """One participant's simulated Panda (modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``),
-    stepped in its own process; the methods are :class:`app.web.local_arm.LocalArm`'s.
+    stepped in its own process; the methods are :class:`app.web.local_arm.LocalArm`'s. ``on_close``
+    is called once, after :meth:`close` stopped that process (the factory's slot is free again).
 
     Example:
         >>> import time
@@ -46,8 +48,11 @@ class BrowserArm:
         >>> arm.close()
     """
 
-    def __init__(self, context: Context, *, in_process: bool | None = None) -> None:
+    def __init__(
+        self, context: Context, *, in_process: bool | None = None, on_close: Callable[[], None] | None = None
+    ) -> None:
         self._context = context
+        self._on_close = on_close
         local = IN_PROCESS_DEFAULT if in_process is None else in_process
         self._local: LocalArm | None = LocalArm(context) if local else None
         self._process: ArmProcess | None = None if local else ArmProcess(context)
@@ -166,3 +171,6 @@ class BrowserArm:
         """Stop the arm's process (idempotent); the arm is unusable afterwards."""
         if self._process is not None:
             self._process.close()
+        on_close, self._on_close = self._on_close, None
+        if on_close is not None:
+            on_close()

@@ -50,6 +50,16 @@ class ServerFullError(AppError):
     """A sign-in beyond ``prefteach serve --max-participants``: the people signed in keep their speed."""
 
 
+class ArmsBusyError(AppError):
+    """Every simulated arm a seat allows is still alive: tabs that just closed are stopping theirs."""
+
+    def __init__(self, in_use: int) -> None:
+        super().__init__(
+            f"all {in_use} simulated arms are in use while tabs that just closed stop theirs: "
+            "press Sign in again in a few seconds"
+        )
+
+
 class ArmInUseError(AppError):
     """The one real arm is held by another tab (:mod:`app.web.shared_arm`); it is free once that tab is closed."""
 

@@ -1,9 +1,10 @@
 """The viser server of the teaching app: one :class:`app.web.tab.ParticipantTab` per browser tab.
 
-Each connection gets its own scene, GUI and simulated arm (``client.scene``, ``client.gui``),
-built on connect and dropped on disconnect (with ``robot="franka:HOST"`` every tab instead sees the
-server's one real arm, held by one tab at a time: :mod:`app.web.real_arm`); a reload is a new
-connection that signs in again and resumes from the session store. A tab opened with the experimenter link
+Each connection gets the sign-in page on connect and, once signed in, its own scene, GUI and
+simulated arm (``client.scene``, ``client.gui``), dropped on disconnect (with ``robot="franka:HOST"``
+every tab instead sees the server's one real arm, held by one tab at a time:
+:mod:`app.web.real_arm`); a reload is a new connection that signs in again and resumes from the
+session store. A tab opened with the experimenter link
 (:attr:`TeachingServer.experimenter_url`) also gets the dashboard (:mod:`app.web.dashboard`);
 one with a wrong secret gets a page saying so and nothing else.
 """
@@ -81,7 +82,9 @@ class TeachingServer:
         self.db_path = str(db_path)
         Path(self.db_path).parent.mkdir(parents=True, exist_ok=True)
         Store.open(self.db_path).close()  # a wrong or newer database fails now, not at the first sign-in
-        self.arms = _arms(robot)  # a real arm is connected now: an unreachable one fails before the port opens
+        # a real arm is connected now (an unreachable one fails before the port opens); simulated ones are
+        # made at sign-in, at most one per seat
+        self.arms = _arms(robot, max_participants)
         # simulated arms step in processes of their own; a real arm's state streams into this one
         self._arm_processes = not IN_PROCESS_DEFAULT and self.arms.robot == "sim"
         self.scenario = scenario
@@ -195,13 +198,14 @@ class TeachingServer:
         self.viser.stop()
 
 
-def _arms(robot: str) -> ArmFactory:
-    """The arms of a ``--robot`` value: ``"sim"`` or ``"franka:HOST"`` (connected now), else RobotSpecError."""
+def _arms(robot: str, seats: int | None) -> ArmFactory:
+    """The arms of a ``--robot`` value: ``"sim"`` (at most ``seats`` alive) or ``"franka:HOST"``
+    (connected now), else RobotSpecError."""
     from robot.connect import parse_robot
 
     kind, _host = parse_robot(robot)
     if kind == "sim":
-        return sim_arms()
+        return sim_arms(seats)
     from app.web.real_arm import real_arms
 
     return real_arms(robot)

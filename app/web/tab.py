@@ -4,6 +4,11 @@ The browser's clicks and drags become session calls; the session's state becomes
 the GUI. Nothing a reload would lose lives here: after sign-in, everything is read back from the
 session store (a pending, not yet learned demonstration is the only thing a reload drops).
 
+A tab is cheap until it signs in: before, it has the sign-in page only (no arm, no scene, no
+session, no loop), so tabs left at the sign-in page or reloaded in a burst cost the server next
+to nothing. A successful sign-in (a seat is free, :mod:`app.web.claims`) starts the arm at the
+session's scene and builds the teaching page; a tab closed while its arm starts has it closed.
+
 Actions (:mod:`app.web.actions`) run one at a time, in click order, on a per-participant worker
 thread; each ends by writing its outcome into "Status" (with what to do next, :mod:`app.web.wording`)
 and the session state into the hidden "Session state".
@@ -56,12 +61,19 @@ class ParticipantTab:
 
     Example:
         >>> tab = ParticipantTab(client, db_path=db_path, scenario="scenario-1")
-        >>> tab.session is None, tab.arm.mode   # the sign-in page is shown; the arm holds at the start
+        >>> tab.session is None, hasattr(tab, "arm")   # the sign-in page only: no arm, no scene yet
+        (True, False)
+        >>> tab.sign_in("TAB-01").startswith("Signed in as TAB-01"), tab.arm.mode   # the arm holds at the start
         (True, 'hold')
         >>> tab.close()
     """
 
     # built at sign-in
+    arm: TabArm
+    task: TaskScene
+    view: ArmView
+    traces: TraceView
+    live: LiveLoop
     panel: TeachPanel
     scene_panel: ScenePanel
     plots: LearningPlots
@@ -90,6 +102,7 @@ class ParticipantTab:
         self.context: Context = load_scenario(scenario)
         self.state: dict[str, Any] = {}
         self.closed = threading.Event()
+        self._arm_lock = threading.Lock()  # the arm is kept, or closed, on one side of the tab's close
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-actions-{client.client_id}")
         self.shown_plan: Any = None
         self._dragging = False
@@ -97,21 +110,11 @@ class ParticipantTab:
         self.executed_trace: list[np.ndarray] = []
         self._aimed_at = _scenario_of(self.context)  # the server's initial camera frames this one
         self._aimed_step: Any = None
-
-        self.task = TaskScene(client.scene)
-        self.task.show(self.context)
         self.arms = arms or sim_arms()  # each tab its simulated arm, or a view of the server's real one
-        with self._within():
-            self.arm: TabArm = self.arms.make(self.context, client)
-        self.view = ArmView(client, self.context.robot_base)
-        self.traces = TraceView(client.scene)
         self.actions = Actions(self)
-        self.view.handle.on_update(self._on_handle)
-        self.live = LiveLoop(self._tick, name=str(client.client_id))
-        self.live.start()
         with self._within():
-            self.sign_in = SignInPage(
-                client.gui, lambda pid, free: self.submit(self._sign_in, pid, free), experimenter=experimenter
+            self.sign_in_page = SignInPage(
+                client.gui, lambda pid, free: self.submit(self.sign_in, pid, free), experimenter=experimenter
             )
 
     def _within(self) -> contextlib.AbstractContextManager:
@@ -163,15 +166,19 @@ class ParticipantTab:
 
     def close(self) -> None:
         """Stop the arm loop, the arm and the worker; a demonstration in progress is dropped, nothing
-        stored is touched."""
-        if self.session is not None and not self.closed.is_set():
+        stored is touched. An arm still starting is closed by the sign-in that starts it."""
+        with self._arm_lock:
+            first = not self.closed.is_set()
+            self.closed.set()
+        if first and self.session is not None:
             self._worker.submit(self.session.close)  # after any running action: never under its feet
-        self.closed.set()
+        if hasattr(self, "live"):
+            self.live.stop()
+        if hasattr(self, "arm"):
+            with contextlib.suppress(ArmProcessStoppedError):
+                self.arm.cancel_recording()
+            self.arm.close()  # a simulated arm's process ends with its tab
         self.sessions.release(self.client.client_id)
-        self.live.stop()
-        with contextlib.suppress(ArmProcessStoppedError):
-            self.arm.cancel_recording()
-        self.arm.close()  # a simulated arm's process ends with its tab
         self._worker.shutdown(wait=False, cancel_futures=False)
         if hasattr(self, "editor"):
             self.editor.stop()
@@ -186,31 +193,35 @@ class ParticipantTab:
 
     # ---- sign-in and refresh --------------------------------------------------------------
 
-    def _sign_in(self, text: str, free_play: bool) -> str:
+    def sign_in(self, text: str, free_play: bool = False) -> str:
+        """Sign in as participant ``text``: claim a seat, open the session, start the arm at its scene
+        and build the teaching page; returns the Status text (an expected error: the page says why)."""
         from app.domain.session import TeachingSession
 
-        if self.session is not None:  # a double click on "Sign in"
+        if self.session is not None or self.closed.is_set():  # a double click on "Sign in"; a closed tab
             return ""
         free_play = free_play and self.experimenter  # only the experimenter's tab offers free play
         try:
-            participant = self._claim(text)
-            try:
+            with contextlib.ExitStack() as undo:  # a step that fails undoes the ones before it
+                participant = self._claim(text)
+                undo.callback(self.sessions.release, self.client.client_id)
                 session = TeachingSession.open(
                     self.db_path, participant, mode="free" if free_play else None, executor=self.actions.execute_on_arm
                 )
-            except BaseException:
-                self.sessions.release(self.client.client_id)
-                raise
+                undo.callback(session.close)
+                if not self._start_arm(session):
+                    return ""  # the tab closed while its arm started: nobody is left to tell
+                undo.pop_all()
         except ServerFullError as exc:
-            self.sign_in.refuse(str(exc))  # the answer to "Sign in"; the "full" page covers it
-            self.close()  # this tab's arm and loop: the people signed in keep the machine
+            self.sign_in_page.refuse(str(exc))  # the answer to "Sign in"; the "full" page covers it
+            self.close()  # the people signed in keep the machine
             NoticePage(self.client.gui, ui_labels.SERVER_FULL, str(exc))
             raise
         except expected_errors() as exc:
-            self.sign_in.refuse(str(exc))
+            self.sign_in_page.refuse(str(exc))
             raise
-        self.session = session
-        self.sign_in.close()
+        self.sign_in_page.close()
+        self._build_scene()
         gui = self.client.gui
         with self._within():
             self.panel = TeachPanel(gui, experimenter=self.experimenter, speeds=self.arms.execution_speeds)
@@ -225,6 +236,31 @@ class ParticipantTab:
         self._wire()
         self.refresh()
         return wording.joined(ui_labels.signed_in(session.participant), wording.what_now(self.state))
+
+    def _start_arm(self, session: Any) -> bool:
+        """This tab's arm at ``session``'s scene; False (the arm closed again) if the tab closed meanwhile."""
+        context = Context.from_dict(session.state()["context"])
+        with self._within():  # a real arm's "Robot arm" line sits above the teaching panel
+            arm = self.arms.make(context, self.client)
+        with self._arm_lock:
+            if not self.closed.is_set():
+                self.arm, self.session, self.context = arm, session, context
+                self._aimed_at = _scenario_of(context)
+                return True
+        arm.close()
+        return False
+
+    def _build_scene(self) -> None:
+        """The task, the arm's meshes and gizmo, the traces, and the loop that pushes the arm's pose."""
+        self.task = TaskScene(self.client.scene)
+        self.task.show(self.context)
+        self.view = ArmView(self.client, self.context.robot_base)
+        self.traces = TraceView(self.client.scene)
+        self.view.handle.on_update(self._on_handle)
+        with self._arm_lock:  # a loop started after the tab's close would tick forever
+            if not self.closed.is_set():
+                self.live = LiveLoop(self._tick, name=str(self.client.client_id))
+                self.live.start()
 
     def _claim(self, text: str) -> str:
         """The participant ID, once this tab may open it: a known one if required, and not open elsewhere."""

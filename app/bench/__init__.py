@@ -13,6 +13,7 @@ PARTS = {
     "client": "app.bench.clients",
     "server": "app.bench.server",
     "study": "app.bench.simulated_study",
+    "tabs": "app.bench.tabs",
 }  # name in the JSON -> module
 
 

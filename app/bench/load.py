@@ -22,6 +22,7 @@ import multiprocessing
 import os
 import tempfile
 import time
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
@@ -55,9 +56,11 @@ def run_load(
     prefix: str = "load",
     tried: int | None = None,
     server_pid: int | None = None,
+    on_go: Callable[[], None] | None = None,
 ) -> dict[str, Any]:
     """``tried`` (default ``participants``) clients try to sign in at once, each in its own process;
-    the ones signed in then work together. Returns the figures of the module docstring."""
+    the ones signed in then work together (``on_go()`` is called as they start). Returns the figures
+    of the module docstring."""
     tried = tried or participants
     tag = f"{prefix}-{int(time.time() * 1000) % 10**8}"
     spawn = multiprocessing.get_context("spawn")  # a fresh interpreter per client, as a browser is its own
@@ -69,6 +72,8 @@ def run_load(
         try:
             working = sum(signed.get(timeout=timeout) for _ in range(tried))
             cpu0, t0 = process_tree_cpu(server_pid) if server_pid else {}, time.perf_counter()
+            if on_go is not None:
+                on_go()
             go.set()
             for _ in range(working):
                 done.get(timeout=timeout * demos)
@@ -161,8 +166,14 @@ def _targets(crowds: dict[str, Any]) -> dict[str, Any]:
             big["full"] == TRIED - CAPACITY and big["participants"] == CAPACITY,
         ),
     }
+    return stated_targets(TARGETS, values)
+
+
+def stated_targets(what: dict[str, str], values: dict[str, tuple[Any, Any, bool]]) -> dict[str, Any]:
+    """``{"targets": {name: {what, value, goal, passed}}, "targets_failed": [name, ...]}`` from
+    ``values[name] = (value, goal, passed)`` and the words ``what[name]``."""
     targets = {
-        name: {"what": TARGETS[name], "value": value, "goal": goal, "passed": bool(passed)}
+        name: {"what": what[name], "value": value, "goal": goal, "passed": bool(passed)}
         for name, (value, goal, passed) in values.items()
     }
     return {"targets": targets, "targets_failed": [name for name, t in targets.items() if not t["passed"]]}

@@ -25,6 +25,7 @@ from app.domain.store import Store
 from app.web.access import check_token, new_token, opening_path, role_of
 from app.web.arm_factory import ArmFactory, sim_arms
 from app.web.arm_process import start_fork_server
+from app.web.arm_view import shared_urdf
 from app.web.browser_arm import IN_PROCESS_DEFAULT
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
@@ -110,6 +111,7 @@ class TeachingServer:
         try:
             if self._arm_processes:
                 start_fork_server()  # the arms' processes come from it
+            shared_urdf()  # the arm's meshes (1.5 s to load) are shown from the first sign-in on
             planner.plan(load_scenario(self.scenario))
         except Exception:  # noqa: BLE001 - a failed warm-up only costs the first plan its build time
             traceback.print_exc()

@@ -62,7 +62,12 @@ def run_benchmarks(quick: bool) -> dict[str, Any]:
         "unsigned_tabs_latency_p90_within_2x": (_r(ratio), 2.0, ratio <= 2.0),
         "unsigned_tabs_processes_at_most_seats_plus_4": (procs["max"], SEATS + 4, procs["max"] <= SEATS + 4),
     }
-    return {"sign_in_to_first_pose_s": first_pose, "unsigned_tabs": unsigned, **stated_targets(TARGETS, values)}
+    return {
+        "sign_in_to_first_pose_s": first_pose,
+        "unsigned_tabs": unsigned,
+        "load_average_1min": round(os.getloadavg()[0], 2),  # other work on the machine counts too
+        **stated_targets(TARGETS, values),
+    }
 
 
 def sign_in_to_first_pose(url: str, n: int) -> dict[str, Any]:

@@ -19,6 +19,7 @@ from app.client.exceptions import ServerFullError
 from app.client.headless import HeadlessClient
 from app.client.lookups import first_shown
 from app.client.server_process import ServerProcess
+from app.domain.store import Store
 from app.web.arm_factory import ArmFactory, ArmSlots
 from app.web.browser_arm import BrowserArm
 from app.web.claims import OpenSessions
@@ -106,6 +107,7 @@ def test_a_tab_closed_while_its_arm_starts_has_the_arm_closed_and_its_seat_freed
 
     sessions = OpenSessions(alive=lambda _client_id: True, capacity=1)
     db = str(tmp_path / "study.sqlite")
+    Store.open(db).close()  # the server makes the study file at its start
     tab = ParticipantTab(client, db_path=db, scenario="scenario-1", sessions=sessions, arms=ArmFactory(make=slow_arm))
     answers: list[str] = []
     signing_in = threading.Thread(target=lambda: answers.append(tab.sign_in("G-1")))

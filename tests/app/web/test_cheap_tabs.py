@@ -90,6 +90,9 @@ def client():
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     conn = ViserConnection(f"http://127.0.0.1:{server.get_port()}").open()
     try:
+        deadline = time.monotonic() + 30.0  # viser counts the tab once its first camera message is in
+        while not server.get_clients() and time.monotonic() < deadline:
+            time.sleep(0.02)
         (handle,) = server.get_clients().values()
         yield handle
     finally:

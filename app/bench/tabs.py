@@ -49,14 +49,15 @@ TARGETS = {
 
 
 def run_benchmarks(quick: bool) -> dict[str, Any]:
-    """Both figures on one fresh server (quick: 3 sign-ins and one 3 s demonstration each)."""
+    """Both figures on one fresh server (quick: 3 sign-ins and one 3 s demonstration each, not 10 and 4 of 4 s)."""
     # every tab is let in (the default --max-connections, 64, would refuse the 65th): the figure is their cost
     extra = ("--max-participants", str(SEATS), "--max-connections", str(UNSIGNED_TABS + PARTICIPANTS + SEATS))
     with tempfile.TemporaryDirectory(prefix="prefteach-tabs-bench-") as tmp:
         with ServerProcess(os.path.join(tmp, "study.sqlite"), extra=extra) as server:
             assert server.proc is not None
             first_pose = sign_in_to_first_pose(server.url, 3 if quick else 10)
-            unsigned = unsigned_tabs(server.url, server.proc.pid, demos=1 if quick else 2, drag_s=3.0 if quick else 4.0)
+            # 4 demonstrations of 4 s each: the participants work about as long as the 200 reloads last (20 s)
+            unsigned = unsigned_tabs(server.url, server.proc.pid, demos=1 if quick else 4, drag_s=3.0 if quick else 4.0)
     lat, bare, procs = unsigned["beside_unsigned"]["latency_ms"], unsigned["alone"]["latency_ms"], unsigned["processes"]
     ratio = lat["p90"] / bare["p90"] if lat.get("p90") and bare.get("p90") else float("inf")
     values = {

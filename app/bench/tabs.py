@@ -17,6 +17,7 @@ Against one ``prefteach serve`` (``--max-participants`` :data:`SEATS`):
 
 from __future__ import annotations
 
+import functools
 import multiprocessing
 import os
 import tempfile
@@ -102,7 +103,10 @@ def _first_pose_s(url: str, participant: str) -> float:
 
 def unsigned_tabs(url: str, server_pid: int, *, demos: int, drag_s: float) -> dict[str, Any]:
     """The participants' figures alone, then beside the unsigned crowd; the server's processes meanwhile."""
-    alone = run_load(url, PARTICIPANTS, demos=demos, drag_s=drag_s, timeout=TIMEOUT_S, prefix="alone")
+    work = functools.partial(
+        run_load, url, PARTICIPANTS, demos=demos, drag_s=drag_s, timeout=TIMEOUT_S, server_pid=server_pid
+    )
+    alone = work(prefix="alone")
     spawn = multiprocessing.get_context("spawn")  # the crowd's sockets and threads are not the bench's
     sampler = _TreeSampler(server_pid)
     with spawn.Manager() as manager, spawn.Pool(1) as pool:
@@ -114,9 +118,7 @@ def unsigned_tabs(url: str, server_pid: int, *, demos: int, drag_s: float) -> di
             opened = ready.get(timeout=TIMEOUT_S * 2)
             at_rest = sampler.sample()
             sampler.start()
-            beside = run_load(
-                url, PARTICIPANTS, demos=demos, drag_s=drag_s, timeout=TIMEOUT_S, prefix="beside", on_go=start.set
-            )
+            beside = work(prefix="beside", on_go=start.set)
         finally:
             start.set()
             leave.set()
@@ -136,7 +138,7 @@ def unsigned_tabs(url: str, server_pid: int, *, demos: int, drag_s: float) -> di
 
 
 def _figures(load: dict[str, Any]) -> dict[str, Any]:
-    keys = ("participants", "wall_s", "latency_ms", "recorded", "rejected", "distorted", "errors")
+    keys = ("participants", "wall_s", "latency_ms", "recorded", "rejected", "distorted", "cpu", "errors")
     return {key: load[key] for key in keys}
 
 

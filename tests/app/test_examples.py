@@ -13,6 +13,7 @@ import viser
 
 import app
 from app.client.connection import ViserConnection
+from app.domain.store import Store
 from app.web.server import TeachingServer
 from tests.doctests import has_examples, modules_of, run_examples, skips_an_example
 
@@ -24,13 +25,15 @@ def example_globals(tmp_path_factory):
     viser_server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     conn = ViserConnection(f"http://127.0.0.1:{viser_server.get_port()}").open()
     teaching = TeachingServer(tmp_path_factory.mktemp("examples") / "study.sqlite", port=0)
+    db_path = str(tmp_path_factory.mktemp("examples-db") / "study.sqlite")
+    Store.open(db_path).close()  # made, as the server makes its file at start: a sign-in creates none
     try:
         (client,) = viser_server.get_clients().values()
         yield {
             "viser_server": viser_server,
             "client": client,
             "server_url": teaching.url,
-            "db_path": str(tmp_path_factory.mktemp("examples-db") / "study.sqlite"),
+            "db_path": db_path,
         }
     finally:
         conn.close()

@@ -218,15 +218,13 @@ class HeadlessClient(Page):
         return self.state()
 
     def set_execution_speed(self, speed: float) -> None:
-        """Choose "Execution speed" (the app offers 1×, 2×, 4×); waits until the label shows it."""
+        """Choose "Execution speed" (one of :data:`app.ui_labels.EXECUTION_SPEEDS`); waits until the label shows it."""
         conn = self._conn()
         is_speed = prefix_matcher(ui_labels.EXECUTION_SPEED)
         group = conn.wait_for(
             lambda m: first_shown(m, is_speed, "ButtonGroup"), f"the {ui_labels.EXECUTION_SPEED!r} choice"
         )
-        option = next(
-            (o for o in group.props.get("options", ()) if o.rstrip("×x ") and float(o.rstrip("×x ")) == speed), None
-        )
+        option = next((o for o in group.props.get("options", ()) if ui_labels.execution_speed_factor(o) == speed), None)
         if option is None:
             raise ActionRefusedError(
                 f"execution speed {speed:g}", f"the app offers {', '.join(group.props.get('options', ()))}"
@@ -259,8 +257,9 @@ class HeadlessClient(Page):
     # -- questionnaires ----------------------------------------------------------------------
     def rate(self, statement: str, value: int) -> dict[str, Any]:
         """Answer one Likert item on the open page; presses "Next" once every item is answered."""
-        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 7:
-            raise ScriptError("rate.value", f"must be an integer 1..7, got {value!r}")
+        lo, hi = ui_labels.LIKERT_MIN, ui_labels.LIKERT_MAX
+        if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+            raise ScriptError("rate.value", f"must be an integer {lo}..{hi}, got {value!r}")
         conn = self._conn()
         conn.wait_for(likert_items, f"a Likert page (to rate {statement!r})")
         group = conn.read(lambda m: first_shown(m, likert_matcher(statement), "ButtonGroup"))
@@ -278,7 +277,7 @@ class HeadlessClient(Page):
         return {"statement": statement, "value": value, "page_submitted": page_done}
 
     def rate_all(self, answers: dict[str, int]) -> dict[str, Any]:
-        """Answer every item of the open Likert page (``statement -> 1..7``)."""
+        """Answer every item of the open Likert page (``statement -> LIKERT_MIN..LIKERT_MAX``)."""
         return {"answers": [self.rate(s, v) for s, v in answers.items()]}
 
     def pending_statements(self) -> list[str]:

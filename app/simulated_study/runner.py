@@ -18,20 +18,14 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from app.simulated_study.comparison import (
-    METHODS,
-    RANDOM_SCENES,
-    REPEATS,
-    run_comparison,
-    run_method,
-    summarise_comparison,
-)
+from app.progress import TaskProgress
+from app.provenance import provenance
+from app.simulated_study.comparison import ComparisonJob, assemble_comparison, comparison_jobs, summarise_comparison
+from app.simulated_study.defaults import DEFAULT_PARTICIPANTS, DEFAULT_SEED, RANDOM_SCENES, REPEATS
 from app.simulated_study.experiment1 import run_experiment1, summarise_experiment1
 from app.simulated_study.experiment2 import run_experiment2, summarise_experiment2
 from app.simulated_study.participants import SimulatedParticipant, make_participants
 
-DEFAULT_PARTICIPANTS = 14  # as many as the paper's user study
-DEFAULT_SEED = 0
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 # A task's result is keyed by the participant's ID (experiments) or by (method, repeat) (comparison).
 TaskKey = str | tuple[str, int]
@@ -63,8 +57,8 @@ def _task(job: tuple[str, Any]) -> tuple[str, TaskKey, dict[str, Any]]:
         return kind, arg.id, run_experiment1(arg)
     if kind == "exp2":
         return kind, arg.id, run_experiment2(arg)
-    method, seed, repeat, n_random = arg
-    return kind, (method, repeat), run_method(method, seed, repeat, n_random)
+    assert isinstance(arg, ComparisonJob)
+    return kind, arg.key, arg.run()
 
 
 @contextlib.contextmanager
@@ -87,18 +81,23 @@ def _progress_to_stderr(done: int, total: int, label: str) -> None:
     print(f"study: {done}/{total} {label}", file=sys.stderr, flush=True)
 
 
-def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _progress_to_stderr) -> dict[str, Any]:
+def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] | None = None) -> dict[str, Any]:
     """Experiments 1 and 2 for every participant and the comparison study; raw and summarised.
 
-    Returns ``{"config", "participants", "experiment1", "experiment2", "comparison", "raw"}``:
-    summaries in the ``prefteach study --json`` shapes, ``raw`` with every trajectory.
+    ``progress(done, total, label)`` hears of each finished task (default: a bar with the time left
+    on a terminal's stderr, else one line per task).
+
+    Returns ``{"config", "prefteach_version", "git_commit", "participants", "experiment1", "experiment2",
+    "comparison", "raw"}``: summaries in the ``prefteach study --json`` shapes, ``raw`` with every
+    trajectory.
     """
     people: list[SimulatedParticipant] = make_participants(config.participants, config.seed)
     jobs: list[tuple[str, Any]] = [
-        ("cmp", (m, config.seed, r, config.random_scenes)) for r in range(config.repeats) for m in METHODS
+        ("cmp", job) for job in comparison_jobs(config.seed, config.repeats, config.random_scenes)
     ]  # slowest first
     jobs += [(kind, p) for p in people for kind in ("exp2", "exp1")]
-    results: dict[str, dict[TaskKey, dict[str, Any]]] = {"exp1": {}, "exp2": {}, "cmp": {}}
+    results: dict[str, dict[Any, dict[str, Any]]] = {"exp1": {}, "exp2": {}, "cmp": {}}  # kind -> TaskKey -> row
+    progress = progress or TaskProgress("study", fallback=_progress_to_stderr)
     started = time.perf_counter()
     with _single_threaded_children():
         pool = multiprocessing.get_context("spawn").Pool(config.processes)
@@ -106,12 +105,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
         for i, (kind, key, value) in enumerate(pool.imap_unordered(_task, jobs), 1):
             results[kind][key] = value
             progress(i, len(jobs), f"{kind} {key}")
-    comparison = run_comparison(
-        config.seed,
-        lambda _f, methods, _s, reps, _n: [results["cmp"][job] for job in zip(methods, reps, strict=True)],
-        config.repeats,
-        config.random_scenes,
-    )
+    comparison = assemble_comparison(config.seed, results["cmp"], config.repeats)
     exp1 = [results["exp1"][p.id] for p in people]
     exp2 = [results["exp2"][p.id] for p in people]
     return {
@@ -123,6 +117,7 @@ def run_study(config: StudyConfig, progress: Callable[[int, int, str], None] = _
             "random_scenes": config.random_scenes,
         },
         "wall_time_s": time.perf_counter() - started,
+        **provenance(),
         "participants": [p.to_dict() for p in people],
         "experiment1": summarise_experiment1(exp1),
         "experiment2": summarise_experiment2(exp2),

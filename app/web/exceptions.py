@@ -61,7 +61,7 @@ class ArmsBusyError(AppError):
 
 
 class ArmInUseError(AppError):
-    """The one real arm is held by another tab (:mod:`app.web.shared_arm`); it is free once that tab is closed."""
+    """The one real arm is held by another tab (:class:`app.web.arms.SharedRealArm`); free once that tab closed."""
 
     def __init__(self, why: str = "") -> None:
         super().__init__(

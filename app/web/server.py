@@ -3,17 +3,17 @@
 Each connection gets the sign-in page on connect and, once signed in, its own scene, GUI and
 simulated arm (``client.scene``, ``client.gui``), dropped on disconnect (with ``robot="franka:HOST"``
 every tab instead sees the server's one real arm, held by one tab at a time:
-:mod:`app.web.real_arm`); a reload is a new connection that signs in again and resumes from the
-session store. A tab opened with the experimenter link
+:mod:`app.web.arms.tab_real_arm`); a reload is a new connection that signs in again and resumes from
+the session store. A tab opened with the experimenter link
 (:attr:`TeachingServer.experimenter_url`) also gets the dashboard (:mod:`app.web.dashboard`);
 one with a wrong secret gets a page saying so and nothing else.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 import threading
-import traceback
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -28,10 +28,7 @@ from app.domain.recording_limits import MAX_RECORDING_S
 from app.domain.store import FILE_CHECK_INTERVAL_S, Store
 from app.web import wording
 from app.web.access import check_token, new_token, opening_path, role_of
-from app.web.arm_factory import ArmFactory, sim_arms
-from app.web.arm_process import start_fork_server
-from app.web.arm_view import shared_urdf
-from app.web.browser_arm import IN_PROCESS_DEFAULT
+from app.web.arms import IN_PROCESS_DEFAULT, ArmFactory, sim_arms, start_fork_server
 from app.web.claims import OpenSessions
 from app.web.dashboard import ExperimenterDesk
 from app.web.defaults import (
@@ -44,9 +41,12 @@ from app.web.defaults import (
 from app.web.exceptions import ServerConfigError
 from app.web.guard import guarded_viser, parse_origin
 from app.web.gui.study_pages import NoticePage, refused_link_page
+from app.web.scene import camera_pose
+from app.web.scene.arm_view import shared_urdf
 from app.web.tab import ParticipantTab
-from app.web.task_scene import camera_pose
 from planner import load_scenario
+
+log = logging.getLogger(__name__)
 
 # A pose push racing a tab's disconnect (before on_client_disconnect stops its loop) is harmless.
 warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
@@ -160,7 +160,7 @@ class TeachingServer:
             shared_urdf()  # the arm's meshes (1.5 s to load) are shown from the first sign-in on
             planner.plan(load_scenario(self.scenario))
         except Exception:  # noqa: BLE001 - a failed warm-up only costs the first plan its build time
-            traceback.print_exc()
+            log.exception("the planner's warm-up failed (the first plan builds its functions instead)")
         finally:
             self.warmed_up.set()
 
@@ -202,7 +202,7 @@ class TeachingServer:
                 max_recording_s=self.max_recording_s,
             )
         except Exception:  # noqa: BLE001 - one broken tab must not stop the server
-            traceback.print_exc()
+            log.exception("setting up a tab failed")
             if desk is not None:
                 desk.close()
             client.add_notification("Error", "This page could not be set up; reload it.", color="red")
@@ -260,6 +260,6 @@ def _arms(robot: str, seats: int | None) -> ArmFactory:
     kind, _host = parse_robot(robot)
     if kind == "sim":
         return sim_arms(seats)
-    from app.web.real_arm import real_arms
+    from app.web.arms import real_arms
 
     return real_arms(robot)

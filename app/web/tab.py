@@ -18,8 +18,8 @@ from __future__ import annotations
 
 import contextlib
 import json
+import logging
 import threading
-import traceback
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -34,8 +34,7 @@ from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
 from app.web import wording
 from app.web.actions import Actions
-from app.web.arm_factory import ArmFactory, TabArm, sim_arms
-from app.web.arm_view import ArmView
+from app.web.arms import ArmFactory, TabArm, sim_arms
 from app.web.claims import OpenSessions
 from app.web.exceptions import ArmProcessStoppedError, NotCreatedError, ServerFullError
 from app.web.gui.plots import LearningPlots
@@ -43,11 +42,12 @@ from app.web.gui.scene_panel import ScenePanel
 from app.web.gui.study_pages import NoticePage, SignInPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
+from app.web.logs import participant_context
 from app.web.rating_pages import RatingPages
-from app.web.scene_editing import EDITED_SUFFIX, SceneEditor
-from app.web.task_scene import TaskScene, aim_camera
-from app.web.traces import TraceView
+from app.web.scene import EDITED_SUFFIX, ArmView, SceneEditor, TaskScene, TraceView, aim_camera
 from planner import Context, load_scenario
+
+log = logging.getLogger(__name__)
 
 TRACE_EVERY = 5  # redraw the live trace every 5th tick (6 Hz): a line resend costs more than a pose
 
@@ -59,7 +59,7 @@ class ParticipantTab:
     charts and the tracking error are shown), built inside ``container`` (its "Free play" tab).
     ``sessions`` keeps one tab per participant ID; ``require_created`` refuses IDs the experimenter
     did not create (:mod:`app.domain.roster`). ``arms`` makes the tab's arm (default: its own simulated
-    Panda; :func:`app.web.real_arm.real_arms`: a view of the server's one real arm). A recording stops
+    Panda; :func:`app.web.arms.real_arms`: a view of the server's one real arm). A recording stops
     by itself after ``max_recording_s`` (default :data:`app.domain.recording_limits.MAX_RECORDING_S`).
 
     Example:
@@ -136,6 +136,11 @@ class ParticipantTab:
             self._worker.submit(self._run, action, *args)
 
     def _run(self, action: Callable[..., str | None], *args: Any) -> None:
+        participant = self.session.participant if self.session is not None else None
+        with participant_context(participant, self.state.get("step")):  # every record it logs names them
+            self._act(action, *args)
+
+    def _act(self, action: Callable[..., str | None], *args: Any) -> None:
         step_before = self.state.get("step")
         try:
             message = action(*args)
@@ -145,7 +150,7 @@ class ParticipantTab:
             if isinstance(exc, StoreFileLostError):
                 self.show_data_lost(str(exc))
         except Exception as exc:  # noqa: BLE001 - a bug must not take the participant's page down
-            traceback.print_exc()
+            log.exception("%s failed", _title(action))
             message = ui_labels.failed_unexpectedly(_title(action), exc)
             self.notify(message, error=True)
         if self.session is None or self.closed.is_set():
@@ -154,7 +159,7 @@ class ParticipantTab:
             self.panel.busy(False)
             self.refresh()
         except Exception:  # noqa: BLE001 - keep the page; the log has the traceback
-            traceback.print_exc()
+            log.exception("refreshing the page after %s failed", _title(action))
         if message and step_before is not None and self.state.get("step") != step_before:
             message = wording.joined(message, wording.moved_on(self.state))  # what the new step asks
         elif message and getattr(action, "tells_what_next", False) and not ui_labels.is_refusal(message):
@@ -262,6 +267,11 @@ class ParticipantTab:
         )
         self._wire()
         self.refresh()
+        log.info(
+            "signed in (%s)",
+            self.state.get("mode"),
+            extra={"participant": session.participant, "step": self.state["step"]},
+        )
         return wording.joined(ui_labels.signed_in(session.participant), wording.what_now(self.state))
 
     def _start_arm(self, session: Any) -> bool:

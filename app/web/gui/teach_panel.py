@@ -16,10 +16,9 @@ from app.domain.exceptions import InvalidSessionInputError
 from app.domain.speed_sliders import SPEED_RANGE
 from app.domain.validation import check_choice
 from app.web import wording
+from app.web.defaults import EXECUTION_SPEEDS
 from app.web.gui.assets import help_text
 from planner.learning import PARTS
-
-EXECUTION_SPEEDS = ("1×", "2×", "4×")  # "real time, and faster on request"
 
 
 @dataclass

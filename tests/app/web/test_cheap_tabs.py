@@ -20,8 +20,8 @@ from app.client.headless import HeadlessClient
 from app.client.lookups import first_shown
 from app.client.server_process import ServerProcess
 from app.domain.store import Store
-from app.web.arm_factory import ArmFactory, ArmSlots
-from app.web.browser_arm import BrowserArm
+from app.web.arms import TabSimArm
+from app.web.arms.factory import ArmFactory, ArmSlots
 from app.web.claims import OpenSessions
 from app.web.exceptions import ArmsBusyError
 from app.web.tab import ParticipantTab
@@ -106,7 +106,7 @@ def test_a_tab_closed_while_its_arm_starts_has_the_arm_closed_and_its_seat_freed
     def slow_arm(context, _client):  # an arm process that takes its time to start
         entered.set()
         go.wait(10)
-        return BrowserArm(context, in_process=True, on_close=arm_closed.set)
+        return TabSimArm(context, in_process=True, on_close=arm_closed.set)
 
     sessions = OpenSessions(alive=lambda _client_id: True, capacity=1)
     db = str(tmp_path / "study.sqlite")

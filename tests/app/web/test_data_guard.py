@@ -18,8 +18,8 @@ from app.client.lookups import prefix_matcher
 from app.domain.exceptions import DemonstrationRejectedError, InvalidSessionInputError, StoreFileLostError
 from app.domain.session import TeachingSession
 from app.domain.store import MIGRATIONS, Store
+from app.web.scene import TraceView
 from app.web.server import TeachingServer
-from app.web.traces import TraceView
 from planner import load_scenario
 
 DEADLINE_S = 60.0  # generous: the page must say so, whenever the loaded machine gets to it

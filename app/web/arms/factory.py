@@ -3,8 +3,8 @@
 A :class:`ArmFactory` is what :class:`app.web.server.TeachingServer` hands every tab: ``make``
 builds the tab's arm (a :class:`TabArm`), ``execution_speeds`` are the speeds the page offers,
 ``release`` is told when a tab closed, ``close`` when the server stops. The simulated factory gives
-every tab its own :class:`app.web.browser_arm.BrowserArm`; the real one
-(:func:`app.web.real_arm.real_arms`) gives every tab a view of one shared arm, held by one tab at a time.
+every tab its own :class:`app.web.arms.tab_sim_arm.TabSimArm`; the real one
+(:func:`app.web.arms.tab_real_arm.real_arms`) gives every tab a view of one shared arm, held by one tab at a time.
 
 A tab asks for its arm only once signed in, so at most ``--max-participants`` tabs want one; the
 simulated factory also holds :class:`ArmSlots`, so a burst of sign-ins and disconnects cannot have
@@ -23,69 +23,15 @@ from __future__ import annotations
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import Any
 
-import numpy as np
-
+from app.web.arms.tab_arm import TabArm
+from app.web.defaults import EXECUTION_SPEEDS
 from app.web.exceptions import ArmsBusyError
-from app.web.gui.teach_panel import EXECUTION_SPEEDS
-from planner import Context, Trajectory
-
-if TYPE_CHECKING:
-    from app.web.browser_arm import ArmSnapshot
-    from robot import ExecutionResult
+from planner import Context
 
 # s a sign-in waits for an arm a closing tab still reaps (its process is killed after 2 s + 2 s)
 ARM_SLOT_WAIT_S = 10.0
-
-
-@runtime_checkable
-class TabArm(Protocol):
-    """What a tab does with its arm: :class:`app.web.browser_arm.BrowserArm`'s public methods.
-
-    Positions in metres (world frame), times in seconds; ``advance(dt)`` is called by the tab's
-    live loop every ≈ 1/30 s and returns what the page shows.
-    """
-
-    @property
-    def mode(self) -> str: ...
-
-    @property
-    def context(self) -> Context: ...
-
-    def check_reachable(self, context: Context) -> None: ...
-
-    def set_context(self, context: Context) -> None: ...
-
-    def reset(self) -> None: ...
-
-    def begin_drag(self, mode: str) -> None: ...
-
-    def hold(self) -> None: ...
-
-    def set_hand_target(self, xyz: np.ndarray) -> np.ndarray: ...
-
-    def start_recording(self) -> None: ...
-
-    @property
-    def recording(self) -> bool: ...
-
-    def stop_recording(self) -> dict[str, list]: ...
-
-    def cancel_recording(self) -> None: ...
-
-    def recorded_points(self) -> np.ndarray: ...
-
-    def play(self, plan: Trajectory, speed: float = 1.0) -> None: ...
-
-    @property
-    def execution_finished(self) -> bool: ...
-
-    def finish_execution(self) -> ExecutionResult: ...
-
-    def advance(self, dt: float) -> ArmSnapshot: ...
-
-    def close(self) -> None: ...
 
 
 def _nothing(*_args: object) -> None:
@@ -140,14 +86,14 @@ class ArmSlots:
 
 def sim_arms(limit: int | None = None) -> ArmFactory:
     """Every tab its own simulated Panda at the task's start; at most ``limit`` alive at once."""
-    from app.web.browser_arm import BrowserArm
+    from app.web.arms.tab_sim_arm import TabSimArm
 
     slots = ArmSlots(limit)
 
     def make(context: Context, _client: Any) -> TabArm:
         slots.take()
         try:
-            return BrowserArm(context, on_close=slots.give_back)
+            return TabSimArm(context, on_close=slots.give_back)
         except BaseException:
             slots.give_back()
             raise

@@ -3,7 +3,7 @@ first Learn nor the first sign-in pays for it."""
 
 from __future__ import annotations
 
-from app.web.arm_view import shared_urdf
+from app.web.scene.arm_view import shared_urdf
 from app.web.server import TeachingServer
 from planner.optimise.local_solve import combined_function
 from planner.reward.objective import casadi_functions

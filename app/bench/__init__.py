@@ -14,6 +14,7 @@ PARTS = {
     "server": "app.bench.server",
     "study": "app.bench.simulated_study",
     "cli": "app.bench.cli",
+    "tabs": "app.bench.tabs",
 }  # name in the JSON -> module
 
 

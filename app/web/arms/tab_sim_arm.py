@@ -11,6 +11,7 @@ arm's methods and forwards each call; a dead arm process raises
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -29,7 +30,8 @@ IN_PROCESS_DEFAULT = os.environ.get("PREFTEACH_ARM_PROCESSES", "1") == "0"
 
 class TabSimArm(TabArmBase):
     """One participant's simulated Panda (modes ``hold``, ``kinesthetic``, ``velocity``, ``execute``),
-    stepped in its own process; the methods are :class:`app.web.arms.sim_arm.SimArm`'s.
+    stepped in its own process; the methods are :class:`app.web.arms.sim_arm.SimArm`'s. ``on_close``
+    is called once, after :meth:`close` stopped that process (the factory's slot is free again).
 
     Example:
         >>> import time
@@ -45,8 +47,11 @@ class TabSimArm(TabArmBase):
         >>> arm.close()
     """
 
-    def __init__(self, context: Context, *, in_process: bool | None = None) -> None:
+    def __init__(
+        self, context: Context, *, in_process: bool | None = None, on_close: Callable[[], None] | None = None
+    ) -> None:
         super().__init__(context)  # mode and context mirrored here: no round trip to the arm's process
+        self._on_close = on_close
         local = IN_PROCESS_DEFAULT if in_process is None else in_process
         self._local: SimArm | None = SimArm(context) if local else None
         self._process: SimArmProcess | None = None if local else SimArmProcess(context)
@@ -155,3 +160,6 @@ class TabSimArm(TabArmBase):
         """Stop the arm's process (idempotent); the arm is unusable afterwards."""
         if self._process is not None:
             self._process.close()
+        on_close, self._on_close = self._on_close, None
+        if on_close is not None:
+            on_close()

@@ -33,7 +33,8 @@ class _Panel:
 def _participant() -> ParticipantTab:
     """A ParticipantTab's action plumbing without a browser: status and notifications are recorded."""
     p = ParticipantTab.__new__(ParticipantTab)
-    p.closed, p.session, p.panel, p.notes, p.state = threading.Event(), object(), _Panel(), [], {}
+    p.closed, p.panel, p.notes, p.state = threading.Event(), _Panel(), [], {}
+    p.session = SimpleNamespace(participant="P01")  # the tab names its participant in every log record
     p.refresh = lambda: None
     p.notify = lambda text, error=False: p.notes.append((text, error))
     return p

@@ -80,11 +80,18 @@ class ExperimenterClient:
     def create_ids(self, count: int, *, prefix: str = "P", training_scenario: str | None = None) -> list[str]:
         """Create ``count`` IDs (``training_scenario``: what experiment 2 trains on; None alternates)."""
         before = {p["participant"] for p in self.participants()}
+
+        def created(rows: list[dict[str, Any]]) -> list[str]:
+            # only IDs with the prefix: a participant signing in meanwhile also joins the list
+            return [
+                r["participant"] for r in rows if r["participant"] not in before and r["participant"].startswith(prefix)
+            ]
+
         self._set(ui_labels.NEW_IDS_COUNT, count)
         self._set(ui_labels.NEW_IDS_PREFIX, prefix)
         self._set(ui_labels.NEW_IDS_TRAINING, training_scenario or ui_labels.TRAINING_ALTERNATE)
-        self._press(ui_labels.CREATE_IDS, lambda m: len((m.dashboard or {}).get("participants", [])) > len(before))
-        return [p["participant"] for p in self.participants() if p["participant"] not in before]
+        self._press(ui_labels.CREATE_IDS, lambda m: len(created((m.dashboard or {}).get("participants", []))) >= count)
+        return created(self.participants())
 
     def skip(self, participant: str) -> dict[str, Any]:
         """Skip ``participant``'s current step; their line of the list afterwards."""

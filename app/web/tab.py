@@ -34,6 +34,7 @@ from app.domain.snapshot import trajectory_of
 from app.exceptions import expected_errors
 from app.web import wording
 from app.web.actions import Actions
+from app.web.arm_loop import ArmLoop
 from app.web.arms import ArmFactory, TabArm, sim_arms
 from app.web.claims import OpenSessions
 from app.web.exceptions import ArmProcessStoppedError, NotCreatedError, ServerFullError
@@ -48,8 +49,6 @@ from app.web.scene import EDITED_SUFFIX, ArmView, SceneEditor, TaskScene, TraceV
 from planner import Context, load_scenario
 
 log = logging.getLogger(__name__)
-
-TRACE_EVERY = 5  # redraw the live trace every 5th tick (6 Hz): a line resend costs more than a pose
 
 
 class ParticipantTab:
@@ -110,8 +109,7 @@ class ParticipantTab:
         self._arm_lock = threading.Lock()  # the arm is kept, or closed, on one side of the tab's close
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"prefteach-actions-{client.client_id}")
         self.shown_plan: Any = None
-        self._dragging = False
-        self._ticks = 0
+        self.arm_loop = ArmLoop(self)
         self.executed_trace: list[np.ndarray] = []
         self._data_lost_lock = threading.Lock()
         self._data_lost_page: NoticePage | None = None
@@ -206,7 +204,7 @@ class ParticipantTab:
                     self.client.gui, ui_labels.DATA_NOT_SAVED, wording.data_not_saved(why)
                 )
 
-    def _arm_lost(self) -> None:
+    def arm_lost(self) -> None:
         """The arm's process died: this tab ends with a page saying so; a reload signs in and resumes
         (every confirmed action is in the database; only a pending demonstration is gone)."""
         if self.closed.is_set():
@@ -293,10 +291,10 @@ class ParticipantTab:
         self.task.show(self.context)
         self.view = ArmView(self.client, self.context.robot_base)
         self.traces = TraceView(self.client.scene)
-        self.view.handle.on_update(self._on_handle)
+        self.view.handle.on_update(self.arm_loop.on_handle)
         with self._arm_lock:  # a loop started after the tab's close would tick forever
             if not self.closed.is_set():
-                self.live = LiveLoop(self._tick, name=str(self.client.client_id))
+                self.live = LiveLoop(self.arm_loop.tick, name=str(self.client.client_id))
                 self.live.start()
 
     def _claim(self, text: str) -> str:
@@ -384,42 +382,6 @@ class ParticipantTab:
             self.submit(action)
 
         return clicked
-
-    # ---- the arm loop and the drag handle -------------------------------------------------
-
-    def _tick(self, dt: float) -> None:
-        if self.closed.is_set():
-            return
-        try:
-            snap = self.arm.advance(dt)
-        except ArmProcessStoppedError:
-            self._arm_lost()
-            return
-        self.view.show(snap.q, snap.tcp, move_handle=not self._dragging)
-        self._ticks += 1
-        if snap.executing:
-            self.executed_trace.append(snap.tcp)
-        if self._ticks % TRACE_EVERY == 0:
-            if self.arm.recording:
-                self.traces.extend_trace("demo", self.arm.recorded_points())
-                self.actions.stop_if_too_long(self.max_recording_s)
-            elif snap.executing:
-                self.traces.extend_trace("executed", np.array(self.executed_trace))
-
-    async def _on_handle(self, event: viser.TransformControlsEvent) -> None:
-        """Gizmo drags (≈ 20 Hz, in order on the event loop): move the hand target, wake the loop."""
-        if event.phase == "start":
-            self._dragging = True
-            if self.arm.mode == "hold":
-                self.arm.begin_drag("kinesthetic")  # outside a demonstration the arm can still be felt
-        target = np.asarray(event.target.position, dtype=float)
-        if target.shape == (3,) and np.all(np.isfinite(target)):  # a forged NaN or inf pose is dropped
-            self.arm.set_hand_target(target)  # a finite one is clamped into the workspace there
-            self.live.wake()
-        if event.phase == "end":
-            self._dragging = False
-            if not self.arm.recording and self.arm.mode == "kinesthetic":
-                self.arm.hold()  # a feel-the-arm drag outside a demonstration: stiff again where released
 
 
 def _scenario_of(context: Context) -> str:

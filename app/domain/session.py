@@ -33,6 +33,7 @@ from app.domain.protocol import (
     demo_purpose,
     next_step,
 )
+from app.domain.questions import QuestionsMixin
 from app.domain.recording_limits import check_recording_size
 from app.domain.snapshot import (
     ParticipantRecord,
@@ -58,7 +59,7 @@ from planner import Context, PlannerError, Trajectory, Weights
 from robot.exceptions import RobotError
 
 
-class TeachingSession:
+class TeachingSession(QuestionsMixin):
     """One participant's teaching session: protocol step, demonstrations, weights, plans, ratings.
 
     Every accepted demonstration, weight update, plan, execution, rating and TLX answer is
@@ -66,7 +67,8 @@ class TeachingSession:
     the same step with the same weights. A call that raises an :class:`app.exceptions.AppError`
     has written nothing the participant would have to redo, and the session stays usable. Safe to
     call from several threads (calls are serialised); two objects on one participant detect each
-    other's changes (:class:`app.exceptions.ConcurrentUpdateError`).
+    other's changes (:class:`app.exceptions.ConcurrentUpdateError`). In free play it also asks
+    comparison questions (:class:`app.domain.questions.QuestionsMixin`).
 
     Example:
         >>> s = TeachingSession.open(":memory:", "P01", mode="free")

@@ -114,6 +114,17 @@ MIGRATIONS: tuple[str, ...] = (
     ALTER TABLE participants ADD COLUMN prefteach_version TEXT;
     ALTER TABLE participants ADD COLUMN git_commit TEXT;
     """,
+    # v5: comparison questions asked and answered (an undone answer keeps its row, marked undone)
+    """
+    CREATE TABLE comparisons (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, context_json TEXT NOT NULL,
+        part TEXT NOT NULL, feature_set TEXT NOT NULL, information_gain REAL NOT NULL,
+        a_json TEXT NOT NULL, b_json TEXT NOT NULL, answer TEXT, answered_at REAL,
+        time_to_answer_s REAL, undone INTEGER NOT NULL DEFAULT 0, undone_at REAL
+    );
+    CREATE INDEX comparisons_by_participant ON comparisons (participant, id);
+    """,
 )
 SCHEMA_VERSION = len(MIGRATIONS)
 META_SCHEMA = 4  # the schema version that added the meta table
@@ -129,6 +140,7 @@ TABLES = (
     "events",
     "feedback",
     "roster",
+    "comparisons",
 )  # the tables with a participant column; the file's own ``meta`` (key, value) is not one
 
 

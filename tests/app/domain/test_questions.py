@@ -1,0 +1,96 @@
+"""Comparison questions in a free-play session: stored, answered, undone, and refused when wrong."""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+
+import numpy as np
+import pytest
+
+from app.domain.exceptions import InvalidSessionInputError, ProtocolError
+from app.domain.questions import uncertainty_line
+from app.domain.session import TeachingSession
+from app.domain.store import MIGRATIONS, Store
+from planner import Context
+from tests.app.domain.session_driver import FREE, ideal_arm
+
+
+@pytest.fixture(scope="module")
+def session(tmp_path_factory):
+    db = str(tmp_path_factory.mktemp("questions") / "q.sqlite")
+    s = TeachingSession.open(db, "Q01", mode="free", executor=ideal_arm)
+    ctx = Context.from_dict(s.state()["context"])
+    s.add_demonstration(FREE.demonstrate(ctx, np.random.default_rng(0)), kind="path")
+    yield s
+    s.close()
+
+
+def _rows(session):
+    return session._store.rows("SELECT * FROM comparisons WHERE participant = ? ORDER BY id", ("Q01",))
+
+
+def test_an_answer_is_stored_with_its_question_and_moves_the_plan(session):
+    before = session.state()["weights"]
+    q = session.ask_question("path")
+    assert q is not None and q["part"] == "path" and q["information_gain"] > 0
+    stored = _rows(session)[-1]
+    assert stored["answer"] is None and json.loads(stored["a_json"]) == q["a"]
+    plan = session.answer_question(q["id"], "a")
+    stored = _rows(session)[-1]
+    assert stored["answer"] == "a" and stored["undone"] == 0 and stored["time_to_answer_s"] >= 0
+    state = session.state()
+    assert plan is not None and state["plan"]["id"] == plan["id"]
+    assert state["weights"] != before  # the session's weights are now the belief's
+    assert session.questions_state()["answered"] == 1 and session.questions_state()["can_undo"]
+
+
+def test_undo_keeps_the_row_and_rebuilds_the_belief_without_it(session):
+    q = session.ask_question("path")
+    belief_before = session.belief().to_dict()
+    session.answer_question(q["id"], "b")
+    assert session.belief().to_dict() != belief_before
+    n = session.questions_state()["answered"]
+    session.undo_answer()
+    rows = _rows(session)
+    assert rows[-1]["id"] == q["id"] and rows[-1]["answer"] == "b" and rows[-1]["undone"] == 1
+    assert session.questions_state()["answered"] == n - 1
+    assert session.belief().to_dict() == belief_before  # same evidence, same seed: the same belief
+
+
+def test_bad_answers_and_stale_ids_are_refused_and_store_nothing(session):
+    q = session.ask_question("path")
+    count = len(_rows(session))
+    with pytest.raises(InvalidSessionInputError, match="answer"):
+        session.answer_question(q["id"], "left")
+    with pytest.raises(InvalidSessionInputError, match="question_id"):
+        session.answer_question(q["id"] - 1, "a")
+    with pytest.raises(InvalidSessionInputError, match="part"):
+        session.ask_question("speed")
+    assert len(_rows(session)) == count and _rows(session)[-1]["answer"] is None
+
+
+def test_questions_are_for_free_play_only(tmp_path):
+    s = TeachingSession.open(str(tmp_path / "s.sqlite"), "S01", mode="study")
+    with pytest.raises(ProtocolError, match="free play"):
+        s.ask_question()
+    s.close()
+
+
+def test_a_version_4_file_is_backed_up_and_gains_the_comparisons_table(tmp_path):
+    path = str(tmp_path / "old.sqlite")
+    Store.open(path, migrations=MIGRATIONS[:4]).close()
+    store = Store.open(path)
+    assert store.version == 5 and store.rows("SELECT COUNT(*) AS n FROM comparisons")[0]["n"] == 0
+    store.close()
+    assert sqlite3.connect(f"{path}.v4.bak").execute("PRAGMA user_version").fetchone()[0] == 4
+
+
+def test_the_uncertainty_line_names_what_is_known_and_what_is_not():
+    sure = dict.fromkeys(("height", "side", "clearance", "speed_near", "speed_far"), 0.9)
+    assert uncertainty_line(sure) == (
+        "I'm sure which side you like, how high, how far from the obstacle, how fast near it and how fast away "
+        "from it. I have nothing more to ask."
+    )
+    assert "I'm unsure how high." in uncertainty_line({**sure, "height": 0.1})
+

@@ -93,4 +93,3 @@ def test_the_uncertainty_line_names_what_is_known_and_what_is_not():
         "from it. I have nothing more to ask."
     )
     assert "I'm unsure how high." in uncertainty_line({**sure, "height": 0.1})
-

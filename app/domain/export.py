@@ -1,17 +1,20 @@
 """Tidy tables of a study database, for pandas or R as they are: one row per observation.
 
 Tables (names are a contract): ``participants``, ``demonstrations``, ``plans``, ``weights``,
-``likert``, ``tlx``, ``events``; plus ``feedback`` (experiment 1's effort per scenario) and
-``executions``. Every table has a ``participant`` column; times are ``created_at`` (Unix seconds,
-for durations) and ``created_at_utc`` (ISO 8601); nested data (trajectories, details) is one
-JSON-encoded cell. ``meta`` is ``key,value`` rows: ``prefteach_version`` and ``git_commit`` of the
-exporting prefteach, the schema version, and as ``database_*`` the file's own record of the
-prefteach that made it; each participant's row names the prefteach that ran their session.
+``likert``, ``tlx``, ``events``; plus ``feedback`` (experiment 1's effort per scenario),
+``executions`` and ``comparisons`` (each comparison question: ``part``, both motions ``a`` and ``b``,
+``information_gain`` in bits, ``answer`` a/b/same or empty if unanswered, ``time_to_answer_s``,
+``undone`` 1 for an answer taken back). Every table has a ``participant`` column; times are
+``created_at`` (Unix seconds, for durations) and ``created_at_utc`` (ISO 8601); nested data
+(trajectories, details) is one JSON-encoded cell. ``meta`` is ``key,value`` rows:
+``prefteach_version`` and ``git_commit`` of the exporting prefteach, the schema version, and as
+``database_*`` the file's own record of the prefteach that made it; each participant's row names
+the prefteach that ran their session.
 
 Example:
     >>> tables = export_tables(":memory:")
     >>> sorted(tables)[:3], tables["likert"]
-    (['demonstrations', 'events', 'executions'], [])
+    (['comparisons', 'demonstrations', 'events'], [])
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ TABLE_NAMES = (
     "events",
     "feedback",
     "executions",
+    "comparisons",
 )
 PATH_PREFERENCES = ("height", "obstacle_distance", "obstacle_side")  # feature-count error columns
 
@@ -224,6 +228,10 @@ def _executions(store: Store, participant: str | None) -> list[dict[str, Any]]:
     return out
 
 
+def _comparisons(store: Store, participant: str | None) -> list[dict[str, Any]]:
+    return [_stamp(r) for r in _select(store, "comparisons", participant)]
+
+
 _ROWS = {
     "participants": _participants,
     "demonstrations": _demonstrations,
@@ -234,6 +242,7 @@ _ROWS = {
     "events": _events,
     "feedback": _feedback,
     "executions": _executions,
+    "comparisons": _comparisons,
 }
 _BASE = ["participant", "id", "created_at", "created_at_utc"]
 # headers of empty tables, so an empty export still reads as typed, named columns
@@ -262,6 +271,22 @@ _EMPTY_COLUMNS = {
     ],
     "tlx": _BASE + ["experiment", "step", *TLX_SCALES, "raw_tlx"],
     "events": _BASE + ["step", "scenario", "kind", "detail"],
+    "comparisons": _BASE
+    + [
+        "step",
+        "scenario",
+        "context",
+        "part",
+        "feature_set",
+        "information_gain",
+        "a",
+        "b",
+        "answer",
+        "answered_at",
+        "time_to_answer_s",
+        "undone",
+        "undone_at",
+    ],
     "meta": ["key", "value"],
 }
 

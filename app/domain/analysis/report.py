@@ -196,6 +196,21 @@ def _tests(analysis: Analysis) -> list[str]:
     return [*lines, ""]
 
 
+def _questions(analysis: Analysis) -> list[str]:
+    q = analysis.questions
+    if not q.per_participant:
+        return []
+    lines = ["## Comparison questions", "", *header("participant", "asked", "answered", "undone", "s per answer")]
+    lines += [row(p.participant, p.asked, p.answered, p.undone, _msd(p.time_to_answer_s, 1)) for p in q.per_participant]
+    lines += [
+        "",
+        f"Answers per participant: {_msd(q.answered_per_participant, 1)}; seconds per answer: "
+        f"{_msd(q.time_per_answer_s, 1)} (undone answers left out).",
+        "",
+    ]
+    return lines
+
+
 def _figures(paths: Iterable[str]) -> list[str]:
     lines = ["## Figures", ""]
     for path in paths:
@@ -207,7 +222,7 @@ def _figures(paths: Iterable[str]) -> list[str]:
 def report_markdown(analysis: Analysis, figures: Sequence[str]) -> str:
     """The whole report as Markdown text; ``figures`` are embedded by file name (same folder)."""
     lines = ["# Study analysis", "", *_participants(analysis)]
-    lines += _experiment1(analysis) + _experiment2(analysis) + _figures(figures)
+    lines += _experiment1(analysis) + _experiment2(analysis) + _questions(analysis) + _figures(figures)
     lines += [
         "sd is the sample standard deviation (n − 1). The tidy CSV tables next to this report hold every "
         "statistic (summary.csv, tests.csv) and the values behind them.",

@@ -151,6 +151,27 @@ class Feedback:
 
 
 @dataclass(frozen=True)
+class Comparison:
+    """One comparison question: ``answer`` a, b or same (None: never answered), ``time_to_answer_s`` in s.
+
+    Example:
+        >>> Comparison("P01", "path", "a", 4.2, False).counts
+        True
+    """
+
+    participant: str
+    part: str
+    answer: str | None
+    time_to_answer_s: float | None
+    undone: bool
+
+    @property
+    def counts(self) -> bool:
+        """An answer the belief uses: given and not taken back."""
+        return self.answer is not None and not self.undone
+
+
+@dataclass(frozen=True)
 class StudyData:
     """Everything the analysis reads from one database, in id order per table.
 
@@ -173,6 +194,7 @@ class StudyData:
     feedback: tuple[Feedback, ...]
     forced: tuple[tuple[str, str], ...]
     meta: Mapping[str, str | None] = field(default_factory=dict)
+    comparisons: tuple[Comparison, ...] = ()
 
     @classmethod
     def empty(cls, path: str = "study.sqlite", participants: tuple[Participant, ...] = ()) -> StudyData:
@@ -208,6 +230,7 @@ def load_study(path: str) -> StudyData:
             ),
             forced=tuple(_forced(conn)),
             meta={r["key"]: r["value"] for r in _rows(conn, "meta", "key")},
+            comparisons=tuple(_comparison(r) for r in _rows(conn, "comparisons")),
         )
     except sqlite3.OperationalError as exc:  # SQLite could not read it: says nothing about what the file is
         raise DatabaseUnreadableError(path, str(exc)) from None
@@ -269,6 +292,13 @@ def _plan(r: sqlite3.Row) -> Plan:
 def _rating(r: sqlite3.Row) -> Rating:
     return Rating(
         r["participant"], r["experiment"], r["step"], r["scenario"], int(r["plan_id"]), r["statement"], int(r["value"])
+    )
+
+
+def _comparison(r: sqlite3.Row) -> Comparison:
+    seconds = r["time_to_answer_s"]
+    return Comparison(
+        r["participant"], r["part"], r["answer"], None if seconds is None else float(seconds), bool(r["undone"])
     )
 
 

@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import sqlite3
 
 import numpy as np
 import pytest
 
+from app.domain.analysis.report import report_markdown
+from app.domain.analysis.study import analyse_study
 from app.domain.exceptions import InvalidSessionInputError, ProtocolError
+from app.domain.export import export_csv
 from app.domain.questions import uncertainty_line
 from app.domain.session import TeachingSession
 from app.domain.store import MIGRATIONS, Store
@@ -93,3 +97,41 @@ def test_the_uncertainty_line_names_what_is_known_and_what_is_not():
         "from it. I have nothing more to ask."
     )
     assert "I'm unsure how high." in uncertainty_line({**sure, "height": 0.1})
+
+
+def test_export_writes_every_question_to_comparisons_csv(session, tmp_path):
+    export_csv(session._store.path, str(tmp_path))
+    with open(tmp_path / "comparisons.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    stored = _rows(session)
+    assert [int(r["id"]) for r in rows] == [r["id"] for r in stored]
+    assert [r["answer"] for r in rows] == [r["answer"] or "" for r in stored]
+    assert json.loads(rows[0]["a"]) == json.loads(stored[0]["a_json"]) and rows[0]["part"] == "path"
+
+
+def test_an_empty_export_still_has_the_comparisons_header(tmp_path):
+    Store.open(str(tmp_path / "e.sqlite")).close()
+    export_csv(str(tmp_path / "e.sqlite"), str(tmp_path / "out"))
+    assert (tmp_path / "out" / "comparisons.csv").read_text().startswith("participant,id,created_at")
+
+
+def test_analyze_counts_questions_and_times_answers_with_their_n(session):
+    TeachingSession.open(session._store.path, "S01", mode="study").close()  # analyze needs a study participant
+    doc = analyse_study(session._store.path).to_dict()["questions"]
+    stored = _rows(session)
+    counting = [r for r in stored if r["answer"] is not None and not r["undone"]]
+    (mine,) = [p for p in doc["per_participant"] if p["participant"] == "Q01"]
+    assert (mine["asked"], mine["answered"], mine["undone"]) == (
+        len(stored),
+        len(counting),
+        sum(r["undone"] for r in stored),
+    )
+    assert doc["time_per_answer_s"]["n"] == len(counting)
+    assert doc["time_per_answer_s"]["mean"] == pytest.approx(np.mean([r["time_to_answer_s"] for r in counting]))
+    assert doc["answered_per_participant"] == {**doc["answered_per_participant"], "n": 1, "mean": len(counting)}
+
+
+def test_the_report_has_a_row_per_participant_asked(session):
+    TeachingSession.open(session._store.path, "S01", mode="study").close()
+    text = report_markdown(analyse_study(session._store.path), [])
+    assert "## Comparison questions" in text and "| Q01 |" in text

@@ -54,6 +54,12 @@ def execution_speed_label(choice: str) -> str:
 ROBOT_ARM = "Robot arm"  # read-only text: whether this tab holds the real arm, waits for it, or it is offline
 STOP_ROBOT = "Stop robot"  # halts the real arm in a hold (any tab; mid-execution too)
 
+# comparison questions (free play): two motions drawn in two colours, the participant picks one
+ASK_QUESTION = "Ask me a question"
+ANSWER_LABELS = {"a": "A", "b": "B", "same": "About the same"}  # answer (as stored) -> its button
+UNDO_ANSWER = "Undo last answer"
+QUESTION_NODES = {"a": "/question/a", "b": "/question/b"}  # the two motions' lines in the scene
+
 # questionnaires
 LIKERT_NEXT = "Next"  # a Likert item is a button group labelled with the statement, options "1".."7"
 TLX_SUBMIT = "Submit"

@@ -300,3 +300,30 @@ class HeadlessClient(Page):
             conn.set_value(slider, float(value))
         self._submit_page("NASA-TLX page", ui_labels.TLX_SUBMIT)
         return self.state()
+
+    # -- comparison questions (free play) ----------------------------------------------------
+    def ask(self) -> dict[str, Any]:
+        """Press "Ask me a question"; the pending question (``id``, ``part``, ``a``, ``b``, ...).
+
+        Raises :class:`ActionRefusedError` when the robot has nothing more to ask in this scene.
+        """
+        self._session_action("ask", ui_labels.ASK_QUESTION)
+        pending = (self.state().get("questions") or {}).get("pending")
+        if pending is None:
+            raise ActionRefusedError("ask", self.status())
+        return dict(pending)
+
+    def compare(self, answer: str) -> dict[str, Any]:
+        """Answer the pending question (asking one first if none waits): ``"a"``, ``"b"`` or ``"same"``;
+        returns the state once the answer is stored and the plan follows it."""
+        if answer not in ui_labels.ANSWER_LABELS:
+            raise ScriptError("answer", f"must be one of {', '.join(ui_labels.ANSWER_LABELS)}, got {answer!r}")
+        if (self.state().get("questions") or {}).get("pending") is None:
+            self.ask()
+        self._session_action(f"answer {answer}", ui_labels.ANSWER_LABELS[answer])
+        return self.state()
+
+    def undo_answer(self) -> dict[str, Any]:
+        """Press "Undo last answer"; returns the state once the belief was rebuilt without it."""
+        self._session_action("undo answer", ui_labels.UNDO_ANSWER)
+        return self.state()

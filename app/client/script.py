@@ -140,6 +140,17 @@ def _speeds(item: dict[str, Any], at: str) -> None:
             raise ScriptError(f"{at}.{key}", f"must be a positive speed in m/s, got {arg[key]!r}")
 
 
+def _compare(item: dict[str, Any], at: str) -> None:
+    if item["compare"] not in (*ui_labels.ANSWER_LABELS, "undo"):
+        raise ScriptError(at, f"must be one of {', '.join(ui_labels.ANSWER_LABELS)} or undo, got {item['compare']!r}")
+
+
+def _run_compare(client: HeadlessClient, step: ScriptStep) -> Any:
+    state = client.undo_answer() if step.arg == "undo" else client.compare(step.arg)
+    questions = state.get("questions") or {}
+    return {**_brief(state), "answered": questions.get("answered"), "unsure": questions.get("uncertainty_line")}
+
+
 def _run_demonstrate(client: HeadlessClient, step: ScriptStep) -> Any:
     if step.trajectory is None:  # parse_script gives every demonstrate step its trajectory
         raise ScriptError(f"steps[{step.index - 1}].demonstrate", "has no trajectory")
@@ -184,6 +195,7 @@ KINDS: dict[str, StepKind] = {
             lambda c, s: c.set_speeds(s.arg["near"], s.arg["far"]),
         ),
         StepKind("discard", '{"discard": true}', _true, lambda c, s: {"status": c.discard()}),
+        StepKind("compare", '{"compare": "a"|"b"|"same"|"undo"} (free play)', _compare, _run_compare),
         StepKind("state", '{"state": true} (records the session state)', _true, lambda c, s: c.state()),
     )
 }

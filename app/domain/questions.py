@@ -7,9 +7,9 @@ committed before the call returns, and then the session's weights are the belief
 marks the answer undone and plans again from the belief rebuilt without it.
 
 Example:
-    >>> uncertainty_line({"height": 0.2, "side": 0.95, "clearance": 0.9, "speed_near": 0.9, "speed_far": 0.9})
-    "I'm sure which side you like, how far from the obstacle, how fast near it and how fast away from it; \
-I'm unsure how high. Answer a question or show me again."
+    >>> uncertainty_line({"height": 0.2, "side": 0.95, "clearance": 0.5, "speed_near": 0.9, "speed_far": 0.9})
+    "I'm sure which side you like, how fast near it and how fast away from it; I have a rough idea how far \
+from the obstacle; I'm unsure how high. Answer a question or show me again."
 """
 
 from __future__ import annotations
@@ -28,7 +28,9 @@ from planner import Belief, PlannerError, Question, Weights
 
 ANSWERS = ("a", "b", "same")
 PARTS = ("path", "velocity")
-SURE = 0.8  # confidence from which a preference is said to be known: four samples in five agree
+# how sure the robot says it is, by the share of belief samples that agree: four in five is sure,
+# two in five a rough idea (uniform samples agree on about one in five heights or speeds)
+LEVELS = ((0.8, "I'm sure"), (0.4, "I have a rough idea"), (0.0, "I'm unsure"))
 STEP_KINDS = ("free",)  # where questions may be asked
 # the plain words of each preference, as the participant reads them
 PREFERENCE_WORDS = {
@@ -42,12 +44,15 @@ PREFERENCE_WORDS = {
 
 def uncertainty_line(confidence: dict[str, float]) -> str:
     """What the robot is sure and unsure of, in plain words (``confidence`` as :meth:`planner.Belief.uncertainty`)."""
-    sure = [PREFERENCE_WORDS[k] for k in PREFERENCE_WORDS if confidence[k] >= SURE]
-    unsure = [PREFERENCE_WORDS[k] for k in PREFERENCE_WORDS if confidence[k] < SURE]
-    parts = [f"I'm sure {_listed(sure)}"] if sure else []
-    parts += [f"I'm unsure {_listed(unsure)}"] if unsure else []
-    ending = " Answer a question or show me again." if unsure else " I have nothing more to ask."
-    return "; ".join(parts) + "." + ending
+    said = []
+    for i, (floor, words) in enumerate(LEVELS):
+        ceiling = LEVELS[i - 1][0] if i else float("inf")
+        these = [PREFERENCE_WORDS[k] for k in PREFERENCE_WORDS if floor <= confidence[k] < ceiling]
+        if these:
+            said.append(f"{words} {_listed(these)}")
+    unsure = any(c < LEVELS[0][0] for c in confidence.values())
+    ending = " Answer a question or show me again." if unsure else " Show me again if I get it wrong."
+    return "; ".join(said) + "." + ending
 
 
 def _listed(words: list[str]) -> str:

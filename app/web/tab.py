@@ -38,6 +38,7 @@ from app.web.gui.study_pages import NoticePage, SignInPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
 from app.web.logs import participant_context
+from app.web.questions import QuestionView
 from app.web.rating_pages import RatingPages
 from app.web.scene import EDITED_SUFFIX, ArmView, SceneEditor, TaskScene, TraceView, aim_camera
 from planner import Context, load_scenario
@@ -70,6 +71,7 @@ class ParticipantTab:
     plots: LearningPlots
     editor: SceneEditor
     pages: RatingPages
+    questions: QuestionView
 
     def __init__(
         self,
@@ -243,6 +245,7 @@ class ParticipantTab:
             self.panel = TeachPanel(gui, experimenter=self.experimenter, speeds=self.arms.execution_speeds)
             self.scene_panel = ScenePanel(gui)
             self.plots = LearningPlots(gui, weights=self.experimenter)
+            self.questions = QuestionView(self.client, lambda: self.session, self.submit)
         self.pages = RatingPages(
             gui,
             rate=lambda plan_id, answers: self.submit(self.actions.rate_all, plan_id, answers),
@@ -283,6 +286,9 @@ class ParticipantTab:
     def refresh(self) -> None:
         """Read the session state and redraw what depends on it."""
         state = self.session.state()
+        questions = self.questions.state(state)  # free play only: the pending question, what is unsure
+        if questions is not None:
+            state = {**state, "questions": questions}
         self.state = state
         text = json.dumps(state, separators=(",", ":"), default=str)
         self.panel.session_state.value = text  # type: ignore[misc]  # viser's Props base hides the setter
@@ -306,6 +312,7 @@ class ParticipantTab:
         history = [h["weights"] for h in state.get("history") or []] or [state["weights"]]
         self.plots.show_weights(history)
         self.pages.refresh(state, allowed, plan_id)
+        self.questions.refresh(questions)
 
     def _show_context(self, context: Context) -> None:
         self.context = context

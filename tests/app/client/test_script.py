@@ -89,3 +89,10 @@ def test_cli_reports_an_unreachable_server_in_one_line(tmp_path, capsys):
     assert info.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "cannot connect" in err[0]
+
+
+def test_a_compare_step_takes_an_answer_or_undo_and_refuses_anything_else():
+    steps = parse_script([{"compare": "a"}, {"compare": "same"}, {"compare": "undo"}])
+    assert [(s.kind, s.arg) for s in steps] == [("compare", "a"), ("compare", "same"), ("compare", "undo")]
+    with pytest.raises(ScriptError, match=r"steps\[0\]\.compare"):
+        parse_script([{"compare": "left"}])

@@ -94,9 +94,10 @@ def test_the_uncertainty_line_names_what_is_known_and_what_is_not():
     sure = dict.fromkeys(("height", "side", "clearance", "speed_near", "speed_far"), 0.9)
     assert uncertainty_line(sure) == (
         "I'm sure which side you like, how high, how far from the obstacle, how fast near it and how fast away "
-        "from it. I have nothing more to ask."
+        "from it. Show me again if I get it wrong."
     )
     assert "I'm unsure how high." in uncertainty_line({**sure, "height": 0.1})
+    assert "; I have a rough idea how high." in uncertainty_line({**sure, "height": 0.5})
 
 
 def test_export_writes_every_question_to_comparisons_csv(session, tmp_path):

@@ -1,0 +1,47 @@
+"""Comparison questions in free play, over the app's own protocol: stored, followed by the plan, and said."""
+
+from __future__ import annotations
+
+import sqlite3
+
+import numpy as np
+import pytest
+
+from app.client.headless import HeadlessClient
+from planner import Trajectory, Weights, load_scenario
+from planner.learning.questions import part_features
+from planner.synthetic.demonstrators import PRESETS
+
+
+@pytest.fixture(scope="module")
+def link(server):
+    """The experimenter link: only its tab may choose free play."""
+    return server.experimenter_url
+
+
+def test_three_answers_in_free_play_are_stored_move_the_plan_and_change_what_is_unsure(link, server):
+    context = load_scenario("scenario-1")
+    demo = PRESETS["close-low"].demonstrate(context, np.random.default_rng(0))
+    with HeadlessClient(link, "hc-questions", timeout=60, speed=5, free_play=True) as client:
+        client.demonstrate(demo, "path")
+        state = client.learn("path")
+        lines = [state["questions"]["uncertainty_line"]]
+        weights, plans = [Weights.from_dict(state["weights"])], [state["plan"]]
+        for answer in ("a", "b", "a"):
+            question = client.ask()
+            state = client.compare(answer)
+            with sqlite3.connect(server.db_path) as db:
+                stored = db.execute("SELECT answer, undone FROM comparisons WHERE id = ?", (question["id"],)).fetchone()
+            assert stored == (answer, 0)  # stored before the page confirmed it
+            assert state["plan"] and state["plan"] != plans[-1]  # a new plan after each answer
+            weights.append(Weights.from_dict(state["weights"]))
+            plans.append(state["plan"])
+            lines.append(state["questions"]["uncertainty_line"])
+            a, b = (part_features(context, Trajectory.from_dict(question[k]), "path", "rbf") for k in ("a", "b"))
+            toward = 1 if answer == "a" else -1
+            if len(weights) > 2:  # the first answer replaces today's learner's weights by the belief's
+                assert toward * (weights[-1].path - weights[-2].path) @ (a - b) > 0  # the answer's way
+        assert state["questions"]["answered"] == 3
+        assert len(set(lines)) > 1, lines
+        undone = client.undo_answer()
+        assert undone["questions"]["answered"] == 2

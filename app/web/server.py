@@ -1,9 +1,10 @@
 """The viser server of the teaching app: one :class:`app.web.tab.ParticipantTab` per browser tab.
 
-Each connection gets its own scene, GUI and simulated arm (``client.scene``, ``client.gui``),
-built on connect and dropped on disconnect (with ``robot="franka:HOST"`` every tab instead sees the
-server's one real arm, held by one tab at a time: :mod:`app.web.arms.tab_real_arm`); a reload is a new
-connection that signs in again and resumes from the session store. A tab opened with the experimenter link
+Each connection gets the sign-in page on connect and, once signed in, its own scene, GUI and
+simulated arm (``client.scene``, ``client.gui``), dropped on disconnect (with ``robot="franka:HOST"``
+every tab instead sees the server's one real arm, held by one tab at a time:
+:mod:`app.web.arms.tab_real_arm`); a reload is a new connection that signs in again and resumes from
+the session store. A tab opened with the experimenter link
 (:attr:`TeachingServer.experimenter_url`) also gets the dashboard (:mod:`app.web.dashboard`);
 one with a wrong secret gets a page saying so and nothing else.
 """
@@ -41,6 +42,7 @@ from app.web.exceptions import ServerConfigError
 from app.web.guard import guarded_viser, parse_origin
 from app.web.gui.study_pages import NoticePage, refused_link_page
 from app.web.scene import camera_pose
+from app.web.scene.arm_view import shared_urdf
 from app.web.tab import ParticipantTab
 from planner import load_scenario
 
@@ -109,7 +111,9 @@ class TeachingServer:
         self._file = Store.open(self.db_path)
         self.data_lost: str | None = None  # why nothing can be saved any more, once the file is lost
         self._stopped = threading.Event()
-        self.arms = _arms(robot)  # a real arm is connected now: an unreachable one fails before the port opens
+        # a real arm is connected now (an unreachable one fails before the port opens); simulated ones are
+        # made at sign-in, at most one per seat
+        self.arms = _arms(robot, max_participants)
         # simulated arms step in processes of their own; a real arm's state streams into this one
         self._arm_processes = not IN_PROCESS_DEFAULT and self.arms.robot == "sim"
         self.scenario = scenario
@@ -153,6 +157,7 @@ class TeachingServer:
         try:
             if self._arm_processes:
                 start_fork_server()  # the arms' processes come from it
+            shared_urdf()  # the arm's meshes (1.5 s to load) are shown from the first sign-in on
             planner.plan(load_scenario(self.scenario))
         except Exception:  # noqa: BLE001 - a failed warm-up only costs the first plan its build time
             log.exception("the planner's warm-up failed (the first plan builds its functions instead)")
@@ -247,13 +252,14 @@ class TeachingServer:
         self.viser.stop()
 
 
-def _arms(robot: str) -> ArmFactory:
-    """The arms of a ``--robot`` value: ``"sim"`` or ``"franka:HOST"`` (connected now), else RobotSpecError."""
+def _arms(robot: str, seats: int | None) -> ArmFactory:
+    """The arms of a ``--robot`` value: ``"sim"`` (at most ``seats`` alive) or ``"franka:HOST"``
+    (connected now), else RobotSpecError."""
     from robot.connect import parse_robot
 
     kind, _host = parse_robot(robot)
     if kind == "sim":
-        return sim_arms()
+        return sim_arms(seats)
     from app.web.arms import real_arms
 
     return real_arms(robot)

@@ -20,7 +20,7 @@ pays for no viser and no real-arm code.
 Example:
     >>> from app.web import arms
     >>> arms.sim_arms().make.__name__, arms.TabSimArm.__name__
-    ('<lambda>', 'TabSimArm')
+    ('make', 'TabSimArm')
 """
 
 from __future__ import annotations

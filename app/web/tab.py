@@ -47,6 +47,7 @@ from app.web.logs import participant_context
 from app.web.questions import QuestionView
 from app.web.rating_pages import RatingPages
 from app.web.scene import EDITED_SUFFIX, ArmView, SceneEditor, TaskScene, TraceView, aim_camera
+from app.web.teaching_page import build_teaching_page
 from planner import Context, load_scenario
 
 log = logging.getLogger(__name__)
@@ -119,12 +120,12 @@ class ParticipantTab:
         self._aimed_step: Any = None
         self.arms = arms or sim_arms()  # each tab its simulated arm, or a view of the server's real one
         self.actions = Actions(self)
-        with self._within():
+        with self.within():
             self.sign_in_page = SignInPage(
                 client.gui, lambda pid, free: self.submit(self.sign_in, pid, free), experimenter=experimenter
             )
 
-    def _within(self) -> contextlib.AbstractContextManager:
+    def within(self) -> contextlib.AbstractContextManager:
         """GUI built inside this tab's container (the experimenter's "Free play" tab), or at the top level."""
         return self._container if self._container is not None else contextlib.nullcontext()
 
@@ -249,24 +250,7 @@ class ParticipantTab:
             raise
         self.sign_in_page.close()
         self._build_scene()
-        gui = self.client.gui
-        with self._within():
-            self.panel = TeachPanel(gui, experimenter=self.experimenter, speeds=self.arms.execution_speeds)
-            self.scene_panel = ScenePanel(gui)
-            self.plots = LearningPlots(gui, weights=self.experimenter)
-            self.questions = QuestionView(self.client, lambda: self.session, self.submit)
-        self.pages = RatingPages(
-            gui,
-            rate=lambda plan_id, answers: self.submit(self.actions.rate_all, plan_id, answers),
-            submit_tlx=lambda values: self.submit(self.actions.submit_tlx, values),
-        )
-        self.editor = SceneEditor(
-            self.client.scene,
-            self.actions.preview_context,
-            self.actions.commit_context,
-            refuse=lambda why: self.panel.set_status(ui_labels.refused("Scene edit", why)),
-        )
-        self._wire()
+        build_teaching_page(self)
         self.refresh()
         log.info(
             "signed in (%s)",
@@ -278,7 +262,7 @@ class ParticipantTab:
     def _start_arm(self, session: Any) -> bool:
         """This tab's arm at ``session``'s scene; False (the arm closed again) if the tab closed meanwhile."""
         context = Context.from_dict(session.state()["context"])
-        with self._within():  # a real arm's "Robot arm" line sits above the teaching panel
+        with self.within():  # a real arm's "Robot arm" line sits above the teaching panel
             arm = self.arms.make(context, self.client)
         with self._arm_lock:
             if not self.closed.is_set():
@@ -364,31 +348,6 @@ class ParticipantTab:
 
     def close_likert(self) -> None:
         self.pages.close_likert()
-
-    # ---- wiring ---------------------------------------------------------------------------
-
-    def _wire(self) -> None:
-        p, scene = self.panel, self.scene_panel
-        actions: list[tuple[Any, Callable[[], str | None]]] = [
-            (p.start, self.actions.start_demo),
-            (p.stop, self.actions.stop_demo),
-            (p.discard, self.actions.discard_demo),
-            (p.learn, self.actions.learn),
-            (p.plan, self.actions.plan),
-            (p.execute, self.actions.execute),
-            (p.continue_, self.actions.advance),
-            (p.use_sliders, self.actions.use_slider_speeds),
-        ]
-        for handle, action in actions:
-            handle.on_click(self._clicker(action))
-        scene.scenario.on_update(self._clicker(lambda: self.actions.set_scenario(scene.scenario.value)))
-        scene.edit.on_update(self._clicker(lambda: self.editor.enable(scene.edit.value, self.context)))
-
-    def _clicker(self, action: Callable[[], str | None]) -> Callable:
-        async def clicked(_event: viser.GuiEvent) -> None:  # async: clicks are queued in the order they came
-            self.submit(action)
-
-        return clicked
 
 
 def _scenario_of(context: Context) -> str:

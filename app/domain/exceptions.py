@@ -96,3 +96,22 @@ class StudyFileError(AppError, ValueError):
         self.path, self.key, self.problem = path, key, problem
         where = f"{key}: " if key else ""
         super().__init__(f"study file {path}: {where}{problem}")
+
+
+class StudyMismatchError(StoreError):
+    """The study database was made with another study file than the one served: its participants'
+    steps and conditions would not match. ``path`` is the database, ``stored`` and ``given`` the
+    two studies' titles.
+
+    Example:
+        >>> error = StudyMismatchError("a.sqlite", "Paper", "Two learners", "mine.toml")
+        >>> str(error).split("; ")[1]
+        'serve it with its own study file, or start a new database for this one with --db NEW.sqlite'
+    """
+
+    def __init__(self, path: str, stored: str, given: str, given_path: str) -> None:
+        self.path, self.stored, self.given = path, stored, given
+        super().__init__(
+            f"study database {path} was made with the study {stored!r}, not {given_path} ({given!r}); serve it with "
+            "its own study file, or start a new database for this one with --db NEW.sqlite"
+        )

@@ -14,8 +14,10 @@ from collections.abc import Iterator, Mapping
 from datetime import UTC, datetime
 from typing import Any
 
-from app.domain.exceptions import StoreError, StoreFileLostError
+from app.domain.exceptions import StoreError, StoreFileLostError, StudyMismatchError
+from app.domain.migrations import MIGRATIONS
 from app.domain.private_files import create_private_file
+from app.domain.stored_study import STUDY_SCHEMA, paper_text, record_study, sha256, stored_study_row, study_from_text
 from app.provenance import provenance
 
 BUSY_TIMEOUT_S = 30.0  # how long a connection waits for another process's write lock
@@ -26,106 +28,6 @@ _log = logging.getLogger("prefteach.store")
 _OPEN: dict[str, weakref.WeakSet[Store]] = {}  # open stores by absolute path: a lost file is not silently remade
 _TOLD: set[tuple[str, str]] = set()  # (path, problem) already logged: once per file, not once per tab
 
-# Migration i (0-based) moves the file from user_version i to i + 1. Append, never edit.
-MIGRATIONS: tuple[str, ...] = (
-    """
-    CREATE TABLE participants (
-        participant TEXT PRIMARY KEY,
-        number INTEGER NOT NULL UNIQUE,
-        created_at REAL NOT NULL,
-        mode TEXT NOT NULL,
-        training_scenario TEXT,
-        step TEXT NOT NULL,
-        scenario TEXT,
-        context_json TEXT,
-        weights_json TEXT NOT NULL,
-        plan_id INTEGER,
-        step_started_at REAL NOT NULL,
-        revision INTEGER NOT NULL,
-        updated_at REAL NOT NULL
-    );
-    CREATE TABLE demonstrations (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL, scenario TEXT,
-        kind TEXT NOT NULL, purpose TEXT NOT NULL, learned INTEGER NOT NULL, weights_id INTEGER,
-        n_samples INTEGER NOT NULL, duration_s REAL NOT NULL, length_m REAL NOT NULL,
-        context_json TEXT NOT NULL, trajectory_json TEXT NOT NULL
-    );
-    CREATE TABLE weights (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, reason TEXT NOT NULL,
-        part TEXT, demonstration_id INTEGER, weights_json TEXT NOT NULL
-    );
-    CREATE TABLE plans (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL, scenario TEXT,
-        source TEXT NOT NULL, position INTEGER, weights_id INTEGER,
-        duration_s REAL NOT NULL, length_m REAL NOT NULL, distance_error REAL,
-        feature_errors_json TEXT, context_json TEXT NOT NULL, plan_json TEXT NOT NULL
-    );
-    CREATE TABLE executions (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, plan_id INTEGER NOT NULL,
-        metrics_json TEXT NOT NULL
-    );
-    CREATE TABLE likert (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL, scenario TEXT,
-        plan_id INTEGER NOT NULL, statement TEXT NOT NULL, value INTEGER NOT NULL
-    );
-    CREATE TABLE tlx (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, experiment TEXT, step TEXT NOT NULL,
-        mental REAL NOT NULL, physical REAL NOT NULL, temporal REAL NOT NULL,
-        performance REAL NOT NULL, effort REAL NOT NULL, frustration REAL NOT NULL
-    );
-    CREATE TABLE events (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, kind TEXT NOT NULL,
-        detail_json TEXT NOT NULL
-    );
-    """,
-    # v2: per-scenario effort summary (feedback counts, interaction time) and lookup indexes
-    """
-    CREATE TABLE feedback (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, experiment TEXT NOT NULL, scenario TEXT NOT NULL,
-        feedback_count INTEGER NOT NULL, corrections INTEGER NOT NULL,
-        velocity_demonstrations INTEGER NOT NULL, plans INTEGER NOT NULL,
-        demonstration_time_s REAL NOT NULL, interaction_time_s REAL NOT NULL
-    );
-    CREATE INDEX demonstrations_by_participant ON demonstrations (participant, id);
-    CREATE INDEX weights_by_participant ON weights (participant, id);
-    CREATE INDEX plans_by_participant ON plans (participant, id);
-    CREATE INDEX likert_by_participant ON likert (participant, plan_id);
-    CREATE INDEX events_by_participant ON events (participant, id);
-    """,
-    # v3: participant IDs the experimenter created before anyone signed in with them
-    """
-    CREATE TABLE roster (
-        participant TEXT PRIMARY KEY,
-        created_at REAL NOT NULL,
-        training_scenario TEXT
-    );
-    """,
-    # v4: which prefteach made the file (meta) and each participant's session
-    """
-    CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT);
-    ALTER TABLE participants ADD COLUMN prefteach_version TEXT;
-    ALTER TABLE participants ADD COLUMN git_commit TEXT;
-    """,
-    # v5: comparison questions asked and answered (an undone answer keeps its row, marked undone)
-    """
-    CREATE TABLE comparisons (
-        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
-        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, context_json TEXT NOT NULL,
-        part TEXT NOT NULL, feature_set TEXT NOT NULL, information_gain REAL NOT NULL,
-        a_json TEXT NOT NULL, b_json TEXT NOT NULL, answer TEXT, answered_at REAL,
-        time_to_answer_s REAL, undone INTEGER NOT NULL DEFAULT 0, undone_at REAL
-    );
-    CREATE INDEX comparisons_by_participant ON comparisons (participant, id);
-    """,
-)
 SCHEMA_VERSION = len(MIGRATIONS)
 META_SCHEMA = 4  # the schema version that added the meta table
 
@@ -166,8 +68,18 @@ class Store:
         self._identity = _identity(path)
 
     @classmethod
-    def open(cls, path: str, *, migrations: tuple[str, ...] = MIGRATIONS, create: bool = True) -> Store:
+    def open(
+        cls,
+        path: str,
+        *,
+        migrations: tuple[str, ...] = MIGRATIONS,
+        create: bool = True,
+        study: tuple[str, str] | None = None,
+    ) -> Store:
         """Open and migrate the database at ``path``, creating it (0600) if ``create``.
+
+        ``study`` (the study file's path and text) is the study a new file records, and one an
+        existing file must hold (else :class:`StudyMismatchError`); None: the paper's for a new file.
 
         Refused (:class:`StoreFileLostError`) when another store of this process has the file open
         and it was deleted or replaced meanwhile: a fresh file must not silently take its place.
@@ -192,7 +104,9 @@ class Store:
         except sqlite3.DatabaseError as exc:
             raise StoreError(f"cannot open study database {path!r}: {exc}") from None
         store = cls(conn, path)
-        store._migrate(migrations)
+        store._migrate(migrations, study[1] if study else None)
+        if study is not None:
+            store._check_study(*study)
         if key:
             _OPEN.setdefault(key, weakref.WeakSet()).add(store)
         return store
@@ -216,7 +130,7 @@ class Store:
                 _log.error("study database %s %s while in use: nothing more can be saved", self.path, self.lost)
         return self.lost
 
-    def _migrate(self, migrations: tuple[str, ...]) -> None:
+    def _migrate(self, migrations: tuple[str, ...], study_text: str | None) -> None:
         try:
             self._backup_before_upgrade(len(migrations))
             with self.transaction() as conn:
@@ -232,9 +146,19 @@ class Store:
                     conn.execute(f"PRAGMA user_version = {i + 1}")
                 if version < META_SCHEMA <= len(migrations):
                     _record_meta(conn, version)
+                if version < STUDY_SCHEMA <= len(migrations):  # a file older than v6 ran the paper's study
+                    record_study(conn, study_text if version == 0 and study_text is not None else paper_text())
         except sqlite3.DatabaseError as exc:
             self.close()
             raise StoreError(f"{self.path!r} is not a usable study database: {exc}") from None
+
+    def _check_study(self, path: str, text: str) -> None:
+        """Refuse (and close) a file made with another study than ``text`` (the file at ``path``)."""
+        stored = stored_study_row(self)
+        if stored["sha256"] != sha256(text):
+            self.close()
+            given = study_from_text(text).title
+            raise StudyMismatchError(self.path, study_from_text(stored["text"]).title, given, path)
 
     def _backup_before_upgrade(self, target: int) -> None:
         """Copy a file holding study data to ``<path>.v<N>.bak`` before migrating it: a failed or

@@ -127,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
             parse_origin(origin)
         except OriginError as exc:
             raise CommandError(f"--allow-origin: {exc}") from None
-    _check_study(args.study)  # a bad study file ends here, before the database or the port opens
+    study = _check_study(args.study)  # a bad study file ends here, before the database or the port opens
     load_scenario(args.scenario)  # unknown names end here with the list of known ones
     parse_robot(args.robot)  # a malformed --robot ends here, before anything connects
     db = args.db or str(default_db_path())
@@ -140,6 +140,7 @@ def run(args: argparse.Namespace) -> int:
                 f"{source}: must be 16-128 letters, digits, '-' or '_' (leave it out for a new one)"
             ) from None
     token = token or new_token()  # made here: the log must know what to leave out
+    _check_database(db, study)  # a database of another study ends here, before the port opens
     try:
         configure_logging(level=args.log_level, log_file=args.log_file, secrets=(token,))
     except OSError as exc:
@@ -211,14 +212,30 @@ def _experimenter_token(args: argparse.Namespace) -> tuple[str | None, str]:
     return (env.strip(), TOKEN_ENV) if env else (None, "")
 
 
-def _check_study(path: str | None) -> None:
-    """Check the study file; the server runs the paper's protocol, so another study is refused for now."""
+def _check_study(path: str | None) -> tuple[str, str]:
+    """Check the study file; its (path, text). The server runs the paper's protocol, so another study
+    is refused for now."""
+    from pathlib import Path
+
     from app.domain import protocol
     from app.domain.study_file import load_study, paper_study_path, participant_steps
 
-    study = load_study(path or paper_study_path())
+    file = Path(path) if path else paper_study_path()
+    study = load_study(file)
     if any(participant_steps(study, n)[1] != protocol.STUDY_STEPS for n in range(2)):
         raise CommandError(
             f"--study: {path} is a valid study, but serving any study other than the paper's is not available "
             "yet; prefteach check-study shows its steps"
         )
+    return str(file), file.read_text(encoding="utf-8")
+
+
+def _check_database(db: str, study: tuple[str, str]) -> None:
+    """Create the database with the served study, or refuse one made with another study."""
+    from app.domain.exceptions import StudyMismatchError
+    from app.domain.store import Store
+
+    try:
+        Store.open(db, study=study).close()
+    except StudyMismatchError as exc:
+        raise CommandError(str(exc)) from None

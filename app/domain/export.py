@@ -9,7 +9,8 @@ Tables (names are a contract): ``participants``, ``demonstrations``, ``plans``, 
 (trajectories, details) is one JSON-encoded cell. ``meta`` is ``key,value`` rows:
 ``prefteach_version`` and ``git_commit`` of the exporting prefteach, the schema version, and as
 ``database_*`` the file's own record of the prefteach that made it; each participant's row names
-the prefteach that ran their session.
+the prefteach that ran their session, their ``condition`` (between subjects) and ``order`` (the
+conditions they meet, comma-separated); ``likert`` and ``tlx`` rows carry the ``condition`` of their step.
 
 Example:
     >>> tables = export_tables(":memory:")
@@ -28,9 +29,11 @@ import zipfile
 from datetime import UTC, datetime
 from typing import Any
 
+from app.domain.conditions import step_conditions
 from app.domain.exceptions import StoreError
 from app.domain.protocol import TLX_SCALES
 from app.domain.store import Store
+from app.domain.stored_study import stored_study
 from app.provenance import provenance
 
 TABLE_NAMES = (
@@ -56,6 +59,7 @@ def export_tables(db_path: str, participant: str | None = None) -> dict[str, lis
     try:
         with store.snapshot():
             tables = {name: _ROWS[name](store, participant) for name in TABLE_NAMES}
+            _add_conditions(store, tables)
             return {**tables, "meta": _meta(store)}
     finally:
         store.close()
@@ -117,6 +121,18 @@ def _meta(store: Store) -> list[dict[str, Any]]:
     rows: dict[str, Any] = {**provenance(), "schema_version": str(store.version)}
     rows.update({f"database_{key}": value for key, value in store.meta().items()})
     return [{"key": key, "value": value} for key, value in rows.items()]
+
+
+def _add_conditions(store: Store, tables: dict[str, list[dict[str, Any]]]) -> None:
+    """``order`` on each participant row; ``condition`` on each rating and TLX row (the condition of its step)."""
+    study = stored_study(store)
+    by_step: dict[str, dict[str, str | None]] = {}
+    for r in tables["participants"]:
+        r["order"] = r.pop("condition_order", None)
+        by_step[r["participant"]] = step_conditions(study, r["order"])
+    for name in ("likert", "tlx"):
+        for r in tables[name]:
+            r["condition"] = by_step.get(r["participant"], {}).get(r["step"])
 
 
 def _participants(store: Store, participant: str | None) -> list[dict[str, Any]]:
@@ -255,6 +271,8 @@ _EMPTY_COLUMNS = {
         "mode",
         "training_scenario",
         "step",
+        "condition",
+        "order",
         "finished",
     ],
     "likert": _BASE
@@ -268,8 +286,9 @@ _EMPTY_COLUMNS = {
         "plan_source",
         "plan_position",
         "plan_attempt",
+        "condition",
     ],
-    "tlx": _BASE + ["experiment", "step", *TLX_SCALES, "raw_tlx"],
+    "tlx": _BASE + ["experiment", "step", *TLX_SCALES, "raw_tlx", "condition"],
     "events": _BASE + ["step", "scenario", "kind", "detail"],
     "comparisons": _BASE
     + [

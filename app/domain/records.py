@@ -12,11 +12,13 @@ from collections.abc import Callable
 from typing import Any
 
 import planner
+from app.domain.conditions import conditions_for
 from app.domain.evaluation import Composed
 from app.domain.exceptions import ConcurrentUpdateError
 from app.domain.protocol import SCENARIOS, Step, next_step, steps_for, training_scenario
 from app.domain.snapshot import ParticipantRecord
 from app.domain.store import Store, insert
+from app.domain.stored_study import conn_study
 from app.provenance import provenance
 from planner import Context, Trajectory, Weights
 
@@ -90,6 +92,7 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
     study_index = conn.execute("SELECT COUNT(*) FROM participants WHERE mode = 'study'").fetchone()[0]
     planned = conn.execute("SELECT training_scenario FROM roster WHERE participant = ?", (participant,)).fetchone()
     training = (planned[0] if planned and planned[0] else training_scenario(study_index)) if mode == "study" else None
+    condition, order = conditions_for(conn_study(conn), mode, study_index)  # balanced by sign-in order
     insert(
         conn,
         "participants",
@@ -99,6 +102,8 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
             "created_at": now,
             "mode": mode,
             "training_scenario": training,
+            "condition": condition,
+            "condition_order": order,
             "step": first.id,
             "scenario": scenario,
             "context_json": planner.load_scenario(scenario).to_dict(),

@@ -65,6 +65,8 @@ class ParticipantSummary:
     training_scenario: str | None
     created_at: float
     last_activity: float | None
+    condition: str | None = None  # between subjects: the participant's condition
+    order: str | None = None  # the conditions they meet, in order, comma-separated (None before sign-in)
 
     @property
     def started(self) -> bool:
@@ -88,7 +90,8 @@ def list_participants(store: Store) -> list[ParticipantSummary]:
     """Everyone who signed in (in sign-in order), then the created IDs nobody used yet (in creation order)."""
     with store.snapshot():
         active = store.rows(
-            "SELECT p.participant, p.mode, p.step, p.scenario, p.training_scenario, p.created_at, "
+            "SELECT p.participant, p.mode, p.step, p.scenario, p.training_scenario, p.created_at, p.condition, "
+            "p.condition_order, "
             "(SELECT MAX(e.created_at) FROM events e WHERE e.participant = p.participant) AS last_activity "
             "FROM participants p ORDER BY p.number"
         )
@@ -110,6 +113,8 @@ def list_participants(store: Store) -> list[ParticipantSummary]:
                 r["training_scenario"],
                 float(r["created_at"]),
                 None if r["last_activity"] is None else float(r["last_activity"]),
+                r["condition"],
+                r["condition_order"],
             )
         )
     for r in waiting:

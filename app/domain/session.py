@@ -15,6 +15,7 @@ from typing import Any
 
 import planner
 from app.domain import evaluation, records
+from app.domain.conditions import learner_for
 from app.domain.exceptions import (
     DemonstrationRejectedError,
     ExecutionFailedError,
@@ -44,6 +45,7 @@ from app.domain.snapshot import (
     state_dict,
 )
 from app.domain.store import Store
+from app.domain.stored_study import stored_study
 from app.domain.validation import (
     as_context,
     check_demonstration_kind,
@@ -175,7 +177,8 @@ class TeachingSession(QuestionsMixin):
             failure: PlannerError | None = None
             if purpose not in ("practice", "ground_truth"):
                 try:
-                    learned = planner.learn(p.context, traj, p.weights, part=kind)
+                    learner = learner_for(stored_study(self._store), p.step.condition)  # the condition's learner
+                    learned = planner.learn(p.context, traj, p.weights, part=kind, learner=learner)
                 except PlannerError as exc:
                     failure = exc
             gt_done = purpose == "ground_truth" and prog.ground_truth + 1 >= GROUND_TRUTH_PER_SCENARIO

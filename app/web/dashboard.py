@@ -48,7 +48,7 @@ class ExperimenterDesk:
         >>> desk.create_ids()
         'Created D01. Give each participant one ID: they type it at sign-in.'
         >>> desk.refresh()   # as after every action, and every POLL_S seconds
-        >>> "| D01 | not signed in yet |" in desk.panel.table.content
+        >>> "| D01 | — | not signed in yet |" in desk.panel.table.content
         True
         >>> desk.export().startswith("Exported everyone's data")
         True

@@ -44,6 +44,8 @@ def check_study(study: StudyFile, path: str) -> None:
         _check_scene(scene, f"scenes.{name}", path)
     for name, condition in study.conditions.items():
         key = f"conditions.{name}"
+        if "," in name:  # a participant's order is stored as the names joined by commas
+            raise StudyFileError(path, key, "a condition's name may not hold a comma; rename it")
         _one_of(condition.learner, planner.LEARNERS, f"{key}.learner", path)
         _one_of(condition.features, planner.FEATURE_SETS, f"{key}.features", path)
         _unique(condition.teaching.demonstration, f"{key}.teaching.demonstration", path, empty_ok=False)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import viser
 
 from app import ui_labels
+from app.domain.conditions import order_of
 from app.domain.protocol import SCENARIOS
 from app.domain.roster import ParticipantSummary
 from app.web import wording
@@ -37,17 +38,19 @@ def ago(seconds: float) -> str:
 
 
 def table(rows: Sequence[ParticipantSummary], online: Sequence[str], now: float | None = None) -> str:
-    """The participants as a markdown table: ID, where they are, progress, last activity, open in a tab now.
+    """The participants as a markdown table: ID, condition (within subjects: the order of conditions),
+    where they are, progress, last activity, open in a tab now.
 
     Example:
-        >>> row = ParticipantSummary("P01", "study", "e1-tlx", "tlx", "experiment-1", "scenario-3", None, 0.0, 100.0)
+        >>> row = ParticipantSummary("P01", "study", "e1-tlx", "tlx", "experiment-1", "scenario-3", None, 0.0, 100.0,
+        ...                          None, "paper,projected")
         >>> print(table([row], online=["P01"], now=400.0).splitlines()[-1])
-        | P01 | Experiment 1 · questionnaire · rate your workload | Step 7 of 13 | 5 min ago | yes |
+        | P01 | paper → projected | Experiment 1 · questionnaire · rate your workload | Step 7 of 13 | 5 min ago | yes |
     """
     if not rows:
         return "_No participants yet: create IDs below, or a participant signs in with the ID you gave them._"
     now = time.time() if now is None else now
-    lines = ["| ID | step | progress | last activity | open now |", "|---|---|---|---|---|"]
+    lines = ["| ID | condition | step | progress | last activity | open now |", "|---|---|---|---|---|---|"]
     for r in rows:
         if not r.started:
             where, n_of_m, last = "not signed in yet", "—", "—"
@@ -55,8 +58,14 @@ def table(rows: Sequence[ParticipantSummary], online: Sequence[str], now: float 
             state = r.to_dict()
             where, n_of_m = wording.step_title(state), wording.progress(state)
             last = ago(now - r.last_activity) if r.last_activity is not None else "—"
-        lines.append(f"| {r.participant} | {where} | {n_of_m} | {last} | {'yes' if r.participant in online else ''} |")
+        cells = (r.participant, _conditions(r), where, n_of_m, last, "yes" if r.participant in online else "")
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def _conditions(row: ParticipantSummary) -> str:
+    """The participant's condition, or their order of conditions; "—" before sign-in or in free play."""
+    return " → ".join(order_of(row.order)) or row.condition or "—"
 
 
 @dataclass

@@ -138,3 +138,11 @@ def test_meta_csv_names_the_exporting_and_the_recording_prefteach(study, exporte
     assert meta["schema_version"] == str(SCHEMA_VERSION)
     # each session names the code that ran it
     assert {row["prefteach_version"] for row in exported["participants"]} == {provenance()["prefteach_version"]}
+
+
+def test_rows_carry_the_condition_and_order_where_they_apply(exported):
+    people = {r["participant"]: r for r in exported["participants"]}
+    assert (people["A"]["condition"], people["A"]["order"]) == ("paper", "paper")
+    assert (people["B"]["condition"], people["B"]["order"]) == ("", "")  # free play meets no condition
+    assert {r["condition"] for r in exported["likert"]} == {"paper"}
+    assert {(r["participant"], r["condition"]) for r in exported["tlx"]} == {("A", "paper"), ("B", "")}

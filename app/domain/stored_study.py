@@ -20,10 +20,12 @@ import hashlib
 import sqlite3
 import time
 from functools import cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from app.domain.exceptions import StoreError
-from app.domain.study_file import StudyFile, paper_study_path, parse_study
+
+if TYPE_CHECKING:  # the study file's checks load the planner: only when a study is read (the store opens without it)
+    from app.domain.study_file import StudyFile
 
 STUDY_SCHEMA = 6  # the schema version that added the study table
 
@@ -36,6 +38,8 @@ def sha256(text: str) -> str:
 @cache
 def paper_text() -> str:
     """The paper's study file, as text."""
+    from app.domain.study_file import paper_study_path
+
     return paper_study_path().read_text(encoding="utf-8")
 
 
@@ -74,4 +78,6 @@ def conn_study(conn: sqlite3.Connection) -> StudyFile:
 @cache
 def study_from_text(text: str) -> StudyFile:
     """``text`` parsed and checked (once per text: every sign-in reads it)."""
+    from app.domain.study_file import parse_study
+
     return parse_study(text, "the study stored in the database")

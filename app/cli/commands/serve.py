@@ -7,9 +7,14 @@ import os
 import signal
 import sys
 import threading
+from typing import TYPE_CHECKING
 
 from app.cli.exceptions import CommandError
 
+if TYPE_CHECKING:  # the study file's code loads only when serve runs: `prefteach --help` stays fast
+    from app.domain.study_file import StudyFile
+
+UNSERVED_KINDS = ("instructions", "likert", "sus", "free-text")  # study-file step kinds no web page shows yet
 TOKEN_ENV = "PREFTEACH_EXPERIMENTER_TOKEN"  # the secret from the environment: not in /proc/PID/cmdline
 
 HELP = (
@@ -213,21 +218,39 @@ def _experimenter_token(args: argparse.Namespace) -> tuple[str | None, str]:
 
 
 def _check_study(path: str | None) -> tuple[str, str]:
-    """Check the study file; its (path, text). The server runs the paper's protocol, so another study
-    is refused for now."""
+    """Check the study file; its (path, text). The server runs the paper's steps only, so another
+    study is refused for now, naming the first part the web app cannot show or whose steps differ."""
     from pathlib import Path
 
-    from app.domain import protocol
-    from app.domain.study_file import load_study, paper_study_path, participant_steps
+    from app.domain.study_file import load_study, paper_study_path
 
     file = Path(path) if path else paper_study_path()
-    study = load_study(file)
-    if any(participant_steps(study, n)[1] != protocol.STUDY_STEPS for n in range(2)):
-        raise CommandError(
-            f"--study: {path} is a valid study, but serving any study other than the paper's is not available "
-            "yet; prefteach check-study shows its steps"
-        )
+    problem = _unservable(load_study(file))
+    if problem is not None:
+        raise CommandError(f"--study: {path} is a valid study, but {problem}; prefteach check-study shows its steps")
     return str(file), file.read_text(encoding="utf-8")
+
+
+def _unservable(study: StudyFile) -> str | None:
+    """Why the server cannot run ``study`` yet (the first part at fault), or None for the paper's steps."""
+    from app.domain import protocol
+    from app.domain.study_file import participant_conditions
+    from app.domain.study_file.steps import expand
+
+    for number in range(2):  # two participants: every counterbalanced variant of the paper's steps
+        steps = expand(study, participant_conditions(study, number))
+        for index, step in steps:
+            if step.kind in UNSERVED_KINDS:
+                return f"the web app cannot show parts[{index}] (kind {step.kind!r}) yet"
+        if tuple(step for _, step in steps) != protocol.STUDY_STEPS:
+            index, first = next(
+                ((i, s) for (i, s), paper in zip(steps, protocol.STUDY_STEPS, strict=False) if s != paper), steps[-1]
+            )
+            return (
+                f"its step {first.id!r} (parts[{index}]) differs from the paper's, and serving a study whose steps "
+                "are not the paper's is not available yet"
+            )
+    return None
 
 
 def _check_database(db: str, study: tuple[str, str]) -> None:

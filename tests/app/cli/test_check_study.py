@@ -169,7 +169,7 @@ def test_serve_refuses_a_bad_or_unservable_study_before_the_database_opens(tmp_p
     db = tmp_path / "s.sqlite"
     code, out, err = _run(capsys, "serve", "--study", path, "--db", str(db), "--port", "0")
     assert code == 2 and len(err.strip().splitlines()) == 1 and not db.exists(), err
-    assert ("items.liked.scale" if study == "bad" else "not available yet") in err
+    assert ("items.liked.scale" if study == "bad" else "cannot show parts[1] (kind 'instructions') yet") in err
 
 
 def test_serve_accepts_the_paper_study_by_default_and_by_path() -> None:
@@ -177,3 +177,12 @@ def test_serve_accepts_the_paper_study_by_default_and_by_path() -> None:
 
     _check_study(None)  # refusing raises CommandError
     _check_study(str(ROOT / "studies" / "paper.toml"))
+
+
+def test_serve_names_the_first_step_that_differs_from_the_papers(tmp_path, capsys) -> None:
+    small = 'title = "t"\nparts = [{kind = "familiarisation", id = "intro"}]\n[scenes.a]\nbuiltin = "scenario-1"\n'
+    path = _write(tmp_path, small + "[conditions.c]\n")
+    db = tmp_path / "s.sqlite"
+    code, out, err = _run(capsys, "serve", "--study", path, "--db", str(db), "--port", "0")
+    assert code == 2 and not db.exists(), err
+    assert "its step 'intro' (parts[0]) differs from the paper's" in err and len(err.strip().splitlines()) == 1

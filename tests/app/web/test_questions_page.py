@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from app.client.headless import HeadlessClient
+from app.domain.questions import uncertainty_line
 from planner import Trajectory, Weights, load_scenario
 from planner.learning.questions import part_features
 from planner.synthetic.demonstrators import PRESETS
@@ -25,7 +26,8 @@ def test_three_answers_in_free_play_are_stored_move_the_plan_and_change_what_is_
     with HeadlessClient(link, "hc-questions", timeout=60, speed=5, free_play=True) as client:
         client.demonstrate(demo, "path")
         state = client.learn("path")
-        lines = [state["questions"]["uncertainty_line"]]
+        unsure = [state["questions"]["uncertainty"]]
+        assert state["questions"]["uncertainty_line"] == uncertainty_line(unsure[-1])
         weights, plans = [Weights.from_dict(state["weights"])], [state["plan"]]
         for answer in ("a", "b", "a"):
             question = client.ask()
@@ -36,12 +38,14 @@ def test_three_answers_in_free_play_are_stored_move_the_plan_and_change_what_is_
             assert state["plan"] and state["plan"] != plans[-1]  # a new plan after each answer
             weights.append(Weights.from_dict(state["weights"]))
             plans.append(state["plan"])
-            lines.append(state["questions"]["uncertainty_line"])
+            unsure.append(state["questions"]["uncertainty"])
+            assert state["questions"]["uncertainty_line"] == uncertainty_line(unsure[-1])  # the page says it
             a, b = (part_features(context, Trajectory.from_dict(question[k]), "path", "rbf") for k in ("a", "b"))
             toward = 1 if answer == "a" else -1
             if len(weights) > 2:  # the first answer replaces today's learner's weights by the belief's
                 assert toward * (weights[-1].path - weights[-2].path) @ (a - b) > 0  # the answer's way
         assert state["questions"]["answered"] == 3
-        assert len(set(lines)) > 1, lines
+        # what the robot is unsure of moves with the answers (the words change where a confidence crosses a level)
+        assert len({tuple(sorted(u.items())) for u in unsure}) > 1, unsure
         undone = client.undo_answer()
         assert undone["questions"]["answered"] == 2

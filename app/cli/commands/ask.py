@@ -6,12 +6,13 @@ import argparse
 
 from app.cli.context_arg import add_context_argument, load_context
 from app.cli.io import add_output_arguments, read_json, write_output
-from planner.learning import QUESTION_PARTS, STRATEGIES
 
 HELP = "Print the comparison question that tells the belief most in a context (two motions A and B)."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from planner.learning import QUESTION_PARTS, STRATEGIES  # built only for `ask` itself: --help stays light
+
     parser.add_argument("--belief", required=True, help="belief JSON (prefteach learn --belief-out, prefteach tell)")
     add_context_argument(parser)
     parser.add_argument("--part", choices=QUESTION_PARTS, default="path", help="what the question is about")

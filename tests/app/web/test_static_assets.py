@@ -18,9 +18,10 @@ ROOT = Path(__file__).resolve().parents[3]
 
 def test_a_regular_install_ships_every_asset_and_reads_its_own_copy(tmp_path):
     src, site = tmp_path / "src", tmp_path / "site"
-    for name in ("app", "planner", "robot", "static"):
+    # what pyproject.toml builds from: the packages, the force-included folders, the licence files
+    for name in ("app", "planner", "robot", "static", "studies"):
         shutil.copytree(ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
-    for name in ("pyproject.toml", "README.md"):
+    for name in ("pyproject.toml", "README.md", "LICENSE"):
         shutil.copy(ROOT / name, src / name)
     # a wheel, built by the project's own build backend, unpacked as pip would install it
     subprocess.run(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from app.cli.commands._weights import FEATURE_SETS
 from app.cli.context_arg import add_context_argument, load_context
 from app.cli.io import add_output_arguments, read_json, write_output
 
@@ -13,7 +14,9 @@ HELP = "Print the feature counts (and metrics) of a trajectory or plan in a cont
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_context_argument(parser)
     parser.add_argument("--traj", required=True, help="trajectory JSON {t, x, v?} or a `prefteach plan` output")
-    parser.add_argument("--feature-set", choices=("rbf", "paper"), default="rbf", help="which features to count")
+    parser.add_argument(
+        "--feature-set", choices=FEATURE_SETS, metavar="SET", default="rbf", help="which features to count: %(choices)s"
+    )
     parser.add_argument(
         "--demo", action="store_true", help="treat it as a raw demonstration: validate, filter, resample first"
     )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from app.cli.choices import LazyChoices
 from app.cli.commands._weights import add_weights_arguments, load_weights
 from app.cli.context_arg import add_context_argument, load_context
 from app.cli.io import add_output_arguments, read_json, write_output
@@ -13,17 +14,21 @@ HELP = "Update the weights from one demonstration (plan with the current weights
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from planner.learning import DEFAULT_LEARNER, LEARNERS, PARTS
-
     add_context_argument(parser)
     parser.add_argument("--demo", required=True, help="demonstration JSON {t, x}: timestamped positions at any rate")
     add_weights_arguments(parser)
-    parser.add_argument("--part", choices=PARTS, default="both", help="which weights the demonstration teaches")
+    parser.add_argument(
+        "--part",
+        choices=LazyChoices("planner.learning", "PARTS"),
+        metavar="PART",
+        default="both",
+        help="which weights the demonstration teaches: %(choices)s (default: %(default)s)",
+    )
     # no argparse choices: a wrong name is refused by the planner's own check, one line naming the field
     parser.add_argument(
         "--learner",
-        default=DEFAULT_LEARNER,
-        metavar="{" + ",".join(LEARNERS) + "}",
+        default=None,
+        metavar="LEARNER",
         help=(
             "update rule: 'projected' (default) compares the plan with the nearest plan the arm can fly to the "
             "demonstration, stable under repeated corrections; 'paper' is the paper's coactive step as published; "
@@ -43,8 +48,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from planner import learn
-    from planner.learning import check_learner, weight_change
+    from planner.learning import DEFAULT_LEARNER, check_learner, weight_change
 
+    args.learner = DEFAULT_LEARNER if args.learner is None else args.learner
     check_learner(args.learner)  # before any file is read or plan made
     context = load_context(args.context)
     before = load_weights(args)

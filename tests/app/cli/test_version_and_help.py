@@ -55,7 +55,14 @@ def test_importing_the_cli_and_building_its_help_loads_nothing_heavy():
 
 
 def test_help_and_a_mistyped_command_answer_without_the_planner():
-    for args, code in ((("--help",), 0), (("nope",), 2), (("study", "--bogus"), 2), (("serve", "--bogus"), 2)):
+    planner_commands = ((("learn", "--bogus"), 2), (("plan", "--bogus"), 2), (("features", "--bogus"), 2))
+    for args, code in (
+        (("--help",), 0),
+        (("nope",), 2),
+        (("study", "--bogus"), 2),
+        (("serve", "--bogus"), 2),
+        *planner_commands,
+    ):
         proc = subprocess.run(
             [sys.executable, "-X", "importtime", "-m", "app.cli.main", *args], capture_output=True, text=True
         )

@@ -15,7 +15,8 @@ import planner
 from app.domain.conditions import conditions_for
 from app.domain.evaluation import Composed
 from app.domain.exceptions import ConcurrentUpdateError
-from app.domain.protocol import SCENARIOS, Step, next_step, steps_for, training_scenario
+from app.domain.participant_steps import step_after, steps_of
+from app.domain.protocol import SCENARIOS, Step, training_scenario
 from app.domain.snapshot import ParticipantRecord
 from app.domain.store import Store, insert
 from app.domain.stored_study import conn_study
@@ -87,12 +88,13 @@ def create_participant(conn: sqlite3.Connection, participant: str, mode: str, we
     """
     if conn.execute("SELECT 1 FROM participants WHERE participant = ?", (participant,)).fetchone():
         return
-    first, scenario = steps_for(mode)[0], SCENARIOS[0]
     number = conn.execute("SELECT COALESCE(MAX(number) + 1, 0) FROM participants").fetchone()[0]
     study_index = conn.execute("SELECT COUNT(*) FROM participants WHERE mode = 'study'").fetchone()[0]
     planned = conn.execute("SELECT training_scenario FROM roster WHERE participant = ?", (participant,)).fetchone()
     training = (planned[0] if planned and planned[0] else training_scenario(study_index)) if mode == "study" else None
-    condition, order = conditions_for(conn_study(conn), mode, study_index)  # balanced by sign-in order
+    study = conn_study(conn)
+    condition, order = conditions_for(study, mode, study_index)  # balanced by sign-in order
+    first, scenario = steps_of(study, mode, order)[0], SCENARIOS[0]
     insert(
         conn,
         "participants",
@@ -323,7 +325,7 @@ def store_demonstration(
     if training is not None:
         changes = store_training(conn, p, **training, now=now)
     if (learned is not None and p.step.kind in ("path", "velocity")) or ground_truth_done:
-        changes.update(enter_step(conn, p, next_step(p.mode, p.step.id), now))
+        changes.update(enter_step(conn, p, step_after(p.steps, p.step.id), now))
     return demo_id, changes
 
 

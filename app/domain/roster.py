@@ -20,26 +20,30 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from app.domain.exceptions import InvalidSessionInputError
-from app.domain.protocol import SCENARIOS, find_step, steps_for
+from app.domain.participant_steps import step_in, steps_of
+from app.domain.protocol import SCENARIOS, Step, steps_for
 from app.domain.snapshot import load_participant
 from app.domain.store import Store, insert
+from app.domain.stored_study import stored_study
 from app.domain.validation import check_participant_id
 
 MAX_NEW_IDS = 100  # per press of the button: a typo of 1000 must not fill the list
 _PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9_.-]{0,20}$")
 
 
-def position(mode: str, step_id: str) -> tuple[int, int]:
+def position(mode: str, step_id: str, steps: tuple[Step, ...] | None = None) -> tuple[int, int]:
     """``(n, m)``: the step is the n-th of the m steps a participant works through (1-based).
 
-    The final "done" step counts as n = m + 1, so "step n of m" reads as finished there.
+    The final "done" step counts as n = m + 1, so "step n of m" reads as finished there. ``steps``
+    are the participant's own (default: the mode's steps of the paper's study).
 
     Example:
         >>> position("study", "familiarisation"), position("study", "done"), position("free", "free-play")
         ((1, 13), (14, 13), (1, 1))
     """
-    ids = [s.id for s in steps_for(mode)]
-    count = len(ids) - (1 if find_step(mode, ids[-1]).kind == "done" else 0)
+    steps = steps_for(mode) if steps is None else steps
+    ids = [s.id for s in steps]
+    count = len(ids) - (1 if steps[-1].kind == "done" else 0)
     return ids.index(step_id) + 1, count
 
 
@@ -67,6 +71,7 @@ class ParticipantSummary:
     last_activity: float | None
     condition: str | None = None  # between subjects: the participant's condition
     order: str | None = None  # the conditions they meet, in order, comma-separated (None before sign-in)
+    steps: tuple[Step, ...] | None = None  # their own steps (None: the mode's steps of the paper's study)
 
     @property
     def started(self) -> bool:
@@ -79,11 +84,13 @@ class ParticipantSummary:
     @property
     def position(self) -> tuple[int, int] | None:
         """``(n, m)`` as :func:`position` gives it; ``None`` before the first sign-in."""
-        return position(self.mode, self.step) if self.mode is not None and self.step is not None else None
+        return position(self.mode, self.step, self.steps) if self.mode is not None and self.step is not None else None
 
     def to_dict(self) -> dict[str, Any]:
         n_m = self.position
-        return {**asdict(self), "step_number": n_m[0] if n_m else None, "step_count": n_m[1] if n_m else None}
+        doc = asdict(self)
+        doc.pop("steps")
+        return {**doc, "step_number": n_m[0] if n_m else None, "step_count": n_m[1] if n_m else None}
 
 
 def list_participants(store: Store) -> list[ParticipantSummary]:
@@ -99,9 +106,11 @@ def list_participants(store: Store) -> list[ParticipantSummary]:
             "SELECT participant, training_scenario, created_at FROM roster "
             "WHERE participant NOT IN (SELECT participant FROM participants) ORDER BY created_at, participant"
         )
+    study = stored_study(store)
     out = []
     for r in active:
-        step = find_step(r["mode"], r["step"])
+        steps = steps_of(study, r["mode"], r["condition_order"])
+        step = step_in(steps, r["step"])
         out.append(
             ParticipantSummary(
                 r["participant"],
@@ -115,6 +124,7 @@ def list_participants(store: Store) -> list[ParticipantSummary]:
                 None if r["last_activity"] is None else float(r["last_activity"]),
                 r["condition"],
                 r["condition_order"],
+                steps,
             )
         )
     for r in waiting:

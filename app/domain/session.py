@@ -25,6 +25,7 @@ from app.domain.exceptions import (
     ProtocolError,
 )
 from app.domain.execution import Executor, simulated_executor
+from app.domain.participant_steps import step_after
 from app.domain.protocol import (
     GROUND_TRUTH_PER_SCENARIO,
     PRESENTED,
@@ -32,7 +33,6 @@ from app.domain.protocol import (
     Progress,
     allowed_actions,
     demo_purpose,
-    next_step,
 )
 from app.domain.questions import QuestionsMixin
 from app.domain.recording_limits import check_recording_size
@@ -275,7 +275,7 @@ class TeachingSession(QuestionsMixin):
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
                 for statement, value in values.items():
                     records.insert_likert(conn, p, plan_id, statement, value, now)
-                return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if last else {}
+                return None, records.enter_step(conn, p, step_after(p.steps, p.step.id), now) if last else {}
 
             detail: dict[str, Any] = {"plan_id": plan_id, "ratings": values}
             if len(values) == 1:  # one answer keeps the event's single-answer keys (statement, value)
@@ -293,7 +293,9 @@ class TeachingSession(QuestionsMixin):
 
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
                 records.insert_tlx(conn, p, scales, now)
-                return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now) if p.mode == "study" else {}
+                return None, records.enter_step(
+                    conn, p, step_after(p.steps, p.step.id), now
+                ) if p.mode == "study" else {}
 
             self._commit(p, work, ("submit_tlx", scales))
 
@@ -312,7 +314,7 @@ class TeachingSession(QuestionsMixin):
             def work(conn: sqlite3.Connection) -> tuple[None, dict[str, Any]]:
                 if p.step.kind == "review":
                     records.record_feedback(conn, p, now)
-                return None, records.enter_step(conn, p, next_step(p.mode, p.step.id), now)
+                return None, records.enter_step(conn, p, step_after(p.steps, p.step.id), now)
 
             self._commit(p, work, ("advance", {"from": p.step.id, "forced": bool(force)}))
             return self.state()

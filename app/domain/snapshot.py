@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from app.domain.exceptions import StoreError
+from app.domain.participant_steps import step_in, steps_of
 from app.domain.protocol import (
     GROUND_TRUTH_PER_SCENARIO,
     PRESENTED,
@@ -19,11 +20,10 @@ from app.domain.protocol import (
     Step,
     allowed_actions,
     demo_kinds,
-    find_step,
-    steps_for,
 )
 from app.domain.protocol import statements as step_statements
 from app.domain.store import Store
+from app.domain.stored_study import stored_study
 from planner import Context, InvalidWeightsError, Trajectory, Weights
 
 
@@ -58,9 +58,10 @@ class ParticipantRecord:
     plan_id: int | None
     step_started_at: float
     revision: int
+    steps: tuple[Step, ...]  # every step of this participant, in their order
 
     @classmethod
-    def from_row(cls, row: dict[str, Any]) -> ParticipantRecord:
+    def from_row(cls, row: dict[str, Any], steps: tuple[Step, ...]) -> ParticipantRecord:
         try:
             weights = Weights.from_dict(json.loads(row["weights_json"]))
         except InvalidWeightsError as exc:  # a database written by a planner with other features
@@ -74,13 +75,14 @@ class ParticipantRecord:
             study_index=int(row["study_index"]),
             mode=row["mode"],
             training_scenario=row["training_scenario"],
-            step=find_step(row["mode"], row["step"]),
+            step=step_in(steps, row["step"]),
             scenario=row["scenario"],
             context=Context.from_dict(json.loads(row["context_json"])),
             weights=weights,
             plan_id=row["plan_id"],
             step_started_at=float(row["step_started_at"]),
             revision=int(row["revision"]),
+            steps=steps,
         )
 
 
@@ -91,7 +93,10 @@ def load_participant(store: Store, participant: str) -> ParticipantRecord | None
         "AS study_index FROM participants p WHERE p.participant = ?",
         (participant,),
     )
-    return ParticipantRecord.from_row(rows[0]) if rows else None
+    if not rows:
+        return None
+    row = rows[0]
+    return ParticipantRecord.from_row(row, steps_of(stored_study(store), row["mode"], row["condition_order"]))
 
 
 def progress(store: Store, p: ParticipantRecord) -> Progress:
@@ -153,7 +158,7 @@ def demonstration_document(store: Store, participant: str, demonstration_id: Any
 
 def state_dict(store: Store, p: ParticipantRecord, prog: Progress) -> dict[str, Any]:
     """The JSON-able state a UI draws from (see :meth:`app.domain.session.TeachingSession.state`)."""
-    steps = steps_for(p.mode)
+    steps = p.steps
     step_ids = [s.id for s in steps]
     demos = store.rows(
         "SELECT id, created_at, step, scenario, kind, purpose, learned, n_samples, duration_s, length_m "

@@ -15,6 +15,7 @@ from typing import Any
 from app import ui_labels
 from app.domain.protocol import GROUND_TRUTH_PER_SCENARIO, SCENARIOS
 from app.domain.roster import position
+from app.domain.study_file import DONE
 
 _WHAT = {
     "path": "show the path you like",
@@ -62,7 +63,12 @@ def progress(state: dict[str, Any]) -> str:
     """The progress line: "Step 3 of 13" (free play: "Free play")."""
     if state.get("mode") == "free":
         return "Free play"
-    return ui_labels.progress_line(*position(str(state.get("mode")), str(state.get("step"))))
+    if state.get("step_number") is not None:  # the dashboard's row counted the participant's own steps
+        return ui_labels.progress_line(int(state["step_number"]), int(state["step_count"]))
+    steps, step = state.get("steps"), state.get("step")
+    if isinstance(steps, list) and step in steps:  # a session's state lists the participant's own steps
+        return ui_labels.progress_line(steps.index(step) + 1, len(steps) - (1 if steps[-1] == DONE else 0))
+    return ui_labels.progress_line(*position(str(state.get("mode")), str(step)))
 
 
 def instructions(state: dict[str, Any]) -> str:

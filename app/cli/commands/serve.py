@@ -14,7 +14,9 @@ from app.cli.exceptions import CommandError
 if TYPE_CHECKING:  # the study file's code loads only when serve runs: `prefteach --help` stays fast
     from app.domain.study_file import StudyFile
 
-UNSERVED_KINDS = ("instructions", "likert", "sus", "free-text")  # study-file step kinds no web page shows yet
+# the step kinds the web app shows in a study other than the paper's (not yet: instructions, likert, sus,
+# free-text; experiment 2's ground-truth and rate steps only as the paper's own)
+SERVED_KINDS = ("familiarisation", "path", "velocity", "review", "tlx", "done")
 TOKEN_ENV = "PREFTEACH_EXPERIMENTER_TOKEN"  # the secret from the environment: not in /proc/PID/cmdline
 
 HELP = (
@@ -218,8 +220,8 @@ def _experimenter_token(args: argparse.Namespace) -> tuple[str | None, str]:
 
 
 def _check_study(path: str | None) -> tuple[str, str]:
-    """Check the study file; its (path, text). The server runs the paper's steps only, so another
-    study is refused for now, naming the first part the web app cannot show or whose steps differ."""
+    """Check the study file; its (path, text). A study the server cannot run yet is refused, naming
+    the part or key at fault."""
     from pathlib import Path
 
     from app.domain.study_file import load_study, paper_study_path
@@ -232,24 +234,34 @@ def _check_study(path: str | None) -> tuple[str, str]:
 
 
 def _unservable(study: StudyFile) -> str | None:
-    """Why the server cannot run ``study`` yet (the first part at fault), or None for the paper's steps."""
+    """Why the server cannot run ``study`` yet (naming the part or key at fault), or None.
+
+    The paper's own steps run as they are; any other study may use the step kinds the web app shows
+    outside experiment 2 (:data:`SERVED_KINDS`), the built-in scenarios by their names, and Likert
+    items on the app's scale.
+    """
     from app.domain import protocol
-    from app.domain.study_file import participant_conditions
+    from app.domain.study_file import design_conditions, participant_conditions
     from app.domain.study_file.steps import expand
 
-    for number in range(2):  # two participants: every counterbalanced variant of the paper's steps
+    for name, condition in study.conditions.items():
+        if condition.features is not None:
+            return f"conditions.{name}.features: a feature set per condition is not available yet (leave it out)"
+    for number in range(2 * len(design_conditions(study))):  # every order (a Latin square has at most 2k rows)
         steps = expand(study, participant_conditions(study, number))
+        if tuple(step for _, step in steps) == protocol.STUDY_STEPS:
+            continue
         for index, step in steps:
-            if step.kind in UNSERVED_KINDS:
-                return f"the web app cannot show parts[{index}] (kind {step.kind!r}) yet"
-        if tuple(step for _, step in steps) != protocol.STUDY_STEPS:
-            index, first = next(
-                ((i, s) for (i, s), paper in zip(steps, protocol.STUDY_STEPS, strict=False) if s != paper), steps[-1]
-            )
-            return (
-                f"its step {first.id!r} (parts[{index}]) differs from the paper's, and serving a study whose steps "
-                "are not the paper's is not available yet"
-            )
+            if step.kind not in SERVED_KINDS:
+                return f"the web app cannot show parts[{index}] (kind {step.kind!r}) yet outside the paper's study"
+            if step.scenario is not None and study.scenes[step.scenario].builtin != step.scenario:
+                return (
+                    f"scenes.{step.scenario}: the web app shows only the built-in scenarios under their own names "
+                    f"({', '.join(protocol.SCENARIOS)}) yet"
+                )
+    for name, item in study.items.items():
+        if item.scale != protocol.LIKERT_MAX:
+            return f"items.{name}.scale: the web app asks on its {protocol.LIKERT_MAX}-point scale only yet"
     return None
 
 

@@ -4,6 +4,7 @@ line naming the key path with exit status 2 (a catalogue of mistakes, each from 
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -179,10 +180,51 @@ def test_serve_accepts_the_paper_study_by_default_and_by_path() -> None:
     _check_study(str(ROOT / "studies" / "paper.toml"))
 
 
-def test_serve_names_the_first_step_that_differs_from_the_papers(tmp_path, capsys) -> None:
-    small = 'title = "t"\nparts = [{kind = "familiarisation", id = "intro"}]\n[scenes.a]\nbuiltin = "scenario-1"\n'
-    path = _write(tmp_path, small + "[conditions.c]\n")
-    db = tmp_path / "s.sqlite"
-    code, out, err = _run(capsys, "serve", "--study", path, "--db", str(db), "--port", "0")
-    assert code == 2 and not db.exists(), err
-    assert "its step 'intro' (parts[0]) differs from the paper's" in err and len(err.strip().splitlines()) == 1
+SERVED = """
+title = "t"
+[scenes.scenario-1]
+builtin = "scenario-1"
+[conditions.a]
+[conditions.b]
+[design]
+kind = "within"
+[items.liked]
+statement = "I liked it"
+[[parts]]
+kind = "teaching"
+id = "{condition}-{mode}"
+group = "e"
+scenes = ["scenario-1"]
+[[parts]]
+kind = "generalisation"
+id = "{condition}-review"
+group = "e"
+scenes = ["scenario-1"]
+items = ["liked"]
+"""
+
+
+@pytest.mark.parametrize(
+    ("change", "refusal"),
+    [
+        ((), None),
+        (('[scenes.scenario-1]\nbuiltin = "scenario-1"', "[scenes.scenario-1]\nstart = [0.45, 0.45, 0.1]\n"
+          "goal = [0.5, -0.4, 0.15]\nobstacle = { center = [0.55, 0.0, 0.1], radius = 0.1 }"),
+         "scenes.scenario-1: the web app shows only the built-in scenarios"),
+        (('statement = "I liked it"', 'statement = "I liked it"\nscale = 5'), "items.liked.scale"),
+        (("[conditions.b]", '[conditions.b]\nfeatures = "paper"'), "conditions.b.features"),
+        (('kind = "generalisation"\nid = "{condition}-review"\ngroup = "e"\nscenes = ["scenario-1"]\nitems = ["liked"]',
+          'kind = "sus"\nid = "{condition}-sus"'), "cannot show parts[1] (kind 'sus')"),
+    ],
+)  # fmt: skip
+def test_serve_runs_a_study_of_the_kinds_the_web_shows_and_names_what_it_cannot(tmp_path, change, refusal) -> None:
+    from app.cli.commands.serve import _check_study
+    from app.cli.exceptions import CommandError
+
+    text = SERVED.replace(*change) if change else SERVED
+    path = _write(tmp_path, text)
+    if refusal is None:
+        assert _check_study(path) == (path, text)
+        return
+    with pytest.raises(CommandError, match=re.escape(refusal)):
+        _check_study(path)

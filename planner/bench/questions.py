@@ -3,12 +3,9 @@
 Synthetic people (:data:`planner.synthetic.demonstrators.PRESETS`) demonstrate once in scenario 1;
 a :class:`planner.Belief` starts from that demonstration and asks up to ``max(CHECKPOINTS)``
 questions there (every fifth about the speeds, the others about the path), chosen by information
-gain, or at random among the same candidates. Each person answers from their own preferred motion,
-never from the planner's reward: the cost of a motion is its normalised distance error from the
-mean of four of their demonstrations in that scene (:func:`planner.reward.metrics.distance_error`)
-plus ``SPEED_WEIGHT`` × the mean relative difference of its 16 segment speeds from theirs. They
-say "about the same" when the costs differ by less than ``SAME_BELOW``, else pick A with
-probability σ(``BETA_PERSON``·(cost_B − cost_A)) (Boltzmann noise, seeded by (seed, question)).
+gain, or at random among the same candidates. Each person answers from their own preferred motion
+(the mean of four of their demonstrations in that scene), never from the planner's reward, as
+:func:`planner.synthetic.answers.answer_comparison` says (Boltzmann noise seeded by (seed, question)).
 
 Figures, per strategy, after 0 (the demonstration alone; also today's ``projected`` learner on the
 same demonstration, the bar the belief must meet before it becomes the app's default), 5 and 10
@@ -20,11 +17,9 @@ must be repaired within 10 questions: the plan in scenario 1 passes on their sid
 approach within ``REPAIR_HEIGHT_M`` of their height. Question latency: from an answer to the next
 question (the belief's update and the question's planning), p90 over every question asked.
 
-Example (a person's cost of their own motion is nothing):
-    >>> ctx = load_scenario("scenario-1")
-    >>> own = PRESETS["far-high"].demonstrate(ctx, np.random.default_rng(0))
-    >>> _cost(ctx, own, own)
-    0.0
+Example (the quick people's settings):
+    >>> len(QUICK_PEOPLE), CHECKPOINTS
+    (4, (5, 10))
 """
 
 from __future__ import annotations
@@ -43,14 +38,11 @@ from planner.learning.questions import Question
 from planner.model.context import Context, load_scenario, scenario_names
 from planner.model.trajectory import Trajectory
 from planner.optimise.planning import plan
-from planner.reward.features import segments
 from planner.reward.metrics import closest_approach, distance_error, obstacle_side
 from planner.reward.weights import Weights
+from planner.synthetic.answers import BETA_PERSON, SAME_BELOW, SPEED_WEIGHT, answer_comparison
 from planner.synthetic.demonstrators import PRESETS, Demonstrator, mean_demonstration
 
-BETA_PERSON = 100.0  # per unit of cost: motions 0.01 apart in distance error are told apart 73:27
-SAME_BELOW = 0.002  # cost difference under which a person says "about the same"
-SPEED_WEIGHT = 0.1  # a 10 % speed difference costs as much as 1 % of the start-goal distance off the path
 CHECKPOINTS = (5, 10)  # questions after which the plans are scored
 SEEDS = (0, 1, 2)  # per preset person: demonstration noise, belief chains, answers
 NEW_SCENES = 9
@@ -117,7 +109,9 @@ def _run_person(
         question = _ask(belief, scenes[0], 1, strategy, seed, stopped)
         for q in range(1, max(checkpoints) + 1):
             if question is not None:
-                belief = belief.tell(question, _answer(question, truths[0], np.random.default_rng([seed, q])))
+                noise = np.random.default_rng([seed, q])
+                answer = answer_comparison(scenes[0], question.a, question.b, truths[0], noise)
+                belief = belief.tell(question, answer)
                 asked += 1
             t0 = time.perf_counter()
             question = _ask(belief, scenes[0], q + 1, strategy, seed, stopped)
@@ -145,20 +139,6 @@ def _ask(belief: Belief, context: Context, q: int, strategy: str, seed: int, sto
             return question
         stopped.add(part)
     return None
-
-
-def _answer(question: Question, truth: Trajectory, rng: np.random.Generator) -> str:
-    """The person's answer (module doc): by how close each motion comes to their own, with Boltzmann noise."""
-    cost_a, cost_b = (_cost(question.context, m, truth) for m in (question.a, question.b))
-    if abs(cost_a - cost_b) < SAME_BELOW:
-        return "same"
-    return "a" if rng.uniform() < 1.0 / (1.0 + np.exp(-BETA_PERSON * (cost_b - cost_a))) else "b"
-
-
-def _cost(context: Context, motion: Trajectory, truth: Trajectory) -> float:
-    mine, theirs = segments(context, motion)[0], segments(context, truth)[0]
-    speed = float(np.mean(np.abs(mine - theirs)) / np.mean(theirs))
-    return distance_error(context, motion, truth) + SPEED_WEIGHT * speed
 
 
 def _errors(weights: Weights, scenes: list[Context], truths: list[Trajectory]) -> dict[str, float]:

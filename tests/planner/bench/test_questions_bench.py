@@ -1,22 +1,6 @@
-"""The questions bench's synthetic person and its verdicts (the figures themselves come from `prefteach bench`)."""
+"""The questions bench's verdicts (the figures themselves come from `prefteach bench`)."""
 
-import numpy as np
-
-from planner import Question, load_scenario
-from planner.bench.questions import _answer, _summary
-from planner.synthetic.demonstrators import PRESETS, mean_demonstration
-
-CTX = load_scenario("scenario-1")
-
-
-def test_the_person_answers_by_closeness_to_their_own_motion_not_by_a_reward():
-    person = PRESETS["far-high"]
-    truth = mean_demonstration(person.ground_truth(CTX, 4, np.random.default_rng(0)))
-    other = mean_demonstration(PRESETS["close-low"].ground_truth(CTX, 4, np.random.default_rng(0)))
-    rng = np.random.default_rng(1)
-    answers = [_answer(Question(CTX, "path", truth, other, 0.5, "rbf"), truth, rng) for _ in range(20)]
-    assert answers == ["a"] * 20
-    assert _answer(Question(CTX, "path", other, other, 0.5, "rbf"), truth, rng) == "same"
+from planner.bench.questions import _summary
 
 
 def _row(flaw, none, ig, rnd, side_kept, dh):

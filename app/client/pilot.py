@@ -22,7 +22,6 @@ from __future__ import annotations
 import time
 from collections import defaultdict
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -30,6 +29,8 @@ import numpy as np
 from app import ui_labels
 from app.client.exceptions import ActionRefusedError, ClientError, ConnectionLostError
 from app.client.headless import HeadlessClient
+from app.client.pilot_questions import FreePlayAnswers
+from app.client.pilot_run import ParticipantRun, position, stats, stored, timed
 from app.client.side_by_side import side_by_side
 from app.domain.snapshot import trajectory_of
 from app.domain.speed_sliders import SPEED_RANGE, slider_demonstration
@@ -45,46 +46,6 @@ MAX_CORRECTIONS = 2  # ... or after this many corrections in one scenario (peopl
 MAX_ACTIONS = 200  # a full study takes ~60 actions; more means the protocol is stuck
 MAX_REDOS = 2  # a rejected demonstration is redone at half, then a quarter of the speed
 MAX_RECONNECTS = 3  # a server that keeps dying fails the participant instead of looping
-
-
-@dataclass
-class ParticipantRun:
-    """What one simulated participant did: timings per action (s), outcome, what was stored.
-
-    Example:
-        >>> ParticipantRun("P01", "close-low").to_dict()["ok"]
-        True
-    """
-
-    participant: str
-    preset: str
-    timings: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
-    corrections: dict[str, int] = field(default_factory=dict)
-    ratings: list[dict[str, Any]] = field(default_factory=list)
-    tlx: dict[str, int] = field(default_factory=dict)
-    demos: list[str] = field(default_factory=list)  # kind of each demonstration the server confirmed
-    retries: int = 0  # demonstrations the server rejected and the participant redid
-    resumes: list[dict[str, Any]] = field(default_factory=list)  # protocol position before/after each reconnect
-    error: str | None = None
-    final_step: str | None = None
-    stored: dict[str, int] = field(default_factory=dict)
-    elapsed_s: float = 0.0
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "participant": self.participant,
-            "preset": self.preset,
-            "ok": self.error is None,
-            "error": self.error,
-            "final_step": self.final_step,
-            "elapsed_s": round(self.elapsed_s, 2),
-            "corrections": self.corrections,
-            "ratings": len(self.ratings),
-            "retries": self.retries,
-            "resumes": self.resumes,
-            "stored": self.stored,
-            "timings": {k: _stats(v) for k, v in self.timings.items()},
-        }
 
 
 class StudyDriver:
@@ -135,7 +96,7 @@ class StudyDriver:
                 if len(self.run.resumes) >= MAX_RECONNECTS:
                     raise
                 after = self.client.reconnect(within=reconnect_within)
-                self.run.resumes.append({"before": _position(state), "after": _position(after)})
+                self.run.resumes.append({"before": position(state), "after": position(after)})
         raise ClientError(
             f"the protocol did not reach {last_step!r} after {MAX_ACTIONS} actions "
             f"(stuck at {self.client.state().get('step')!r})"
@@ -229,10 +190,7 @@ class StudyDriver:
         return float(metrics.distance_error(context, trajectory_of(state["plan"]), self._truth[key]))
 
     def _timed(self, name: str, fn: Any, *args: Any) -> Any:
-        t0 = time.perf_counter()
-        result = fn(*args)
-        self.run.timings[name].append(time.perf_counter() - t0)
-        return result
+        return timed(self.run, name, fn, *args)
 
 
 def simulate_participant(
@@ -247,32 +205,36 @@ def simulate_participant(
     max_corrections: int = MAX_CORRECTIONS,
     execution_speed: float | None = None,
     on_state: Callable[[dict[str, Any]], None] | None = None,
+    questions: int = 0,
 ) -> ParticipantRun:
     """One participant from sign-in to ``last_step``; errors are recorded, never raised.
 
     ``on_state`` hears each session state the participant acts on (``step_index`` of ``steps``).
+    ``questions`` > 0: the participant signs in to free play instead (``url`` the experimenter
+    link), demonstrates once and answers that many comparison questions (:mod:`app.client.pilot_questions`).
     """
     run = ParticipantRun(participant, preset)
     t0 = time.perf_counter()
     try:
-        with HeadlessClient(url, participant, timeout=timeout, speed=speed) as client:
-            rng = np.random.default_rng(seed)
-            driver = StudyDriver(
-                client,
-                PRESETS[preset],
-                rng,
-                run,
-                slider_velocity=seed % 2 == 1,
-                max_corrections=max_corrections,
-                execution_speed=execution_speed,
-                on_state=on_state,
-            )
+        with HeadlessClient(url, participant, timeout=timeout, speed=speed, free_play=questions > 0) as client:
             try:
-                driver.run_to(last_step)
+                if questions > 0:
+                    FreePlayAnswers(client, PRESETS[preset], seed, run).run_questions(questions)
+                else:
+                    StudyDriver(
+                        client,
+                        PRESETS[preset],
+                        np.random.default_rng(seed),
+                        run,
+                        slider_velocity=seed % 2 == 1,
+                        max_corrections=max_corrections,
+                        execution_speed=execution_speed,
+                        on_state=on_state,
+                    ).run_to(last_step)
             finally:
                 state = client.state() if client.conn is not None and client.conn.connected else {}
                 run.final_step = state.get("step")
-                run.stored = _stored(state)
+                run.stored = stored(state)
     except AppError as exc:
         run.error = f"{type(exc).__name__}: {exc}"
     run.elapsed_s = time.perf_counter() - t0
@@ -289,14 +251,20 @@ def run_pilot(
     prefix: str = "pilot",
     last_step: str = "done",
     execution_speed: float | None = None,
+    questions: int = 0,
 ) -> dict[str, Any]:
     """Run ``participants`` simulated participants at once (one thread each); returns the summary.
 
     On a terminal each participant has a bar on stderr (its step of the protocol's, the time left)
-    moved as its session advances.
+    moved as its session advances. ``questions`` > 0: free-play participants each answer that many
+    comparison questions instead of taking the study (``url``: the experimenter link).
     """
     if participants < 1:
         raise ClientError(f"participants: must be at least 1, got {participants}")
+    if questions < 0:
+        raise ClientError(f"questions: must be 0 or more, got {questions}")
+    if questions and ui_labels.EXPERIMENTER_PATH not in url:
+        raise ClientError("questions: free play opens from the experimenter link only (prefteach serve prints it)")
     presets = sorted(PRESETS)
     runs: list[ParticipantRun | None] = [None] * participants
     ids = [f"{prefix}-{seed}-{i + 1}" for i in range(participants)]
@@ -312,6 +280,7 @@ def run_pilot(
             timeout=timeout,
             last_step=last_step,
             execution_speed=execution_speed,
+            questions=questions,
             # the last step is "done": reaching it is the whole protocol
             on_state=lambda s: move(bars[i], s["step_index"], len(s["steps"]) - 1, s["step"]),
         )
@@ -331,34 +300,6 @@ def run_pilot(
         "errors": [{"participant": r.participant, "error": r.error} for r in done if r.error],
         "completed": sum(r.error is None for r in done),
         "elapsed_s": round(elapsed, 2),
-        "timings": {name: _stats(values) for name, values in sorted(timings.items())},
+        "timings": {name: stats(values) for name, values in sorted(timings.items())},
         "seed": seed,
     }
-
-
-def _position(state: dict[str, Any]) -> dict[str, Any]:
-    """Where a participant stands: protocol step, session revision, confirmed demonstrations."""
-    return {
-        "step": state.get("step"),
-        "revision": state.get("revision"),
-        "demonstrations": len(state.get("demonstrations") or []),
-    }
-
-
-def _stored(state: dict[str, Any]) -> dict[str, int]:
-    """What the server confirmed for this participant, from its own state."""
-    demos = state.get("demonstrations") or []
-    return {
-        "demonstrations": len(demos),
-        "weight_updates": len(state.get("history") or []),
-        "revision": int(state.get("revision") or 0),
-    }
-
-
-def _stats(values: list[float]) -> dict[str, float]:
-    a = np.asarray(values, dtype=float)
-    return (
-        {"n": int(a.size), "median_s": round(float(np.median(a)), 3), "max_s": round(float(a.max()), 3)}
-        if a.size
-        else {"n": 0}
-    )

@@ -31,6 +31,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--until", default="done", help="stop each participant when it reaches this protocol step (default: done)"
     )
+    parser.add_argument(
+        "--questions",
+        type=int,
+        default=0,
+        help="instead of the study: free-play participants (URL: the experimenter link) demonstrate once, "
+        "then answer N comparison questions each from their own hidden preferences (default 0)",
+    )
     parser.add_argument("--prefix", default="pilot", help="participant IDs are PREFIX-SEED-i (default pilot)")
     add_json_flag(parser, "the summary")
 
@@ -40,6 +47,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.participants < 1:
         raise CommandError(f"--participants: must be at least 1, got {args.participants}")
+    if args.questions < 0:
+        raise CommandError(f"--questions: must be 0 or more, got {args.questions}")
     if not args.speed > 0:
         raise CommandError(f"--speed: must be positive, got {args.speed}")
     report = run_pilot(
@@ -51,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
         prefix=args.prefix,
         execution_speed=args.execution_speed,
         last_step=args.until,
+        questions=args.questions,
     )
     write_output(report, as_json=args.json, out=None, summary=_summary(report))
     return 1 if report["errors"] else 0  # a pilot with a failed participant must fail a CI job

@@ -72,6 +72,10 @@ class ExperimenterClient:
         """The participant IDs open in a tab now."""
         return list(self._conn().read(lambda m: (m.dashboard or {}).get("online", [])))
 
+    def confidence(self) -> dict[str, dict[str, float]]:
+        """Per participant with a belief (asked a question): the robot's confidence per preference, as shown."""
+        return dict(self._conn().read(lambda m: (m.dashboard or {}).get("confidence", {})))
+
     def message(self) -> str:
         """What the dashboard said about its last action."""
         return self._conn().read(lambda m: m.dashboard_status.latest or "")

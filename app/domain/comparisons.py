@@ -26,7 +26,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
-from app.domain.snapshot import ParticipantRecord
+from app.domain.snapshot import ParticipantRecord, load_participant
 from app.domain.store import Store, insert
 from planner import Belief, Context, Question, Trajectory
 
@@ -142,6 +142,18 @@ def participant_belief(store: Store, p: ParticipantRecord, without: int | None =
         while len(_cache) > CACHED_BELIEFS:
             _cache.popitem(last=False)
     return belief
+
+
+def confidences(store: Store) -> dict[str, dict[str, float]]:
+    """What the robot is unsure of, for the experimenter: per participant who was asked a question (in
+    the order they were first asked), :meth:`planner.Belief.uncertainty` of their belief now."""
+    rows = store.rows("SELECT participant FROM comparisons GROUP BY participant ORDER BY MIN(id)")
+    out = {}
+    for row in rows:
+        p = load_participant(store, str(row["participant"]))
+        if p is not None:
+            out[p.participant] = participant_belief(store, p).uncertainty()
+    return out
 
 
 def _evidence(store: Store, participant: str) -> list[Evidence]:

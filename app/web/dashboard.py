@@ -1,4 +1,5 @@
-"""The experimenter's tab: the dashboard (all participants, new IDs, skip a step, export) and free play.
+"""The experimenter's tab: the dashboard (all participants, what the robot is unsure of about each
+one it asked questions, new IDs, skip a step, export) and free play.
 
 Only a tab that presented the experimenter secret gets one (:mod:`app.web.access`). The list is
 read from the study database every :data:`POLL_S` seconds (other tabs and other processes write
@@ -19,6 +20,7 @@ from pathlib import Path
 import viser
 
 from app import ui_labels
+from app.domain.comparisons import confidences
 from app.domain.exceptions import ProtocolError
 from app.domain.export import export_zip
 from app.domain.roster import create_ids, list_participants, skip_step
@@ -138,8 +140,8 @@ class ExperimenterDesk:
     # ---- plumbing -------------------------------------------------------------------------
 
     def refresh(self) -> None:
-        """Read the list afresh and redraw it."""
-        self.panel.show(list_participants(self._store), self._online())
+        """Read the list and the confidences of everyone with a belief afresh and redraw them."""
+        self.panel.show(list_participants(self._store), self._online(), confidences(self._store))
 
     def _clicker(self, action: Callable[[], str], title: str) -> Callable:
         async def clicked(_event: viser.GuiEvent) -> None:  # async: clicks are queued in the order they came

@@ -7,19 +7,29 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import viser
 
 from app import ui_labels
 from app.domain.protocol import SCENARIOS
+from app.domain.questions import LEVELS
 from app.domain.roster import ParticipantSummary
 from app.web import wording
 from app.web.gui.assets import help_text
 
 NOBODY = "(nobody signed in yet)"  # the skip dropdown's only option before anyone signed in
 TRAINING_CHOICES = (ui_labels.TRAINING_ALTERNATE, SCENARIOS[0], SCENARIOS[-1])
+# the belief's preferences, in the order of the experimenter's table, with their column titles
+PREFERENCES = {
+    "height": "height",
+    "side": "side",
+    "clearance": "clearance",
+    "speed_near": "speed near",
+    "speed_far": "speed far",
+}
+BAR_CELLS = 10  # characters of one confidence bar: a tenth of confidence each
 
 
 def ago(seconds: float) -> str:
@@ -59,6 +69,40 @@ def table(rows: Sequence[ParticipantSummary], online: Sequence[str], now: float 
     return "\n".join(lines)
 
 
+def bar(confidence: float) -> str:
+    """One confidence in [0, 1] as a text bar and a percentage, e.g. ``"███████░░░ 70 %"``.
+
+    Example:
+        >>> bar(0.7), bar(0.0)
+        ('███████░░░ 70 %', '░░░░░░░░░░ 0 %')
+    """
+    full = int(round(min(max(confidence, 0.0), 1.0) * BAR_CELLS))
+    return "█" * full + "░" * (BAR_CELLS - full) + f" {100 * confidence:.0f} %"
+
+
+def confidence_table(confidences: Mapping[str, Mapping[str, float]]) -> str:
+    """What the robot is unsure of, per participant with a belief: a bar per preference (markdown).
+
+    Example:
+        >>> c = {"height": 0.2, "side": 0.95, "clearance": 0.5, "speed_near": 0.9, "speed_far": 0.85}
+        >>> print(confidence_table({"F01": c}).splitlines()[-1])
+        | F01 | ██░░░░░░░░ 20 % | ██████████ 95 % | █████░░░░░ 50 % | █████████░ 90 % | ████████░░ 85 % |
+    """
+    if not confidences:
+        return "_Nobody has answered a question yet: the robot's confidences show here once someone is asked._"
+    sure, rough = LEVELS[0][0], LEVELS[1][0]
+    lines = [
+        f"Share of the robot's belief samples that agree on each preference: {sure:.0%} and more is sure, "
+        f"under {rough:.0%} unsure.",
+        "",
+        "| ID | " + " | ".join(PREFERENCES.values()) + " |",
+        "|---" * (len(PREFERENCES) + 1) + "|",
+    ]
+    for pid, c in confidences.items():
+        lines.append(f"| {pid} | " + " | ".join(bar(c[key]) for key in PREFERENCES) + " |")
+    return "\n".join(lines)
+
+
 @dataclass
 class DashboardPanel:
     """The dashboard's controls, in the current GUI container (the experimenter tab's first tab).
@@ -78,6 +122,8 @@ class DashboardPanel:
         self.table = g.add_markdown("")
         self.status = g.add_text(ui_labels.DASHBOARD_STATUS, "", disabled=True, multiline=True)
         self.state = g.add_text(ui_labels.DASHBOARD_STATE, "{}", disabled=True, visible=False)  # the client's copy
+        with g.add_folder("What the robot is unsure of"):
+            self.unsure = g.add_markdown(confidence_table({}))
         with g.add_folder("New participant IDs"):
             self.count = g.add_number(ui_labels.NEW_IDS_COUNT, 1, min=1, max=100, step=1)
             self.prefix = g.add_text(ui_labels.NEW_IDS_PREFIX, "P")
@@ -101,12 +147,23 @@ class DashboardPanel:
         with g.add_folder("Help", expand_by_default=False):
             g.add_markdown(help_text("experimenter"))
 
-    def show(self, rows: Sequence[ParticipantSummary], online: Sequence[str]) -> None:
-        """Redraw the list and the skip choices; the hidden state gets the same rows as JSON."""
-        content = table(rows, online)
-        if self.table.content != content:
-            self.table.content = content
-        doc = {"participants": [r.to_dict() for r in rows], "online": list(online)}
+    def show(
+        self,
+        rows: Sequence[ParticipantSummary],
+        online: Sequence[str],
+        confidences: Mapping[str, Mapping[str, float]] | None = None,
+    ) -> None:
+        """Redraw the list, the confidences (per participant with a belief) and the skip choices; the
+        hidden state gets the same as JSON (``participants``, ``online``, ``confidence``)."""
+        confidences = confidences or {}
+        for handle, content in ((self.table, table(rows, online)), (self.unsure, confidence_table(confidences))):
+            if handle.content != content:
+                handle.content = content
+        doc = {
+            "participants": [r.to_dict() for r in rows],
+            "online": list(online),
+            "confidence": {pid: dict(c) for pid, c in confidences.items()},
+        }
         text = json.dumps(doc, separators=(",", ":"))
         if self.state.value != text:
             self.state.value = text  # type: ignore[misc]  # viser's Props base hides the setter

@@ -58,6 +58,7 @@ STOP_ROBOT = "Stop robot"  # halts the real arm in a hold (any tab; mid-executio
 ASK_QUESTION = "Ask me a question"
 ANSWER_LABELS = {"a": "A", "b": "B", "same": "About the same"}  # answer (as stored) -> its button
 UNDO_ANSWER = "Undo last answer"
+OPEN_NEXT_SCENE = "Open that scene"  # free play: the scene the robot is least sure of
 QUESTION_NODES = {"a": "/question/a", "b": "/question/b"}  # the two motions' lines in the scene
 
 # questionnaires

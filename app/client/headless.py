@@ -323,6 +323,11 @@ class HeadlessClient(Page):
         self._session_action(f"answer {answer}", ui_labels.ANSWER_LABELS[answer])
         return self.state()
 
+    def open_next_scene(self) -> dict[str, Any]:
+        """Press "Open that scene" (free play): the state once the scene the robot is least sure of is shown."""
+        self._session_action("open next scene", ui_labels.OPEN_NEXT_SCENE)
+        return self.state()
+
     def undo_answer(self) -> dict[str, Any]:
         """Press "Undo last answer"; returns the state once the belief was rebuilt without it."""
         self._session_action("undo answer", ui_labels.UNDO_ANSWER)

@@ -20,7 +20,7 @@ import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from app.domain import comparisons, evaluation, records
+from app.domain import comparisons, evaluation, next_scene, records
 from app.domain.exceptions import InvalidSessionInputError, PlanningFailedError, ProtocolError
 from app.domain.snapshot import ParticipantRecord
 from app.domain.store import Store
@@ -87,6 +87,8 @@ class QuestionsMixin:
 
         def _participant(self) -> ParticipantRecord: ...
 
+        def set_scenario(self, name_or_context: Any) -> dict[str, Any]: ...
+
         def _commit(
             self, p: ParticipantRecord, work: records.Work | dict[str, Any], event: tuple[str, dict[str, Any]]
         ) -> Any: ...
@@ -98,7 +100,8 @@ class QuestionsMixin:
 
     def questions_state(self) -> dict[str, Any]:
         """``pending`` (the question waiting for an answer, or None), ``answered`` (answers that count),
-        ``can_undo``, ``uncertainty`` (confidence per preference) and ``uncertainty_line`` (plain words)."""
+        ``can_undo``, ``uncertainty`` (confidence per preference), ``uncertainty_line`` (plain words) and
+        ``next_scene`` (where the robot is least sure, :func:`app.domain.next_scene.next_scene`)."""
         with self._lock:
             p = self._participant()
             confidence = comparisons.participant_belief(self._store, p).uncertainty()
@@ -109,7 +112,19 @@ class QuestionsMixin:
                 "can_undo": comparisons.last_answer(self._store, self.participant) is not None,
                 "uncertainty": confidence,
                 "uncertainty_line": uncertainty_line(confidence),
+                "next_scene": next_scene.next_scene(self._store, p),
             }
+
+    def open_next_scene(self) -> dict[str, Any]:
+        """Switch free play to the scene the robot is least sure of (``questions_state()["next_scene"]``);
+        the new state. :class:`InvalidSessionInputError` while nothing has been taught yet."""
+        with self._lock:
+            p = self._free_play()
+            suggestion = next_scene.next_scene(self._store, p)
+            if suggestion is None:
+                raise InvalidSessionInputError("scene", "teach me first: show me a motion, then I can say where")
+            scene = next_scene.scene_named(suggestion["scenario"])
+            return self.set_scenario(scene.name if scene.name in next_scene.STUDY_SCENES else scene)
 
     def ask_question(self, part: str | None = None) -> dict[str, Any] | None:
         """Store and return a question in the current scene about ``part`` (None: the path, else the

@@ -1,5 +1,6 @@
 """One tab's comparison questions in free play: the panel's buttons become session calls, the pending
-question becomes two lines in the scene (A orange, B blue, dots every 0.25 s for the speeds).
+question becomes two lines in the scene (A orange, B blue, dots every 0.25 s for the speeds), and
+"Open that scene" switches to the scene the robot is least sure of.
 
 Each answer is committed by :meth:`app.domain.session.TeachingSession.answer_question` before its
 status is written, so the page never confirms an answer that is not stored. The question state
@@ -45,6 +46,7 @@ class QuestionView:
         for answer, button in self.panel.answers.items():
             button.on_click(self._clicked(submit, functools.partial(self.answer, answer)))
         self.panel.undo.on_click(self._clicked(submit, self.undo))
+        self.panel.open_next.on_click(self._clicked(submit, self.open_next))
 
     @staticmethod
     def _clicked(submit: Callable[[Callable[[], str]], None], action: Callable[[], str]) -> Callable:
@@ -74,6 +76,13 @@ class QuestionView:
         """Take the last answer back (it stays in the record, marked undone)."""
         self._session().undo_answer()
         return "Last answer undone; the plan follows your other answers."
+
+    def open_next(self) -> str:
+        """Open the scene the robot is least sure of, and plan there."""
+        state = self._session().open_next_scene()
+        if "plan" in state.get("allowed", ()):
+            self._session().plan()  # the scene's plan from what was taught, as after a scene edit
+        return f"Scene switched to {state['scenario']}: show me how you would carry it here."
 
     # ---- drawing --------------------------------------------------------------------------------
 

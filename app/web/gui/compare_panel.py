@@ -1,4 +1,5 @@
-"""The comparison panel of free play: "Ask me a question", the answers, "Undo last answer".
+"""The comparison panel of free play: "Ask me a question", the answers, "Undo last answer", and which
+scene to show the robot next ("Open that scene").
 
 Layout only: :mod:`app.web.questions` wires the buttons and calls :meth:`ComparePanel.refresh`
 with the session's question state (:meth:`app.domain.session.TeachingSession.questions_state`).
@@ -42,6 +43,8 @@ class ComparePanel:
             for answer, label in ui_labels.ANSWER_LABELS.items():
                 self.answers[answer] = g.add_button(label, color=COLORS.get(answer))
             self.undo = g.add_button(ui_labels.UNDO_ANSWER, color="gray")
+            self.next_line = g.add_markdown("")
+            self.open_next = g.add_button(ui_labels.OPEN_NEXT_SCENE, color="teal", visible=False)
 
     def refresh(self, questions: dict[str, Any] | None) -> None:
         """Show ``questions`` (None outside free play hides the panel); enable what may be pressed now."""
@@ -54,6 +57,9 @@ class ComparePanel:
         for button in self.answers.values():
             button.disabled = pending is None
         self.undo.disabled = not questions["can_undo"]
+        suggestion = questions.get("next_scene")
+        self.next_line.content = suggestion["line"] if suggestion else ""
+        self.open_next.visible = suggestion is not None and not suggestion["current"]
 
 
 def _question_text(pending: dict[str, Any] | None) -> str:

@@ -136,3 +136,22 @@ def test_the_report_has_a_row_per_participant_asked(session):
     TeachingSession.open(session._store.path, "S01", mode="study").close()
     text = report_markdown(analyse_study(session._store.path), [])
     assert "## Comparison questions" in text and "| Q01 |" in text
+
+
+def test_the_next_scene_is_offered_only_once_taught_only_in_free_play_and_never_a_refused_scene(tmp_path):
+    from app.domain.next_scene import candidate_scenes, scene_named
+    from app.domain.validation import check_scene
+
+    fresh = TeachingSession.open(str(tmp_path / "n.sqlite"), "N01", mode="free", executor=ideal_arm)
+    with pytest.raises(InvalidSessionInputError, match="teach me first"):
+        fresh.open_next_scene()
+    fresh.close()
+    study = TeachingSession.open(str(tmp_path / "n.sqlite"), "N02", executor=ideal_arm)
+    with pytest.raises(ProtocolError, match="free play only"):
+        study.open_next_scene()
+    study.close()
+    scenes = candidate_scenes()
+    assert [s.name for s in scenes[:3]] == ["scenario-1", "scenario-2", "scenario-3"] and len(scenes) > 3
+    assert all(check_scene(s).to_dict() == s.to_dict() for s in scenes)
+    with pytest.raises(InvalidSessionInputError, match="must be one of scenario-1"):
+        scene_named("scenario-9")

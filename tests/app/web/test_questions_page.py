@@ -45,3 +45,26 @@ def test_three_answers_in_free_play_are_stored_move_the_plan_and_change_what_is_
         assert len(set(lines)) > 1, lines
         undone = client.undo_answer()
         assert undone["questions"]["answered"] == 2
+
+
+def test_the_page_says_which_scene_to_show_next_and_one_click_opens_it(link):
+    context = load_scenario("scenario-1")
+    demo = PRESETS["far-high"].demonstrate(context, np.random.default_rng(1))
+    with HeadlessClient(link, "hc-next-scene", timeout=60, speed=5, free_play=True) as client:
+        assert client.state()["questions"]["next_scene"] is None  # nothing taught: nothing to say
+        client.demonstrate(demo, "path")
+        state = client.learn("path")
+        suggestion = state["questions"]["next_scene"]
+        ranking = suggestion["ranking"]
+        assert len(ranking) >= 5 and {"scenario-1", "scenario-2", "scenario-3"} <= set(ranking)
+        assert suggestion["scenario"] == max(ranking, key=ranking.get) and suggestion["regret"] > 0
+        name = suggestion["scenario"]
+        words = name.replace("-", " ") if name.startswith("scenario") else f"generated scene {name[-1]}"
+        assert not suggestion["current"]  # at this seed another scene is the least sure
+        assert suggestion["line"] == f"Show me {words} next: that is where I'm least sure."
+        shown = client.conn.read(lambda m: [str(e.props.get("_markdown", "")) for e in m.gui.values()])
+        assert suggestion["line"] in shown
+        opened = client.open_next_scene()
+        assert opened["scenario"] == name and opened["context"]["name"] == name
+        assert opened["plan"], "the new scene's plan is shown at once"
+        assert opened["questions"]["next_scene"]["ranking"] == ranking  # the same evidence: the same ranking

@@ -4,7 +4,8 @@ The candidates are the study's scenarios and ``GENERATED`` generated scenes
 (:func:`planner.bench.random_scene`, fixed seed ``GENERATED_SEED``, named ``generated-1``, ...).
 They are ranked by the expected regret of the current plan under the participant's belief
 (:func:`planner.learning.rank_scenes`); the first is suggested. The ranking is remembered per
-evidence list, as the belief is, so a page refresh costs nothing.
+evidence list, as the belief is, so a page refresh costs nothing; it is made apart from the answer
+that changed the evidence (≈ 0.6 s for six scenes), so an answer is confirmed without waiting for it.
 
 Example:
     >>> suggestion_line("scenario-2", current=False)
@@ -73,10 +74,11 @@ def suggestion_line(name: str, current: bool) -> str:
     return f"Show me {words} next: that is where I'm least sure."
 
 
-def next_scene(store: Store, p: ParticipantRecord) -> dict[str, Any] | None:
+def next_scene(store: Store, p: ParticipantRecord, rank: bool = True) -> dict[str, Any] | None:
     """``scenario`` (the scene to teach next), ``regret`` (its expected regret), ``current`` (it is the
     scene shown now), ``line`` (plain words) and ``ranking`` (every candidate's regret), or None while
-    the participant's belief has no evidence."""
+    the participant's belief has no evidence. ``rank=False`` never ranks (≈ 0.1 s per candidate
+    scene): None too while the ranking for the current evidence is not made yet (:func:`is_due`)."""
     belief = comparisons.participant_belief(store, p)
     if not (belief.path.observations or belief.velocity.observations):
         return None
@@ -86,6 +88,8 @@ def next_scene(store: Store, p: ParticipantRecord) -> dict[str, Any] | None:
     # the same evidence gives the very same (cached) belief object: held here, so its identity is not reused
     if cached is not None and cached[0] is belief:
         ranking = cached[1]
+    elif not rank:
+        return None
     else:
         ranking = {s.name: s.total for s in rank_scenes(belief, candidate_scenes())}
         with _lock:
@@ -102,3 +106,13 @@ def next_scene(store: Store, p: ParticipantRecord) -> dict[str, Any] | None:
         "line": suggestion_line(best, current),
         "ranking": ranking,
     }
+
+
+def is_due(store: Store, p: ParticipantRecord) -> bool:
+    """Whether the participant has evidence whose ranking is not made yet (the page then asks for it)."""
+    belief = comparisons.participant_belief(store, p)
+    if not (belief.path.observations or belief.velocity.observations):
+        return False
+    with _lock:
+        cached = _ranked.get((store.path, p.participant))
+    return cached is None or cached[0] is not belief

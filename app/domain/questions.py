@@ -100,8 +100,9 @@ class QuestionsMixin:
 
     def questions_state(self) -> dict[str, Any]:
         """``pending`` (the question waiting for an answer, or None), ``answered`` (answers that count),
-        ``can_undo``, ``uncertainty`` (confidence per preference), ``uncertainty_line`` (plain words) and
-        ``next_scene`` (where the robot is least sure, :func:`app.domain.next_scene.next_scene`)."""
+        ``can_undo``, ``uncertainty`` (confidence per preference), ``uncertainty_line`` (plain words),
+        ``next_scene`` (where the robot is least sure, :func:`app.domain.next_scene.next_scene`, once
+        ranked) and ``next_scene_due`` (the ranking for this evidence is still to make: :meth:`rank_next_scene`)."""
         with self._lock:
             p = self._participant()
             confidence = comparisons.participant_belief(self._store, p).uncertainty()
@@ -112,8 +113,15 @@ class QuestionsMixin:
                 "can_undo": comparisons.last_answer(self._store, self.participant) is not None,
                 "uncertainty": confidence,
                 "uncertainty_line": uncertainty_line(confidence),
-                "next_scene": next_scene.next_scene(self._store, p),
+                "next_scene": next_scene.next_scene(self._store, p, rank=False),
+                "next_scene_due": next_scene.is_due(self._store, p),
             }
+
+    def rank_next_scene(self) -> dict[str, Any] | None:
+        """Rank the candidate scenes for the participant's evidence now; ``questions_state()["next_scene"]``."""
+        with self._lock:
+            p = self._free_play()
+        return next_scene.next_scene(self._store, p)  # outside the lock: the session's other calls go on
 
     def open_next_scene(self) -> dict[str, Any]:
         """Switch free play to the scene the robot is least sure of (``questions_state()["next_scene"]``);

@@ -42,6 +42,8 @@ class QuestionView:
         self._session = session
         self.panel = ComparePanel(client.gui)
         self._drawn: int | None = None
+        self._submit = submit
+        self._ranking = False  # a ranking of the next scene is queued
         self.panel.ask.on_click(self._clicked(submit, self.ask))
         for answer, button in self.panel.answers.items():
             button.on_click(self._clicked(submit, functools.partial(self.answer, answer)))
@@ -84,6 +86,14 @@ class QuestionView:
             self._session().plan()  # the scene's plan from what was taught, as after a scene edit
         return f"Scene switched to {state['scenario']}: show me how you would carry it here."
 
+    def rank(self) -> str:
+        """Rank the scenes to teach next for the evidence now (queued after the action that changed it)."""
+        try:
+            self._session().rank_next_scene()
+        finally:
+            self._ranking = False
+        return ""  # nothing to say: the panel shows the suggestion
+
     # ---- drawing --------------------------------------------------------------------------------
 
     def state(self, session_state: dict[str, Any]) -> dict[str, Any] | None:
@@ -96,6 +106,9 @@ class QuestionView:
     def refresh(self, questions: dict[str, Any] | None) -> None:
         """Redraw the panel and, when the pending question changed, the two motions."""
         self.panel.refresh(questions)
+        if questions and questions.get("next_scene_due") and not self._ranking:
+            self._ranking = True  # after this action, not inside it: the answer is confirmed at once
+            self._submit(self.rank)
         pending = questions["pending"] if questions else None
         shown = pending["id"] if pending else None
         if shown == self._drawn:

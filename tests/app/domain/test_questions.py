@@ -155,3 +155,19 @@ def test_the_next_scene_is_offered_only_once_taught_only_in_free_play_and_never_
     assert all(check_scene(s).to_dict() == s.to_dict() for s in scenes)
     with pytest.raises(InvalidSessionInputError, match="must be one of scenario-1"):
         scene_named("scenario-9")
+
+
+def test_the_next_scene_is_ranked_apart_from_the_answer_and_then_remembered(tmp_path):
+    s = TeachingSession.open(str(tmp_path / "r.sqlite"), "R01", mode="free", executor=ideal_arm)
+    ctx = Context.from_dict(s.state()["context"])
+    s.add_demonstration(FREE.demonstrate(ctx, np.random.default_rng(0)), kind="path")
+    before = s.questions_state()
+    assert before["next_scene"] is None and before["next_scene_due"]  # taught, not ranked yet
+    ranked = s.rank_next_scene()
+    after = s.questions_state()
+    assert after["next_scene"] == ranked and not after["next_scene_due"]
+    question = s.ask_question("path")
+    s.answer_question(question["id"], "a")
+    assert s.questions_state()["next_scene_due"]  # new evidence: ranked again when the page asks
+    assert s.rank_next_scene()["ranking"] != ranked["ranking"]
+    s.close()

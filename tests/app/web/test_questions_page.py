@@ -57,7 +57,10 @@ def test_the_page_says_which_scene_to_show_next_and_one_click_opens_it(link):
     with HeadlessClient(link, "hc-next-scene", timeout=60, speed=5, free_play=True) as client:
         assert client.state()["questions"]["next_scene"] is None  # nothing taught: nothing to say
         client.demonstrate(demo, "path")
-        state = client.learn("path")
+        client.learn("path")
+        state = client.conn.wait_for(
+            lambda m: (m.state or {}).get("questions", {}).get("next_scene") and m.state, "the next scene's ranking"
+        )
         suggestion = state["questions"]["next_scene"]
         ranking = suggestion["ranking"]
         assert len(ranking) >= 5 and {"scenario-1", "scenario-2", "scenario-3"} <= set(ranking)

@@ -15,38 +15,19 @@ from app.client.server_process import ServerProcess
 
 pytestmark = [pytest.mark.e2e, pytest.mark.slow]
 
+# the paper's learner against the projected one: teach in scenario 1, review in scenario 2, TLX, per condition
 STUDY = """
 title = "Two learners, served"
-[scenes]
-scenario-1 = { builtin = "scenario-1" }
-scenario-2 = { builtin = "scenario-2" }
-[conditions.paper]
-learner = "paper"
-[conditions.projected]
-learner = "projected"
-[design]
-kind = "within"
-[items.liked]
-statement = "I liked how the robot moved"
-[[parts]]
-kind = "familiarisation"
-id = "familiarisation"
-[[parts]]
-kind = "teaching"
-id = "{condition}-{scene}-{mode}"
-group = "experiment-1"
-scenes = ["scenario-1"]
-modes = ["path"]
-[[parts]]
-kind = "generalisation"
-id = "{condition}-{scene}-review"
-group = "experiment-1"
-scenes = ["scenario-2"]
-items = ["liked"]
-[[parts]]
-kind = "tlx"
-id = "{condition}-tlx"
-group = "experiment-1"
+scenes = { scenario-1 = { builtin = "scenario-1" }, scenario-2 = { builtin = "scenario-2" } }
+conditions = { paper = { learner = "paper" }, projected = { learner = "projected" } }
+design = { kind = "within" }
+items = { liked = { statement = "I liked how the robot moved" } }
+parts = [
+    { kind = "familiarisation", id = "familiarisation" },
+    { kind = "teaching", id = "{condition}-{scene}-{mode}", group = "e1", scenes = ["scenario-1"], modes = ["path"] },
+    { kind = "generalisation", id = "{condition}-review", group = "e1", scenes = ["scenario-2"], items = ["liked"] },
+    { kind = "tlx", id = "{condition}-tlx", group = "e1" },
+]
 """
 
 

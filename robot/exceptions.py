@@ -106,5 +106,9 @@ class StopRequestedError(ArmFaultError):
     """A user's ``stop()`` ended the motion; the arm holds where it stopped."""
 
 
+class PushLimitError(ArmFaultError):
+    """A push on the hand went over the force limit (:data:`robot.pushes.FORCE_LIMIT_N`); the arm holds where it was."""
+
+
 class WorkspaceExitError(ArmFaultError):
     """The measured TCP left the allowed workspace (below the table, out of reach, or far off its path)."""

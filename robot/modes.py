@@ -48,6 +48,12 @@ def hand_force(target: FloatArray, x: FloatArray, v: FloatArray) -> FloatArray:
     return _saturate(HAND_STIFFNESS * (target - x) - HAND_DAMPING * v)
 
 
+def push_force(target: FloatArray, x: FloatArray) -> FloatArray:
+    """A push on an executing arm: the hand's spring alone, k_h (target − x), saturated (its damping
+    would read as holding the moving arm back)."""
+    return _saturate(HAND_STIFFNESS * (target - x))
+
+
 class LineGuide:
     """The velocity-demonstration constraint along the segment start→goal (metres, N/m, N s/m).
 

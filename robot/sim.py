@@ -3,17 +3,15 @@
 Modes (what the 1 kHz controller does each tick):
 
 - ``"hold"``: stiff impedance (K = gains.stiffness) at a fixed point, gripper down.
-- ``"kinesthetic"``: gravity compensation only; the user's hand (:func:`robot.modes.hand_force`)
-  pulls the TCP toward :meth:`set_hand_target`'s target, gripper held down. No target: the arm
-  floats where it was released.
-- ``"velocity"``: :class:`robot.modes.LineGuide`: the user shows *speed* along the straight
-  start→goal line. The obstacle is not solid in this mode: where the line crosses it (scenario 1)
-  the arm passes through.
-- ``"execute"``: impedance tracking of a timed plan (:meth:`start_execution`), statistics kept.
+- ``"kinesthetic"``: gravity compensation only; the user's hand (:func:`robot.modes.hand_force`) pulls the
+  TCP toward :meth:`set_hand_target`'s target, gripper held down. No target: it floats where released.
+- ``"velocity"``: :class:`robot.modes.LineGuide`: the user shows *speed* along the straight start→goal
+  line. The obstacle is not solid in this mode: where the line crosses it (scenario 1) the arm passes.
+- ``"execute"``: impedance tracking of a timed plan (:meth:`start_execution`), statistics kept; a hand
+  target is a push (:func:`robot.modes.push_force`) the controller yields to.
 
-The hand force is applied as a physical external force (``qfrc_applied = Jᵀ F``), the way a person
-pushes a real arm, so it is not limited by the motors' torques. One ``PandaSim`` per browser
-client; use it from one thread at a time.
+The hand force is applied as a physical external force (``qfrc_applied = Jᵀ F``), the way a person pushes
+a real arm, so it is not limited by the motors' torques. One per browser client, used by one thread at a time.
 """
 
 from __future__ import annotations
@@ -33,7 +31,7 @@ from robot.controller import ImpedanceController, ImpedanceGains
 from robot.exceptions import InvalidRobotInputError, ModeError, SimulationError
 from robot.ik import PandaIK
 from robot.model import FINGER_OPENING_M, TIMESTEP_S
-from robot.modes import FREE_DAMPING, LineGuide, Mode, as_mode, hand_force
+from robot.modes import FREE_DAMPING, LineGuide, Mode, as_mode, hand_force, push_force
 from robot.recorder import TcpRecorder
 from robot.reference import TrajectoryReference
 from robot.rollback import StateGuard
@@ -156,17 +154,16 @@ class PandaSim:
         self._hold_point = self.tcp_position.copy()
         self._hand_target = None
         self._mode = new_mode
-        # the velocity demonstration's path is the straight line by construction, and in some scenes
-        # (scenario 1) that line crosses the obstacle: there the arm passes through it
+        # the velocity demonstration's path is the straight line, which may cross the obstacle (scenario 1)
         set_obstacle_solid(self.scene, new_mode != "velocity")
         mujoco.mj_forward(self.model, self.data)  # contacts() reflects the change at once
         if new_mode == "velocity":
             self._guide = LineGuide(self.context.start, self.context.goal, self.controller.gains)
 
     def set_hand_target(self, xyz: Point | None) -> None:
-        """Where the user's hand pulls the TCP (kinesthetic/velocity modes); None lets go."""
-        if self._mode not in ("kinesthetic", "velocity"):
-            raise ModeError(f"a hand target needs mode 'kinesthetic' or 'velocity' (now {self._mode!r})")
+        """Where the user's hand pulls the TCP (kinesthetic/velocity; while executing, a push); None lets go."""
+        if self._mode == "hold":
+            raise ModeError("a hand target needs mode 'kinesthetic', 'velocity' or 'execute' (now 'hold')")
         self._hand_target = None if xyz is None else as_point(xyz, "hand_target")
 
     def apply_external_force(self, force: Point) -> None:
@@ -176,10 +173,8 @@ class PandaSim:
 
     # ---- execution ---------------------------------------------------------------------------
     def check_trajectory(self, trajectory: Trajectory) -> tuple[TrajectoryReference, FloatArray]:
-        """Raise :class:`WorkspaceError` / :class:`UnreachableTargetError` if the plan cannot run; nothing moves.
-
-        Returns the 1 kHz reference and the start joints (what :meth:`start_execution` uses).
-        """
+        """The 1 kHz reference and start joints; :class:`WorkspaceError` / :class:`UnreachableTargetError`
+        if the plan cannot run (nothing moves)."""
         if not isinstance(trajectory, Trajectory):
             raise InvalidRobotInputError(
                 "trajectory", f"expected a planner.Trajectory, got {type(trajectory).__name__}"
@@ -187,15 +182,25 @@ class PandaSim:
         ref = TrajectoryReference(trajectory, TIMESTEP_S)
         return ref, check_plan(self.scene, self.ik, ref, self.context.table_height)
 
-    def start_execution(self, trajectory: Trajectory, settle_s: float = SETTLE_S) -> None:
-        """Check the plan, place the arm at its first point and track it from the next step on."""
+    def start_execution(self, trajectory: Trajectory, settle_s: float = SETTLE_S, *, from_here: bool = False) -> None:
+        """Check the plan, place the arm at its first point and track it from the next step on;
+        ``from_here``: an executing arm goes on along it from where it is (a re-plan from its state)."""
         as_number(settle_s, "settle_s", 0.0, 10.0)
+        if from_here and self._mode != "execute":
+            raise ModeError(f"only an executing arm goes on along a new plan (now {self._mode!r})")
         ref, q_start = self.check_trajectory(trajectory)  # raises before any change
-        self._place(q_start)
+        if not from_here:
+            self._place(q_start)
         self._mode = "execute"
         set_obstacle_solid(self.scene, True)
         tracker = ExecutionTracker(ref, self.time, settle_s, self.joint_low, self.joint_high)
         self._run = ExecutionRun(self.scene, tracker, self.recorder.period_steps, self.tcp_position)
+
+    def reference_now(self) -> tuple[FloatArray, FloatArray, float]:
+        """The executed plan's reference position (m), velocity (m/s) and time into it (s) now."""
+        if self._run is None or self._mode != "execute":
+            raise ModeError("no plan is executing; call start_execution(trajectory) first")
+        return self._run.reference(self.time)
 
     @property
     def execution_finished(self) -> bool:
@@ -208,10 +213,7 @@ class PandaSim:
         return 0.0 if self._run is None else self._run.remaining_s(self.time)
 
     def execution_result(self, wall_seconds: float | None = None) -> ExecutionResult:
-        """Statistics of the current/last execution.
-
-        ``wall_seconds`` (default: the time spent in :meth:`step`) sets the realtime factor.
-        """
+        """Statistics of the current/last run; ``wall_seconds`` (default: time stepping) sets the realtime factor."""
         if self._run is None:
             raise ModeError("no plan has been executed; call start_execution(trajectory) first")
         return self._run.result(self.time, self.context, self.tcp_position, wall_seconds)
@@ -260,11 +262,12 @@ class PandaSim:
         force = None
         if self._hand_target is not None:
             v = ctl.tcp_velocity[:3]
-            force = (
-                hand_force(self._hand_target, x, v)
-                if mode == "kinesthetic"
-                else self._guide.hand_force(self._hand_target, x, v)
-            )
+            if mode == "execute":  # a push: the hand moves with the arm, so its spring alone acts
+                force = push_force(self._hand_target, x)
+            elif mode == "kinesthetic":
+                force = hand_force(self._hand_target, x, v)
+            else:
+                force = self._guide.hand_force(self._hand_target, x, v)
         accounting = False
         run = self._run
         if mode == "execute":
@@ -320,8 +323,7 @@ class PandaSim:
     @property
     def tcp_position(self) -> FloatArray:
         """TCP position (3,) in the world frame (m)."""
-        x: FloatArray = self.data.site_xpos[self.scene.tcp_site].copy()
-        return x
+        return np.array(self.data.site_xpos[self.scene.tcp_site])
 
     @property
     def tcp_velocity(self) -> FloatArray:
@@ -334,8 +336,7 @@ class PandaSim:
     @property
     def joint_positions(self) -> FloatArray:
         """The 7 arm joint angles (rad)."""
-        q: FloatArray = self.data.qpos[self.scene.arm_qpos].copy()
-        return q
+        return np.array(self.data.qpos[self.scene.arm_qpos])
 
     def viewer_configuration(self) -> FloatArray:
         """8 values for ``ViserUrdf.update_cfg``: the 7 joints and finger 1's opening (m)."""
@@ -343,7 +344,5 @@ class PandaSim:
 
     def contacts(self) -> list[dict[str, object]]:
         """Penetrating contacts right now: ``[{"with": "obstacle"|"table"|"self", "depth_m", "position", "links"}]``."""
-        return [
-            {"with": k, "depth_m": d, "position": pos, "links": links}
-            for k, d, pos, links in current_contacts(self.scene, self.data)
-        ]
+        found = current_contacts(self.scene, self.data)
+        return [{"with": k, "depth_m": d, "position": pos, "links": links} for k, d, pos, links in found]

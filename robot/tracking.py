@@ -170,6 +170,12 @@ class ExecutionRun:
         """Whether the plan and its settle time are over at sim time ``now`` (s)."""
         return now >= self.tracker.end_time - 0.5 * TIMESTEP_S
 
+    def reference(self, now: float) -> tuple[FloatArray, FloatArray, float]:
+        """The reference position (m) and velocity (m/s) at sim time ``now``, and the time into the plan (s)."""
+        elapsed = now - self.tracker.start_time
+        k = self.ref.index(elapsed)
+        return self.ref.x[k], self.ref.v[k], elapsed
+
     def remaining_s(self, now: float) -> float:
         """Simulated seconds left of the plan and its settle time at ``now`` (0 when over)."""
         return max(0.0, self.tracker.end_time - now)

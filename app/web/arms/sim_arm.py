@@ -14,10 +14,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from app.web.arms.push_watch import EndedPush, PushWatch
 from app.web.arms.tab_arm import ArmSnapshot, TabArmBase
 from planner import GRIPPER_DOWN_REACH, Context, Trajectory
 from robot import PandaSim
-from robot.exceptions import SimulationError
+from robot.exceptions import PushLimitError, SimulationError
 
 if TYPE_CHECKING:
     from robot import ExecutionResult
@@ -82,6 +83,7 @@ class SimArm(TabArmBase):
         super().__init__(context)
         self._lock = threading.Lock()
         self._sim = PandaSim(context)  # starts in "hold" at the context's start
+        self._watch = PushWatch(self._sim)
         self._speed = 1.0
         self._resting = False
         self._slow_ticks = 0  # consecutive ticks an idle arm moved slower than REST_SPEED
@@ -128,10 +130,32 @@ class SimArm(TabArmBase):
         ctx = self._context
         target = clamp_to_workspace(xyz, ctx.table_height, ctx.robot_base, anchor=ctx.start)
         with self._lock:
-            if self._mode in ("kinesthetic", "velocity"):
+            if self._mode in ("kinesthetic", "velocity", "execute"):  # while executing: a push
                 self._sim.set_hand_target(target)
                 self._wake()
         return target
+
+    def let_go(self) -> None:
+        """The hand leaves the arrows: no more pull (a push during execution ends)."""
+        with self._lock:
+            if self._mode != "hold":
+                self._sim.set_hand_target(None)
+
+    def take_push(self) -> EndedPush | None:
+        """A push that ended during the execution, once; the arm waits for :meth:`continue_with`."""
+        with self._lock:
+            return self._watch.take()
+
+    def continue_with(self, plan: Trajectory) -> None:
+        """Go on along ``plan``, which starts at the state the push left the arm in (no jump)."""
+        with self._lock:
+            if self._mode == "execute":
+                self._watch.continue_with(plan)
+
+    def resume_plan(self) -> None:
+        """Go on along the plan being executed (nothing was learned from the push)."""
+        with self._lock:
+            self._watch.resume()
 
     def start_recording(self) -> None:
         """Record the TCP path (sim time, 100 Hz) from now on."""
@@ -170,7 +194,7 @@ class SimArm(TabArmBase):
         """Execute ``plan`` on the impedance controller from its first point, ``speed`` × real time."""
         with self._lock:
             self._sim.set_mode("hold")
-            self._sim.set_mode("execute", trajectory=plan)
+            self._watch.begin(plan)
             self._mode = "execute"
             self._speed = float(speed)
             self._wake()
@@ -183,9 +207,14 @@ class SimArm(TabArmBase):
     def finish_execution(self) -> ExecutionResult:
         """Run what is left of the current execution at full speed, then its result (metrics)."""
         with self._lock:
+            held = self._watch.held
+            self._watch.resume()  # a push still waiting for its plan teaches nothing now
             while not self._sim.execution_finished:
                 self._sim.step(0.1)
             self._set_mode("hold")
+            if held is not None:
+                x = self._sim.tcp_position
+                raise PushLimitError(held, (float(x[0]), float(x[1]), float(x[2])))
             return self._sim.execution_result()
 
     def advance(self, dt: float) -> ArmSnapshot:
@@ -197,11 +226,11 @@ class SimArm(TabArmBase):
             scale = self._speed if self._mode == "execute" else 1.0
             if not self._resting:
                 try:
-                    self._sim.step(dt * scale)
+                    self._watch.step(dt * scale) if self._mode == "execute" else self._sim.step(dt * scale)
                 except SimulationError:  # diverged and rolled back: stiff again where it was, keep going
                     self._set_mode("hold")
                 self._note_rest()
-            executing = self._mode == "execute" and not self._sim.execution_finished
+            executing = self._sim.mode == "execute" and not self._sim.execution_finished
             if self._mode == "execute" and not executing:
                 self._set_mode("hold")
             return ArmSnapshot(

@@ -13,7 +13,7 @@ Example:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -42,6 +42,20 @@ class TabArmBase:
     @property
     def context(self) -> Context:
         return self._context
+
+    # pushes during execution: an arm that cannot feel them (the real arm, for now) never has one
+    def let_go(self) -> None:
+        """The hand leaves the arrows."""
+
+    def take_push(self) -> Any:
+        """A push that ended during the execution (an :class:`app.web.arms.push_watch.EndedPush`), once; or None."""
+        return None
+
+    def continue_with(self, plan: Trajectory) -> None:
+        """Go on along ``plan``, re-planned from the state a push left the arm in."""
+
+    def resume_plan(self) -> None:
+        """Go on along the plan being executed (nothing was learned from the push)."""
 
 
 @dataclass(frozen=True)
@@ -113,5 +127,13 @@ class TabArm(Protocol):
     def finish_execution(self) -> ExecutionResult: ...
 
     def advance(self, dt: float) -> ArmSnapshot: ...
+
+    def let_go(self) -> None: ...
+
+    def take_push(self) -> Any: ...
+
+    def continue_with(self, plan: Trajectory) -> None: ...
+
+    def resume_plan(self) -> None: ...
 
     def close(self) -> None: ...

@@ -103,6 +103,22 @@ class TabSimArm(TabArmBase):
         self._process.notify("set_hand_target", target)  # clamped again there: the same point
         return target
 
+    def let_go(self) -> None:
+        """The hand leaves the arrows: no more pull (a push during execution ends)."""
+        self._call("let_go")
+
+    def take_push(self) -> Any:
+        """A push that ended during the execution (:class:`app.web.arms.push_watch.EndedPush`), once; or None."""
+        return self._call("take_push")
+
+    def continue_with(self, plan: Trajectory) -> None:
+        """Go on along ``plan``, which starts at the state the push left the arm in (no jump)."""
+        self._call("continue_with", plan)
+
+    def resume_plan(self) -> None:
+        """Go on along the plan being executed (nothing was learned from the push)."""
+        self._call("resume_plan")
+
     def start_recording(self) -> None:
         """Record the TCP path (sim time, 100 Hz) from now on."""
         self._call("start_recording")

@@ -4,7 +4,9 @@ Tables (names are a contract): ``participants``, ``demonstrations``, ``plans``, 
 ``likert``, ``tlx``, ``events``; plus ``feedback`` (experiment 1's effort per scenario),
 ``executions`` and ``comparisons`` (each comparison question: ``part``, both motions ``a`` and ``b``,
 ``information_gain`` in bits, ``answer`` a/b/same or empty if unanswered, ``time_to_answer_s``,
-``undone`` 1 for an answer taken back). Every table has a ``participant`` column; times are
+``undone`` 1 for an answer taken back) and ``pushes`` (each push during an execution: its ``force``
+trace, ``time_in_motion_s``, the deformed ``segment``, what was ``understood``, weights and plans
+before and after, ``undone`` 1 for one taken back). Every table has a ``participant`` column; times are
 ``created_at`` (Unix seconds, for durations) and ``created_at_utc`` (ISO 8601); nested data
 (trajectories, details) is one JSON-encoded cell. ``meta`` is ``key,value`` rows:
 ``prefteach_version`` and ``git_commit`` of the exporting prefteach, the schema version, and as
@@ -44,6 +46,7 @@ TABLE_NAMES = (
     "feedback",
     "executions",
     "comparisons",
+    "pushes",
 )
 PATH_PREFERENCES = ("height", "obstacle_distance", "obstacle_side")  # feature-count error columns
 
@@ -232,6 +235,10 @@ def _comparisons(store: Store, participant: str | None) -> list[dict[str, Any]]:
     return [_stamp(r) for r in _select(store, "comparisons", participant)]
 
 
+def _pushes(store: Store, participant: str | None) -> list[dict[str, Any]]:
+    return [_stamp(r) for r in _select(store, "pushes", participant)]
+
+
 _ROWS = {
     "participants": _participants,
     "demonstrations": _demonstrations,
@@ -243,6 +250,7 @@ _ROWS = {
     "feedback": _feedback,
     "executions": _executions,
     "comparisons": _comparisons,
+    "pushes": _pushes,
 }
 _BASE = ["participant", "id", "created_at", "created_at_utc"]
 # headers of empty tables, so an empty export still reads as typed, named columns
@@ -284,6 +292,28 @@ _EMPTY_COLUMNS = {
         "answer",
         "answered_at",
         "time_to_answer_s",
+        "undone",
+        "undone_at",
+    ],
+    "pushes": _BASE
+    + [
+        "step",
+        "scenario",
+        "plan_id",
+        "time_in_motion_s",
+        "time_in_plan_s",
+        "duration_s",
+        "dt_s",
+        "force",
+        "force_across_n",
+        "force_along_n",
+        "understood",
+        "segment",
+        "weights_before",
+        "weights_after",
+        "plan_before",
+        "plan_after_id",
+        "plan_after",
         "undone",
         "undone_at",
     ],

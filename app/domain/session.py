@@ -33,6 +33,7 @@ from app.domain.protocol import (
     demo_purpose,
     next_step,
 )
+from app.domain.pushes import PushesMixin
 from app.domain.questions import QuestionsMixin
 from app.domain.recording_limits import check_recording_size
 from app.domain.snapshot import (
@@ -59,7 +60,7 @@ from planner import Context, PlannerError, Trajectory, Weights
 from robot.exceptions import RobotError
 
 
-class TeachingSession(QuestionsMixin):
+class TeachingSession(QuestionsMixin, PushesMixin):
     """One participant's teaching session: protocol step, demonstrations, weights, plans, ratings.
 
     Every accepted demonstration, weight update, plan, execution, rating and TLX answer is
@@ -68,7 +69,7 @@ class TeachingSession(QuestionsMixin):
     has written nothing the participant would have to redo, and the session stays usable. Safe to
     call from several threads (calls are serialised); two objects on one participant detect each
     other's changes (:class:`app.exceptions.ConcurrentUpdateError`). In free play it also asks
-    comparison questions (:class:`app.domain.questions.QuestionsMixin`).
+    comparison questions (:mod:`app.domain.questions`) and learns from pushes (:mod:`app.domain.pushes`).
 
     Example:
         >>> s = TeachingSession.open(":memory:", "P01", mode="free")
@@ -244,6 +245,7 @@ class TeachingSession(QuestionsMixin):
 
             summary = {k: v for k, v in metrics.items() if isinstance(v, (int, float, str, bool))}
             with self._lock:
+                p = self._participant()  # read again: a push during the run stored its lesson meanwhile
                 return self._commit(p, work, ("execute", {"plan_id": plan_id, **summary}))
 
     def rate(self, trajectory_id: int, statement: str, value: int) -> None:

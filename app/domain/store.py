@@ -125,6 +125,20 @@ MIGRATIONS: tuple[str, ...] = (
     );
     CREATE INDEX comparisons_by_participant ON comparisons (participant, id);
     """,
+    # next: pushes during execution (an undone push keeps its row, marked undone); needs no other table
+    """
+    CREATE TABLE pushes (
+        id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,
+        created_at REAL NOT NULL, step TEXT NOT NULL, scenario TEXT, plan_id INTEGER,
+        time_in_motion_s REAL NOT NULL, time_in_plan_s REAL NOT NULL, duration_s REAL NOT NULL,
+        dt_s REAL NOT NULL, force_json TEXT NOT NULL, force_across_n REAL NOT NULL,
+        force_along_n REAL NOT NULL, understood_json TEXT NOT NULL, segment_json TEXT NOT NULL,
+        weights_before_json TEXT NOT NULL, weights_after_json TEXT NOT NULL,
+        plan_before_json TEXT NOT NULL, plan_after_id INTEGER, plan_after_json TEXT NOT NULL,
+        undone INTEGER NOT NULL DEFAULT 0, undone_at REAL
+    );
+    CREATE INDEX pushes_by_participant ON pushes (participant, id);
+    """,
 )
 SCHEMA_VERSION = len(MIGRATIONS)
 META_SCHEMA = 4  # the schema version that added the meta table
@@ -141,6 +155,7 @@ TABLES = (
     "feedback",
     "roster",
     "comparisons",
+    "pushes",
 )  # the tables with a participant column; the file's own ``meta`` (key, value) is not one
 
 

@@ -167,8 +167,8 @@ class PushesMixin:
             rows = self._store.rows(
                 "SELECT COUNT(*) AS n FROM pushes WHERE participant = ? AND undone = 0", (self.participant,)
             )
-            said = json.loads(last["understood_json"]) if last else None
-            return {"count": int(rows[0]["n"]), "can_undo": last is not None, "last": noted(said) if last else None}
+            said = noted(json.loads(last["understood_json"])) if last else None
+            return {"count": int(rows[0]["n"]), "can_undo": last is not None, "last": said}
 
     def _free_play(self) -> ParticipantRecord:
         p = self._participant()

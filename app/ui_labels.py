@@ -58,6 +58,8 @@ STOP_ROBOT = "Stop robot"  # halts the real arm in a hold (any tab; mid-executio
 ASK_QUESTION = "Ask me a question"
 ANSWER_LABELS = {"a": "A", "b": "B", "same": "About the same"}  # answer (as stored) -> its button
 UNDO_ANSWER = "Undo last answer"
+UNDO_PUSH = "Undo last push"
+PUSHES_FOLDER = "Pushes while it moves"
 QUESTION_NODES = {"a": "/question/a", "b": "/question/b"}  # the two motions' lines in the scene
 
 # questionnaires

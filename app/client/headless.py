@@ -35,6 +35,7 @@ from app.client.gizmo import BROWSER_DRAG_RATE_HZ, drag_gizmo, settle
 from app.client.lookups import answered, button_enabled, first_shown, likert_items, likert_matcher, prefix_matcher
 from app.client.mirror import Mirror
 from app.client.page import Page
+from app.client.push import pushing
 from planner.model import Trajectory
 
 
@@ -215,6 +216,22 @@ class HeadlessClient(Page):
         if speed is not None:
             self.set_execution_speed(speed)
         self._session_action("execute", ui_labels.EXECUTE, timeout)
+        return self.state()
+
+    def execute_with_push(
+        self, at_s: float, duration_s: float, force_n: Any, speed: float | None = None
+    ) -> dict[str, Any]:
+        """Press "Execute" and, from ``at_s`` s after the press for ``duration_s`` s, push the hand with
+        ``force_n`` (N, world) through the arrows (:mod:`app.client.push`); the state once the arm finished."""
+        if speed is not None:
+            self.set_execution_speed(speed)
+        with pushing(self._conn(), at_s, duration_s, np.asarray(force_n, dtype=float), self.drag_rate_hz):
+            self._session_action("execute", ui_labels.EXECUTE)
+        return self.state()
+
+    def undo_push(self) -> dict[str, Any]:
+        """Press "Undo last push" (free play); returns the state once the weights before it are back."""
+        self._session_action("undo push", ui_labels.UNDO_PUSH)
         return self.state()
 
     def set_execution_speed(self, speed: float) -> None:

@@ -114,6 +114,24 @@ def _execute(item: dict[str, Any], at: str) -> None:
         )
 
 
+def _push(item: dict[str, Any], at: str) -> None:
+    arg = item["push"]
+    _need(arg, at, ("at_s", "duration_s", "force_n"))
+    for key in ("at_s", "duration_s"):
+        if not (_number(arg[key]) and arg[key] >= 0):
+            raise ScriptError(f"{at}.{key}", f"must be seconds ≥ 0, got {arg[key]!r}")
+    force = arg["force_n"]
+    if not (isinstance(force, list) and len(force) == 3 and all(_number(f) and abs(f) < 1e6 for f in force)):
+        raise ScriptError(f"{at}.force_n", f"must be three numbers [fx, fy, fz] in newtons, got {force!r}")
+
+
+def _run_push(client: HeadlessClient, step: ScriptStep) -> Any:
+    arg = step.arg
+    state = client.execute_with_push(arg["at_s"], arg["duration_s"], arg["force_n"])
+    pushes = state.get("pushes") or {}
+    return {**_brief(state), "pushes": pushes.get("count"), "noted": pushes.get("last")}
+
+
 def _rate(item: dict[str, Any], at: str) -> None:
     arg = item["rate"]
     _need(arg, at, ("statement", "value"))
@@ -180,6 +198,12 @@ KINDS: dict[str, StepKind] = {
         StepKind("learn", '{"learn": "path"|"velocity"|"both"}', _learn, lambda c, s: _brief(c.learn(s.arg))),
         StepKind("plan", '{"plan": true}', _true, _run_plan),
         StepKind("execute", '{"execute": true} or {"execute": {"speed": 4}}', _execute, _run_execute),
+        StepKind(
+            "push",
+            '{"push": {"at_s": T, "duration_s": D, "force_n": [fx, fy, fz]}} (presses Execute, pushes during it)',
+            _push,
+            _run_push,
+        ),
         StepKind(
             "rate",
             '{"rate": {"statement": ..., "value": 1-7}}',

@@ -97,6 +97,7 @@ class Actions:
         self.tab = tab
         self.pending: dict[str, Any] | None = None  # recorded (or slider-made), not yet learned
         self.pending_kind = "path"
+        self.noted: list[str] = []  # what the pushes of the running execution taught, in plain words
         self._recording_since: float | None = None  # monotonic time the recording started, until its stop is queued
 
     def _require(self, action: str) -> None:
@@ -235,13 +236,14 @@ class Actions:
     @tells_what_next
     def execute(self) -> str:
         self.tab.panel.busy(True)
+        self.noted = []
         metrics = self.tab.session.execute()  # runs execute_on_arm below: the run you watch is the one measured
         rms, peak = metrics["rms_error_m"] * 1000, metrics["max_error_m"] * 1000
         self.tab.panel.tracking.content = f"Tracking error: RMS {rms:.1f} mm, max {peak:.1f} mm"  # experimenter
         contacts = sorted({c["with"] for c in metrics.get("contacts") or []})
         touched = f"; it touched the {', '.join(contacts)}" if contacts else ""
         factor = self.tab.panel.speed_factor
-        return f"The robot carried out its plan at {factor:g}× speed{touched}."
+        return " ".join([f"The robot carried out its plan at {factor:g}× speed{touched}.", *self.noted])
 
     def execute_on_arm(self, context: Context, trajectory: Trajectory) -> Any:
         """The session's executor: play the plan on this tab's arm, paced by the live loop."""
@@ -256,9 +258,40 @@ class Actions:
                 break  # the tab closed (or the loop starved): finish the run headless, still measured
             self.tab.closed.wait(0.05)
             waited += 0.05
+            push = self.tab.arm.take_push()
+            if push is not None:
+                trajectory = self._learn_push(push, trajectory)
         result = self.tab.arm.finish_execution()
         self.tab.traces.show_trace("executed", np.asarray(result.executed.x))
         return result
+
+    def _learn_push(self, push: Any, executing: Trajectory) -> Trajectory:
+        """A push ended (the arm waits): learn, re-plan from the arm's state, go on; the trajectory now executing."""
+        doc = {
+            "time_s": push.time_s,
+            "motion_s": push.motion_s,
+            "force_n": push.force_n.tolist(),
+            "dt_s": push.dt_s,
+            "position": push.position.tolist(),
+            "velocity": push.velocity.tolist(),
+        }
+        try:
+            learned = self.tab.session.add_push(doc, executing)  # committed before the page says it
+        except expected_errors() as exc:
+            self.tab.arm.resume_plan()
+            self.tab.notify(ui_labels.refused("Push", str(exc)), error=True)
+            return executing
+        plan = learned["plan"]
+        if plan is None:
+            self.tab.arm.resume_plan()
+        else:
+            executing = trajectory_of(plan)
+            self.tab.arm.continue_with(executing)
+            self.tab.traces.show_plan(executing)
+            self.tab.shown_plan = plan["id"]
+        self.noted.append(learned["noted"])
+        self.tab.panel.set_status(learned["noted"])
+        return executing
 
     # ---- protocol and questionnaires ------------------------------------------------------
 

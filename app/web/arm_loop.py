@@ -81,6 +81,8 @@ class ArmLoop:
             self.dragging = False
             if not arm.recording and arm.mode == "kinesthetic":
                 arm.hold()  # a feel-the-arm drag outside a demonstration: stiff again where released
+            elif arm.mode == "execute":
+                arm.let_go()  # a push on the moving arm ends when the hand leaves the arrows
 
 
 def finite_point(value: object) -> np.ndarray | None:

@@ -44,6 +44,7 @@ from app.web.gui.study_pages import NoticePage, SignInPage
 from app.web.gui.teach_panel import TeachPanel
 from app.web.live import LiveLoop
 from app.web.logs import participant_context
+from app.web.pushes_view import PushView
 from app.web.questions import QuestionView
 from app.web.rating_pages import RatingPages
 from app.web.scene import EDITED_SUFFIX, ArmView, SceneEditor, TaskScene, TraceView, aim_camera
@@ -84,6 +85,7 @@ class ParticipantTab:
     editor: SceneEditor
     pages: RatingPages
     questions: QuestionView
+    pushes: PushView
 
     def __init__(
         self,
@@ -305,8 +307,9 @@ class ParticipantTab:
         """Read the session state and redraw what depends on it."""
         state = self.session.state()
         questions = self.questions.state(state)  # free play only: the pending question, what is unsure
-        if questions is not None:
-            state = {**state, "questions": questions}
+        pushes = self.pushes.state(state)  # free play only: what the last push taught
+        extra = {"questions": questions, "pushes": pushes}
+        state = {**state, **{k: v for k, v in extra.items() if v is not None}}
         self.state = state
         text = json.dumps(state, separators=(",", ":"), default=str)
         self.panel.session_state.value = text  # type: ignore[misc]  # viser's Props base hides the setter
@@ -331,6 +334,7 @@ class ParticipantTab:
         self.plots.show_weights(history)
         self.pages.refresh(state, allowed, plan_id)
         self.questions.refresh(questions)
+        self.pushes.refresh(pushes)
 
     def _show_context(self, context: Context) -> None:
         self.context = context

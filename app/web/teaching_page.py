@@ -15,6 +15,7 @@ from app import ui_labels
 from app.web.gui.plots import LearningPlots
 from app.web.gui.scene_panel import ScenePanel
 from app.web.gui.teach_panel import TeachPanel
+from app.web.pushes_view import PushView
 from app.web.questions import QuestionView
 from app.web.rating_pages import RatingPages
 from app.web.scene import SceneEditor
@@ -28,6 +29,7 @@ def build_teaching_page(tab: Any) -> None:
         tab.scene_panel = ScenePanel(gui)
         tab.plots = LearningPlots(gui, weights=tab.experimenter)
         tab.questions = QuestionView(tab.client, lambda: tab.session, tab.submit)
+        tab.pushes = PushView(tab.client, lambda: tab.session, tab.submit)
     tab.pages = RatingPages(
         gui,
         rate=lambda plan_id, answers: tab.submit(tab.actions.rate_all, plan_id, answers),

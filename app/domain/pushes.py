@@ -19,23 +19,23 @@ from __future__ import annotations
 
 import json
 import sqlite3
-import threading
 import time
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 import planner
 from app.domain import evaluation, records
 from app.domain.exceptions import InvalidSessionInputError, PlanningFailedError, ProtocolError
+from app.domain.questions import STEP_KINDS  # pushes teach where questions are asked: free play
+from app.domain.session_parts import SessionParts
 from app.domain.snapshot import ParticipantRecord
 from app.domain.store import Store, insert
 from planner import Plan, PlannerError, Trajectory, Weights
 from planner.learning import PushLesson
 
 PUSH_LEARNER = "paper"  # the rule that reads a push's local bump (planner.learning.pushes says why)
-STEP_KINDS = ("free",)  # where pushes teach
 # the plain words of what a push taught, in the order the page says them
 WORDS = {"path": "{}", "speed_near": "{} near the bag", "speed_far": "{} away from the bag"}
 
@@ -72,24 +72,12 @@ def as_push(push: Mapping[str, Any]) -> tuple[planner.Push, float, np.ndarray, n
     return read, motion_s, position, velocity
 
 
-class PushesMixin:
+class PushesMixin(SessionParts):
     """The push calls of :class:`app.domain.session.TeachingSession` (module doc).
 
     Each raises :class:`ProtocolError` outside free play and :class:`InvalidSessionInputError` for a
     malformed push; nothing is stored then.
     """
-
-    participant: str
-    _store: Store
-    _lock: threading.RLock
-
-    if TYPE_CHECKING:  # provided by the session
-
-        def _participant(self) -> ParticipantRecord: ...
-
-        def _commit(
-            self, p: ParticipantRecord, work: records.Work | dict[str, Any], event: tuple[str, dict[str, Any]]
-        ) -> Any: ...
 
     def add_push(self, push: Mapping[str, Any], executing: Trajectory) -> dict[str, Any]:
         """Learn from ``push`` (``time_s`` into the ``executing`` trajectory, ``force_n``, ``dt_s``,

@@ -15,15 +15,14 @@ from the obstacle; I'm unsure how high. Answer a question or show me again."
 from __future__ import annotations
 
 import sqlite3
-import threading
 import time
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from app.domain import comparisons, evaluation, records
 from app.domain.exceptions import InvalidSessionInputError, PlanningFailedError, ProtocolError
+from app.domain.session_parts import SessionParts
 from app.domain.snapshot import ParticipantRecord
-from app.domain.store import Store
 from planner import Belief, PlannerError, Question, Weights
 
 ANSWERS = ("a", "b", "same")
@@ -72,24 +71,12 @@ def question_document(row: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-class QuestionsMixin:
+class QuestionsMixin(SessionParts):
     """The comparison-question calls of :class:`app.domain.session.TeachingSession` (module doc).
 
     Each raises :class:`ProtocolError` outside free play and :class:`InvalidSessionInputError` for a
     bad answer or question id; nothing is stored then.
     """
-
-    participant: str
-    _store: Store
-    _lock: threading.RLock
-
-    if TYPE_CHECKING:  # provided by the session
-
-        def _participant(self) -> ParticipantRecord: ...
-
-        def _commit(
-            self, p: ParticipantRecord, work: records.Work | dict[str, Any], event: tuple[str, dict[str, Any]]
-        ) -> Any: ...
 
     def belief(self) -> Belief:
         """The participant's belief now (their learned demonstrations and answers not undone)."""

@@ -13,8 +13,8 @@ from typing import Any
 import viser
 
 from app import ui_labels
+from app.web.questions import FREE_STEP_KIND  # pushes teach where questions are asked
 
-FREE_STEP_KIND = "free"  # the step kind where pushes teach
 HINT = "While the robot moves, drag the arrows to push it: up or down, aside, on or back."
 
 

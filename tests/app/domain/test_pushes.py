@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sqlite3
 
 import numpy as np
 import pytest
@@ -11,7 +12,7 @@ import planner
 from app.domain.exceptions import InvalidSessionInputError, ProtocolError
 from app.domain.export import export_tables
 from app.domain.session import TeachingSession
-from app.domain.store import Store
+from app.domain.store import MIGRATIONS, SCHEMA_VERSION, Store
 
 
 def _push_up(session: TeachingSession, newtons: float = 15.0) -> tuple[dict, planner.Trajectory]:
@@ -89,3 +90,15 @@ def test_a_malformed_push_or_one_outside_free_play_stores_nothing(tmp_path) -> N
         study.add_push(late, tr)
     assert Store.open(db).rows("SELECT COUNT(*) AS n FROM pushes")[0]["n"] == 0
     study.close()
+
+
+def test_a_file_from_before_pushes_is_backed_up_and_gains_the_pushes_table(tmp_path) -> None:
+    # the pushes migration needs no other table: it applies after whatever came before it
+    before = next(i for i, m in enumerate(MIGRATIONS) if "CREATE TABLE pushes" in m)
+    path = str(tmp_path / "old.sqlite")
+    Store.open(path, migrations=MIGRATIONS[:before]).close()
+    store = Store.open(path)
+    assert store.version == SCHEMA_VERSION and store.rows("SELECT COUNT(*) AS n FROM pushes")[0]["n"] == 0
+    store.close()
+    backup = sqlite3.connect(f"{path}.v{before}.bak")
+    assert backup.execute("PRAGMA user_version").fetchone()[0] == before

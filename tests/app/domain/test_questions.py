@@ -15,7 +15,7 @@ from app.domain.exceptions import InvalidSessionInputError, ProtocolError
 from app.domain.export import export_csv
 from app.domain.questions import uncertainty_line
 from app.domain.session import TeachingSession
-from app.domain.store import MIGRATIONS, Store
+from app.domain.store import MIGRATIONS, SCHEMA_VERSION, Store
 from planner import Context
 from tests.app.domain.session_driver import FREE, ideal_arm
 
@@ -85,7 +85,7 @@ def test_a_version_4_file_is_backed_up_and_gains_the_comparisons_table(tmp_path)
     path = str(tmp_path / "old.sqlite")
     Store.open(path, migrations=MIGRATIONS[:4]).close()
     store = Store.open(path)
-    assert store.version == 5 and store.rows("SELECT COUNT(*) AS n FROM comparisons")[0]["n"] == 0
+    assert store.version == SCHEMA_VERSION and store.rows("SELECT COUNT(*) AS n FROM comparisons")[0]["n"] == 0
     store.close()
     assert sqlite3.connect(f"{path}.v4.bak").execute("PRAGMA user_version").fetchone()[0] == 4
 

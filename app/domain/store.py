@@ -125,7 +125,8 @@ MIGRATIONS: tuple[str, ...] = (
     );
     CREATE INDEX comparisons_by_participant ON comparisons (participant, id);
     """,
-    # next: pushes during execution (an undone push keeps its row, marked undone); needs no other table
+    # v7 (the study file's v6 comes first; this needs none of its tables): pushes during execution, an
+    # undone push keeps its row, marked undone
     """
     CREATE TABLE pushes (
         id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,

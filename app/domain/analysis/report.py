@@ -211,6 +211,21 @@ def _questions(analysis: Analysis) -> list[str]:
     return lines
 
 
+def _pushes(analysis: Analysis) -> list[str]:
+    q = analysis.pushes
+    if not q.per_participant:
+        return []
+    lines = ["## Pushes while the arm moved", "", *header("participant", "pushes", "undone", "s pushing")]
+    lines += [row(p.participant, p.pushes, p.undone, f"{p.pushing_s:.1f}") for p in q.per_participant]
+    lines += [
+        "",
+        f"Pushes per participant: {_msd(q.pushes_per_participant, 1)}; seconds pushing per participant: "
+        f"{_msd(q.pushing_s_per_participant, 1)} (undone pushes left out).",
+        "",
+    ]
+    return lines
+
+
 def _figures(paths: Iterable[str]) -> list[str]:
     lines = ["## Figures", ""]
     for path in paths:
@@ -222,7 +237,9 @@ def _figures(paths: Iterable[str]) -> list[str]:
 def report_markdown(analysis: Analysis, figures: Sequence[str]) -> str:
     """The whole report as Markdown text; ``figures`` are embedded by file name (same folder)."""
     lines = ["# Study analysis", "", *_participants(analysis)]
-    lines += _experiment1(analysis) + _experiment2(analysis) + _questions(analysis) + _figures(figures)
+    lines += (
+        _experiment1(analysis) + _experiment2(analysis) + _questions(analysis) + _pushes(analysis) + _figures(figures)
+    )
     lines += [
         "sd is the sample standard deviation (n − 1). The tidy CSV tables next to this report hold every "
         "statistic (summary.csv, tests.csv) and the values behind them.",

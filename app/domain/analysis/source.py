@@ -172,6 +172,15 @@ class Comparison:
 
 
 @dataclass(frozen=True)
+class PushRow:
+    """One push on the moving arm: who, how long it lasted (s), and whether it was taken back."""
+
+    participant: str
+    duration_s: float
+    undone: bool
+
+
+@dataclass(frozen=True)
 class StudyData:
     """Everything the analysis reads from one database, in id order per table.
 
@@ -195,6 +204,7 @@ class StudyData:
     forced: tuple[tuple[str, str], ...]
     meta: Mapping[str, str | None] = field(default_factory=dict)
     comparisons: tuple[Comparison, ...] = ()
+    pushes: tuple[PushRow, ...] = ()
 
     @classmethod
     def empty(cls, path: str = "study.sqlite", participants: tuple[Participant, ...] = ()) -> StudyData:
@@ -231,6 +241,9 @@ def load_study(path: str) -> StudyData:
             forced=tuple(_forced(conn)),
             meta={r["key"]: r["value"] for r in _rows(conn, "meta", "key")},
             comparisons=tuple(_comparison(r) for r in _rows(conn, "comparisons")),
+            pushes=tuple(
+                PushRow(r["participant"], float(r["duration_s"]), bool(r["undone"])) for r in _rows(conn, "pushes")
+            ),
         )
     except sqlite3.OperationalError as exc:  # SQLite could not read it: says nothing about what the file is
         raise DatabaseUnreadableError(path, str(exc)) from None

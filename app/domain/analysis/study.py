@@ -27,6 +27,7 @@ from app.domain.analysis.cohort import Cohort, select_cohort
 from app.domain.analysis.exceptions import EmptyStudyError
 from app.domain.analysis.experiment1 import Experiment1, analyse_experiment1
 from app.domain.analysis.experiment2 import Experiment2, analyse_experiment2
+from app.domain.analysis.pushes import Pushes, analyse_pushes
 from app.domain.analysis.questions import Questions, analyse_questions
 from app.domain.analysis.source import StudyData, load_study
 from app.provenance import provenance
@@ -49,6 +50,7 @@ class Analysis:
     experiment1: Experiment1
     experiment2: Experiment2
     questions: Questions
+    pushes: Pushes
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON document: only JSON types, no NaN (``json.dumps(..., allow_nan=False)`` holds)."""
@@ -72,6 +74,7 @@ class Analysis:
             "experiment1": self.experiment1.to_dict(),
             "experiment2": self.experiment2.to_dict(),
             "questions": self.questions.to_dict(),  # comparison questions, free play included
+            "pushes": self.pushes.to_dict(),  # pushes while the arm moved, free play included
         }
         json.dumps(doc, allow_nan=False)  # a NaN here is a bug: fail now, not in the reader's parser
         return doc
@@ -88,6 +91,7 @@ def analyse(data: StudyData) -> Analysis:
         analyse_experiment1(data, cohort.experiment1),
         analyse_experiment2(data, cohort.experiment2),
         analyse_questions(data.comparisons),
+        analyse_pushes(data.pushes),
     )
 
 

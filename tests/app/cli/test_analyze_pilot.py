@@ -325,6 +325,51 @@ def _experiment2(tables, members: list[str]) -> dict[str, Any]:
     }
 
 
+def _by_participant(rows) -> dict[str, list]:
+    people: dict[str, list] = {}
+    for r in sorted(rows, key=lambda r: int(r["id"])):
+        people.setdefault(r["participant"], []).append(r)
+    return people
+
+
+def _questions(tables) -> dict[str, Any]:
+    def times(rows) -> list[float]:
+        return [float(r["time_to_answer_s"]) for r in rows if r["answer"] and r["undone"] == "0"]
+
+    per = [
+        {
+            "participant": name,
+            "asked": len(rows),
+            "answered": sum(bool(r["answer"]) and r["undone"] == "0" for r in rows),
+            "undone": sum(bool(r["answer"]) and r["undone"] == "1" for r in rows),
+            "time_to_answer_s": _summary(times(rows)),
+        }
+        for name, rows in _by_participant(tables["comparisons"]).items()
+    ]
+    return {
+        "per_participant": per,
+        "answered_per_participant": _summary([p["answered"] for p in per]),
+        "time_per_answer_s": _summary(times(tables["comparisons"])),
+    }
+
+
+def _pushes(tables) -> dict[str, Any]:
+    per = [
+        {
+            "participant": name,
+            "pushes": sum(r["undone"] == "0" for r in rows),
+            "undone": sum(r["undone"] == "1" for r in rows),
+            "pushing_s": round(sum(float(r["duration_s"]) for r in rows if r["undone"] == "0"), 6),
+        }
+        for name, rows in _by_participant(tables["pushes"]).items()
+    ]
+    return {
+        "per_participant": per,
+        "pushes_per_participant": _summary([p["pushes"] for p in per]),
+        "pushing_s_per_participant": _summary([p["pushing_s"] for p in per]),
+    }
+
+
 def _recompute(tables, db: Path) -> dict[str, Any]:
     e1, e2, excluded = _members(tables)
     forced = [
@@ -353,6 +398,8 @@ def _recompute(tables, db: Path) -> dict[str, Any]:
         },
         "experiment1": _experiment1(tables, e1),
         "experiment2": _experiment2(tables, e2),
+        "questions": _questions(tables),
+        "pushes": _pushes(tables),
     }
 
 

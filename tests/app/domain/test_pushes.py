@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 import planner
+from app.domain.analysis.report import report_markdown
+from app.domain.analysis.study import analyse_study
 from app.domain.exceptions import InvalidSessionInputError, ProtocolError
 from app.domain.export import export_tables
 from app.domain.session import TeachingSession
@@ -102,3 +104,18 @@ def test_a_file_from_before_pushes_is_backed_up_and_gains_the_pushes_table(tmp_p
     store.close()
     backup = sqlite3.connect(f"{path}.v{before}.bak")
     assert backup.execute("PRAGMA user_version").fetchone()[0] == before
+
+
+def test_analyze_counts_each_participants_pushes_and_time_pushing(tmp_path) -> None:
+    db = str(tmp_path / "study.db")
+    TeachingSession.open(db, "STUDY01").close()  # the analysis needs a study participant
+    s = TeachingSession.open(db, "PUSH05", mode="free")
+    for _ in range(2):
+        _push_up(s)
+    s.undo_push()
+    s.close()
+    analysis = analyse_study(db)
+    (mine,) = analysis.to_dict()["pushes"]["per_participant"]
+    assert mine == {"participant": "PUSH05", "pushes": 1, "undone": 1, "pushing_s": 0.3}  # 30 samples of 10 ms
+    assert analysis.to_dict()["pushes"]["pushes_per_participant"]["n"] == 1
+    assert "## Pushes while the arm moved" in report_markdown(analysis, [])

@@ -60,6 +60,7 @@ ANSWER_LABELS = {"a": "A", "b": "B", "same": "About the same"}  # answer (as sto
 UNDO_ANSWER = "Undo last answer"
 UNDO_PUSH = "Undo last push"
 PUSHES_FOLDER = "Pushes while it moves"
+OPEN_NEXT_SCENE = "Open that scene"  # free play: the scene the robot is least sure of
 QUESTION_NODES = {"a": "/question/a", "b": "/question/b"}  # the two motions' lines in the scene
 
 # questionnaires

@@ -218,9 +218,7 @@ class HeadlessClient(Page):
         self._session_action("execute", ui_labels.EXECUTE, timeout)
         return self.state()
 
-    def execute_with_push(
-        self, at_s: float, duration_s: float, force_n: Any, speed: float | None = None
-    ) -> dict[str, Any]:
+    def execute_with_push(self, at_s: float, duration_s: float, force_n: Any, speed: float | None = None) -> dict:
         """Press "Execute" and, from ``at_s`` s after the press for ``duration_s`` s, push the hand with
         ``force_n`` (N, world) through the arrows (:mod:`app.client.push`); the state once the arm finished."""
         if speed is not None:

@@ -43,6 +43,7 @@ TABLES = (
     "feedback",
     "roster",
     "comparisons",
+    "pushes",
 )  # the tables with a participant column; the file's own ``meta`` (key, value) is not one
 
 

@@ -116,8 +116,7 @@ MIGRATIONS: tuple[str, ...] = (
     ALTER TABLE participants ADD COLUMN condition TEXT;
     ALTER TABLE participants ADD COLUMN condition_order TEXT;
     """,
-    # v7 (after the study file's v6; it needs none of its tables): pushes during execution, an
-    # undone push keeps its row, marked undone
+    # v7: pushes during execution (an undone push keeps its row, marked undone)
     """
     CREATE TABLE pushes (
         id INTEGER PRIMARY KEY, participant TEXT NOT NULL REFERENCES participants,

@@ -116,6 +116,7 @@ class PushesMixin(SessionParts):
 
             detail = {"time_s": read.time_s, "duration_s": read.duration_s, "understood": lesson.understood}
             pid, full = self._commit(p, work, ("push", detail))
+            self._revision_after_push = p.revision + 1  # the run that carries on commits after it
         if failure is not None:
             raise PlanningFailedError(f"your push was stored, but no plan leaves the arm's state: {failure}")
         return {"id": pid, "understood": dict(lesson.understood), "noted": noted(lesson.understood), "plan": full}

@@ -85,6 +85,7 @@ class TeachingSession(QuestionsMixin, PushesMixin):
         self._executor = executor
         self._lock = threading.RLock()  # serialises reads and writes of this session object
         self._arm_lock = threading.Lock()  # one arm run at a time, without blocking state()
+        self._revision_after_push: int | None = None  # the revision this session's last push committed
 
     # ----------------------------------------------------------------- opening
     @classmethod
@@ -231,6 +232,7 @@ class TeachingSession(QuestionsMixin, PushesMixin):
                 p = self._participant()
                 self._require(p, "execute")
                 plan_id, traj = self._current_plan(p)
+                self._revision_after_push = None
             try:
                 result = self._run(p.context, traj)
             except Exception as exc:  # robot errors are expected; name them for the participant
@@ -248,7 +250,11 @@ class TeachingSession(QuestionsMixin, PushesMixin):
 
             summary = {k: v for k, v in metrics.items() if isinstance(v, (int, float, str, bool))}
             with self._lock:
-                p = self._participant()  # read again: a push during the run stored its lesson meanwhile
+                # a push during the run stored its lesson, a revision each: go on from the last one; any
+                # other change meanwhile is another window's, and the commit refuses it
+                fresh = self._participant()
+                if self._revision_after_push is not None and fresh.revision == self._revision_after_push:
+                    p = fresh
                 return self._commit(p, work, ("execute", {"plan_id": plan_id, **summary}))
 
     def rate(self, trajectory_id: int, statement: str, value: int) -> None:

@@ -22,6 +22,7 @@ class SessionParts:
     participant: str
     _store: Store
     _lock: threading.RLock
+    _revision_after_push: int | None  # set by a push's commit: the execution it interrupted commits after it
 
     if TYPE_CHECKING:  # provided by the session
 

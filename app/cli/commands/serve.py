@@ -147,11 +147,12 @@ def run(args: argparse.Namespace) -> int:
                 f"{source}: must be 16-128 letters, digits, '-' or '_' (leave it out for a new one)"
             ) from None
     token = token or new_token()  # made here: the log must know what to leave out
-    _check_database(db, study)  # a database of another study ends here, before the port opens
     try:
         configure_logging(level=args.log_level, log_file=args.log_file, secrets=(token,))
     except OSError as exc:
         raise CommandError(f"--log-file: cannot open {args.log_file!r}: {exc.strerror or exc}") from None
+    _check_database(db, study)  # a database of another study ends here, before the port opens (and after
+    # every option is checked: a refused option leaves no database behind)
     try:
         server = TeachingServer(
             db,
@@ -267,9 +268,13 @@ def _unservable(study: StudyFile) -> str | None:
 
 def _check_database(db: str, study: tuple[str, str]) -> None:
     """Create the database with the served study, or refuse one made with another study."""
+    from pathlib import Path
+
     from app.domain.exceptions import StudyMismatchError
+    from app.domain.private_files import make_private_folders
     from app.domain.store import Store
 
+    make_private_folders(Path(db).parent)  # the default folder on a fresh machine; a folder made here is 0700
     try:
         Store.open(db, study=study).close()
     except StudyMismatchError as exc:

@@ -11,11 +11,11 @@ pytestmark = pytest.mark.e2e
 
 
 def test_sigterm_closes_the_database_and_exits_cleanly(tmp_path):
-    db = tmp_path / "study.sqlite"
+    db = tmp_path / "new" / "study.sqlite"  # a folder that does not exist yet, as the default on a fresh machine
     with ServerProcess(str(db)) as server:
         with HeadlessClient(server.url, "P01") as client:
             assert client.state()["step"] == "familiarisation"
         proc = server.proc
     assert proc is not None and proc.returncode == 0
     # the WAL was checkpointed into the file by the last close: a reader (export, a copy) sees everything
-    assert sorted(os.listdir(tmp_path)) == ["study.sqlite"]
+    assert sorted(os.listdir(db.parent)) == ["study.sqlite"]

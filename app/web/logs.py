@@ -30,6 +30,7 @@ import os
 import re
 import sys
 from collections.abc import Iterable, Iterator
+from typing import Any
 
 from app.domain.private_files import FILE_MODE
 
@@ -96,11 +97,27 @@ def configure_logging(
     name = level.upper()
     if name not in LEVELS:
         raise ValueError(f"log level {level!r} is not one of {', '.join(LEVELS)}")
-    handler: logging.Handler = open_log_file(log_file) if log_file else logging.StreamHandler(sys.stderr)
+    handler: logging.Handler = open_log_file(log_file) if log_file else _StderrNow()
     handler.addFilter(ContextFilter())
     handler.setFormatter(ScrubbingFormatter(secrets=secrets))
+    handler._prefteach = True  # type: ignore[attr-defined]  # a later configuration replaces it
     for logger_name in LOGGERS:
         logger = logging.getLogger(logger_name)
         logger.setLevel(name)
+        for old in [h for h in logger.handlers if getattr(h, "_prefteach", False)]:
+            logger.removeHandler(old)
         logger.addHandler(handler)
     return handler
+
+
+class _StderrNow(logging.StreamHandler):
+    """Writes to ``sys.stderr`` as it is when a record is written: a redirect made after the server
+    was configured (a test's capture, a closed console) must not turn every record into an error."""
+
+    @property
+    def stream(self) -> Any:
+        return sys.stderr
+
+    @stream.setter
+    def stream(self, _value: Any) -> None:
+        pass

@@ -110,3 +110,28 @@ def test_serve_refuses_a_bad_log_option_with_one_clear_line(tmp_path, argv, mess
     )
     assert proc.returncode == 2 and message in proc.stderr.splitlines()[-1]
     assert "Traceback" not in proc.stderr and not db.exists()
+
+
+def test_a_stderr_replaced_after_configuration_gets_the_records_and_no_logging_error(capsys):
+    """The server's stderr handler writes to sys.stderr as it is at each record (a test's capture, a
+    console closed and reopened), and a second configuration replaces the first handler."""
+    import io
+    import logging
+    import sys
+
+    from app.web.logs import LOGGERS, configure_logging
+
+    first = configure_logging(level="INFO")
+    handler = configure_logging(level="INFO")
+    log = logging.getLogger("app.web.tab")
+    try:
+        handlers = logging.getLogger("app").handlers  # the tab's records reach it through "app"
+        assert first not in handlers and handlers.count(handler) == 1
+        saved, sys.stderr = sys.stderr, io.StringIO()  # the stream the handler was made with is no longer it
+        replacement = sys.stderr
+        log.info("after the redirect")
+        sys.stderr = saved
+        assert "after the redirect" in replacement.getvalue() and "Logging error" not in replacement.getvalue()
+    finally:
+        for name in LOGGERS:
+            logging.getLogger(name).removeHandler(handler)
